@@ -1,0 +1,212 @@
+"""Declared fields (type, unit dimension, range, default, doc) and the checking of a YAML
+mapping against them. Skill parameters and cell files both use this, so their errors read alike."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from core.diagnostics import Diagnostic, InputError, did_you_mean
+from core.units import DIMENSIONS, UnitError, parse_quantity
+from core.yamlnodes import Node
+
+
+class _Required:
+    def __repr__(self) -> str:
+        return "REQUIRED"
+
+
+REQUIRED: Any = _Required()
+
+_TYPE_NAMES = {float: "number", int: "integer", bool: "true/false", str: "string", list: "list"}
+
+
+@dataclass(frozen=True)
+class Field:
+    """One parameter. `type` is float, int, bool, str, list (a vector of numbers) or object
+    (any YAML value). Numbers and vectors may carry a unit `dimension` (see core.units)."""
+
+    type: type = float
+    dimension: str | None = None
+    default: Any = REQUIRED
+    range: tuple[float, float] | None = None
+    doc: str = ""
+    choices: tuple[str, ...] | None = None
+    length: int | None = None  # for vectors
+
+    def __post_init__(self) -> None:
+        if self.dimension is not None and self.dimension not in DIMENSIONS:
+            raise ValueError(f"unknown dimension {self.dimension!r}")
+
+    @property
+    def required(self) -> bool:
+        return self.default is REQUIRED
+
+    def _number(self, value: Any) -> float:
+        if self.dimension is not None:
+            return parse_quantity(value, self.dimension)
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise UnitError(f"expected a number, got {value!r}")
+        return float(value)
+
+    def _check_range(self, value: float) -> None:
+        if self.range is not None and not (self.range[0] <= value <= self.range[1]):
+            lo, hi = self.range
+            raise UnitError(f"{value:g} is out of range [{lo:g}, {hi:g}] (SI units)")
+
+    def coerce(self, value: Any) -> Any:
+        """The SI value of `value`; raises UnitError (with a user-facing message) if it is wrong."""
+        if self.type is object:
+            return value
+        if self.type is float:
+            number = self._number(value)
+            self._check_range(number)
+            return number
+        if self.type is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise UnitError(f"expected an integer, got {value!r}")
+            self._check_range(value)
+            return value
+        if self.type is bool:
+            if not isinstance(value, bool):
+                raise UnitError(f"expected true or false, got {value!r}")
+            return value
+        if self.type is str:
+            if not isinstance(value, str):
+                raise UnitError(f"expected a string, got {value!r}")
+            if self.choices is not None and value not in self.choices:
+                options = ", ".join(self.choices)
+                raise UnitError(f"'{value}' is not one of {options}{did_you_mean(value, self.choices)}")
+            return value
+        if self.type is list:
+            if not isinstance(value, list):
+                raise UnitError(f"expected a list of {self.length or ''} numbers, got {value!r}")
+            if self.length is not None and len(value) != self.length:
+                raise UnitError(f"expected {self.length} values, got {len(value)}")
+            numbers = [self._number(v) for v in value]
+            for number in numbers:
+                self._check_range(number)
+            return numbers
+        raise TypeError(f"unsupported field type {self.type!r}")
+
+    def describe_type(self) -> str:
+        base = _TYPE_NAMES.get(self.type, "any")
+        if self.choices:
+            base = " | ".join(self.choices)
+        if self.type is list and self.length:
+            base = f"list[{self.length}]"
+        return f"{base} ({self.dimension})" if self.dimension else base
+
+    def json_schema(self) -> dict[str, Any]:
+        substitution = {"type": "string", "pattern": r"\$\{"}
+        if self.type is float:
+            values: list[dict[str, Any]] = [{"type": "number"}]
+            if self.dimension not in (None, "dimensionless"):
+                values.append({"type": "string", "examples": [DIMENSIONS[self.dimension][1]]})
+            schema: dict[str, Any] = {"anyOf": [*values, substitution]}
+        elif self.type is int:
+            schema = {"anyOf": [{"type": "integer"}, substitution]}
+        elif self.type is bool:
+            schema = {"anyOf": [{"type": "boolean"}, substitution]}
+        elif self.type is str:
+            schema = {"enum": list(self.choices)} if self.choices else {"type": "string"}
+        elif self.type is list:
+            schema = {"anyOf": [{"type": "array", "items": {"type": ["number", "string"]}}, substitution]}
+            if self.length:
+                schema["anyOf"][0] |= {"minItems": self.length, "maxItems": self.length}
+        else:
+            schema = {}
+        if self.doc:
+            schema["description"] = self.doc
+        if not self.required and self.default is not None:
+            schema["default"] = self.default
+        return schema
+
+
+@dataclass(frozen=True)
+class Section:
+    """A nested mapping of fields (cell files: `fixture: {...}`)."""
+
+    fields: Mapping[str, Field | Section]
+    doc: str = ""
+    required: bool = field(default=False)
+
+
+Schema = Mapping[str, Field | Section]
+
+
+def defaults(schema: Schema) -> dict[str, Any]:
+    """The default values of a schema whose fields are all optional."""
+    return {name: defaults(spec.fields) if isinstance(spec, Section) else spec.default for name, spec in schema.items()}
+
+
+def check_mapping(
+    node: Node, schema: Schema, diagnostics: list[Diagnostic], what: str = "parameter", owner: str = ""
+) -> dict[str, Any]:
+    """Coerce `node` (a mapping) against `schema`, appending every problem to `diagnostics`.
+
+    Returns the values found, defaults for the rest; a wrong value is left out."""
+    prefix = f"{owner}: " if owner else ""
+    result: dict[str, Any] = {}
+    if not node.is_mapping:
+        diagnostics.append(node.diag(f"{prefix}expected a mapping of {what}s, got {node.value!r}"))
+        return result
+    for name, value in node.value.items():
+        spec = schema.get(name)
+        if spec is None:
+            hint = did_you_mean(name, schema) or (f"; known: {', '.join(schema)}" if schema else "")
+            diagnostics.append(node.keys[name].diag(f"{prefix}unknown {what} '{name}'{hint}"))
+        elif isinstance(spec, Section):
+            result[name] = check_mapping(value, spec.fields, diagnostics, what, f"{owner}.{name}" if owner else name)
+        else:
+            try:
+                result[name] = spec.coerce(value.value)
+            except UnitError as exc:
+                diagnostics.append(value.diag(f"{prefix}{name}: {exc}"))
+    for name, spec in schema.items():
+        if name in node.value:
+            continue
+        if isinstance(spec, Section):
+            if spec.required:
+                diagnostics.append(node.diag(f"{prefix}missing required section '{name}'"))
+            else:
+                empty = Node({}, node.path, node.line, node.col)
+                result[name] = check_mapping(empty, spec.fields, diagnostics, what, name)
+        elif spec.required:
+            diagnostics.append(node.diag(f"{prefix}missing required {what} '{name}'"))
+        else:
+            result[name] = spec.default
+    return result
+
+
+def parse_assignment(text: str, option: str) -> tuple[str, Any]:
+    """`NAME=VALUE` from the command line; VALUE is read as YAML ("3", "20 deg", "[1, 2]")."""
+    name, sep, raw = text.partition("=")
+    if not sep or not name.strip():
+        raise InputError([Diagnostic(f"{option} {text}", 0, 0, "expected NAME=VALUE")])
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else ""
+    except yaml.YAMLError:
+        value = raw
+    return name.strip(), value
+
+
+def apply_override(root: Node, dotted: str, value: Any, option: str) -> None:
+    """Set `a.b.c` in a loaded mapping to `value` (a command-line override), in place."""
+    where = Node(value, f"{option} {dotted}", 0, 0)
+    node = root
+    *parents, leaf = dotted.split(".")
+    for part in parents:
+        child = node.value.get(part) if node.is_mapping else None
+        if child is None:
+            child = Node({}, where.path, 0, 0)
+            node.value[part] = child
+            node.keys[part] = where
+        node = child
+    if not node.is_mapping:
+        raise InputError([where.diag(f"'{'.'.join(parents)}' is not a section")])
+    node.value[leaf] = where
+    node.keys[leaf] = where

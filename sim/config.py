@@ -1,0 +1,143 @@
+"""A cell's parameters as plain frozen dataclasses, SI units, no mujoco import.
+
+`sim.cellfile` fills these from a YAML cell file; the builders in `sim` read only these.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class HoleConfig:
+    """One hole in a fixture's top face, in the fixture frame (top face at z = 0)."""
+
+    shape: str  # "round" | "square"
+    size: float  # diameter (round) or side (square)
+    depth: float
+    x: float = 0.0
+    y: float = 0.0
+    key_width: float = 0.0  # a key slot along the hole's +x; 0 means none
+    key_depth: float = 0.0  # how far the slot reaches beyond the bore, radially
+
+
+@dataclass(frozen=True)
+class FixtureConfig:
+    kind: str  # "round_hole" | "large_hole" | "keyhole" | "inclined_lock" | "cranfield"
+    holes: tuple[HoleConfig, ...]
+    target: int  # index of the hole the peg goes into
+    size_x: float  # plate extent
+    size_y: float
+    floor: float  # thickness below the deepest hole
+    ring_boxes: int  # boxes around a round hole (DESIGN 6: 32 for 25.3 mm)
+    position: tuple[float, float, float]  # top face centre in world
+    tilt_x: float  # rotation about world x, then about world y (004: two axes)
+    tilt_y: float
+    yaw: float
+    mount: str  # "rigid" | "compliant"
+    mount_stiffness: tuple[float, float]  # N/m, N m/rad (a second arm holding it: 001, 004)
+    mount_damping: tuple[float, float]
+    mass: float
+
+
+@dataclass(frozen=True)
+class PegConfig:
+    shape: str  # "round" | "square"
+    size: float  # diameter or side
+    length: float
+    chamfer: float  # 45 deg leg at the tip
+    key_width: float  # a key tab on the peg's +x side; 0 means none
+    key_length: float  # along the peg axis, from the tip
+    key_height: float  # radial protrusion beyond the peg surface
+    mass: float
+    grasp_length: float  # from the tip up to the wrist flange
+
+
+@dataclass(frozen=True)
+class EmbodimentConfig:
+    kind: str  # "floating"
+    mass: float  # effective moving mass of the arm at the flange
+    inertia: float
+    servo_stiffness: tuple[float, float]  # twist-mode tracking servo, linear and angular
+    servo_damping: tuple[float, float]
+    max_force: float  # actuator saturation, N (and N m for torques / 10)
+
+
+@dataclass(frozen=True)
+class ForceSensorConfig:
+    bias: tuple[float, ...]  # 6: N, N m, in the sensor frame
+    noise: tuple[float, float]  # std of force (N) and torque (N m) noise
+    rate: float  # Hz
+    filter: str  # "none" | "moving_mean" | "kalman"
+    window: int  # moving-mean samples
+    process_noise: float  # kalman: std of the wrench's random walk per sample
+    compensate_bias: bool  # the sensor was zeroed at start (004 eq. 1-2, F_0, T_0)
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    error_centre: float  # typical position error (std) at the workspace centre, m
+    error_edge: float  # at the workspace edge
+    error_max: float  # clip (003: up to 5 mm)
+    workspace_centre: tuple[float, float]
+    workspace_half: tuple[float, float]  # 003: 0.5 x 0.2 m area
+    angle_error: float  # std of orientation error, rad
+
+
+@dataclass(frozen=True)
+class PhysicsConfig:
+    timestep: float
+    integrator: str
+    cone: str
+    impratio: float
+    solver: str
+    solref: tuple[float, float]
+    solimp: tuple[float, float, float]
+    friction: float
+    margin: float
+    penetration_limit: float  # an episode ends when any contact is deeper than this
+
+
+@dataclass(frozen=True)
+class Range:
+    low: float
+    high: float
+
+
+@dataclass(frozen=True)
+class RandomConfig:
+    peg_offset: Range  # radial offset of the peg tip from the hole axis
+    peg_height: Range  # tip height above the hole entry along the hole axis
+    peg_tilt: Range  # 000: 20-50 deg initial tilt, any azimuth
+    peg_axial: Range  # rotation about the peg axis (001: 0-180 deg)
+    hole_shift: Range  # fixture position offset, each of x and y
+    hole_yaw: Range
+    hole_tilt: Range  # added to each of tilt_x and tilt_y
+    friction: Range
+
+
+@dataclass(frozen=True)
+class SuccessConfig:
+    depth: float
+    angle: float  # axes aligned within this
+
+
+@dataclass(frozen=True)
+class CellConfig:
+    name: str
+    doc: str
+    fixture: FixtureConfig
+    peg: PegConfig
+    embodiment: EmbodimentConfig
+    force_sensor: ForceSensorConfig
+    perception: PerceptionConfig
+    physics: PhysicsConfig
+    random: RandomConfig
+    success: SuccessConfig
+    control_period: float
+    time_limit: float
+    source: str = field(default="", compare=False)  # the file it came from
+
+    @property
+    def target_hole(self) -> HoleConfig:
+        return self.fixture.holes[self.fixture.target]

@@ -1,0 +1,164 @@
+"""The floating compliant end effector: three slides and a ball joint carrying the peg, driven by
+MuJoCo actuators so that nothing runs in Python between two commands (DESIGN 2).
+
+Twelve actuators act on the `tcp` site relative to a mocap `setpoint` site (site transmission
+with a reference site: the actuator length is the tcp's displacement from the setpoint, in the
+setpoint's frame, projected on the gear):
+
+- six `servo` actuators with integrator dynamics: their activation integrates the commanded
+  velocity, so the setpoint moves continuously within a period, and they pull the tcp towards it
+  (force = kp (act - length) - kv d(length)/dt);
+- six `drive` actuators with a direct input: the velocity feed-forward kv * v in twist mode, the
+  commanded wrench in wrench mode.
+
+The gears hold the axes of the frame a command names, so stiffness and damping are diagonal in
+that frame whatever the setpoint's orientation: sum_k K_k f_k f_k^T = R K R^T.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from core.pose import Pose, quat_mul, quat_to_matrix, rotvec_to_quat
+from sim.config import EmbodimentConfig
+
+AXES = ("x", "y", "z", "rx", "ry", "rz")
+
+
+def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, flange_height: float) -> mujoco.MjsBody:
+    """Add the end-effector body (its frame is the tcp frame), the setpoint mocap body, the
+    actuators and the wrist force/torque sensors. Returns the end-effector body, to which the
+    peg is attached."""
+    ee = spec.worldbody.add_body(name="ee")
+    ee.gravcomp = 1.0  # the arm's own weight is the arm controller's business, not the sensor's
+    for i, axis in enumerate(np.eye(3)):
+        ee.add_joint(name=f"ee_slide{i}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis))
+    ee.add_joint(name="ee_ball", type=mujoco.mjtJoint.mjJNT_BALL)
+    ee.mass, ee.ipos, ee.inertia = arm.mass, [0, 0, flange_height], [arm.inertia] * 3
+    ee.explicitinertial = True
+
+    setpoint = spec.worldbody.add_body(name="setpoint", mocap=True)
+    setpoint.add_site(name="setpoint", size=[0.001, 0, 0], group=4)
+
+    for k, axis in enumerate(AXES):
+        gear = [0.0] * 6
+        gear[k] = 1.0
+        limit = arm.max_force if k < 3 else arm.max_force / 10
+        common = dict(
+            trntype=mujoco.mjtTrn.mjTRN_SITE,
+            target="tcp",
+            refsite="setpoint",
+            gear=gear,
+            forcelimited=True,
+            forcerange=[-limit, limit],
+        )
+        spec.add_actuator(
+            name=f"servo_{axis}",
+            dyntype=mujoco.mjtDyn.mjDYN_INTEGRATOR,
+            gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+            biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+            **common,
+        )
+        spec.add_actuator(
+            name=f"drive_{axis}",
+            gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+            biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+            **common,
+        )
+    spec.add_sensor(
+        name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="wrist"
+    )
+    spec.add_sensor(
+        name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="wrist"
+    )
+    return ee
+
+
+class ArmDriver:
+    """Turns one Robot command into actuator parameters, once per control period."""
+
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, arm: EmbodimentConfig) -> None:
+        self.model, self.data = model, data
+        self.servo = np.array([model.actuator(f"servo_{a}").id for a in AXES])
+        self.drive = np.array([model.actuator(f"drive_{a}").id for a in AXES])
+        self.servo_act = np.array([model.actuator_actadr[i] for i in self.servo])
+        self.mocap = model.body("setpoint").mocapid[0]
+        self.tcp = model.site("tcp").id
+        lin_k, rot_k = arm.servo_stiffness
+        lin_d, rot_d = arm.servo_damping
+        self.servo_k = np.array([lin_k] * 3 + [rot_k] * 3)
+        self.servo_d = np.array([lin_d] * 3 + [rot_d] * 3)
+        self.axes = np.eye(3)  # the frame the current command names, as world columns
+        self.twist_mode = True
+
+    def setpoint(self) -> Pose:
+        return Pose(self.data.mocap_pos[self.mocap].copy(), self.data.mocap_quat[self.mocap].copy())
+
+    def _place(self, pose: Pose, axes: np.ndarray) -> None:
+        """Put the setpoint at `pose` and the gears along `axes` seen from the setpoint."""
+        self.data.mocap_pos[self.mocap] = pose.position
+        self.data.mocap_quat[self.mocap] = pose.quaternion
+        local = quat_to_matrix(pose.quaternion).T @ axes
+        gear = self.model.actuator_gear
+        for k in range(3):
+            for ids in (self.servo, self.drive):
+                gear[ids[k], :3] = local[:, k]
+                gear[ids[k], 3:] = 0.0
+                gear[ids[k + 3], :3] = 0.0
+                gear[ids[k + 3], 3:] = local[:, k]
+        self.axes = axes
+
+    def _set_gains(self, kp: np.ndarray, kv: np.ndarray, drive_gain: np.ndarray) -> None:
+        m = self.model
+        m.actuator_gainprm[self.servo, 0] = kp
+        m.actuator_biasprm[self.servo, 1] = -kp
+        m.actuator_biasprm[self.servo, 2] = -kv
+        m.actuator_gainprm[self.drive, 0] = drive_gain
+
+    def fold_setpoint(self) -> None:
+        """Move the setpoint to where the integrated twist has taken it and clear the
+        integrators: what the servos tracked at the end of the period is the new setpoint."""
+        act = self.data.act[self.servo_act]
+        if not act.any():
+            return
+        old = self.setpoint()
+        position = old.position + self.axes @ act[:3]
+        quat = quat_mul(rotvec_to_quat(self.axes @ act[3:]), old.quaternion)
+        self.data.mocap_pos[self.mocap] = position
+        self.data.mocap_quat[self.mocap] = quat / np.linalg.norm(quat)
+        self.data.act[self.servo_act] = 0.0
+
+    def hold(self, pose: Pose) -> None:
+        """Servo to a fixed pose (the start of an episode)."""
+        self.data.act[self.servo_act] = 0.0
+        self._place(pose, np.eye(3))
+        self._set_gains(self.servo_k, self.servo_d, self.servo_d)
+        self.data.ctrl[self.servo] = 0.0
+        self.data.ctrl[self.drive] = 0.0
+        self.twist_mode = True
+
+    def command_twist(self, twist: np.ndarray, axes: np.ndarray, tcp: Pose) -> None:
+        """speedL: the setpoint moves at `twist` (components along `axes`); the stiff servo
+        tracks it with velocity feed-forward. Leaving wrench mode starts from the current pose."""
+        if self.twist_mode:
+            self.fold_setpoint()
+            start = self.setpoint()
+        else:
+            start = tcp
+        self._place(start, axes)
+        self._set_gains(self.servo_k, self.servo_d, self.servo_d)
+        self.data.ctrl[self.servo] = twist
+        self.data.ctrl[self.drive] = twist
+        self.twist_mode = True
+
+    def command_wrench(
+        self, wrench: np.ndarray, target: Pose, stiffness: np.ndarray, damping: np.ndarray, axes: np.ndarray
+    ) -> None:
+        """Cartesian impedance: wrench + K (target - tcp) - D twist, K and D diagonal in `axes`."""
+        self.data.act[self.servo_act] = 0.0
+        self._place(target, axes)
+        self._set_gains(np.asarray(stiffness, float), np.asarray(damping, float), np.ones(6))
+        self.data.ctrl[self.servo] = 0.0
+        self.data.ctrl[self.drive] = wrench
+        self.twist_mode = False

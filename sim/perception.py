@@ -1,0 +1,32 @@
+"""The hole pose as a vision system reports it (003: Kinect point-cloud pose estimation, errors up
+to 5 mm, larger at the edges of the workspace where calibration and distortion are worst)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from core.pose import Pose, quat_mul, rotvec_to_quat
+from sim.config import PerceptionConfig
+
+
+def error_scale(config: PerceptionConfig, position: np.ndarray) -> float:
+    """Std of the position error at `position`: grows quadratically from the workspace centre
+    to its edge (normalised so the edge of the rectangle is 1)."""
+    centre = np.asarray(config.workspace_centre)
+    half = np.asarray(config.workspace_half)
+    edge = float(np.max(np.abs((position[:2] - centre) / half)))
+    return config.error_centre + (config.error_edge - config.error_centre) * min(edge, 1.5) ** 2
+
+
+def perceive(config: PerceptionConfig, true_pose: Pose, rng: np.random.Generator) -> Pose:
+    """One vision estimate: a position error in the table plane, clipped at the cell's bound,
+    and a small orientation error. The peg's task frame is where the vision places it, so skills
+    never see the true pose."""
+    sigma = error_scale(config, true_pose.position)
+    offset = np.zeros(3)
+    offset[:2] = sigma * rng.standard_normal(2)
+    norm = np.linalg.norm(offset)
+    if norm > config.error_max:
+        offset *= config.error_max / norm
+    rotation = rotvec_to_quat(config.angle_error * rng.standard_normal(3))
+    return Pose(true_pose.position + offset, quat_mul(rotation, true_pose.quaternion))

@@ -1,0 +1,101 @@
+"""The wrist force/torque sensor as a skill sees it: gravity compensation (004 eq. 1-2), moved
+to the tcp, with the cell's bias, noise, sample rate and filter."""
+
+from __future__ import annotations
+
+import numpy as np
+from filterpy.kalman import KalmanFilter
+
+from sim.config import ForceSensorConfig
+
+
+def contact_wrench(
+    sensor_force: np.ndarray,
+    sensor_torque: np.ndarray,
+    sensor_rot: np.ndarray,
+    sensor_pos: np.ndarray,
+    payload_mass: float,
+    payload_com: np.ndarray,
+    gravity: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """The wrench the environment exerts on the payload, in the sensor frame, about the sensor.
+
+    MuJoCo's force/torque sensor reads what the parent (the arm) exerts on the child (the peg),
+    so at rest the environment's share is minus the reading minus the peg's weight. This is
+    004 eq. 1-2 with the zero offsets F_0, T_0 handled by the noise model: the weight is
+    rotated into the sensor frame (^f_w R g_w) and its moment taken about the sensor through
+    the centre of mass (the R_p cross-product matrix).
+    """
+    weight = sensor_rot.T @ (payload_mass * gravity)
+    lever = sensor_rot.T @ (payload_com - sensor_pos)
+    force = -sensor_force - weight
+    torque = -sensor_torque - np.cross(lever, weight)
+    return force, torque
+
+
+def to_tcp(
+    force: np.ndarray, torque: np.ndarray, sensor_in_tcp: np.ndarray, sensor_rot_in_tcp: np.ndarray
+) -> np.ndarray:
+    """Re-express a wrench given in the sensor frame about the sensor origin in the tcp frame
+    about the tcp origin."""
+    f = sensor_rot_in_tcp @ force
+    t = sensor_rot_in_tcp @ torque + np.cross(sensor_in_tcp, f)
+    return np.concatenate([f, t])
+
+
+class WrenchFilter:
+    """No filter, a moving mean over the last `window` samples (004 filters its F/T windows by
+    their mean), or a Kalman filter per channel with a random-walk model (filterpy)."""
+
+    def __init__(self, config: ForceSensorConfig) -> None:
+        self.kind = config.filter
+        self.window = np.zeros((max(config.window, 1), 6))
+        self.count = 0
+        if self.kind == "kalman":
+            kf = KalmanFilter(dim_x=6, dim_z=6)
+            kf.F = np.eye(6)
+            kf.H = np.eye(6)
+            var = np.array([config.noise[0]] * 3 + [config.noise[1]] * 3) ** 2
+            kf.R = np.diag(var)
+            kf.Q = np.diag(var * config.process_noise**2)
+            kf.P = np.diag(var)
+            self.kf = kf
+
+    def __call__(self, wrench: np.ndarray) -> np.ndarray:
+        if self.kind == "moving_mean":
+            self.window[self.count % len(self.window)] = wrench
+            self.count += 1
+            return self.window[: min(self.count, len(self.window))].mean(axis=0)
+        if self.kind == "kalman":
+            if self.count == 0:
+                self.kf.x = wrench.copy()
+            self.count += 1
+            self.kf.predict()
+            self.kf.update(wrench)
+            return self.kf.x.copy()
+        return wrench
+
+
+class ForceSensor:
+    """Samples the true contact wrench at the sensor's rate and adds bias and Gaussian noise in
+    the sensor frame, as a real transducer would; the filter runs on the samples."""
+
+    def __init__(self, config: ForceSensorConfig, rng: np.random.Generator) -> None:
+        self.config = config
+        self.rng = rng
+        self.period = 1.0 / config.rate
+        self.std = np.array([config.noise[0]] * 3 + [config.noise[1]] * 3)
+        # A zeroed sensor keeps no offset; otherwise the drift (F_0, T_0 of 004) stays in.
+        self.bias = np.zeros(6) if config.compensate_bias else np.asarray(config.bias, float)
+        self.filter = WrenchFilter(config)
+        self.next_sample = 0.0
+        self.value = np.zeros(6)
+
+    def update(self, time: float, true_wrench_sensor: np.ndarray) -> bool:
+        """Take a sample if one is due at `time`; returns whether the reading changed."""
+        if time + 1e-12 < self.next_sample:
+            return False
+        self.next_sample = (np.floor(time / self.period + 1e-9) + 1) * self.period
+        noisy = true_wrench_sensor + self.bias + self.std * self.rng.standard_normal(6)
+        self.value = self.filter(noisy)
+        return True

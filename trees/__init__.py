@@ -1,0 +1,1 @@
+"""Composition: YAML tree files, loader and validator, runner, CLI, reports, pytest plugin."""

@@ -1,0 +1,68 @@
+"""Turn a validated NodeSpec into py_trees behaviours for one episode.
+
+Composites are py_trees' own, so a tree from YAML ticks at the cost of one built by hand.
+Every behaviour carries `pegbt_path` (the node's path on its outermost wrapper, None inside)
+and `pegbt_branch` (True on a fallback child after the first), which the runner reads."""
+
+from __future__ import annotations
+
+import fnmatch
+from collections.abc import Callable, Sequence
+
+import py_trees
+from py_trees.behaviour import Behaviour
+from py_trees.common import ParallelPolicy
+
+from skills.base import Context
+from trees.decorators import Guard, SimTimeout
+from trees.spec import NodeSpec
+
+StandInFactory = Callable[[NodeSpec, Context], Behaviour]
+"""Builds a replacement for a node matched by a substitution rule (see trees.testing)."""
+
+Substitutions = Sequence[tuple[str, StandInFactory]]
+
+
+def _mark(behaviour: Behaviour, path: str | None, branch: bool = False) -> Behaviour:
+    behaviour.pegbt_path = path  # type: ignore[attr-defined]
+    behaviour.pegbt_branch = branch  # type: ignore[attr-defined]
+    return behaviour
+
+
+def _core(spec: NodeSpec, ctx: Context, substitutions: Substitutions) -> Behaviour:
+    for pattern, factory in substitutions:
+        if fnmatch.fnmatchcase(spec.path, pattern):
+            return factory(spec, ctx)
+    if spec.leaf is not None:
+        return spec.leaf(spec.name, spec.params, ctx, spec.path, spec.key_map)
+    children = [build(child, ctx, substitutions) for child in spec.children]
+    if spec.kind in ("fallback", "reactive_fallback"):
+        for child in children[1:]:
+            child.pegbt_branch = True  # type: ignore[attr-defined]
+    if spec.kind == "parallel":
+        policy = (
+            ParallelPolicy.SuccessOnAll(synchronise=True) if spec.policy == "all" else ParallelPolicy.SuccessOnOne()
+        )
+        return py_trees.composites.Parallel(spec.name, policy=policy, children=children)
+    composite = py_trees.composites.Sequence if spec.kind.endswith("sequence") else py_trees.composites.Selector
+    return composite(spec.name, memory=not spec.kind.startswith("reactive_"), children=children)
+
+
+def build(spec: NodeSpec, ctx: Context, substitutions: Substitutions = ()) -> Behaviour:
+    """The behaviour for `spec` and its subtree, wrapped in its modifiers (innermost first)."""
+    behaviour = _mark(_core(spec, ctx, substitutions), None)
+    for modifier in spec.modifiers:
+        name = f"{spec.name}@{modifier.kind}"
+        if modifier.kind == "guard":
+            condition = build(modifier.value, ctx, substitutions)
+            behaviour = Guard(name, behaviour, condition, ctx, spec.path)
+        elif modifier.kind == "timeout":
+            behaviour = SimTimeout(name, behaviour, modifier.value, ctx, spec.path)
+        elif modifier.kind == "retry":
+            behaviour = py_trees.decorators.Retry(name, behaviour, num_failures=modifier.value)
+        elif modifier.kind == "repeat":
+            behaviour = py_trees.decorators.Repeat(name, behaviour, num_success=modifier.value)
+        else:
+            behaviour = py_trees.decorators.Inverter(name, behaviour)
+        _mark(behaviour, None)
+    return _mark(behaviour, spec.path)

@@ -1,0 +1,228 @@
+"""The `pegbt` command line. Exit codes: 0 done, 1 success rate below --require, 2 bad input."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from core.diagnostics import Diagnostic, InputError
+from core.fields import parse_assignment
+
+EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line and exit 2, like every other bad input
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _assignments(values: Sequence[str] | None, option: str) -> dict[str, Any]:
+    return dict(parse_assignment(text, option) for text in values or ())
+
+
+def _rate(text: str) -> float:
+    try:
+        value = float(text.rstrip("%")) / (100.0 if text.endswith("%") else 1.0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a rate like 0.95 or 95%, got {text!r}") from None
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"a rate lies in [0, 1], got {text!r}")
+    return value
+
+
+def _positive(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected at least 1, got {value}")
+    return value
+
+
+def _write(path: str, text: str) -> None:
+    try:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as exc:
+        raise InputError([Diagnostic(path, 0, 0, f"cannot write: {exc.strerror}")]) from None
+
+
+# -- commands ---------------------------------------------------------------------------------
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    from trees.loader import load_tree
+
+    problems: list[Diagnostic] = []
+    params = _assignments(args.param, "--param")
+    for file in args.trees:
+        try:
+            tree = load_tree(file, params)
+        except InputError as exc:
+            problems.extend(exc.diagnostics)
+            continue
+        print(f"ok  {file}  ({tree.node_count} nodes)")
+    if problems:
+        raise InputError(problems)
+    return EXIT_OK
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    from trees.loader import load_tree
+    from trees.show import render_dot, render_text
+
+    tree = load_tree(args.tree, _assignments(args.param, "--param"))
+    print(render_text(tree))
+    if args.dot:
+        _write(args.dot, render_dot(tree))
+    return EXIT_OK
+
+
+def cmd_skills(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.table import Table
+
+    from skills.registry import skills
+
+    console = Console()
+    for name, cls in sorted(skills().items()):
+        table = Table(title=f"{cls.kind} {name}: {cls.summary()}", title_justify="left", expand=False)
+        for column in ("parameter", "type", "default", "range", "doc"):
+            table.add_column(column)
+        for param, field in cls.params.items():
+            default = "required" if field.required else repr(field.default)
+            span = f"[{field.range[0]:g}, {field.range[1]:g}]" if field.range else ""
+            table.add_row(param, field.describe_type(), default, span, field.doc)
+        console.print(table)
+        keys = [
+            f"reads {', '.join(cls.reads)}" if cls.reads else "",
+            f"writes {', '.join(cls.writes)}" if cls.writes else "",
+        ]
+        extra = "; ".join(k for k in keys if k) + ("; needs a robot" if cls.needs_robot else "")
+        if extra.strip("; "):
+            console.print(f"  blackboard/robot: {extra.strip('; ')}")
+    return EXIT_OK
+
+
+def cmd_schema(args: argparse.Namespace) -> int:
+    from trees.schema import tree_schema
+
+    text = json.dumps(tree_schema(), indent=2) + "\n"
+    if args.out:
+        _write(args.out, text)
+    else:
+        sys.stdout.write(text)
+    return EXIT_OK
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from trees.batch import RunRequest, run_batch
+    from trees.summary import summary
+
+    request = RunRequest(
+        tree_file=args.tree,
+        params=_assignments(args.param, "--param"),
+        cell=args.cell,
+        cell_params=_assignments(args.cell_param, "--cell-param"),
+        trace=bool(args.trace),
+    )
+    seeds = list(range(args.seed, args.seed + args.episodes))
+    console = Console(stderr=True)
+    successes = 0
+    with Progress(
+        TextColumn("[bold]episodes"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.fields[ok]} ok"),
+        TimeElapsedColumn(),
+        console=console,
+        transient=True,
+        disable=args.quiet,
+    ) as progress:
+        task = progress.add_task("run", total=len(seeds), ok=0)
+
+        def advance(result: Any) -> None:
+            nonlocal successes
+            successes += result.success
+            progress.update(task, advance=1, ok=successes)
+
+        batch = run_batch(request, seeds, args.workers, advance)
+    Console().print(summary(batch))
+    if args.json:
+        _write(args.json, json.dumps(batch.to_json(), indent=2) + "\n")
+    if args.trace:
+        records = [{"type": "run", "tree": batch.tree, "cell": batch.cell}]
+        records += [record for episode in batch.episodes for record in episode.trace]
+        _write(args.trace, "".join(json.dumps(r) + "\n" for r in records))
+    if batch.interrupted:
+        console.print(f"interrupted: kept the {len(batch.episodes)} finished episodes")
+        return 130
+    if args.require is not None and batch.success_rate < args.require:
+        console.print(f"success rate {batch.success_rate:.1%} is below the required {args.require:.1%}")
+        return EXIT_BELOW_REQUIRED
+    return EXIT_OK
+
+
+# -- parser -----------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="pegbt", description="Behaviour trees for peg-in-hole assembly, in YAML, on a MuJoCo cell.")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def params(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a tree param")
+
+    validate = commands.add_parser("validate", help="check tree files; every problem as file:line:col")
+    validate.add_argument("trees", nargs="+", metavar="TREE")
+    params(validate)
+    validate.set_defaults(func=cmd_validate)
+
+    show = commands.add_parser("show", help="print a tree with each node's parameters")
+    show.add_argument("tree", metavar="TREE")
+    show.add_argument("--dot", metavar="FILE", help="also write Graphviz dot")
+    params(show)
+    show.set_defaults(func=cmd_show)
+
+    commands.add_parser("skills", help="list every registered skill and condition").set_defaults(func=cmd_skills)
+
+    schema = commands.add_parser("schema", help="write the JSON Schema of tree files")
+    schema.add_argument("--out", metavar="FILE", help="write here instead of stdout")
+    schema.set_defaults(func=cmd_schema)
+
+    run = commands.add_parser("run", help="tick a tree on a cell for some episodes")
+    run.add_argument("tree", metavar="TREE")
+    run.add_argument("--cell", help="'clock', a cell name (round_hole) or a cell file; default: the tree's cell")
+    run.add_argument("--episodes", type=_positive, default=1, metavar="N")
+    run.add_argument("--seed", type=int, default=0, metavar="S", help="episode i uses seed S+i")
+    params(run)
+    run.add_argument("--cell-param", action="append", metavar="PATH=VALUE", help="override a cell parameter")
+    run.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
+    run.add_argument("--trace", metavar="OUT", help="write status changes and sensor samples as JSON Lines")
+    run.add_argument("--require", type=_rate, metavar="RATE", help="exit 1 below this success rate")
+    run.add_argument("--workers", type=_positive, default=1, metavar="K", help="run episodes in K processes")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.set_defaults(func=cmd_run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except InputError as exc:
+        for diagnostic in exc.diagnostics:
+            print(diagnostic, file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+
+if __name__ == "__main__":
+    sys.exit(main())

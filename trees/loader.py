@@ -1,0 +1,351 @@
+"""Load a YAML tree file into a validated TreeSpec, reporting every mistake as file:line:col.
+
+Nothing is built or ticked here: the result is checked data. No `eval`, no code from files.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from core.diagnostics import Diagnostic, InputError, did_you_mean
+from core.fields import Field, check_mapping
+from core.units import UnitError
+from core.yamlnodes import Node, from_plain, load_file
+from skills.registry import skills
+from trees.spec import COMPOSITES, DECORATOR_ORDER, KINDS, MODIFIERS, Modifier, NodeSpec, TreeSpec
+
+FORMAT_VERSION = 1
+HEADER_KEYS = ("pegbt", "name", "doc", "cell", "params", "blackboard", "root")
+_WHOLE_REF = re.compile(r"^\$\{([A-Za-z_][A-Za-z0-9_]*)\}$")
+_REF = re.compile(r"\$\{([^}]*)\}")
+_MODIFIER_FIELDS: dict[str, Field] = {
+    "timeout": Field(float, "time", range=(1e-9, float("inf"))),
+    "retry": Field(int, range=(1, 1_000_000)),
+    "repeat": Field(int, range=(1, 1_000_000)),
+    "invert": Field(bool),
+}
+
+
+def load_tree(
+    file: str | Path,
+    params: Mapping[str, Any] | None = None,
+    blackboard: Mapping[str, Any] | None = None,
+) -> TreeSpec:
+    """Load and validate `file`. `params` override the tree's params (values as a user would
+    write them in YAML); `blackboard` names keys the caller initialises. Raises InputError."""
+    loader = _Loader()
+    override_site = Node(None, "--param", 0, 0)
+    overrides = {name: from_plain(value, Node(None, f"--param {name}", 0, 0)) for name, value in (params or {}).items()}
+    tree = loader.load_file(Path(file), str(file), overrides, override_site, ())
+    if tree is not None:
+        _assign_paths(tree.root, "", {})
+        loader.check_blackboard(tree, set(blackboard or {}))
+    if loader.diagnostics or tree is None:
+        raise InputError(loader.diagnostics)
+    return tree
+
+
+class _Loader:
+    def __init__(self) -> None:
+        self.diagnostics: list[Diagnostic] = []
+        self.registry = skills()
+        self.included_blackboard: dict[str, Any] = {}
+
+    def error(self, node: Node, message: str) -> None:
+        self.diagnostics.append(node.diag(message))
+
+    # -- files -----------------------------------------------------------------------------
+
+    def load_file(
+        self, file: Path, shown: str, overrides: dict[str, Node], site: Node, stack: tuple[Path, ...]
+    ) -> TreeSpec | None:
+        try:
+            doc = load_file(file, shown)
+        except InputError as exc:
+            self.diagnostics.extend(exc.diagnostics)
+            return None
+        if not doc.is_mapping:
+            self.error(doc, "a tree file is a mapping with keys pegbt, name and root")
+            return None
+        header = doc.value
+        for key in header:
+            if key not in HEADER_KEYS:
+                self.error(doc.keys[key], f"unknown top-level key '{key}'{did_you_mean(key, HEADER_KEYS)}")
+        for key in ("pegbt", "name", "root"):
+            if key not in header:
+                self.error(doc, f"missing required key '{key}'")
+        if "pegbt" in header and header["pegbt"].value != FORMAT_VERSION:
+            self.error(header["pegbt"], f"unsupported format version {header['pegbt'].value!r} (this pegbt reads 1)")
+        name = self.string(header.get("name"), "name") or file.stem
+        doc_text = self.string(header.get("doc"), "doc") or ""
+        cell = self.string(header.get("cell"), "cell")
+        params = self.params(header.get("params"), overrides, name, site)
+        initial = self.mapping(header.get("blackboard"), "blackboard")
+        if "root" not in header:
+            return None
+        root_node = self.substitute(header["root"], params)
+        root = self.node(root_node, file, shown, (*stack, file.resolve()))
+        if root is None:
+            return None
+        if not root.explicit_name:
+            root.name = name
+        if cell is not None:
+            cell = os.path.normpath(os.path.join(os.path.dirname(shown), cell))
+        return TreeSpec(name, doc_text, shown, root, {k: v.plain() for k, v in params.items()}, initial, cell)
+
+    def string(self, node: Node | None, key: str) -> str | None:
+        if node is None:
+            return None
+        if not isinstance(node.value, str):
+            self.error(node, f"'{key}' must be a string, got {node.value!r}")
+            return None
+        return node.value
+
+    def mapping(self, node: Node | None, key: str) -> dict[str, Any]:
+        if node is None or node.value is None:
+            return {}
+        if not node.is_mapping:
+            self.error(node, f"'{key}' must be a mapping, got {node.value!r}")
+            return {}
+        return node.plain()
+
+    def params(self, node: Node | None, overrides: dict[str, Node], tree: str, site: Node) -> dict[str, Node]:
+        declared: dict[str, Node] = {}
+        if node is not None and node.value is not None:
+            if node.is_mapping:
+                declared = dict(node.value)
+            else:
+                self.error(node, f"'params' must be a mapping, got {node.value!r}")
+        for name, value in overrides.items():
+            if name not in declared:
+                where = site.keys.get(name, value)
+                self.error(where, f"tree '{tree}' has no param '{name}'{did_you_mean(name, declared)}")
+            else:
+                declared[name] = value
+        return declared
+
+    # -- ${name} ---------------------------------------------------------------------------
+
+    def substitute(self, node: Node, params: dict[str, Node]) -> Node:
+        """Replace `${name}` by the tree param: a whole value keeps the param's type."""
+        value = node.value
+        if isinstance(value, dict):
+            return Node(
+                {k: self.substitute(v, params) for k, v in value.items()}, node.path, node.line, node.col, node.keys
+            )
+        if isinstance(value, list):
+            return node.with_value([self.substitute(v, params) for v in value])
+        if not isinstance(value, str) or "${" not in value:
+            return node
+        whole = _WHOLE_REF.match(value)
+        if whole:
+            name = whole.group(1)
+            if name in params:
+                return from_plain(params[name].plain(), node)
+            self.error(node, f"undefined param '${{{name}}}'{did_you_mean(name, params)}")
+            return node
+
+        def text(match: re.Match[str]) -> str:
+            name = match.group(1)
+            if name not in params:
+                self.error(node, f"undefined param '${{{name}}}'{did_you_mean(name, params)}")
+                return match.group(0)
+            param = params[name].plain()
+            if isinstance(param, dict | list):
+                self.error(node, f"param '{name}' is not a single value and cannot sit inside a string")
+            return str(param)
+
+        return node.with_value(_REF.sub(text, value))
+
+    # -- nodes -----------------------------------------------------------------------------
+
+    def node(self, node: Node, file: Path, shown: str, stack: tuple[Path, ...]) -> NodeSpec | None:
+        if not node.is_mapping:
+            self.error(node, f"expected a node (a mapping with one of {', '.join(KINDS)}), got {node.value!r}")
+            return None
+        keys = node.value
+        kinds = [k for k in keys if k in KINDS]
+        for key in keys:
+            if key not in KINDS and key not in MODIFIERS:
+                self.error(node.keys[key], f"unknown key '{key}'{did_you_mean(key, (*KINDS, *MODIFIERS))}")
+        if not kinds:
+            if all(k in KINDS or k in MODIFIERS for k in keys):
+                self.error(node, f"a node needs one kind key: {', '.join(KINDS)}")
+            return None
+        if len(kinds) > 1:
+            self.error(node.keys[kinds[1]], f"a node has exactly one kind, this one has '{kinds[0]}' and '{kinds[1]}'")
+            return None
+        kind = kinds[0]
+        if "with" in keys and kind in COMPOSITES:
+            self.error(node.keys["with"], f"'with' sets parameters of skill, condition and include nodes, not {kind}")
+        if "policy" in keys and kind != "parallel":
+            self.error(node.keys["policy"], "'policy' applies to parallel nodes only")
+
+        if kind in COMPOSITES:
+            spec = self.composite(node, kind, file, shown, stack)
+        elif kind == "include":
+            spec = self.include(node, file, shown, stack)
+        else:
+            spec = self.leaf(node, kind)
+        if spec is None:
+            return None
+        self.modifiers(node, spec, file, shown, stack)
+        return spec
+
+    def composite(self, node: Node, kind: str, file: Path, shown: str, stack: tuple[Path, ...]) -> NodeSpec | None:
+        body = node.value[kind]
+        spec = NodeSpec(kind, kind, shown, node.line, node.col)
+        if not body.is_sequence:
+            self.error(body, f"'{kind}' takes a list of child nodes, got {body.value!r}")
+            return spec
+        if not body.value:
+            self.error(body, f"empty {kind}: it needs at least one child")
+        for child in body.value:
+            child_spec = self.node(child, file, shown, stack)
+            if child_spec is not None:
+                spec.children.append(child_spec)
+        if kind == "parallel":
+            policy = node.value.get("policy")
+            spec.policy = "all"
+            if policy is not None:
+                if policy.value in ("all", "one"):
+                    spec.policy = policy.value
+                else:
+                    hint = did_you_mean(str(policy.value), ("all", "one"))
+                    self.error(policy, f"parallel policy must be 'all' or 'one', got {policy.value!r}{hint}")
+        return spec
+
+    def leaf(self, node: Node, kind: str) -> NodeSpec | None:
+        name_node = node.value[kind]
+        name = name_node.value
+        spec = NodeSpec(kind, str(name), node.path, node.line, node.col)
+        if not isinstance(name, str):
+            self.error(name_node, f"'{kind}' takes the name of a registered {kind}, got {name!r}")
+            return None
+        cls = self.registry.get(name)
+        same_kind = [n for n, c in self.registry.items() if c.kind == kind]
+        if cls is None:
+            self.error(name_node, f"unknown {kind} '{name}'{did_you_mean(name, same_kind)}")
+            return None
+        if cls.kind != kind:
+            self.error(name_node, f"'{name}' is a {cls.kind}: write '{cls.kind}: {name}'")
+            return None
+        spec.leaf = cls
+        args = node.value.get("with", Node({}, name_node.path, name_node.line, name_node.col))
+        before = len(self.diagnostics)
+        spec.params = check_mapping(args, cls.params, self.diagnostics, "parameter", name)
+        spec.written = args.plain() if args.is_mapping else {}
+        if len(self.diagnostics) > before:
+            spec.leaf = None  # not checkable further: its blackboard keys may depend on parameters
+        return spec
+
+    def include(self, node: Node, file: Path, shown: str, stack: tuple[Path, ...]) -> NodeSpec | None:
+        target = node.value["include"]
+        if not isinstance(target.value, str):
+            self.error(target, f"'include' takes a file path, got {target.value!r}")
+            return None
+        path = (file.parent / target.value).resolve()
+        shown_target = os.path.normpath(os.path.join(os.path.dirname(shown), target.value))
+        if path in stack:
+            names = " -> ".join(p.name for p in (*stack[stack.index(path) :], path))
+            self.error(target, f"include cycle: {names}")
+            return None
+        if not path.is_file():
+            self.error(target, f"include file not found: {shown_target}")
+            return None
+        args = node.value.get("with")
+        overrides: dict[str, Node] = {}
+        site = Node({}, node.path, node.line, node.col)
+        if args is not None:
+            if args.is_mapping:
+                overrides, site = dict(args.value), args
+            else:
+                self.error(args, f"'with' must be a mapping of params, got {args.value!r}")
+        tree = self.load_file(path, shown_target, overrides, site, stack)
+        if tree is None:
+            return None
+        root = tree.root
+        root.include = shown_target
+        self.included_blackboard.update(tree.blackboard)
+        return root
+
+    def modifiers(self, node: Node, spec: NodeSpec, file: Path, shown: str, stack: tuple[Path, ...]) -> None:
+        keys = node.value
+        if "name" in keys:
+            name = keys["name"].value
+            if isinstance(name, str) and name and "/" not in name:
+                spec.name, spec.explicit_name = name, True
+            else:
+                self.error(keys["name"], f"'name' must be a non-empty string without '/', got {name!r}")
+        if "remap" in keys:
+            remap = keys["remap"]
+            if remap.is_mapping and all(isinstance(v.value, str) for v in remap.value.values()):
+                spec.remap = {**spec.remap, **{k: v.value for k, v in remap.value.items()}}
+            else:
+                self.error(remap, "'remap' must map blackboard key names to new names")
+        for kind in DECORATOR_ORDER:
+            if kind not in keys:
+                continue
+            if kind == "guard":
+                guard = self.node(keys[kind], file, shown, stack)
+                if guard is not None and guard.kind != "condition":
+                    self.error(keys[kind], "a guard is a condition node (condition: NAME)")
+                elif guard is not None:
+                    spec.modifiers.append(Modifier("guard", guard))
+                continue
+            try:
+                value = _MODIFIER_FIELDS[kind].coerce(keys[kind].value)
+            except UnitError as exc:
+                self.error(keys[kind], f"{kind}: {exc}")
+                continue
+            if kind != "invert" or value:
+                spec.modifiers.append(Modifier(kind, value))
+
+    # -- blackboard ------------------------------------------------------------------------
+
+    def check_blackboard(self, tree: TreeSpec, initialised: set[str]) -> None:
+        leaves = [n for n in tree.root.walk() if n.leaf is not None]
+        known = initialised | set(tree.blackboard) | set(self.included_blackboard)
+        tree.blackboard = {**self.included_blackboard, **tree.blackboard}
+        for leaf in leaves:
+            assert leaf.leaf is not None
+            known |= {leaf.key_map.get(k, k) for k in leaf.leaf.keys_written(leaf.params)}
+        for leaf in leaves:
+            assert leaf.leaf is not None
+            for key in sorted(leaf.leaf.keys_read(leaf.params) - set(leaf.leaf.defaults)):
+                name = leaf.key_map.get(key, key)
+                if name not in known:
+                    renamed = f" (remapped from '{key}')" if name != key else ""
+                    self.diagnostics.append(
+                        Diagnostic(
+                            leaf.file,
+                            leaf.line,
+                            leaf.col,
+                            f"{leaf.name} reads blackboard key '{name}'{renamed}, but nothing writes or initialises it",
+                        )
+                    )
+
+
+def _assign_paths(spec: NodeSpec, parent: str, key_map: dict[str, str]) -> None:
+    """Give every node a unique path and every leaf the composed renaming of its ancestors."""
+    spec.path = f"{parent}/{spec.name}"
+    # a node's own remap applies first, its ancestors' after it
+    composed = {k: key_map.get(v, v) for k, v in spec.remap.items()}
+    for k, v in key_map.items():
+        composed.setdefault(k, v)
+    spec.key_map = composed
+    for modifier in spec.modifiers:
+        if modifier.kind == "guard":
+            guard: NodeSpec = modifier.value
+            guard.path, guard.key_map = f"{spec.path}@guard", composed
+    seen: dict[str, int] = {}
+    for child in spec.children:
+        count = seen.get(child.name, 0) + 1
+        seen[child.name] = count
+        if count > 1:
+            child.name = f"{child.name}#{count}"
+        _assign_paths(child, spec.path, composed)

@@ -1,0 +1,80 @@
+"""What one episode and one batch produced, as the `--json` output and the tests see it."""
+
+from __future__ import annotations
+
+import fnmatch
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+
+@dataclass
+class Stage:
+    """One activation of a node: from the tick it started to the tick it stopped."""
+
+    path: str
+    status: str  # final status: SUCCESS, FAILURE, INVALID (stopped), RUNNING (never finished)
+    start_s: float
+    end_s: float | None = None
+    reason: str = ""
+
+
+@dataclass
+class EpisodeResult:
+    seed: int
+    status: str  # SUCCESS or FAILURE
+    reason: str
+    sim_time_s: float
+    wall_time_s: float
+    stages: list[Stage] = field(default_factory=list)
+    fallbacks_entered: list[str] = field(default_factory=list)
+    peak_force_n: float | None = None
+    trace: list[dict[str, Any]] = field(default_factory=list)  # written by --trace, not --json
+
+    @property
+    def success(self) -> bool:
+        return self.status == "SUCCESS"
+
+    def visited(self, pattern: str = "*") -> list[str]:
+        """Paths of the nodes that started, in the order they first started, matching a glob."""
+        seen: dict[str, None] = {}
+        for stage in self.stages:
+            if fnmatch.fnmatchcase(stage.path, pattern):
+                seen.setdefault(stage.path)
+        return list(seen)
+
+    def stages_of(self, pattern: str) -> list[Stage]:
+        return [s for s in self.stages if fnmatch.fnmatchcase(s.path, pattern)]
+
+    def to_json(self) -> dict[str, Any]:
+        data = asdict(self)
+        del data["trace"]
+        data["stages"] = [
+            {"path": s.path, "status": s.status, "start_s": s.start_s, "end_s": s.end_s} for s in self.stages
+        ]
+        return data
+
+
+@dataclass
+class BatchResult:
+    tree: str
+    cell: str
+    episodes: list[EpisodeResult]
+    interrupted: bool = False
+
+    @property
+    def success_rate(self) -> float:
+        return sum(e.success for e in self.episodes) / len(self.episodes) if self.episodes else 0.0
+
+    @property
+    def mean_sim_time_s(self) -> float:
+        return sum(e.sim_time_s for e in self.episodes) / len(self.episodes) if self.episodes else 0.0
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "tree": self.tree,
+            "cell": self.cell,
+            "episodes": [e.to_json() for e in self.episodes],
+            "success_rate": self.success_rate,
+            "mean_sim_time_s": self.mean_sim_time_s,
+            "interrupted": self.interrupted,
+        }

@@ -1,0 +1,72 @@
+"""A tree for people: unicode text with each node's parameters, or Graphviz dot."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from trees.spec import NodeSpec, TreeSpec
+
+
+def _written(value: Any) -> str:
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def _label(node: NodeSpec) -> str:
+    parts = [node.name]
+    if node.leaf is not None and node.name != node.leaf.__name__:
+        parts.append(f"{node.kind} {node.leaf.__name__}")
+    elif node.leaf is None or node.kind != "skill":
+        parts.append(node.kind)
+    if node.policy:
+        parts.append(f"policy={node.policy}")
+    if node.include:
+        parts.append(f"<- {node.include}")
+    parts.extend(f"{k}={_written(v)}" for k, v in node.written.items())
+    for modifier in node.modifiers:
+        if modifier.kind == "guard":
+            parts.append(f"[guard {modifier.value.name}{_args(modifier.value)}]")
+        elif modifier.kind == "timeout":
+            parts.append(f"[timeout {modifier.value:g} s]")
+        elif modifier.kind == "invert":
+            parts.append("[invert]")
+        else:
+            parts.append(f"[{modifier.kind} {modifier.value}]")
+    if node.remap:
+        parts.append("[remap " + ", ".join(f"{k}->{v}" for k, v in node.remap.items()) + "]")
+    return "  ".join(parts)
+
+
+def _args(node: NodeSpec) -> str:
+    return "(" + ", ".join(f"{k}={_written(v)}" for k, v in node.written.items()) + ")" if node.written else ""
+
+
+def render_text(tree: TreeSpec) -> str:
+    lines = [f"{tree.name}  ({tree.file})" + (f"  {tree.doc}" if tree.doc else "")]
+
+    def walk(node: NodeSpec, prefix: str, last: bool) -> None:
+        lines.append(f"{prefix}{'└── ' if last else '├── '}{_label(node)}")
+        for index, child in enumerate(node.children):
+            walk(child, prefix + ("    " if last else "│   "), index == len(node.children) - 1)
+
+    walk(tree.root, "", True)
+    return "\n".join(lines)
+
+
+def render_dot(tree: TreeSpec) -> str:
+    shapes = {"skill": "box", "condition": "ellipse", "parallel": "parallelogram"}
+    symbols = {"sequence": "→", "fallback": "?", "reactive_sequence": "→*", "reactive_fallback": "?*", "parallel": "⇉"}
+    lines = [f'digraph "{tree.name}" {{', "  node [fontname=Helvetica];"]
+    ids: dict[str, str] = {}
+
+    def walk(node: NodeSpec) -> None:
+        ids[node.path] = f"n{len(ids)}"
+        label = f"{symbols.get(node.kind, '')} {_label(node)}".strip().replace('"', '\\"')
+        lines.append(f'  {ids[node.path]} [label="{label}", shape={shapes.get(node.kind, "box")}];')
+        for child in node.children:
+            walk(child)
+            lines.append(f"  {ids[node.path]} -> {ids[child.path]};")
+
+    walk(tree.root)
+    lines.append("}")
+    return "\n".join(lines) + "\n"
