@@ -154,20 +154,23 @@ def check_mapping(
     if not node.is_mapping:
         diagnostics.append(node.diag(f"{prefix}expected a mapping of {what}s, got {node.value!r}"))
         return result
+    misspelt: set[str] = set()  # a typo already reported needs no "missing" report as well
     for name, value in node.value.items():
         spec = schema.get(name)
         if spec is None:
-            hint = did_you_mean(name, schema) or (f"; known: {', '.join(schema)}" if schema else "")
+            close = did_you_mean(name, schema)
+            hint = close or (f"; known: {', '.join(schema)}" if schema else "")
+            misspelt.add(close.split("'")[1] if close else "")
             diagnostics.append(node.keys[name].diag(f"{prefix}unknown {what} '{name}'{hint}"))
         elif isinstance(spec, Section):
             result[name] = check_mapping(value, spec.fields, diagnostics, what, f"{owner}.{name}" if owner else name)
         else:
             try:
-                result[name] = spec.coerce(value.value)
+                result[name] = spec.coerce(value.plain())
             except UnitError as exc:
                 diagnostics.append(value.diag(f"{prefix}{name}: {exc}"))
     for name, spec in schema.items():
-        if name in node.value:
+        if name in node.value or name in misspelt:
             continue
         if isinstance(spec, Section):
             if spec.required:

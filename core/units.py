@@ -42,6 +42,22 @@ _UNITS: dict[str, tuple[float, Exponents]] = {
     "%": (1e-2, (0, 0, 0, 0)),
 }
 
+_SPELLED_OUT = {
+    "sec": "s",
+    "secs": "s",
+    "second": "s",
+    "seconds": "s",
+    "msec": "ms",
+    "degree": "deg",
+    "degrees": "deg",
+    "radian": "rad",
+    "radians": "rad",
+    "meter": "m",
+    "metre": "m",
+    "newton": "N",
+    "hertz": "Hz",
+}
+
 DIMENSIONS: dict[str, tuple[Exponents, str]] = {
     "dimensionless": ((0, 0, 0, 0), "0.5"),
     "length": ((1, 0, 0, 0), "0.3 mm"),
@@ -80,7 +96,10 @@ def _parse_unit(unit: str, value: str) -> tuple[float, Exponents]:
             match = _FACTOR.match(token)
             name, power = (match.group(1), int(match.group(2) or 1)) if match else (token, 1)
             if name not in _UNITS:
-                raise UnitError(f"unknown unit '{name}' in '{value}'{did_you_mean(name, _UNITS)}")
+                hint = did_you_mean(name, _UNITS)
+                if not hint and name.lower() in _SPELLED_OUT:
+                    hint = f" (did you mean '{_SPELLED_OUT[name.lower()]}'?)"
+                raise UnitError(f"unknown unit '{name}' in '{value}'{hint}")
             factor, exps = _UNITS[name]
             scale *= factor ** (sign * power)
             dims = [d + sign * power * e for d, e in zip(dims, exps, strict=True)]

@@ -89,6 +89,9 @@ def load_text(text: str, path: str) -> Node:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         problem = exc.problem or exc.context or "invalid YAML"
+        if exc.problem and exc.context and exc.context_mark and exc.context_mark is not mark:
+            where = f"{exc.context_mark.line + 1}:{exc.context_mark.column + 1}"
+            problem += f" ({exc.context} at {where})"
         raise InputError([Diagnostic(path, line, col, f"YAML syntax error: {problem}")]) from None
     finally:
         loader.dispose()

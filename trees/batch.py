@@ -54,7 +54,7 @@ def run_batch(
     on_result: Callable[[EpisodeResult], None] | None = None,
 ) -> BatchResult:
     """Episodes for `seeds`, in seed order. Ctrl-C keeps the episodes already finished."""
-    tree, cell = _open(request)  # validates before any worker starts
+    _, cell = _open(request)  # validates before any worker starts
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
     done: dict[int, EpisodeResult] = {}
 

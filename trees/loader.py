@@ -45,7 +45,7 @@ def load_tree(
         _assign_paths(tree.root, "", {})
         loader.check_blackboard(tree, set(blackboard or {}))
     if loader.diagnostics or tree is None:
-        raise InputError(loader.diagnostics)
+        raise InputError(loader.reported())
     return tree
 
 
@@ -57,6 +57,15 @@ class _Loader:
 
     def error(self, node: Node, message: str) -> None:
         self.diagnostics.append(node.diag(message))
+
+    def reported(self) -> list[Diagnostic]:
+        """The diagnostics, less those that only follow from an undefined `${param}`."""
+        unresolved = {(d.path, d.line, d.col) for d in self.diagnostics if d.message.startswith("undefined param")}
+        return [
+            d
+            for d in self.diagnostics
+            if (d.path, d.line, d.col) not in unresolved or d.message.startswith("undefined param")
+        ]
 
     # -- files -----------------------------------------------------------------------------
 

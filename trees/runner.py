@@ -109,8 +109,9 @@ def check_cell(tree: TreeSpec, cell: Cell) -> None:
     needing = tree.leaves_needing_robot()
     if needing:
         raise InputError(
-            Diagnostic(n.file, n.line, n.col, f"{n.name} needs a robot, but cell '{cell.name}' has none")
+            Diagnostic(n.file, n.line, n.col, f"{n.leaf.__name__} needs a robot, but cell '{cell.name}' has none")
             for n in needing
+            if n.leaf is not None
         )
 
 

@@ -1,0 +1,58 @@
+"""Test-only leaves, registered for the whole suite."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from py_trees.common import Status
+
+from core.fields import Field
+from skills.base import Skill
+from skills.registry import register
+
+TERMINATED: list[tuple[str, str]] = []  # (path, status) of every Probe.terminate call
+
+
+@register
+class Probe(Skill):
+    """Test leaf: RUNNING for `ticks` ticks, then `result`; records every terminate()."""
+
+    params = {
+        "ticks": Field(int, default=1_000_000, range=(0, 10**9)),
+        "result": Field(str, default="SUCCESS", choices=("SUCCESS", "FAILURE")),
+        "interrupt_at": Field(int, default=-1, doc="raise KeyboardInterrupt at this tick, as Ctrl-C would"),
+    }
+
+    def initialise(self) -> None:
+        self.count = 0
+
+    def update(self) -> Status:
+        self.count += 1
+        if self.count == self.args["interrupt_at"]:
+            raise KeyboardInterrupt
+        if self.count <= self.args["ticks"]:
+            return Status.RUNNING
+        return Status.SUCCESS if self.args["result"] == "SUCCESS" else self.fail("probe told to fail")
+
+    def terminate(self, new_status: Status) -> None:
+        TERMINATED.append((self.path, new_status.name))
+
+
+@pytest.fixture
+def terminated() -> list[tuple[str, str]]:
+    TERMINATED.clear()
+    return TERMINATED
+
+
+@pytest.fixture
+def tree_file(tmp_path: Path):
+    """Write a tree file from its `root:` YAML (and optional extra header lines)."""
+
+    def write(root: str, header: str = "", name: str = "t") -> str:
+        path = tmp_path / f"{name}.yaml"
+        indented = "\n".join("  " + line for line in root.strip("\n").splitlines())
+        path.write_text(f"pegbt: 1\nname: {name}\n{header}root:\n{indented}\n")
+        return str(path)
+
+    return write

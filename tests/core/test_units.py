@@ -1,0 +1,54 @@
+import math
+
+import pytest
+
+from core.units import UnitError, parse_quantity
+
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "si"),
+    [
+        ("0.3 mm", "length", 0.3e-3),
+        ("25 deg", "angle", math.radians(25)),
+        ("10 N", "force", 10.0),
+        ("2 N m", "torque", 2.0),
+        ("2 Nm", "torque", 2.0),
+        ("250 ms", "time", 0.25),
+        ("5 mm/s", "velocity", 5e-3),
+        ("10 deg/s", "angular_velocity", math.radians(10)),
+        ("500 N/m", "stiffness", 500.0),
+        ("1e3 N s/m", "damping", 1e3),
+        ("10 N m/rad", "rotational_stiffness", 10.0),
+        ("9.81 m/s^2", "acceleration", 9.81),
+        ("125 Hz", "frequency", 125.0),
+        ("0.01 kg m^2", "inertia", 0.01),
+        ("50 %", "dimensionless", 0.5),
+        (0.004, "time", 0.004),
+        (3, "force", 3.0),
+    ],
+)
+def test_quantities_convert_to_si(text: object, dimension: str, si: float) -> None:
+    assert parse_quantity(text, dimension) == pytest.approx(si)
+
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "gist"),
+    [
+        ("10 N", "length", "'10 N' is a force, expected a length"),
+        ("25 deg", "length", "expected a length"),
+        ("0.3 mmm", "length", "unknown unit 'mmm' in '0.3 mmm' (did you mean 'mm'?)"),
+        ("3 sec", "time", "(did you mean 's'?)"),
+        ("fast", "velocity", "'fast' is not a number with a unit"),
+        (True, "time", "expected a time"),
+        ([1, 2], "time", "expected a time"),
+    ],
+)
+def test_bad_quantities_say_why(text: object, dimension: str, gist: str) -> None:
+    with pytest.raises(UnitError) as caught:
+        parse_quantity(text, dimension)
+    assert gist in str(caught.value)
+
+
+def test_an_angle_is_not_dimensionless() -> None:
+    with pytest.raises(UnitError):
+        parse_quantity("25 deg", "dimensionless")

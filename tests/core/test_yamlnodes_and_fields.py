@@ -1,0 +1,68 @@
+import pytest
+
+from core.diagnostics import Diagnostic, InputError
+from core.fields import Field, Section, apply_override, check_mapping, parse_assignment
+from core.yamlnodes import load_file, load_text
+
+
+def test_nodes_know_where_they_were_written() -> None:
+    root = load_text("a:\n  b: [1, 2]\n  c: x\n", "f.yaml")
+    b = root.value["a"].value["b"]
+    assert (b.line, b.col) == (2, 6)
+    assert (root.value["a"].keys["c"].line, root.value["a"].keys["c"].col) == (3, 3)
+    assert root.plain() == {"a": {"b": [1, 2], "c": "x"}}
+
+
+def test_empty_and_missing_files_are_input_errors(tmp_path) -> None:
+    with pytest.raises(InputError, match=r"f\.yaml:1:1: the file is empty"):
+        load_text("", "f.yaml")
+    with pytest.raises(InputError, match=r"nope\.yaml:1:1: file not found"):
+        load_file(tmp_path / "nope.yaml", "nope.yaml")
+
+
+SCHEMA = {
+    "depth": Field(float, "length", default=0.02, range=(0.0, 0.1), doc="insertion depth"),
+    "mode": Field(str, default="push", choices=("push", "spiral")),
+    "gains": Field(list, "stiffness", default=[1.0, 1.0, 1.0], length=3),
+    "count": Field(int),
+    "mount": Section({"kind": Field(str, default="rigid", choices=("rigid", "compliant"))}),
+}
+
+
+def test_check_mapping_coerces_and_defaults() -> None:
+    node = load_text("depth: 22 mm\ncount: 3\ngains: [1 N/m, 2, '3 N/mm']\n", "c.yaml")
+    diagnostics: list[Diagnostic] = []
+    values = check_mapping(node, SCHEMA, diagnostics)
+    assert diagnostics == []
+    assert values["depth"] == pytest.approx(0.022)
+    assert values["gains"] == pytest.approx([1.0, 2.0, 3000.0])
+    assert values["mode"] == "push"
+    assert values["mount"] == {"kind": "rigid"}
+
+
+def test_check_mapping_reports_every_problem_where_it_is() -> None:
+    node = load_text("depth: 2 m\nmod: push\ncount: 1.5\nmount: {kind: bolted}\n", "c.yaml")
+    diagnostics: list[Diagnostic] = []
+    check_mapping(node, SCHEMA, diagnostics, owner="Insert")
+    text = sorted(str(d) for d in diagnostics)
+    assert text == [
+        "c.yaml:1:8: Insert: depth: 2 is out of range [0, 0.1] (SI units)",
+        "c.yaml:2:1: Insert: unknown parameter 'mod' (did you mean 'mode'?)",
+        "c.yaml:3:8: Insert: count: expected an integer, got 1.5",
+        "c.yaml:4:15: Insert.mount: kind: 'bolted' is not one of rigid, compliant",
+    ]
+
+
+def test_overrides_set_dotted_paths_and_name_the_option() -> None:
+    node = load_text("mount: {kind: rigid}\n", "c.yaml")
+    name, value = parse_assignment("mount.kind=compliant", "--cell-param")
+    apply_override(node, name, value, "--cell-param")
+    apply_override(node, "depth", "5 kg", "--cell-param")
+    diagnostics: list[Diagnostic] = []
+    values = check_mapping(node, {**SCHEMA, "count": Field(int, default=1)}, diagnostics)
+    assert values["mount"]["kind"] == "compliant"
+    assert [str(d) for d in diagnostics] == [
+        "--cell-param depth: depth: '5 kg' is a mass, expected a length like '0.3 mm'"
+    ]
+    with pytest.raises(InputError, match="expected NAME=VALUE"):
+        parse_assignment("depth", "--param")

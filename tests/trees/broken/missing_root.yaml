@@ -1,0 +1,3 @@
+# expect: 2:1: missing required key 'root'
+pegbt: 1
+name: no_root

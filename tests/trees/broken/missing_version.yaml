@@ -1,0 +1,4 @@
+# expect: 2:1: missing required key 'pegbt'
+name: no_version
+root:
+  skill: Succeed

@@ -1,0 +1,7 @@
+pegbt: 1
+name: recover
+params:
+  pause: "1 s"
+root:
+  skill: Wait
+  with: {duration: "${pause}"}

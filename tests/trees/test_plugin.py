@@ -1,0 +1,58 @@
+"""The pytest plugin as a user writes with it: the fixture, stand-ins by path glob, assertions."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+
+LOGIC = str(Path(__file__).resolve().parents[2] / "examples" / "logic.yaml")
+
+
+def test_the_example_runs_through_its_fallback(pegbt_run) -> None:
+    result = pegbt_run(LOGIC, cell="clock", seed=0)
+    assert_status(result, "SUCCESS")
+    assert_visited(result, ["*/Wait", "*/wait_or_recover/Wait", "*/recover", "*/CheckBlackboard"])
+    assert_fallback_entered(result, "*/recover")
+
+
+def test_a_stand_in_that_succeeds_skips_the_fallback(pegbt_run) -> None:
+    result = pegbt_run(
+        LOGIC, substitute={"*/wait_or_recover/Wait": StandIn.succeed(ticks=2)}, blackboard={"done": True}
+    )
+    assert_status(result, "SUCCESS")
+    assert_never_reached(result, "*/recover*")
+
+
+def test_modifiers_stay_around_a_stand_in(pegbt_run) -> None:
+    result = pegbt_run(LOGIC, substitute={"*/wait_or_recover/Wait": StandIn.running()})
+    stage = result.stages_of("*/wait_or_recover/Wait")[0]
+    assert (stage.status, stage.reason) == ("FAILURE", "timeout after 1 s")
+    assert_fallback_entered(result, "*/recover")
+
+
+def test_a_stand_in_replaces_a_whole_subtree_and_writes_the_blackboard(pegbt_run) -> None:
+    result = pegbt_run(LOGIC, substitute={"*/recover": StandIn.succeed(writes={"done": True})})
+    assert_status(result, "SUCCESS")
+    assert_never_reached(result, "*/recover/*")
+    failed = pegbt_run(LOGIC, substitute={"*/recover": StandIn.fail(reason="no way back")})
+    assert_status(failed, "FAILURE")
+    assert failed.reason == "/logic_demo/wait_or_recover/recover: no way back"
+
+
+def test_status_sequences_play_tick_by_tick(pegbt_run, tree_file) -> None:
+    path = tree_file("sequence:\n  - skill: Succeed\n    name: step")
+    result = pegbt_run(path, substitute={"*/step": StandIn(["RUNNING", "RUNNING", "SUCCESS"])})
+    assert result.sim_time_s == pytest.approx(2 * 0.008)
+
+
+def test_assertions_explain_what_happened(pegbt_run) -> None:
+    result = pegbt_run(LOGIC)
+    with pytest.raises(AssertionError, match="expected FAILURE, got status SUCCESS"):
+        assert_status(result, "FAILURE")
+    with pytest.raises(AssertionError, match="no node matching '\\*/Nothing'"):
+        assert_visited(result, ["*/Nothing"])
+    with pytest.raises(AssertionError, match="started, expected no node"):
+        assert_never_reached(result, "*/recover")

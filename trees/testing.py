@@ -1,0 +1,156 @@
+"""pytest plugin for tree-level tests (registered under `pytest11`, so installing pegbt enables it).
+
+    def test_recovers(pegbt_run):
+        result = pegbt_run("trees/my_tree.yaml", cell="clock", seed=3,
+                           substitute={"*/Align": StandIn.fail(reason="stuck")})
+        assert_status(result, "SUCCESS")
+        assert_fallback_entered(result, "*/recover")
+
+Substitution replaces every node whose path matches a glob by a scripted stand-in (like
+BehaviorTree.CPP's substitution rules); the node's own modifiers (timeout, retry, guard, ...)
+stay around the stand-in.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any
+
+import pytest
+from py_trees.common import Status
+
+from skills.base import Context, Skill
+from trees.cell import Cell
+from trees.cells import open_cell
+from trees.loader import load_tree
+from trees.result import EpisodeResult
+from trees.runner import run_episode
+from trees.spec import NodeSpec
+
+__all__ = [
+    "StandIn",
+    "assert_fallback_entered",
+    "assert_never_reached",
+    "assert_status",
+    "assert_visited",
+    "pegbt_run",
+]
+
+
+class _Scripted(Skill):
+    """A leaf that plays a script: one status per tick of an activation, the last one held."""
+
+    def __init__(self, spec: NodeSpec, ctx: Context, script: StandIn) -> None:
+        super().__init__(spec.name, {}, ctx, spec.path, spec.key_map)
+        self.script = script
+        self.tick_index = 0
+
+    def initialise(self) -> None:
+        self.tick_index = 0
+
+    def update(self) -> Status:
+        statuses = self.script.statuses
+        status = statuses[min(self.tick_index, len(statuses) - 1)]
+        self.tick_index += 1
+        if status == Status.RUNNING:
+            return status
+        for key, value in self.script.writes.items():
+            self.write(key, value)
+        return self.fail(self.script.reason) if status == Status.FAILURE else status
+
+
+class StandIn:
+    """A scripted replacement for a node: a status sequence, or RUNNING for `ticks` ticks and
+    then `result`; writes `writes` to the blackboard when it finishes."""
+
+    def __init__(
+        self,
+        statuses: Sequence[str] | None = None,
+        *,
+        ticks: int = 0,
+        result: str = "SUCCESS",
+        writes: Mapping[str, Any] | None = None,
+        reason: str = "scripted failure",
+    ) -> None:
+        names = list(statuses) if statuses is not None else ["RUNNING"] * ticks + [result]
+        if not names:
+            raise ValueError("a stand-in needs at least one status")
+        self.statuses = [Status[name.upper()] for name in names]
+        self.writes = dict(writes or {})
+        self.reason = reason
+
+    @classmethod
+    def succeed(cls, ticks: int = 0, writes: Mapping[str, Any] | None = None) -> StandIn:
+        return cls(ticks=ticks, result="SUCCESS", writes=writes)
+
+    @classmethod
+    def fail(cls, ticks: int = 0, reason: str = "scripted failure") -> StandIn:
+        return cls(ticks=ticks, result="FAILURE", reason=reason)
+
+    @classmethod
+    def running(cls) -> StandIn:
+        return cls(["RUNNING"])
+
+    def __call__(self, spec: NodeSpec, ctx: Context) -> Skill:
+        return _Scripted(spec, ctx, self)
+
+
+_cells: dict[str, Cell] = {}
+
+
+def run_tree(
+    tree: str,
+    cell: str | None = None,
+    seed: int = 0,
+    *,
+    params: Mapping[str, Any] | None = None,
+    cell_params: Mapping[str, Any] | None = None,
+    substitute: Mapping[str, Callable[[NodeSpec, Context], Any]] | None = None,
+    blackboard: Mapping[str, Any] | None = None,
+    trace: bool = False,
+) -> EpisodeResult:
+    """Load `tree`, run one episode on `cell` (default: the tree's own, else `clock`) and seed."""
+    spec = load_tree(tree, params, blackboard)
+    reference = cell or spec.cell or "clock"
+    key = repr((reference, sorted((cell_params or {}).items())))
+    if key not in _cells:  # building a MuJoCo cell once per test session keeps the suite quick
+        _cells[key] = open_cell(reference, cell_params)
+    return run_episode(spec, _cells[key], seed, tuple((substitute or {}).items()), trace, blackboard)
+
+
+@pytest.fixture
+def pegbt_run() -> Callable[..., EpisodeResult]:
+    """Run a tree on a cell and seed and return the EpisodeResult (see `run_tree`)."""
+    return run_tree
+
+
+def _story(result: EpisodeResult) -> str:
+    return f"status {result.status} ({result.reason or 'no reason'}); visited: {', '.join(result.visited())}"
+
+
+def assert_status(result: EpisodeResult, status: str) -> None:
+    assert result.status == status, f"expected {status}, got {_story(result)}"
+
+
+def assert_visited(result: EpisodeResult, patterns: Sequence[str]) -> None:
+    """Nodes matching each glob started, in this order (others may start in between)."""
+    visited = result.visited()
+    position = 0
+    for pattern in patterns:
+        while position < len(visited) and not fnmatch.fnmatchcase(visited[position], pattern):
+            position += 1
+        assert position < len(visited), (
+            f"no node matching {pattern!r} started after the previous ones; {_story(result)}"
+        )
+        position += 1
+
+
+def assert_fallback_entered(result: EpisodeResult, pattern: str) -> None:
+    entered = [p for p in result.fallbacks_entered if fnmatch.fnmatchcase(p, pattern)]
+    assert entered, f"no fallback branch matching {pattern!r} was entered; entered: {result.fallbacks_entered}"
+
+
+def assert_never_reached(result: EpisodeResult, pattern: str) -> None:
+    reached = result.visited(pattern)
+    assert not reached, f"{reached} started, expected no node matching {pattern!r} to start"
