@@ -11,7 +11,7 @@ import yaml
 
 from core.diagnostics import Diagnostic, InputError, did_you_mean
 from core.units import DIMENSIONS, UnitError, parse_quantity
-from core.yamlnodes import Node
+from core.yamlnodes import Node, from_plain
 
 
 class _Required:
@@ -211,5 +211,5 @@ def apply_override(root: Node, dotted: str, value: Any, option: str) -> None:
         node = child
     if not node.is_mapping:
         raise InputError([where.diag(f"'{'.'.join(parents)}' is not a section")])
-    node.value[leaf] = where
+    node.value[leaf] = from_plain(value, where)
     node.keys[leaf] = where

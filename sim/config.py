@@ -24,15 +24,14 @@ class HoleConfig:
 @dataclass(frozen=True)
 class FixtureConfig:
     kind: str  # "round_hole" | "large_hole" | "keyhole" | "inclined_lock" | "cranfield"
-    holes: tuple[HoleConfig, ...]
-    target: int  # index of the hole the peg goes into
+    holes: tuple[HoleConfig, ...]  # the first is the one the peg goes into
     size_x: float  # plate extent
     size_y: float
     floor: float  # thickness below the deepest hole
     ring_boxes: int  # boxes around a round hole (DESIGN 6: 32 for 25.3 mm)
     position: tuple[float, float, float]  # top face centre in world
-    tilt_x: float  # rotation about world x, then about world y (004: two axes)
-    tilt_y: float
+    tilt: float  # inclination of the hole axis from world z (004: up to 35 deg)
+    tilt_direction: float  # azimuth towards which it leans: any mix of the two horizontal axes
     yaw: float
     mount: str  # "rigid" | "compliant"
     mount_stiffness: tuple[float, float]  # N/m, N m/rad (a second arm holding it: 001, 004)
@@ -106,13 +105,15 @@ class Range:
 
 @dataclass(frozen=True)
 class RandomConfig:
+    start_from: str  # "hole" | "perceived": what the start pose is relative to
     peg_offset: Range  # radial offset of the peg tip from the hole axis
     peg_height: Range  # tip height above the hole entry along the hole axis
     peg_tilt: Range  # 000: 20-50 deg initial tilt, any azimuth
     peg_axial: Range  # rotation about the peg axis (001: 0-180 deg)
     hole_shift: Range  # fixture position offset, each of x and y
     hole_yaw: Range
-    hole_tilt: Range  # added to each of tilt_x and tilt_y
+    hole_tilt: Range  # added to the fixture's tilt
+    hole_tilt_direction: Range  # added to its direction
     friction: Range
 
 
@@ -140,4 +141,4 @@ class CellConfig:
 
     @property
     def target_hole(self) -> HoleConfig:
-        return self.fixture.holes[self.fixture.target]
+        return self.fixture.holes[0]

@@ -50,12 +50,14 @@ class MujocoEpisode:
         self.ids = {
             "tcp": m.site("tcp").id,
             "wrist": m.site("wrist").id,
-            "hole": m.site(f"hole{config.fixture.target}").id,
+            "hole": m.site("hole0").id,
             "peg": m.body("peg").id,
             "fixture": m.body("fixture").id,
         }
         self.force_adr = m.sensor_adr[m.sensor("wrist_force").id]
         self.torque_adr = m.sensor_adr[m.sensor("wrist_torque").id]
+        slide = m.joint("ee_slide0").id
+        self.ee_qpos, self.ee_dof = int(m.jnt_qposadr[slide]), int(m.jnt_dofadr[slide])
         self.peg_geoms = np.flatnonzero(m.geom_bodyid == self.ids["peg"])
         self.flange = np.array([0.0, 0.0, config.peg.grasp_length])
         self.payload_mass = float(m.body_mass[self.ids["peg"]])
@@ -64,8 +66,8 @@ class MujocoEpisode:
         self.arm = ArmDriver(m, self.data, config.embodiment)
         mujoco.mj_forward(m, self.data)
         self.hole_pose_at_start = self.true_hole_pose()
-        self._place_peg(streams["peg"])
         self.perceived_hole = perceive(config.perception, self.hole_pose_at_start, streams["perception"])
+        self._place_peg(streams["peg"])
         self.sensor = ForceSensor(config.force_sensor, streams["sensor"])
         self.robot = SimRobot(self)
         self.clock = self.robot
@@ -78,25 +80,29 @@ class MujocoEpisode:
         fx, rnd, m = self.config.fixture, self.config.random, self.model
         shift = np.array([_draw(hole_rng, rnd.hole_shift), _draw(hole_rng, rnd.hole_shift), 0.0])
         yaw = fx.yaw + _draw(hole_rng, rnd.hole_yaw)
-        tilt_x = fx.tilt_x + _draw(hole_rng, rnd.hole_tilt)
-        tilt_y = fx.tilt_y + _draw(hole_rng, rnd.hole_tilt)
+        tilt = fx.tilt + _draw(hole_rng, rnd.hole_tilt)
+        direction = fx.tilt_direction + _draw(hole_rng, rnd.hole_tilt_direction)
         body = self.ids["fixture"]
         m.body_pos[body] = np.asarray(fx.position) + shift
-        m.body_quat[body] = fixture_quat(fx, tilt_x, tilt_y, yaw)
+        m.body_quat[body] = fixture_quat(tilt, direction, yaw)
         m.geom_friction[:, 0] = _draw(friction_rng, rnd.friction)
         self.data.qpos[:] = m.qpos0
 
     def _place_peg(self, rng: np.random.Generator) -> None:
-        """Start the peg above the true hole: tip offset radially, raised along the hole axis,
-        the peg axis tilted at a random azimuth (000: 20-50 deg), turned about its own axis."""
+        """Start the peg above the true hole: tip offset radially, its lowest edge raised by the
+        drawn height along the hole axis, the peg axis tilted at a random azimuth (000: 20-50
+        deg), turned about its own axis."""
         rnd = self.config.random
-        hole = self.hole_pose_at_start
+        hole = self.perceived_hole if rnd.start_from == "perceived" else self.hole_pose_at_start
         offset = _draw(rng, rnd.peg_offset)
         height = _draw(rng, rnd.peg_height)
         tilt = _draw(rng, rnd.peg_tilt)
         axial = _draw(rng, rnd.peg_axial)
         azimuth = float(rng.uniform(0, 2 * math.pi))
         tilt_azimuth = float(rng.uniform(0, 2 * math.pi))
+        peg = self.config.peg
+        reach = peg.size / 2 * (1.0 if peg.shape == "round" else math.sqrt(2)) + peg.key_height
+        height += reach * math.sin(tilt)
         local = np.array([offset * math.cos(azimuth), offset * math.sin(azimuth), height])
         quat = quat_mul(
             hole.quaternion, quat_mul(quat_from_tilt(tilt, tilt_azimuth), quat_from_axis_angle([0, 0, 1.0], axial))
@@ -106,9 +112,10 @@ class MujocoEpisode:
     def set_tcp_pose(self, pose: Pose) -> None:
         """Teleport the peg (at rest) and servo it there; for setting up episodes and tests."""
         d = self.data
-        d.qpos[:3] = pose.position
-        d.qpos[3:7] = pose.quaternion / np.linalg.norm(pose.quaternion)
-        d.qvel[:6] = 0.0
+        q, v = self.ee_qpos, self.ee_dof  # the three slides, then the ball joint
+        d.qpos[q : q + 3] = pose.position
+        d.qpos[q + 3 : q + 7] = pose.quaternion / np.linalg.norm(pose.quaternion)
+        d.qvel[v : v + 6] = 0.0
         self.arm.hold(pose)
         mujoco.mj_forward(self.model, d)
 

@@ -7,6 +7,7 @@ and the rest of the plate is filled with boxes around those cells.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -100,7 +101,7 @@ def _filler(fixture: FixtureConfig, depth: float) -> list[Box]:
     cells = [(h.x - cell_half(h), h.x + cell_half(h), h.y - cell_half(h), h.y + cell_half(h)) for h in fixture.holes]
     xs = sorted({-hx, hx, *(v for c in cells for v in c[:2])})
     boxes = []
-    for x0, x1 in zip(xs[:-1], xs[1:], strict=True):
+    for x0, x1 in itertools.pairwise(xs):
         blocked = sorted((c[2], c[3]) for c in cells if c[0] < (x0 + x1) / 2 < c[1])
         y = -hy
         for y0, y1 in [*blocked, (hy, hy)]:

@@ -4,7 +4,6 @@ to the tcp, with the cell's bias, noise, sample rate and filter."""
 from __future__ import annotations
 
 import numpy as np
-from filterpy.kalman import KalmanFilter
 
 from sim.config import ForceSensorConfig
 
@@ -52,6 +51,8 @@ class WrenchFilter:
         self.window = np.zeros((max(config.window, 1), 6))
         self.count = 0
         if self.kind == "kalman":
+            from filterpy.kalman import KalmanFilter  # imports scipy: only when asked for
+
             kf = KalmanFilter(dim_x=6, dim_z=6)
             kf.F = np.eye(6)
             kf.H = np.eye(6)

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import mujoco
+import numpy as np
 
-from core.pose import quat_from_axis_angle, quat_mul
-from sim.config import CellConfig, FixtureConfig
+from core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
+from sim.config import CellConfig
 from sim.embodiment import add_floating_arm
 from sim.fixtures import add_fixture, add_peg
 
@@ -19,12 +20,10 @@ CONES = {"elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC, "pyramidal": mujoco.mjtCone
 SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG, "pgs": mujoco.mjtSolver.mjSOL_PGS}
 
 
-def fixture_quat(fixture: FixtureConfig, tilt_x: float, tilt_y: float, yaw: float):
-    """Tilt about world x, then world y (004 inclines its lock about two axes), after the yaw."""
-    qx = quat_from_axis_angle([1.0, 0, 0], tilt_x)
-    qy = quat_from_axis_angle([0, 1.0, 0], tilt_y)
-    qz = quat_from_axis_angle([0, 0, 1.0], yaw)
-    return quat_mul(qy, quat_mul(qx, qz))
+def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
+    """Yaw about the fixture's own axis, then lean it by `tilt` towards `direction`: any
+    inclination about the two horizontal axes (004)."""
+    return quat_mul(quat_from_tilt(tilt, direction), quat_from_axis_angle([0, 0, 1.0], yaw))
 
 
 def build_spec(cell: CellConfig) -> mujoco.MjSpec:
@@ -36,14 +35,16 @@ def build_spec(cell: CellConfig) -> mujoco.MjSpec:
     opt.cone = CONES[phys.cone]
     opt.impratio = phys.impratio
     opt.solver = SOLVERS[phys.solver]
+    # A broken state must stay broken so the episode can report it, not restart silently.
+    opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_AUTORESET
     main = spec.default.geom
     main.solref = list(phys.solref)
-    main.solimp = list(phys.solimp) + [0.5, 2.0]
+    main.solimp = [*phys.solimp, 0.5, 2.0]
     main.friction = [phys.friction, 0.005, 0.0001]
     main.margin = phys.margin
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture
-    add_fixture(spec, fx, fixture_quat(fx, fx.tilt_x, fx.tilt_y, fx.yaw))
+    add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
     ee = add_floating_arm(spec, cell.embodiment, cell.peg.grasp_length)
     add_peg(spec, ee, cell.peg)
     spec.worldbody.add_light(name="key", pos=[0.3, -0.3, 0.8], dir=[-0.3, 0.3, -0.8])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal
@@ -23,7 +24,8 @@ class Context:
     clock: Clock
     robot: Robot | None
     blackboard: dict[str, Any] = field(default_factory=dict)
-    failures: list[tuple[float, str, str]] = field(default_factory=list)
+    # bounded: a condition failing on every tick of a long episode must not grow memory
+    failures: deque[tuple[float, str, str]] = field(default_factory=lambda: deque(maxlen=256))
 
     def report_failure(self, path: str, reason: str) -> None:
         self.failures.append((self.clock.time, path, reason))

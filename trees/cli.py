@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -66,9 +67,53 @@ def cmd_validate(args: argparse.Namespace) -> int:
         except InputError as exc:
             problems.extend(exc.diagnostics)
             continue
+        if tree.cell is not None and tree.cell != "clock":
+            try:
+                _check_cell_file(tree.cell)
+            except InputError as exc:
+                problems.extend(exc.diagnostics)
+                continue
         print(f"ok  {file}  ({tree.node_count} nodes)")
     if problems:
         raise InputError(problems)
+    return EXIT_OK
+
+
+def _check_cell_file(ref: str, overrides: dict[str, Any] | None = None) -> Any:
+    from sim.cellfile import load_cell_config  # the schema only: no mujoco
+
+    return load_cell_config(ref, overrides)
+
+
+def cmd_cell_validate(args: argparse.Namespace) -> int:
+    problems: list[Diagnostic] = []
+    for ref in args.cells:
+        try:
+            config = _check_cell_file(ref, _assignments(args.cell_param, "--cell-param"))
+        except InputError as exc:
+            problems.extend(exc.diagnostics)
+            continue
+        print(f"ok  {ref}  ({config.name})")
+    if problems:
+        raise InputError(problems)
+    return EXIT_OK
+
+
+def cmd_cell_show(args: argparse.Namespace) -> int:
+    from sim.describe import describe_cell
+
+    print(describe_cell(args.cell, _assignments(args.cell_param, "--cell-param")))
+    return EXIT_OK
+
+
+def cmd_cell_render(args: argparse.Namespace) -> int:
+    os.environ.setdefault("MUJOCO_GL", "egl")  # headless: no display on a cell computer or in CI
+    from sim import load_cell
+    from sim.render import render_cell
+
+    cell = load_cell(args.cell, _assignments(args.cell_param, "--cell-param"))
+    out = render_cell(cell, args.out, args.width, args.height, args.seed)
+    print(f"wrote {out}")
     return EXIT_OK
 
 
@@ -198,13 +243,36 @@ def build_parser() -> argparse.ArgumentParser:
     schema.add_argument("--out", metavar="FILE", help="write here instead of stdout")
     schema.set_defaults(func=cmd_schema)
 
+    cell = commands.add_parser("cell", help="look at cells: validate, show, render")
+    cell_commands = cell.add_subparsers(dest="cell_command", required=True, parser_class=_Parser)
+
+    def cell_params(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument("--cell-param", action="append", metavar="PATH=VALUE", help="override a cell parameter")
+
+    cell_validate = cell_commands.add_parser("validate", help="check cell files; every problem as file:line:col")
+    cell_validate.add_argument("cells", nargs="+", metavar="CELL")
+    cell_params(cell_validate)
+    cell_validate.set_defaults(func=cmd_cell_validate)
+    cell_show = cell_commands.add_parser("show", help="fixture, dimensions, clearance, embodiment, sensors, ranges")
+    cell_show.add_argument("cell", metavar="CELL", help="a cell name (round_hole) or file")
+    cell_params(cell_show)
+    cell_show.set_defaults(func=cmd_cell_show)
+    cell_render = cell_commands.add_parser("render", help="render the cell offscreen to a PNG")
+    cell_render.add_argument("cell", metavar="CELL")
+    cell_render.add_argument("--out", required=True, metavar="FILE.png")
+    cell_render.add_argument("--width", type=_positive, default=640)
+    cell_render.add_argument("--height", type=_positive, default=480)
+    cell_render.add_argument("--seed", type=int, default=0, help="the episode whose start is shown")
+    cell_params(cell_render)
+    cell_render.set_defaults(func=cmd_cell_render)
+
     run = commands.add_parser("run", help="tick a tree on a cell for some episodes")
     run.add_argument("tree", metavar="TREE")
     run.add_argument("--cell", help="'clock', a cell name (round_hole) or a cell file; default: the tree's cell")
     run.add_argument("--episodes", type=_positive, default=1, metavar="N")
     run.add_argument("--seed", type=int, default=0, metavar="S", help="episode i uses seed S+i")
     params(run)
-    run.add_argument("--cell-param", action="append", metavar="PATH=VALUE", help="override a cell parameter")
+    cell_params(run)
     run.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
     run.add_argument("--trace", metavar="OUT", help="write status changes and sensor samples as JSON Lines")
     run.add_argument("--require", type=_rate, metavar="RATE", help="exit 1 below this success rate")

@@ -1,0 +1,66 @@
+"""Speed of each shipped cell (DESIGN 1: benchmarks write JSON, never timed test assertions).
+
+physics_steps_per_s: mj_step alone, the peg pressed into its hole.
+closed_loop_rtf: simulated seconds per wall second with one Robot command every control period
+(8 ms), reading the wrench and pose each period, as a tree would.
+
+    python -m benchmarks.sim_speed [--out FILE] [--seconds 5]
+
+Target (issue 3): closed-loop real-time factor >= 12 on round_hole.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import mujoco
+import numpy as np
+
+from benchmarks._common import write_result
+from sim import load_cell
+from sim.cellfile import cell_names
+
+SOFT = np.array([300.0, 300.0, 0.0, 2.0, 2.0, 4.0])
+DAMP = np.array([90.0, 90.0, 250.0, 0.3, 0.3, 0.3])
+
+
+def closed_loop(cell, seconds: float) -> tuple[float, object]:
+    ep = cell.episode(0)
+    hole = ep.true_hole_pose()
+    robot = ep.robot
+    start = time.perf_counter()
+    while robot.time < seconds and ep.abort_reason() is None:
+        robot.wrench()
+        robot.tcp_pose()
+        robot.command_wrench(np.array([0, 0, -10.0, 0, 0, 0]), hole, SOFT, DAMP, hole)
+        ep.advance()
+    return robot.time / (time.perf_counter() - start), ep
+
+
+def raw_steps(ep, steps: int = 4000) -> float:
+    start = time.perf_counter()
+    mujoco.mj_step(ep.model, ep.data, steps)
+    return steps / (time.perf_counter() - start)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", help="default: benchmarks/results/sim_speed.json")
+    parser.add_argument("--seconds", type=float, default=5.0, help="simulated seconds per cell")
+    args = parser.parse_args()
+    results = {}
+    for name in cell_names():
+        cell = load_cell(name)
+        rtf, ep = closed_loop(cell, args.seconds)  # ends with the peg in contact, in its hole
+        results[name] = {
+            "physics_steps_per_s": round(raw_steps(ep)),
+            "closed_loop_rtf": round(rtf, 2),
+            "contacts": int(ep.data.ncon),
+        }
+        print(name, results[name], flush=True)
+    write_result("sim_speed", {"mujoco": mujoco.__version__, "target_round_hole_rtf": 12.0, "cells": results}, args.out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,355 @@
+"""Cell files (`sim/cells/*.yaml`): the schema, loading with `path:line:col` errors like tree
+files, and `--cell-param a.b=VALUE` overrides. Imports no mujoco: `pegbt validate` and
+`pegbt cell show` use this alone."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from core.diagnostics import Diagnostic, InputError, did_you_mean
+from core.fields import REQUIRED, Field, Section, apply_override, check_mapping
+from core.yamlnodes import Node, load_file
+from sim.config import (
+    CellConfig,
+    EmbodimentConfig,
+    FixtureConfig,
+    ForceSensorConfig,
+    HoleConfig,
+    PegConfig,
+    PerceptionConfig,
+    PhysicsConfig,
+    RandomConfig,
+    Range,
+    SuccessConfig,
+)
+
+CELLS_DIR = Path(__file__).parent / "cells"
+FORMAT = 1
+
+
+def _length(default: Any, doc: str, low: float = 0.0, high: float = 10.0) -> Field:
+    return Field(float, "length", default, (low, high), doc)
+
+
+def _range(dimension: str | None, default: list[Any], doc: str) -> Field:
+    return Field(list, dimension, default, None, doc + " [low, high]", length=2)
+
+
+HOLE = {
+    "shape": Field(str, default="round", choices=("round", "square"), doc="bore section"),
+    "size": _length(REQUIRED, "diameter (round) or side (square)", 1e-3, 1.0),
+    "depth": _length(REQUIRED, "depth of the bore", 1e-3, 1.0),
+    "x": _length(0.0, "position on the fixture's top face", -1.0, 1.0),
+    "y": _length(0.0, "position on the fixture's top face", -1.0, 1.0),
+    "key_width": _length(0.0, "width of a key slot along the hole's +x; 0: none"),
+    "key_depth": _length(0.0, "radial reach of the key slot beyond the bore"),
+}
+
+SCHEMA: dict[str, Field | Section] = {
+    "pegcell": Field(int, default=FORMAT, range=(FORMAT, FORMAT), doc="cell-file format version"),
+    "name": Field(str, doc="the cell's name"),
+    "doc": Field(str, default="", doc="one line on what the cell is for"),
+    "control_period": Field(float, "time", 0.008, (1e-3, 0.1), "seconds per tick (DESIGN 2: 8 ms, UR5 rate)"),
+    "time_limit": Field(float, "time", 30.0, (0.01, 3600.0), "simulation time before an episode is cut off"),
+    "fixture": Section(
+        {
+            "kind": Field(
+                str, choices=("round_hole", "large_hole", "keyhole", "inclined_lock", "cranfield"), doc="what it is"
+            ),
+            "hole": Section(HOLE, "the hole the peg goes into", required=True),
+            "other_holes": Field(object, default=[], doc="further holes on the plate (a list of hole mappings)"),
+            "size": Field(list, "length", [0.08, 0.08], (0.005, 2.0), "plate extent x, y", length=2),
+            "floor": _length(0.01, "material below the deepest hole", 1e-3, 1.0),
+            "ring_boxes": Field(int, default=32, range=(8, 256), doc="boxes around a round bore (DESIGN 6)"),
+            "position": Field(list, "length", [0.5, 0.0, 0.1], (-5.0, 5.0), "top-face centre in world", length=3),
+            "tilt": Field(float, "angle", 0.0, (-1.2, 1.2), "inclination of the hole axis from vertical"),
+            "tilt_direction": Field(float, "angle", 0.0, (-7.0, 7.0), "azimuth towards which it leans"),
+            "yaw": Field(float, "angle", 0.0, (-7.0, 7.0), "turn about the fixture's own axis"),
+            "mount": Field(
+                str, default="rigid", choices=("rigid", "compliant"), doc="compliant: held by a second arm (001, 004)"
+            ),
+            "mount_stiffness": Field(float, "stiffness", 2.0e4, (1.0, 1e8), "linear spring of a compliant mount"),
+            "mount_rot_stiffness": Field(
+                float, "rotational_stiffness", 50.0, (0.01, 1e6), "angular spring of a compliant mount"
+            ),
+            "mount_damping": Field(float, "damping", 100.0, (0.0, 1e6), "linear damper of a compliant mount"),
+            "mount_rot_damping": Field(
+                float, "rotational_damping", 0.5, (0.0, 1e4), "angular damper of a compliant mount"
+            ),
+            "mass": Field(float, "mass", 0.5, (0.01, 100.0), "fixture mass (moves only when compliant)"),
+        },
+        "the part with the hole",
+        required=True,
+    ),
+    "peg": Section(
+        {
+            "shape": Field(str, default="round", choices=("round", "square"), doc="peg section"),
+            "size": _length(REQUIRED, "diameter (round) or side (square)", 1e-3, 1.0),
+            "length": _length(0.07, "from tip to top", 1e-3, 1.0),
+            "chamfer": _length(0.0005, "45 deg chamfer leg at the tip"),
+            "key_width": _length(0.0, "width of a key tab on the peg's +x side; 0: none"),
+            "key_length": _length(0.0, "length of the key tab up from the tip"),
+            "key_height": _length(0.0, "how far the tab stands out of the peg"),
+            "mass": Field(float, "mass", 0.09, (1e-3, 10.0), "payload mass the wrist sensor carries"),
+            "grasp": _length(0.06, "from the tip up to the wrist flange (the sensor)", 1e-3, 1.0),
+        },
+        "the part the robot holds (rigid grasp)",
+        required=True,
+    ),
+    "embodiment": Section(
+        {
+            "kind": Field(str, default="floating", choices=("floating",), doc="a compliant floating end effector"),
+            "mass": Field(float, "mass", 2.0, (0.01, 100.0), "effective arm mass at the flange"),
+            "inertia": Field(float, "inertia", 0.01, (1e-6, 10.0), "effective arm inertia at the flange"),
+            "servo_stiffness": Field(float, "stiffness", 2.0e4, (1.0, 1e8), "twist-mode tracking servo"),
+            "servo_rot_stiffness": Field(
+                float, "rotational_stiffness", 100.0, (0.01, 1e6), "twist-mode orientation servo"
+            ),
+            "servo_damping": Field(float, "damping", 400.0, (0.0, 1e6), "twist-mode servo damping"),
+            "servo_rot_damping": Field(float, "rotational_damping", 2.0, (0.0, 1e4), "twist-mode orientation damping"),
+            "max_force": Field(float, "force", 200.0, (1.0, 1e5), "actuator saturation (torques: a tenth, in N m)"),
+        },
+        "how the peg is moved",
+    ),
+    "sensors": Section(
+        {
+            "force_torque": Section(
+                {
+                    "bias": Field(list, None, [0.0] * 6, (-100.0, 100.0), "zero offset F_0, T_0 (N, N m)", length=6),
+                    "force_noise": Field(float, "force", 0.06, (0.0, 100.0), "Gaussian std (ATI Mini45: ~0.06 N)"),
+                    "torque_noise": Field(float, "torque", 0.0015, (0.0, 10.0), "Gaussian std (ATI Mini45: ~1.5 mN m)"),
+                    "rate": Field(float, "frequency", 1000.0, (1.0, 1e5), "samples per second"),
+                    "filter": Field(
+                        str, default="none", choices=("none", "moving_mean", "kalman"), doc="004 uses a moving mean"
+                    ),
+                    "window": Field(int, default=5, range=(1, 1000), doc="moving-mean length in samples"),
+                    "process_noise": Field(
+                        float, "dimensionless", 0.3, (0.0, 100.0), "Kalman: random-walk std per sample, in noise stds"
+                    ),
+                    "zeroed": Field(bool, default=True, doc="the bias is known and removed (004 eq. 1-2)"),
+                },
+                "wrist force/torque sensor",
+            ),
+            "perception": Section(
+                {
+                    "error_centre": _length(0.001, "position error std at the workspace centre"),
+                    "error_edge": _length(0.003, "position error std at the workspace edge"),
+                    "error_max": _length(0.005, "largest position error (003: up to 5 mm)"),
+                    "workspace_centre": Field(list, "length", [0.5, 0.0], (-5.0, 5.0), "x, y", length=2),
+                    "workspace_half": Field(
+                        list, "length", [0.25, 0.1], (1e-3, 5.0), "half extents (003: 0.5 x 0.2 m)", length=2
+                    ),
+                    "angle_error": Field(float, "angle", 0.005, (0.0, 1.0), "orientation error std"),
+                },
+                "vision estimate of the hole pose",
+            ),
+        },
+        "sensor models",
+    ),
+    "physics": Section(
+        {
+            "timestep": Field(float, "time", 0.001, (1e-5, 0.01), "MuJoCo timestep"),
+            "integrator": Field(str, default="implicitfast", choices=("implicitfast", "implicit", "euler", "rk4")),
+            "cone": Field(str, default="elliptic", choices=("elliptic", "pyramidal")),
+            "impratio": Field(float, "dimensionless", 10.0, (1.0, 1000.0)),
+            "solver": Field(str, default="newton", choices=("newton", "cg", "pgs")),
+            "solref": Field(list, None, [0.004, 1.0], None, "contact time constant (s) and damping ratio", length=2),
+            "solimp": Field(
+                list, None, [0.95, 0.99, 0.0005], None, "contact impedance dmin, dmax, width (m)", length=3
+            ),
+            "friction": Field(float, "dimensionless", 0.3, (0.0, 5.0), "sliding friction"),
+            "margin": _length(0.0, "contact margin"),
+            "penetration_limit": _length(0.001, "a contact deeper than this ends the episode"),
+        },
+        "MuJoCo options (DESIGN 6: measured for 25.0 mm in 25.3 mm)",
+    ),
+    "random": Section(
+        {
+            "start_from": Field(
+                str,
+                default="hole",
+                choices=("hole", "perceived"),
+                doc="the peg starts above the true or the perceived hole",
+            ),
+            "peg_offset": _range("length", [0.0, 0.0], "radial offset of the peg tip from the hole axis"),
+            "peg_height": _range("length", [0.005, 0.005], "tip height above the hole entry"),
+            "peg_tilt": _range("angle", [0.0, 0.0], "peg axis tilt at any azimuth (000: 20-50 deg)"),
+            "peg_axial": _range("angle", [0.0, 0.0], "turn about the peg axis (001: 0-180 deg)"),
+            "hole_shift": _range("length", [0.0, 0.0], "fixture shift, each of x and y"),
+            "hole_yaw": _range("angle", [0.0, 0.0], "fixture yaw"),
+            "hole_tilt": _range("angle", [0.0, 0.0], "added to fixture.tilt"),
+            "hole_tilt_direction": _range("angle", [0.0, 0.0], "added to fixture.tilt_direction"),
+            "friction": _range("dimensionless", [0.3, 0.3], "sliding friction"),
+        },
+        "per-episode draws, uniform in each range, from the episode seed",
+    ),
+    "success": Section(
+        {
+            "depth": _length(REQUIRED, "insertion depth that counts as inserted", 0.0, 1.0),
+            "angle": Field(float, "angle", 0.05, (0.0, 1.6), "peg and hole axes aligned within this"),
+        },
+        "the `inserted` predicate",
+        required=True,
+    ),
+}
+
+
+def cell_names() -> list[str]:
+    return sorted(p.stem for p in CELLS_DIR.glob("*.yaml"))
+
+
+def resolve(ref: str | Path) -> Path:
+    """A bare name (`round_hole`) is a shipped cell; anything else is a path."""
+    text = str(ref)
+    if not text.endswith((".yaml", ".yml")) and "/" not in text:
+        path = CELLS_DIR / f"{text}.yaml"
+        if not path.exists():
+            names = cell_names()
+            raise InputError(
+                [
+                    Diagnostic(
+                        text, 0, 0, f"no cell named '{text}'{did_you_mean(text, names)}; shipped: {', '.join(names)}"
+                    )
+                ]
+            )
+        return path
+    return Path(text)
+
+
+def _pair(values: list[float]) -> Range:
+    return Range(values[0], values[1])
+
+
+def _check_geometry(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
+    """What the schema alone cannot see: the peg must fit the hole, ranges must be ordered."""
+    fixture = node.value.get("fixture")
+    peg = node.value.get("peg")
+    if fixture is None or peg is None or "hole" not in fixture.value:
+        return
+    hole, p = v["fixture"]["hole"], v["peg"]
+    if {"size", "shape"} <= hole.keys() and {"size", "shape"} <= p.keys():
+        if hole["shape"] != p["shape"]:
+            diags.append(peg.value.get("shape", peg).diag(f"a {p['shape']} peg cannot go into a {hole['shape']} hole"))
+        elif p["size"] >= hole["size"]:
+            diags.append(
+                peg.value.get("size", peg).diag(
+                    f"peg size {p['size'] * 1e3:g} mm does not fit the {hole['size'] * 1e3:g} mm hole"
+                )
+            )
+    if p.get("key_width", 0) > hole.get("key_width", 0) or p.get("key_height", 0) > hole.get("key_depth", 0):
+        diags.append(peg.value.get("key_width", peg).diag("the peg's key tab does not fit the hole's key slot"))
+    random = node.value.get("random")
+    for name, values in v.get("random", {}).items():
+        if isinstance(values, list) and values[0] > values[1] and random is not None and name in random.value:
+            diags.append(random.value[name].diag(f"{name}: low {values[0]:g} is above high {values[1]:g}"))
+
+
+def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[HoleConfig, ...]:
+    holes = [v["fixture"]["hole"]]
+    fixture = node.value["fixture"]
+    others = fixture.value.get("other_holes")
+    if others is not None:
+        if not others.is_sequence:
+            diags.append(others.diag("other_holes: expected a list of hole mappings"))
+        else:
+            holes += [check_mapping(item, HOLE, diags, owner="fixture.other_holes") for item in others.value]
+    return tuple(HoleConfig(**h) for h in holes if len(h) == len(HOLE))
+
+
+def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> CellConfig:
+    fx, peg, arm = v["fixture"], v["peg"], v["embodiment"]
+    ft, per, phys, rnd = v["sensors"]["force_torque"], v["sensors"]["perception"], v["physics"], v["random"]
+    return CellConfig(
+        name=v["name"],
+        doc=v["doc"],
+        fixture=FixtureConfig(
+            kind=fx["kind"],
+            holes=holes,
+            size_x=fx["size"][0],
+            size_y=fx["size"][1],
+            floor=fx["floor"],
+            ring_boxes=fx["ring_boxes"],
+            position=tuple(fx["position"]),
+            tilt=fx["tilt"],
+            tilt_direction=fx["tilt_direction"],
+            yaw=fx["yaw"],
+            mount=fx["mount"],
+            mount_stiffness=(fx["mount_stiffness"], fx["mount_rot_stiffness"]),
+            mount_damping=(fx["mount_damping"], fx["mount_rot_damping"]),
+            mass=fx["mass"],
+        ),
+        peg=PegConfig(
+            shape=peg["shape"],
+            size=peg["size"],
+            length=peg["length"],
+            chamfer=peg["chamfer"],
+            key_width=peg["key_width"],
+            key_length=peg["key_length"],
+            key_height=peg["key_height"],
+            mass=peg["mass"],
+            grasp_length=peg["grasp"],
+        ),
+        embodiment=EmbodimentConfig(
+            kind=arm["kind"],
+            mass=arm["mass"],
+            inertia=arm["inertia"],
+            servo_stiffness=(arm["servo_stiffness"], arm["servo_rot_stiffness"]),
+            servo_damping=(arm["servo_damping"], arm["servo_rot_damping"]),
+            max_force=arm["max_force"],
+        ),
+        force_sensor=ForceSensorConfig(
+            bias=tuple(ft["bias"]),
+            noise=(ft["force_noise"], ft["torque_noise"]),
+            rate=ft["rate"],
+            filter=ft["filter"],
+            window=ft["window"],
+            process_noise=ft["process_noise"],
+            compensate_bias=ft["zeroed"],
+        ),
+        perception=PerceptionConfig(
+            error_centre=per["error_centre"],
+            error_edge=per["error_edge"],
+            error_max=per["error_max"],
+            workspace_centre=tuple(per["workspace_centre"]),
+            workspace_half=tuple(per["workspace_half"]),
+            angle_error=per["angle_error"],
+        ),
+        physics=PhysicsConfig(
+            timestep=phys["timestep"],
+            integrator=phys["integrator"],
+            cone=phys["cone"],
+            impratio=phys["impratio"],
+            solver=phys["solver"],
+            solref=tuple(phys["solref"]),
+            solimp=tuple(phys["solimp"]),
+            friction=phys["friction"],
+            margin=phys["margin"],
+            penetration_limit=phys["penetration_limit"],
+        ),
+        random=RandomConfig(start_from=rnd.pop("start_from"), **{name: _pair(values) for name, values in rnd.items()}),
+        success=SuccessConfig(depth=v["success"]["depth"], angle=v["success"]["angle"]),
+        control_period=v["control_period"],
+        time_limit=v["time_limit"],
+        source=source,
+    )
+
+
+def load_cell_config(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> CellConfig:
+    """Load and check a cell file; raises `InputError` with every problem found. `overrides`
+    map dotted paths (`fixture.tilt`) to values as written on the command line (`"20 deg"`)."""
+    path = resolve(ref)
+    root = load_file(path)
+    if not root.is_mapping:
+        raise InputError([root.diag("a cell file is a mapping")])
+    for dotted, value in (overrides or {}).items():
+        apply_override(root, dotted, value, "--cell-param")
+    diags: list[Diagnostic] = []
+    values = check_mapping(root, SCHEMA, diags)
+    if not diags:
+        _check_geometry(values, root, diags)
+    holes = _holes(values, root, diags) if not diags else ()
+    if diags:
+        raise InputError(diags)
+    return _config(values, holes, str(path))

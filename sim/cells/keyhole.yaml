@@ -1,0 +1,34 @@
+pegcell: 1
+name: keyhole
+doc: Keyhole peg into a round bore with a key slot, 0.5 mm clearance, held by a second arm (paper 001).
+fixture:
+  kind: keyhole
+  hole: {shape: round, size: "20.5 mm", depth: "30 mm", key_width: "6.5 mm", key_depth: "4.5 mm"}
+  size: ["70 mm", "70 mm"]
+  ring_boxes: 32
+  position: ["500 mm", "0 mm", "100 mm"]
+  mount: compliant
+  mount_stiffness: "3e4 N/m"
+  mount_rot_stiffness: "60 N m/rad"
+  mount_damping: "150 N s/m"
+  mount_rot_damping: "0.8 N m s/rad"
+  mass: "0.3 kg"
+peg:
+  size: "20 mm"
+  length: "60 mm"
+  chamfer: "0.5 mm"
+  key_width: "6 mm"
+  key_length: "30 mm"
+  key_height: "4 mm"
+  mass: "60 g"
+  grasp: "50 mm"
+random:
+  peg_offset: ["0 mm", "3 mm"]
+  peg_height: ["3 mm", "8 mm"]
+  peg_tilt: ["0 deg", "10 deg"]
+  peg_axial: ["0 deg", "180 deg"]
+  hole_yaw: ["-30 deg", "30 deg"]
+  friction: [0.3, 0.45]
+success:
+  depth: "25 mm"
+  angle: "3 deg"

@@ -1,0 +1,25 @@
+pegcell: 1
+name: large_hole
+doc: 36 mm peg into a 38 mm hole (paper 002); see large_hole_small for its 18/20 mm pair.
+fixture:
+  kind: large_hole
+  hole: {shape: round, size: "38 mm", depth: "40 mm"}
+  size: ["110 mm", "110 mm"]
+  ring_boxes: 48
+  position: ["500 mm", "0 mm", "100 mm"]
+peg:
+  size: "36 mm"
+  length: "70 mm"
+  chamfer: "1 mm"
+  mass: "190 g"
+  grasp: "60 mm"
+random:
+  peg_offset: ["0 mm", "4 mm"]
+  peg_height: ["3 mm", "8 mm"]
+  peg_tilt: ["0 deg", "10 deg"]
+  hole_tilt: ["0 deg", "5 deg"]
+  hole_tilt_direction: ["0 deg", "360 deg"]
+  friction: [0.25, 0.35]
+success:
+  depth: "38 mm"
+  angle: "3 deg"

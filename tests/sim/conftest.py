@@ -1,0 +1,42 @@
+"""Shared drivers for the physics tests. They read the true hole pose, which tests may do and
+skills may not, to check the cell rather than any strategy."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from core.pose import Pose
+from sim import load_cell
+from sim.episode import MujocoEpisode
+
+QUIET = {"sensors.force_torque.force_noise": 0.0, "sensors.force_torque.torque_noise": 0.0}
+
+
+def straight_insert(ep: MujocoEpisode, push: float = 10.0, limit: float = 4.0) -> bool:
+    """Servo the peg onto the true hole axis, aligned with the hole (key included), then push
+    along -z of the hole with lateral and angular compliance until inserted or `limit` s."""
+    hole = ep.true_hole_pose()
+    robot = ep.robot
+    above = Pose(hole.transform_point(np.array([0.0, 0.0, 0.004])), hole.quaternion)
+    stiff = np.array([800.0, 800.0, 800.0, 4.0, 4.0, 4.0])
+    damp = np.array([90.0, 90.0, 90.0, 0.3, 0.3, 0.3])
+    soft = np.array([300.0, 300.0, 0.0, 2.0, 2.0, 4.0])
+    descending = False
+    while robot.time < limit and ep.abort_reason() is None:
+        if not descending:
+            rel = robot.tcp_pose().relative_to(above)
+            descending = np.linalg.norm(rel.position) < 3e-4 and ep.axis_angle() < np.radians(0.5)
+            robot.command_wrench(np.zeros(6), above, stiff, damp, hole)
+        else:
+            damp_push = np.array([90.0, 90.0, 150.0, 0.3, 0.3, 0.3])
+            robot.command_wrench(np.array([0, 0, -push, 0, 0, 0]), hole, soft, damp_push, hole)
+        ep.advance()
+        if robot.inserted():
+            return True
+    return False
+
+
+@pytest.fixture(scope="session")
+def round_cell():
+    return load_cell("round_hole", QUIET)

@@ -1,0 +1,88 @@
+"""Cell files: every shipped cell loads, errors point at path:line:col like tree files, and
+`--cell-param` overrides reach nested fields."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from core.diagnostics import InputError
+from sim.cellfile import cell_names, load_cell_config
+
+SHIPPED = {"round_hole", "large_hole", "large_hole_small", "keyhole", "inclined_lock", "cranfield"}
+
+BAD = """\
+pegcell: 1
+name: broken
+fixture:
+  kind: round_hole
+  hole: {shape: round, size: "25.3 mm", depth: "40 kg"}
+  tilte: "5 deg"
+peg:
+  size: "26 mm"
+random:
+  peg_tilt: ["50 deg", "20 deg"]
+success: {}
+"""
+
+
+def test_shipped_cells_load():
+    assert set(cell_names()) >= SHIPPED
+    config = load_cell_config("round_hole")
+    assert math.isclose(config.target_hole.size - config.peg.size, 0.3e-3)
+
+
+def _errors(tmp_path, text: str) -> list[str]:
+    path = tmp_path / "cell.yaml"
+    path.write_text(text)
+    with pytest.raises(InputError) as info:
+        load_cell_config(path)
+    return [str(d).replace(str(tmp_path), "DIR") for d in info.value.diagnostics]
+
+
+def test_schema_errors_are_all_reported_with_positions(tmp_path):
+    errors = _errors(tmp_path, BAD)
+    assert "DIR/cell.yaml:5:48: fixture.hole: depth: '40 kg' is a mass, expected a length like '0.3 mm'" in errors
+    assert "DIR/cell.yaml:6:3: fixture: unknown parameter 'tilte' (did you mean 'tilt'?)" in errors
+    assert "DIR/cell.yaml:11:10: success: missing required parameter 'depth'" in errors
+    assert len(errors) == 3
+
+
+def test_geometry_errors(tmp_path):
+    text = (
+        BAD.replace('"40 kg"', '"40 mm"')
+        .replace('  tilte: "5 deg"\n', "")
+        .replace("success: {}", 'success: {depth: "38 mm"}')
+    )
+    assert _errors(tmp_path, text) == [
+        "DIR/cell.yaml:7:9: peg size 26 mm does not fit the 25.3 mm hole",
+        "DIR/cell.yaml:9:13: peg_tilt: low 0.872665 is above high 0.349066",
+    ]
+
+
+def test_overrides_reach_nested_fields_and_are_checked():
+    config = load_cell_config("inclined_lock", {"fixture.tilt": "20 deg", "random.peg_tilt": [0, "5 deg"]})
+    assert math.isclose(config.fixture.tilt, math.radians(20))
+    assert math.isclose(config.random.peg_tilt.high, math.radians(5))
+    with pytest.raises(InputError) as info:
+        load_cell_config("round_hole", {"fixture.tlt": "20 deg", "physics.timestep": "1 mm"})
+    messages = [str(d) for d in info.value.diagnostics]
+    assert any("unknown parameter 'tlt' (did you mean 'tilt'?)" in m for m in messages)
+    assert any(m.startswith("--cell-param physics.timestep: physics: timestep:") for m in messages)
+
+
+def test_unknown_cell_name_suggests_one():
+    with pytest.raises(InputError, match="no cell named 'round_hol' \\(did you mean 'round_hole'\\?\\)"):
+        load_cell_config("round_hol")
+
+
+def test_describe_names_dimensions_without_mujoco():
+    import subprocess
+    import sys
+
+    code = "import sys; from sim.describe import describe_cell as d; print(d('keyhole'), 'mujoco' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert "clearance   0.5 mm on the diameter" in out
+    assert "key slot 6.5 mm wide" in out
+    assert out.strip().endswith("False")

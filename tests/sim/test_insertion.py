@@ -1,0 +1,59 @@
+"""Acceptance with real physics: the 25.0 mm peg goes fully into the 25.3 mm hole without the
+walls giving way, and a straight insertion works on every shipped cell."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from core.pose import Pose
+from sim import load_cell
+from sim.cellfile import cell_names
+from tests.sim.conftest import straight_insert
+
+
+def test_vertical_push_with_spiral_inserts_fully_with_stiff_walls():
+    cell = load_cell(
+        "round_hole",
+        {
+            "random.peg_offset": ["0.5 mm", "0.5 mm"],
+            "random.peg_tilt": ["2 deg", "2 deg"],
+            "random.peg_height": ["1 mm", "1 mm"],
+            "random.hole_shift": [0, 0],
+        },
+    )
+    ep = cell.episode(7)
+    ep.monitor_substeps = True  # see every physics step's deepest contact, not only each period's
+    robot, hole = ep.robot, ep.true_hole_pose()
+    assert math.isclose(np.linalg.norm(robot.tcp_pose().relative_to(hole).position[:2]), 0.0005, rel_tol=1e-6)
+    compliance = np.array([300.0, 300.0, 0.0, 1.0, 1.0, 1.0])
+    damping = np.array([40.0, 40.0, 250.0, 0.05, 0.05, 0.05])  # lands on the bottom at 40 mm/s
+    steady = []
+    while robot.time < 3.0:
+        t = robot.time
+        radius, angle = min(3e-4 * t, 1e-3), 3 * math.pi * t  # a small spiral (001 eq. 22)
+        target = Pose(
+            hole.transform_point(np.array([radius * math.cos(angle), radius * math.sin(angle), 0.0])), hole.quaternion
+        )
+        robot.command_wrench(np.array([0, 0, -10.0, 0, 0, 0]), target, compliance, damping, "world")
+        ep.advance()
+        assert ep.abort_reason() is None
+        if t > 2.0:
+            steady.append(ep._check_penetration())
+    depth = ep.config.target_hole.depth
+    assert robot.insertion_depth() > depth - 1e-4  # on the bottom of the 40 mm bore
+    assert robot.inserted()
+    assert max(steady) < 0.05e-3
+    assert ep.max_penetration < 0.1e-3
+
+
+@pytest.mark.parametrize(
+    ("name", "overrides"),
+    [(name, {}) for name in cell_names()]
+    + [("inclined_lock", {"fixture.tilt": "35 deg", "random.hole_tilt": [0, 0], "fixture.tilt_direction": "60 deg"})],
+)
+def test_straight_insertion_along_true_axis(name, overrides):
+    ep = load_cell(name, overrides).episode(3)
+    assert straight_insert(ep), f"{name}: depth {ep.insertion_depth() * 1e3:.2f} mm, {ep.abort_reason()}"

@@ -1,0 +1,85 @@
+"""The wrist wrench against MuJoCo's own contact forces, free-space readings, filters, and the
+perception error model."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from core.pose import Pose, quat_from_tilt, quat_mul
+from sim import load_cell
+from sim.cellfile import load_cell_config
+from sim.perception import perceive
+from sim.sensors import WrenchFilter
+from skills.robot import Robot
+
+
+def _press_on_face(ep, tilt: float) -> None:
+    """Rest the peg, tilted, on the fixture's top face beside the hole, pressing with 8 N."""
+    hole = ep.true_hole_pose()
+    quat = quat_mul(hole.quaternion, quat_from_tilt(tilt, 0.3))
+    target = Pose(hole.transform_point(np.array([0.0, 0.03, -0.001])), quat)
+    stiffness = np.array([2000.0, 2000.0, 0.0, 20.0, 20.0, 20.0])
+    damping = np.array([200.0, 200.0, 200.0, 1.0, 1.0, 1.0])
+    ep.set_tcp_pose(Pose(target.position + hole.z_axis * 0.004, quat))
+    while ep.robot.time < 1.5:
+        ep.robot.command_wrench(np.array([0, 0, -8.0, 0, 0, 0]), target, stiffness, damping, hole)
+        ep.advance()
+
+
+def test_compensated_wrench_matches_contact_forces_at_rest(round_cell):
+    ep = round_cell.episode(0)
+    _press_on_face(ep, np.radians(10))
+    truth = ep.contact_wrench_from_contacts()
+    assert np.linalg.norm(truth[:3]) > 7.0
+    assert np.abs(ep.robot.wrench()[:3] - truth[:3]).max() < 0.05
+    assert np.abs(ep.robot.wrench()[3:] - truth[3:]).max() < 0.005
+
+
+def test_slow_free_motion_reads_zero_within_noise():
+    cell = load_cell("round_hole", {"random.peg_tilt": ["30 deg", "30 deg"], "random.peg_height": ["20 mm", "20 mm"]})
+    ep = cell.episode(1)
+    readings = []
+    while ep.robot.time < 1.0:
+        ep.robot.command_twist(np.array([0.005, 0.0, 0.002, 0.0, 0.05, 0.0]), "tcp")
+        ep.advance()
+        readings.append(ep.robot.wrench())
+    readings = np.array(readings[10:])
+    noise = cell.config.force_sensor.noise
+    assert np.abs(readings[:, :3].mean(axis=0)).max() < 0.02
+    assert readings[:, :3].std() < 1.5 * noise[0]
+    assert ep.contact_wrench_from_contacts().any() == False  # noqa: E712 - truly no contact
+
+
+def test_robot_satisfies_protocol_and_tracks_twist(round_cell):
+    ep = round_cell.episode(2)
+    assert isinstance(ep.robot, Robot)
+    start = ep.robot.tcp_pose().position
+    for _ in range(125):
+        ep.robot.command_twist(np.array([0.0, 0.01, 0.0, 0, 0, 0]))
+        ep.advance()
+    moved = ep.robot.tcp_pose().position - start
+    assert abs(moved[1] - 0.01) < 2e-4 and abs(moved[0]) < 1e-4
+    assert abs(ep.robot.tcp_twist()[1] - 0.01) < 1e-4
+
+
+def test_filters_reduce_noise():
+    config = load_cell_config("round_hole").force_sensor
+    rng = np.random.default_rng(0)
+    raw = 0.06 * rng.standard_normal((400, 6))
+    for kind in ("moving_mean", "kalman"):
+        filt = WrenchFilter(type(config)(**{**config.__dict__, "filter": kind, "window": 8}))
+        out = np.array([filt(x) for x in raw])[50:]
+        assert out.std() < 0.6 * raw.std(), kind
+
+
+def test_perception_error_bounded_and_larger_at_the_edge():
+    config = load_cell_config("cranfield").perception
+    rng = np.random.default_rng(0)
+
+    def errors(x: float) -> np.ndarray:
+        true = Pose(np.array([x, 0.0, 0.06]), np.array([1.0, 0, 0, 0]))
+        return np.array([np.linalg.norm(perceive(config, true, rng).position - true.position) for _ in range(300)])
+
+    centre, edge = errors(0.5), errors(0.74)
+    assert edge.max() <= 0.005 + 1e-12
+    assert edge.mean() > 2 * centre.mean()
