@@ -12,7 +12,7 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/pegbt run examples/logic.yaml --cell clock
+	$(BIN)/pegbt run trees/round_hole_insertion.yaml --episodes 10 --workers 2
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

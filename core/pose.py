@@ -60,6 +60,19 @@ def rotvec_to_quat(v: np.ndarray) -> np.ndarray:
     return quat_from_axis_angle(v, angle) if angle > 0 else np.array([1.0, 0.0, 0.0, 0.0])
 
 
+def quat_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The shortest rotation taking direction `a` onto direction `b`."""
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    axis = np.cross(a, b)
+    sin, cos = np.linalg.norm(axis), float(a @ b)
+    if sin < 1e-12:
+        if cos > 0:
+            return np.array([1.0, 0.0, 0.0, 0.0])
+        other = np.eye(3)[np.argmin(np.abs(a))]  # half a turn about any axis normal to a
+        return quat_from_axis_angle(np.cross(a, other), np.pi)
+    return quat_from_axis_angle(axis, float(np.arctan2(sin, cos)))
+
+
 def quat_from_tilt(tilt: float, azimuth: float) -> np.ndarray:
     """Rotation that tilts +z by `tilt` rad towards the direction `azimuth` rad in the x-y plane."""
     axis = np.array([-np.sin(azimuth), np.cos(azimuth), 0.0])

@@ -8,6 +8,8 @@ from sim.world import build_model
 
 
 class MujocoCell:
+    has_robot = True
+
     def __init__(self, config: CellConfig) -> None:
         self.config = config
         self.name = config.name

@@ -33,7 +33,8 @@ def skills() -> dict[str, type[Skill]]:
     global _loaded
     if not _loaded:
         _loaded = True
-        importlib.import_module("skills.builtin")
+        for module in ("skills.builtin", "skills.assembly"):
+            importlib.import_module(module)
         for entry in entry_points(group=ENTRY_POINT_GROUP):
             try:
                 entry.load()

@@ -49,7 +49,10 @@ class Guard(py_trees.decorators.Decorator):
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
         yield from self.condition.tick()
         if self.condition.status != Status.SUCCESS:
-            self.ctx.report_failure(self.path, f"guard '{self.condition.name}' turned false")
+            why = getattr(self.condition, "reason", "")
+            self.ctx.report_failure(
+                self.path, f"guard '{self.condition.name}' turned false" + (f": {why}" if why else "")
+            )
             self.stop(Status.FAILURE)
             yield self
             return

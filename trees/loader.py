@@ -129,6 +129,9 @@ class _Loader:
                 declared = dict(node.value)
             else:
                 self.error(node, f"'params' must be a mapping, got {node.value!r}")
+        for name, value in declared.items():
+            if "${" in str(value.plain()):
+                self.error(value, f"param '{name}' refers to a param; params take plain values")
         for name, value in overrides.items():
             if name not in declared:
                 where = site.keys.get(name, value)

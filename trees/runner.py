@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import logging
 import time
+import traceback
 from collections.abc import Mapping
 from typing import Any
 
@@ -17,6 +19,7 @@ from trees.result import EpisodeResult, Stage
 from trees.spec import TreeSpec
 
 _DONE = (Status.SUCCESS, Status.FAILURE)
+logger = logging.getLogger("pegbt")
 
 
 class Recorder:
@@ -159,10 +162,14 @@ def run_episode(
             if clock.time >= episode.time_limit - 1e-9:
                 reason = f"time limit {episode.time_limit:g} s reached"
                 break
+    except Exception as exc:  # noqa: BLE001 - a broken episode must not end the batch
+        reason = f"error: {type(exc).__name__}: {exc}"
+        logger.warning("episode %d ended by an exception\n%s", seed, traceback.format_exc())
     finally:  # also on Ctrl-C, which propagates once every running leaf has terminated
+        end_time = clock.time
         if root.status == Status.RUNNING:
             root.stop(Status.INVALID)
-            recorder.end_tick(clock.time)
+            recorder.end_tick(end_time)
         episode.close()
     status = root.status
     if status == Status.SUCCESS and not reason:
@@ -175,7 +182,7 @@ def run_episode(
         seed=seed,
         status=outcome,
         reason=reason,
-        sim_time_s=clock.time,
+        sim_time_s=end_time,
         wall_time_s=time.perf_counter() - wall_start,
         stages=recorder.stages,
         fallbacks_entered=recorder.fallbacks,

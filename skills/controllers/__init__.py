@@ -1,0 +1,1 @@
+"""Controllers the leaves wrap: plain numpy, no robot, no mujoco, unit-tested on their own."""

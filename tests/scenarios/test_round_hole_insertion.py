@@ -1,0 +1,37 @@
+"""The default assembly tree on the default cell, with real physics."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from trees.testing import StandIn, assert_never_reached, assert_status, assert_visited
+
+TREE = str(Path(__file__).resolve().parents[2] / "trees" / "round_hole_insertion.yaml")
+STAGES = ["*/ApproachHole", "*/Touch", "*/SpiralSearch", "*/Insert"]
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_stages_run_in_order_and_the_peg_ends_inserted(pegbt_run, seed: int) -> None:
+    result = pegbt_run(TREE, seed=seed)
+    assert_status(result, "SUCCESS")
+    assert_visited(result, STAGES)
+    assert [s.status for s in result.stages_of("/insertion/*")] == ["SUCCESS"] * 4
+    assert result.peak_force_n is not None and result.peak_force_n < 50.0
+
+
+def test_a_perception_error_beyond_the_search_radius_fails_with_a_reason(pegbt_run) -> None:
+    five_mm_off = {"sensors.perception.error_centre": "5 mm", "sensors.perception.error_edge": "5 mm"}
+    result = pegbt_run(TREE, seed=0, params={"search_radius": "2 mm"}, cell_params=five_mm_off)
+    assert_status(result, "FAILURE")
+    assert result.reason == "/insertion/SpiralSearch: no hole within 2 mm of the perceived one"
+    assert_never_reached(result, "*/Insert")
+    assert result.sim_time_s < 15.0  # the spiral's own bound, far inside the 30 s episode limit
+
+
+def test_the_force_guard_stops_the_tree(pegbt_run) -> None:
+    result = pegbt_run(TREE, seed=0, params={"force_limit": "2 N"}, substitute={"*/ApproachHole": StandIn.succeed()})
+    assert_status(result, "FAILURE")
+    assert result.reason.startswith("/insertion: guard 'ForceBelow' turned false: wrist force")
+    assert_never_reached(result, "*/SpiralSearch")

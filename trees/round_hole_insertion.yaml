@@ -1,0 +1,25 @@
+pegbt: 1
+name: round_hole_insertion
+doc: Approach the perceived hole, touch the surface, spiral until the peg drops in, push it home.
+cell: ../sim/cells/round_hole.yaml
+params:
+  force_limit: "50 N"
+  push: "10 N"
+  search_radius: "7 mm"
+root:
+  sequence:
+    - skill: ApproachHole
+      with: {height: "5 mm", tolerance: "0.3 mm", angle_tolerance: "0.5 deg"}
+      timeout: "4 s"
+    - skill: Touch
+      with: {speed: "10 mm/s", force: "3 N", max_travel: "20 mm"}
+      timeout: "3 s"
+    - skill: SpiralSearch
+      with: {force: "${push}", pitch: "0.8 mm", speed: "10 mm/s", radius: "${search_radius}", drop: "1 mm"}
+    - skill: Insert
+      with: {force: "${push}", damping: "400 N s/m"}
+      timeout: "5 s"
+  guard:
+    condition: ForceBelow
+    with: {limit: "${force_limit}"}
+  name: insertion
