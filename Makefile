@@ -3,6 +3,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.pegbt-installed
+export MUJOCO_GL ?= egl  # headless rendering (software Mesa where there is no GPU)
 
 .PHONY: demo test lint bench
 

@@ -143,6 +143,15 @@ def defaults(schema: Schema) -> dict[str, Any]:
     return {name: defaults(spec.fields) if isinstance(spec, Section) else spec.default for name, spec in schema.items()}
 
 
+def flatten(schema: Schema, prefix: str = "") -> list[tuple[str, Field]]:
+    """Every field of a nested schema with its dotted path (`fixture.hole.size`)."""
+    rows: list[tuple[str, Field]] = []
+    for name, spec in schema.items():
+        path = f"{prefix}{name}"
+        rows.extend(flatten(spec.fields, path + ".") if isinstance(spec, Section) else [(path, spec)])
+    return rows
+
+
 def check_mapping(
     node: Node, schema: Schema, diagnostics: list[Diagnostic], what: str = "parameter", owner: str = ""
 ) -> dict[str, Any]:

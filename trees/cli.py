@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -96,6 +97,21 @@ def cmd_cell_validate(args: argparse.Namespace) -> int:
         print(f"ok  {ref}  ({config.name})")
     if problems:
         raise InputError(problems)
+    return EXIT_OK
+
+
+def cmd_cell_params(args: argparse.Namespace) -> int:
+    from core.fields import flatten
+    from sim.cellfile import SCHEMA
+
+    rows = [
+        (path, field.describe_type(), "required" if field.required else repr(field.default), field.doc)
+        for path, field in flatten(SCHEMA)
+    ]
+    widths = [max(len(row[i]) for row in rows) for i in range(3)]
+    print("cell-file parameters, for --cell-param PATH=VALUE (defaults in SI units)")
+    for row in rows:
+        print("  ".join(cell.ljust(width) for cell, width in zip(row, widths, strict=False)) + "  " + row[3])
     return EXIT_OK
 
 
@@ -253,6 +269,9 @@ def build_parser() -> argparse.ArgumentParser:
     cell_validate.add_argument("cells", nargs="+", metavar="CELL")
     cell_params(cell_validate)
     cell_validate.set_defaults(func=cmd_cell_validate)
+    cell_commands.add_parser("params", help="every cell parameter path, for --cell-param").set_defaults(
+        func=cmd_cell_params
+    )
     cell_show = cell_commands.add_parser("show", help="fixture, dimensions, clearance, embodiment, sensors, ranges")
     cell_show.add_argument("cell", metavar="CELL", help="a cell name (round_hole) or file")
     cell_params(cell_show)
@@ -283,6 +302,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    if hasattr(signal, "SIGPIPE"):  # `pegbt ... | head` ends quietly, as Unix tools do
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

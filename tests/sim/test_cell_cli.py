@@ -1,0 +1,38 @@
+"""The cell commands as a user runs them: show, params, validate, render."""
+
+from __future__ import annotations
+
+import matplotlib.image
+import numpy as np
+
+from trees.cli import main
+
+
+def test_cell_show_names_the_clearance(capsys) -> None:
+    assert main(["cell", "show", "round_hole"]) == 0
+    assert "clearance   0.3 mm on the diameter" in capsys.readouterr().out
+
+
+def test_cell_params_lists_override_paths(capsys) -> None:
+    assert main(["cell", "params"]) == 0
+    out = capsys.readouterr().out
+    assert "fixture.tilt" in out and "sensors.force_torque.filter" in out
+
+
+def test_cell_validate_reports_file_line_col(tmp_path, capsys) -> None:
+    broken = tmp_path / "bad.yaml"
+    broken.write_text("pegcell: 1\nname: bad\nfixture:\n  kind: round_hol\n")
+    assert main(["cell", "validate", str(broken)]) == 2
+    err = capsys.readouterr().err
+    assert f"{broken}:4:9: fixture: kind: 'round_hol' is not one of" in err
+    assert "did you mean 'round_hole'?" in err
+    assert main(["cell", "show", "round_hole", "--cell-param", "fixture.tilt=20 dg"]) == 2
+    assert "--cell-param fixture.tilt: fixture: tilt: unknown unit 'dg'" in capsys.readouterr().err
+
+
+def test_cell_render_writes_a_picture(tmp_path) -> None:
+    out = tmp_path / "cell.png"
+    assert main(["cell", "render", "keyhole", "--out", str(out), "--width", "96", "--height", "72"]) == 0
+    pixels = matplotlib.image.imread(out)
+    assert pixels.shape[:2] == (72, 96)
+    assert np.ptp(pixels[..., :3]) > 0.2  # a scene, not a blank frame
