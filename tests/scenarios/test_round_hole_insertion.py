@@ -35,3 +35,16 @@ def test_the_force_guard_stops_the_tree(pegbt_run) -> None:
     assert_status(result, "FAILURE")
     assert result.reason.startswith("/insertion: guard 'ForceBelow' turned false: wrist force")
     assert_never_reached(result, "*/SpiralSearch")
+
+
+def test_a_physics_fault_fails_its_episode_and_the_batch_goes_on() -> None:
+    from trees.batch import RunRequest, run_batch
+
+    # a 1 um penetration bound: the first firm contact counts as a fault
+    request = RunRequest(TREE, cell="round_hole", cell_params={"physics.penetration_limit": "0.001 mm"})
+    batch = run_batch(request, [0, 1])
+    assert [e.seed for e in batch.episodes] == [0, 1]
+    for episode in batch.episodes:
+        assert episode.status == "FAILURE"
+        assert episode.reason.startswith("physics: penetration")
+        assert all(s.status != "RUNNING" for s in episode.stages)  # the root was stopped cleanly

@@ -148,3 +148,17 @@ def test_schema_and_skills(tmp_path, capsys) -> None:
     assert main(["skills"]) == 0
     listing = capsys.readouterr().out
     assert "Wait" in listing and "duration" in listing and "time" in listing
+
+
+def test_the_schema_accepts_the_shipped_trees_and_rejects_typos(tmp_path) -> None:
+    import jsonschema
+    import yaml
+
+    from trees.schema import tree_schema
+
+    validator = jsonschema.Draft202012Validator(tree_schema())
+    for tree in [ROOT / "examples" / "logic.yaml", *sorted((ROOT / "trees").glob("**/*.yaml"))]:
+        errors = list(validator.iter_errors(yaml.safe_load(tree.read_text())))
+        assert not errors, f"{tree}: {errors[0].message}"
+    typo = yaml.safe_load((ROOT / "tests/trees/broken/unknown_param.yaml").read_text())
+    assert list(validator.iter_errors(typo))
