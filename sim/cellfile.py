@@ -111,6 +111,9 @@ SCHEMA: dict[str, Field | Section] = {
             "servo_rot_damping": Field(float, "rotational_damping", 2.0, (0.0, 1e4), "twist-mode orientation damping"),
             "max_force": Field(float, "force", 200.0, (1.0, 1e5), "actuator saturation (torques: a tenth, in N m)"),
         },
+            "wrist_range": Field(
+                float, "angle", 6.283185307179586, (0.0, 20.0), "largest turn about the peg axis from the start"
+            ),
         "how the peg is moved",
     ),
     "sensors": Section(
@@ -299,6 +302,7 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             servo_damping=(arm["servo_damping"], arm["servo_rot_damping"]),
             max_force=arm["max_force"],
         ),
+            wrist_range=arm["wrist_range"],
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),
             noise=(ft["force_noise"], ft["torque_noise"]),

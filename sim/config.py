@@ -61,6 +61,7 @@ class EmbodimentConfig:
     servo_damping: tuple[float, float]
     max_force: float  # actuator saturation, N (and N m for torques / 10)
 
+    wrist_range: float = 6.283185307179586  # rad (360 deg): largest turn about the peg axis from the start
 
 @dataclass(frozen=True)
 class ForceSensorConfig:

@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from core.pose import Pose
+from sim.wrist import WristLimit
 
 if TYPE_CHECKING:
     from sim.episode import MujocoEpisode
@@ -17,6 +18,8 @@ class SimRobot:
     def __init__(self, episode: MujocoEpisode) -> None:
         self._episode = episode
         self.control_period = episode.control_period
+        self.wrist_range = episode.config.embodiment.wrist_range
+        self._wrist = WristLimit(episode.tcp_pose().quaternion, self.wrist_range)
 
     @property
     def time(self) -> float:
@@ -42,7 +45,10 @@ class SimRobot:
 
     def command_twist(self, twist: np.ndarray, frame: str | Pose = "world") -> None:
         ep = self._episode
-        ep.arm.command_twist(np.asarray(twist, float), ep.frame_axes(frame), ep.tcp_pose())
+        axes, tcp = ep.frame_axes(frame), ep.tcp_pose()
+        twist = np.asarray(twist, float).copy()
+        twist[3:] = self._wrist.clip_angular(tcp.quaternion, twist[3:], axes)
+        ep.arm.command_twist(twist, axes, tcp)
 
     def command_wrench(
         self,
@@ -53,4 +59,7 @@ class SimRobot:
         frame: str | Pose = "world",
     ) -> None:
         ep = self._episode
-        ep.arm.command_wrench(np.asarray(wrench, float), target, stiffness, damping, ep.frame_axes(frame))
+        axes = ep.frame_axes(frame)
+        wrench = np.asarray(wrench, float).copy()
+        wrench[3:] = self._wrist.clip_angular(ep.tcp_pose().quaternion, wrench[3:], axes)
+        ep.arm.command_wrench(wrench, self._wrist.clip_target(target), stiffness, damping, axes)

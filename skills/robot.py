@@ -35,6 +35,12 @@ class Robot(Clock, Protocol):
         """Seconds between two ticks; one command per tick."""
         ...
 
+    @property
+    def wrist_range(self) -> float:
+        """Largest turn (rad) the wrist can give the peg about its own axis, either way, from
+        its orientation at the start of the episode; commands beyond it are clipped."""
+        ...
+
     def wrench(self) -> np.ndarray:
         """Latest wrist reading: the wrench (N, N m) the environment exerts on the peg, in `tcp`,
         gravity-compensated (004 eq. 1-2), with the cell's bias, noise, sample rate and filter."""
