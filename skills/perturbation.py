@@ -1,0 +1,277 @@
+"""The four assembly stages of paper 001 (section IV.C, Fig. 6) as leaves, each a perturbation
+pattern (eq. 23-26) fed forward under hybrid force-position control (eq. 27-28), and the
+conditions that switch between them by themselves (the paper's operator switched by hand):
+
+- Approaching (push) ends on contact: the push is felt and the peg has stopped;
+- Searching (push + spiral) ends when the tip drops into the bore: caught at the entrance;
+- Aligning (push + wiggle + rub) ends when the key tab is in its slot: past the entrance;
+- Inserting (push) ends when the cell's success predicate holds: depth reached, key seated.
+
+`DepthAtLeast` is the switching condition a tree puts before Searching (the tip is already in
+the bore: no search) and before Aligning (already past the entrance: no aligning).
+The axial (key) error, perceived and corrected by `Reorient`, is `axial_error` below.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import ClassVar
+
+import numpy as np
+from py_trees.common import Status
+
+from core.fields import Field
+from core.pose import Pose, quat_between, quat_from_axis_angle, quat_mul
+from skills.base import Condition, Skill
+from skills.controllers.hybrid import HybridForcePosition
+from skills.controllers.perturbation import Perturbation, push, rub, spiral, wiggle
+from skills.controllers.pose_servo import PoseServo
+from skills.registry import register
+from skills.robot import Robot
+
+
+def upright(tcp: Pose, hole: Pose) -> np.ndarray:
+    """The tcp orientation tilted onto the hole axis, keeping its turn about its own axis."""
+    return quat_mul(quat_between(tcp.z_axis, hole.z_axis), tcp.quaternion)
+
+
+def axial_error(tcp: Pose, hole: Pose) -> float:
+    """Angle (rad, in (-pi, pi]) from the hole's key slot (+x of the hole frame) to the peg's key
+    tab (+x of tcp), about the hole axis: the turn of the peg that Reorient takes back."""
+    key = hole.rotation.T @ tcp.rotation[:, 0]
+    return math.atan2(key[1], key[0])
+
+
+def tilt(tcp: Pose, hole: Pose) -> float:
+    """Angle (rad) between the peg axis and the perceived hole axis."""
+    return float(np.arccos(np.clip(tcp.z_axis @ hole.z_axis, -1.0, 1.0)))
+
+
+def past_entrance(robot: Robot, depth: float, max_tilt: float) -> bool:
+    """The tip is `depth` into the bore with the peg upright: the key tab is below the entry,
+    in its slot. Upright matters: a peg tilted about its tab's edge dips its tip as deep."""
+    return robot.insertion_depth() >= depth and tilt(robot.tcp_pose(), robot.perceived_hole_pose()) <= max_tilt
+
+
+REST = {"rest_speed": Field(float, "velocity", default=0.003, range=(1e-5, 1.0), doc="axial speed that means stopped")}
+PAST_ENTRANCE = {
+    "past_depth": Field(float, "length", default=0.0015, range=(0.0, 0.05), doc="tip depth past the entrance"),
+    "max_tilt": Field(float, "angle", default=0.035, range=(0.0, 0.5), doc="peg axis within this of the hole's"),
+}
+
+
+class PerturbationStage(Skill):
+    """A stage of 001: a perturbation pattern in the perceived hole frame, fed forward under
+    hybrid force-position control that holds the lateral position and the orientation with low
+    gains. Subclasses give the pattern (eq. 23-26), the position held and the exit."""
+
+    common: ClassVar[dict[str, Field]] = {
+        "f_push": Field(float, "force", default=10.0, range=(0.0, 100.0), doc="001 eq. 19: push into the hole"),
+        "position_gain": Field(
+            float, "stiffness", default=500.0, range=(0.0, 1e5), doc="001 eq. 27 K_p on the lateral axes (low)"
+        ),
+        "rotation_gain": Field(
+            float, "rotational_stiffness", default=2.0, range=(0.0, 1e3), doc="001 eq. 27 K_p on the rotations"
+        ),
+        "damping": Field(float, "damping", default=200.0, range=(0.0, 1e5), doc="translational damping"),
+        "rotation_damping": Field(
+            float, "rotational_damping", default=0.05, range=(0.0, 100.0), doc="rotational damping"
+        ),
+    }
+    needs_robot = True
+    hold_perceived_centre: ClassVar[bool] = True  # else: hold where the stage began
+
+    def pattern(self) -> Perturbation:
+        raise NotImplementedError
+
+    def done(self) -> bool:
+        raise NotImplementedError
+
+    def at_rest(self) -> bool:
+        """No longer moving along the hole axis: the push is held by a contact."""
+        return abs(float(self.hole.z_axis @ self.robot.tcp_twist()[:3])) <= self.args["rest_speed"]
+
+    def initialise(self) -> None:
+        a = self.args
+        self.control = HybridForcePosition(a["position_gain"], a["rotation_gain"], a["damping"], a["rotation_damping"])
+        self.hole = self.robot.perceived_hole_pose()
+        tcp = self.robot.tcp_pose()
+        centre = self.hole.position if self.hold_perceived_centre else tcp.position
+        self.target = Pose(centre, upright(tcp, self.hole))
+        self.perturbation = self.pattern()
+        self.started = self.now
+
+    def update(self) -> Status:
+        if self.done():
+            return Status.SUCCESS
+        w = self.perturbation.wrench(self.now - self.started)
+        c = self.control.command(self.hole, self.target, w)
+        self.robot.command_wrench(c.wrench, c.target, c.stiffness, c.damping, c.frame)
+        return Status.RUNNING
+
+
+@register
+class Approaching(PerturbationStage):
+    """001 eq. 23: push towards the perceived hole until contact (push felt, peg stopped)."""
+
+    params = {
+        **PerturbationStage.common,
+        "contact_force": Field(float, "force", default=3.0, range=(0.05, 100.0), doc="axial force that means contact"),
+        **REST,
+    }
+
+    def pattern(self) -> Perturbation:
+        return push(self.args["f_push"])
+
+    def done(self) -> bool:
+        return self.robot.wrench()[2] >= self.args["contact_force"] and self.at_rest()
+
+
+@register
+class Searching(PerturbationStage):
+    """001 eq. 24: push + spiral on the surface until the tip drops `caught_depth` into the bore."""
+
+    params = {
+        **PerturbationStage.common,
+        "alpha": Field(float, "force", default=1.5, range=(0.0, 100.0), doc="001 eq. 22: spiral force variation"),
+        "beta": Field(float, "force", default=4.0, range=(0.0, 100.0), doc="001 eq. 22: mean spiral force"),
+        "v_spiral": Field(
+            float, "angular_velocity", default=6.0, range=(0.0, 1e3), doc="001 eq. 22: turn rate of the force"
+        ),
+        "v_amplitude": Field(
+            float, "angular_velocity", default=1.0, range=(0.0, 1e3), doc="rate of the amplitude's sine (001: v_spiral)"
+        ),
+        "caught_depth": Field(float, "length", default=0.0003, range=(0.0, 0.05), doc="tip depth that means caught"),
+        **REST,
+        **PAST_ENTRANCE,
+    }
+
+    def pattern(self) -> Perturbation:
+        a = self.args
+        return push(a["f_push"]) + spiral(a["alpha"], a["beta"], a["v_spiral"], a["v_amplitude"])
+
+    def done(self) -> bool:
+        """In the bore and either held there (caught at the entrance, three-point contact) or
+        already past it: so the switch to aligning waits until the drop is over."""
+        a = self.args
+        if self.robot.insertion_depth() < a["caught_depth"]:
+            return False
+        return self.at_rest() or past_entrance(self.robot, a["past_depth"], a["max_tilt"])
+
+
+@register
+class Aligning(PerturbationStage):
+    """001 eq. 25: push + wiggle + rub at the entrance until the key tab drops into its slot."""
+
+    params = {
+        **PerturbationStage.common,
+        "f_wiggle": Field(float, "torque", default=0.15, range=(0.0, 10.0), doc="001 eq. 21: wiggle torque"),
+        "v_wiggle": Field(float, "angular_velocity", default=8.0, range=(0.0, 1e3), doc="001 eq. 21: wiggle rate"),
+        "f_rub": Field(float, "torque", default=0.3, range=(0.0, 10.0), doc="001 eq. 20: rub torque about the axis"),
+        "v_rub": Field(float, "angular_velocity", default=3.0, range=(0.0, 1e3), doc="001 eq. 20: rub rate"),
+        **PAST_ENTRANCE,
+    }
+    hold_perceived_centre = False  # the bore holds the tip now: do not pull it to the perceived centre
+
+    def pattern(self) -> Perturbation:
+        a = self.args
+        return push(a["f_push"]) + wiggle(a["f_wiggle"], a["v_wiggle"]) + rub(a["f_rub"], a["v_rub"])
+
+    def done(self) -> bool:
+        return past_entrance(self.robot, self.args["past_depth"], self.args["max_tilt"])
+
+
+@register
+class Inserting(PerturbationStage):
+    """001 eq. 26: push home until the cell's success predicate holds (depth reached, key seated)."""
+
+    params = dict(PerturbationStage.common)
+    hold_perceived_centre = False
+
+    def pattern(self) -> Perturbation:
+        return push(self.args["f_push"])
+
+    def done(self) -> bool:
+        return self.robot.inserted()
+
+
+@register
+class DepthAtLeast(Condition):
+    """The peg tip is at least `depth` below the hole entry: a stage switch (caught, past the entrance)."""
+
+    params = {"depth": Field(float, "length", default=0.0003, range=(-0.05, 0.5), doc="tip depth below the entry")}
+    needs_robot = True
+
+    def check(self) -> bool | str:
+        depth = self.robot.insertion_depth()
+        return depth >= self.args["depth"] or f"tip {depth * 1e3:.2f} mm deep, not {self.args['depth'] * 1e3:g} mm"
+
+
+@register
+class PastEntrance(Condition):
+    """The key tab is below the entry: the tip `past_depth` deep with the peg upright."""
+
+    params = PAST_ENTRANCE
+    needs_robot = True
+
+    def check(self) -> bool | str:
+        if past_entrance(self.robot, self.args["past_depth"], self.args["max_tilt"]):
+            return True
+        return f"not past the entrance (tip {self.robot.insertion_depth() * 1e3:.2f} mm deep)"
+
+
+@register
+class AxialErrorBelow(Condition):
+    """The perceived axial (key) error is within `limit`: what rubbing can absorb."""
+
+    params = {"limit": Field(float, "angle", default=0.26, range=(0.0, math.pi), doc="largest axial error to rub out")}
+    needs_robot = True
+
+    def check(self) -> bool | str:
+        error = axial_error(self.robot.tcp_pose(), self.robot.perceived_hole_pose())
+        limit = self.args["limit"]
+        return abs(error) <= limit or f"axial error {math.degrees(error):.1f} deg beyond {math.degrees(limit):g} deg"
+
+
+@register
+class Reorient(Skill):
+    """Lift clear of the hole and turn the peg about its own axis by the estimated axial error,
+    with the wrist, within the wrist range the robot has (001 section III does it in the hand)."""
+
+    params = {
+        "height": Field(float, "length", default=0.004, range=(0.0, 0.1), doc="tip height above the entry to turn at"),
+        "gain": Field(float, "frequency", default=10.0, range=(0.1, 100.0), doc="pose servo gain"),
+        "max_speed": Field(float, "velocity", default=0.05, range=(1e-4, 1.0), doc="linear speed limit"),
+        "max_rot_speed": Field(float, "angular_velocity", default=6.0, range=(1e-3, 20.0), doc="turn rate limit"),
+        "tolerance": Field(float, "angle", default=0.005, range=(1e-5, 0.5), doc="axial error left when done"),
+    }
+    reads = ("axial_error",)
+    defaults = {"axial_error": None}  # None: estimate it from perception
+    writes = ("axial_error",)
+    needs_robot = True
+
+    def initialise(self) -> None:
+        a = self.args
+        self.servo = PoseServo(a["gain"], a["gain"], a["max_speed"], a["max_rot_speed"])
+        hole = self.robot.perceived_hole_pose()
+        tcp = self.robot.tcp_pose()
+        estimate = self.read("axial_error")
+        self.error = axial_error(tcp, hole) if estimate is None else float(estimate)
+        self.write("axial_error", self.error)
+        turn = quat_from_axis_angle(hole.z_axis, -self.error)
+        self.target = Pose(hole.transform_point(np.array([0.0, 0.0, a["height"]])), quat_mul(turn, upright(tcp, hole)))
+
+    def update(self) -> Status:
+        reach = self.robot.wrist_range
+        if abs(self.error) > reach:
+            return self.fail(
+                f"axial error {math.degrees(self.error):.0f} deg beyond the wrist range {math.degrees(reach):.0f} deg"
+            )
+        tcp = self.robot.tcp_pose()
+        position_error, angle_error = self.servo.errors(tcp, self.target)
+        if position_error <= 3e-4 and angle_error <= self.args["tolerance"]:
+            self.robot.command_twist(np.zeros(6))
+            self.write("axial_error", None)  # taken back: the next estimate starts afresh
+            return Status.SUCCESS
+        self.robot.command_twist(self.servo.twist(tcp, self.target))
+        return Status.RUNNING

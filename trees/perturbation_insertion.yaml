@@ -1,0 +1,27 @@
+pegbt: 1
+name: perturbation_insertion
+doc: Keyhole insertion by perturbation patterns under hybrid force-position control (paper 001), stages switched automatically, reorientation as fallback.
+cell: ../sim/cells/keyhole.yaml
+params:
+  force_limit: "60 N"
+  f_push: "10 N"
+  rub_range: "15 deg"
+root:
+  fallback:
+    - sequence:
+        - condition: AxialErrorBelow
+          with: {limit: "${rub_range}"}
+        - include: perturbation/stages.yaml
+          with: {f_push: "${f_push}"}
+      name: as_is
+    - sequence:
+        - skill: Reorient
+          with: {height: "4 mm", tolerance: "0.3 deg"}
+          timeout: "3 s"
+        - include: perturbation/stages.yaml
+          with: {f_push: "${f_push}"}
+      name: reorientation
+  guard:
+    condition: ForceBelow
+    with: {limit: "${force_limit}"}
+  name: perturbation_insertion
