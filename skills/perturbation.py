@@ -196,6 +196,76 @@ class Inserting(PerturbationStage):
 
 
 @register
+class TurnToKey(PerturbationStage):
+    """When rubbing has not seated the key: the axial error from the torque about the peg axis.
+    Under the push, the peg is turned about its axis, first the way perception says, out to
+    `sweep` and over to the other side; while the key tab slides on the face the torque is the
+    friction's, and when the tab drops into its slot the slot's wall stops the turn and the
+    torque jumps. The turn there is the axial error (written as `axial_error`), held while the
+    tab goes past the entrance; a jump that does not let the tab in within `hold` is a snag
+    on the face, and the sweep goes on."""
+
+    params = {
+        **PerturbationStage.common,
+        "sweep": Field(float, "angle", default=0.7, range=(0.0, math.pi), doc="turn out to either side"),
+        "rate": Field(float, "angular_velocity", default=0.5, range=(1e-3, 10.0), doc="turn rate of the sweep"),
+        "catch_torque": Field(float, "torque", default=0.12, range=(0.0, 10.0), doc="torque that means caught"),
+        "hold": Field(float, "time", default=0.3, range=(0.0, 10.0), doc="time a catch has to let the tab in"),
+        **PAST_ENTRANCE,
+    }
+    writes = ("axial_error",)
+    hold_perceived_centre = False
+
+    def pattern(self) -> Perturbation:
+        return push(self.args["f_push"])
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.base = self.target.quaternion
+        perceived = axial_error(self.robot.tcp_pose(), self.hole)
+        self.direction = -1.0 if perceived > 0 else 1.0
+        self.travel = 0.0  # sweep progress, advanced only while not caught
+        self.caught: tuple[float, float] | None = None  # (turn, time)
+
+    def done(self) -> bool:
+        return past_entrance(self.robot, self.args["past_depth"], self.args["max_tilt"])
+
+    def sweep_angle(self) -> float | None:
+        """Out to `sweep` one way, then over to the other side; None once the sweep is over."""
+        sweep, travel = self.args["sweep"], self.travel
+        if travel <= sweep:
+            return self.direction * travel
+        if travel <= 3 * sweep:
+            return self.direction * (2 * sweep - travel)
+        return None
+
+    def turn(self) -> float:
+        """The peg's turn about the hole axis since the stage began."""
+        tcp = self.robot.tcp_pose()
+        return math.remainder(
+            axial_error(tcp, self.hole) - axial_error(Pose(tcp.position, self.base), self.hole), math.tau
+        )
+
+    def update(self) -> Status:
+        a = self.args
+        if self.done():
+            if self.caught is not None:
+                self.write("axial_error", -self.caught[0])
+            return Status.SUCCESS
+        if self.caught is not None and self.now - self.caught[1] > a["hold"]:
+            self.caught = None  # a snag, not the slot
+        elif self.caught is None and abs(self.robot.wrench()[5]) >= a["catch_torque"]:
+            self.caught = (self.turn(), self.now)
+        if self.caught is None:
+            self.travel += a["rate"] * self.robot.control_period
+        angle = self.caught[0] if self.caught is not None else self.sweep_angle()
+        if angle is None:
+            return self.fail(f"no key slot within {math.degrees(a['sweep']):.0f} deg either way")
+        self.target = Pose(self.target.position, quat_mul(quat_from_axis_angle(self.hole.z_axis, angle), self.base))
+        return super().update()
+
+
+@register
 class DepthAtLeast(Condition):
     """The peg tip is at least `depth` below the hole entry: a stage switch (caught, past the entrance)."""
 

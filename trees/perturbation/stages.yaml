@@ -8,7 +8,8 @@ params:
   past_depth: "1.5 mm"
   max_tilt: "2 deg"
   search_time: "6 s"
-  align_time: "5 s"
+  align_time: "3 s"
+  sweep: "40 deg"
   insert_time: "5 s"
 root:
   sequence:
@@ -45,6 +46,15 @@ root:
             past_depth: "${past_depth}"
             max_tilt: "${max_tilt}"
           timeout: "${align_time}"
+        - skill: TurnToKey
+          with:
+            f_push: "${f_push}"
+            sweep: "${sweep}"
+            rate: "30 deg/s"
+            catch_torque: "0.12 N m"
+            past_depth: "${past_depth}"
+            max_tilt: "${max_tilt}"
+          timeout: "6 s"
       name: align_unless_past_the_entrance
     - skill: Inserting
       with: {f_push: "${f_push}"}
