@@ -1,0 +1,331 @@
+"""The exception strategies of 003 (section 4, Fig. 4-5) as leaves, all under the hybrid
+velocity/force law of 003 eq. 19-23 (skills.controllers.hybrid_force), in the perceived hole
+frame (its x-y plane is the plate's surface, +z out of the plate):
+
+- ForceApproach: z under force control until the plate pushes back with F_d (003 "Approaching");
+- SweepForLowest: a line +-d along x or y under a constant contact force, then back to where the
+  tip was lowest (003 "Verification", Fig. 4);
+- PenetrationFound: the verification verdict, the lowest point is below the surface;
+- StochasticSearch: straight moves to random points within a circle (003 eq. 18, Fig. 5);
+- NoPersistentWrenchError: a guard for the nominal insertion, false once the wrench has left its
+  expected value for a while (003: exception strategies start on high force/torque errors).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from py_trees.common import Status
+
+from core.fields import Field
+from core.pose import Pose
+from skills.base import Condition, Skill
+from skills.controllers.hybrid_force import HybridForceVelocity
+from skills.registry import register
+from skills.robot import Robot
+
+
+class SurfaceContact:
+    """The hybrid law bound to a robot and a task frame. Each tick it reads F_m and the tip in
+    that frame, computes v_r (003 eq. 19), integrates it into the reference pose y (eq. 20) and
+    has the robot track y with a Cartesian impedance, as the paper's compliant arm does (the
+    lead of y over the tip presses with F_d in z; a bounded lead keeps a blocked move from
+    building up force). Shared by every leaf that presses the peg onto a surface while moving
+    over it (these leaves and skills.search.SpiralSearch)."""
+
+    def __init__(
+        self,
+        robot: Robot,
+        frame: Pose,
+        law: HybridForceVelocity,
+        stiffness: np.ndarray,
+        damping: np.ndarray,
+        max_lead: float,
+    ) -> None:
+        self.robot, self.frame, self.law = robot, frame, law
+        self.stiffness, self.damping, self.max_lead = stiffness, damping, max_lead
+        tcp = robot.tcp_pose()
+        self.reference = tcp.relative_to(frame).position  # y of eq. 20, in the task frame
+        self.orientation = tcp.quaternion
+
+    def wrench(self) -> np.ndarray:
+        """F_m in the task frame (the robot gives it in tcp, about the tip)."""
+        rotation = self.frame.rotation.T @ self.robot.tcp_pose().rotation
+        measured = self.robot.wrench()
+        return np.concatenate([rotation @ measured[:3], rotation @ measured[3:]])
+
+    def tip(self) -> np.ndarray:
+        """The peg tip in the task frame: [x, y] on the surface plane and z the height."""
+        return self.robot.tcp_pose().relative_to(self.frame).position
+
+    def command(self, lateral_velocity: np.ndarray, law: HybridForceVelocity | None = None) -> None:
+        v_v = np.zeros(6)
+        v_v[:2] = lateral_velocity
+        v_r = (law or self.law).velocity(v_v, self.wrench())
+        reference = HybridForceVelocity.integrate(self.reference, v_r[:3], self.robot.control_period)
+        tip = self.tip()
+        lead = reference - tip
+        norm = float(np.linalg.norm(lead))
+        self.reference = tip + lead * (self.max_lead / norm) if norm > self.max_lead else reference
+        target = Pose(self.frame.transform_point(self.reference), self.orientation)
+        self.robot.command_wrench(np.zeros(6), target, self.stiffness, self.damping, self.frame)
+
+    def hold(self) -> None:
+        self.command(np.zeros(2))
+
+
+def _towards(current: np.ndarray, goal: np.ndarray, speed: float, gain: float = 10.0) -> np.ndarray:
+    """Lateral v_v of a straight move to `goal`: proportional near it, `speed` further away."""
+    error = goal - current
+    velocity = gain * error
+    norm = float(np.linalg.norm(velocity))
+    return velocity * (speed / norm) if norm > speed else velocity
+
+
+class PressingSkill(Skill):
+    """Base of the leaves that press onto the plate with the hybrid law (003 eq. 19-22) while
+    moving over it. When the tip starts to sink (`dip` below the surface) the lateral motion
+    stops while it keeps sinking (by `dip` per `dwell`): x and y switch from velocity to force
+    control towards zero force (the selection matrix of eq. 21 changes), so that the hole walls,
+    not the path, place the peg while it drops in instead of it being dragged over the rim."""
+
+    params = {
+        "force": Field(float, "force", default=10.0, range=(0.1, 100.0), doc="F_d: contact force along -z of the hole"),
+        "force_damping": Field(
+            float, "damping", default=200.0, range=(10.0, 1e6), doc="1/k_F (003 eq. 22): force error per z speed"
+        ),
+        "lateral_damping": Field(
+            float, "damping", default=200.0, range=(10.0, 1e6), doc="force error per lateral speed while centring"
+        ),
+        "max_speed": Field(float, "velocity", default=0.02, range=(1e-4, 0.2), doc="cap of the force-controlled speed"),
+        "stiffness": Field(float, "stiffness", default=2000.0, range=(1.0, 1e6), doc="impedance tracking y"),
+        "rot_stiffness": Field(float, "rotational_stiffness", default=20.0, range=(0.01, 1e4), doc="holds the tilt"),
+        "damping": Field(float, "damping", default=100.0, range=(0.0, 1e5), doc="lateral impedance damping"),
+        "axial_damping": Field(float, "damping", default=400.0, range=(0.0, 1e5), doc="slows the drop"),
+        "max_lead": Field(float, "length", default=0.006, range=(1e-4, 0.05), doc="largest lead of y over the tip"),
+        "dip": Field(float, "length", default=0.0002, range=(1e-6, 0.05), doc="sinking that stops the lateral motion"),
+        "dwell": Field(float, "time", default=0.2, range=(0.0, 5.0), doc="how long to let the peg drop in"),
+    }
+    needs_robot = True
+
+    def initialise(self) -> None:
+        a = self.args
+        # the rotations stay velocity-controlled at zero: the impedance's rot_stiffness lets the peg tilt
+        law = HybridForceVelocity.pressing(a["force"], 1.0 / a["force_damping"], max_force_speed=a["max_speed"])
+        self.centring = HybridForceVelocity(
+            selection=np.array([0.0, 0.0, 0.0, *law.selection[3:]]),
+            force_gain=np.array([1.0 / a["lateral_damping"]] * 2 + list(law.force_gain[2:])),
+            desired_wrench=law.desired_wrench,
+            max_force_speed=a["max_speed"],
+        )
+        k, kr, d = a["stiffness"], a["rot_stiffness"], a["damping"]
+        self.contact = SurfaceContact(
+            self.robot,
+            self.robot.perceived_hole_pose(),
+            law,
+            stiffness=np.array([k, k, k, kr, kr, kr]),
+            damping=np.array([d, d, a["axial_damping"], 0.05 * kr, 0.05 * kr, 0.05 * kr]),
+            max_lead=a["max_lead"],
+        )
+        self.started = self.now
+        self.sinking: tuple[float, float] | None = None  # since when, from what depth
+
+    def move(self, lateral_velocity: np.ndarray, sunk: float) -> None:
+        """One command: `lateral_velocity` on the surface, or centring while the tip sinks
+        (each further sinking of `dip` restarts the `dwell`)."""
+        if sunk < self.args["dip"]:
+            self.sinking = None
+        elif self.sinking is None or sunk >= self.sinking[1] + self.args["dip"]:
+            if self.sinking is None:  # let go of the path: no lead pulling the peg over the rim
+                self.contact.reference[:2] = self.contact.tip()[:2]
+            self.sinking = (self.now, sunk)
+        if self.sinking is not None and self.now - self.sinking[0] < self.args["dwell"]:
+            self.contact.command(np.zeros(2), self.centring)
+        else:
+            self.contact.command(lateral_velocity)
+
+
+@register
+class ForceApproach(PressingSkill):
+    """Move down z of the perceived hole under force control until the contact force settles
+    at F_d (003 section 4, "Approaching"); records the surface height as `contact_height`."""
+
+    params = {
+        **PressingSkill.params,
+        "tolerance": Field(float, "force", default=1.0, range=(0.01, 50.0), doc="|F_z - F_d| that counts as settled"),
+        "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="how long the force must stay settled"),
+        "max_travel": Field(float, "length", default=0.03, range=(1e-4, 1.0), doc="fail without a surface after this"),
+    }
+    writes = ("contact_height",)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.start_height = self.contact.tip()[2]
+        self.settled_since: float | None = None
+
+    def update(self) -> Status:
+        a = self.args
+        height = self.contact.tip()[2]
+        if self.start_height - height > a["max_travel"]:
+            return self.fail(f"no surface within {a['max_travel'] * 1e3:g} mm")
+        if abs(self.contact.wrench()[2] - a["force"]) <= a["tolerance"]:
+            self.settled_since = self.now if self.settled_since is None else self.settled_since
+            if self.now - self.settled_since >= a["settle"]:
+                self.write("contact_height", float(height))
+                self.contact.hold()
+                return Status.SUCCESS
+        else:
+            self.settled_since = None
+        self.contact.hold()
+        return Status.RUNNING
+
+
+@register
+class SweepForLowest(PressingSkill):
+    """Under a constant contact force, move `distance` one way along `axis` of the perceived
+    hole, then `distance` the other way from the start, then back to where the tip was lowest
+    (003 Fig. 4, one of its two sweeps). Stops early once the tip is `drop` below
+    `contact_height`: that is the penetration the sweep looks for. Writes `lowest_height`."""
+
+    params = {
+        **PressingSkill.params,
+        "axis": Field(str, default="x", choices=("x", "y"), doc="sweep direction in the hole frame"),
+        "distance": Field(float, "length", default=0.004, range=(1e-4, 0.05), doc="d_x or d_y: reach either side"),
+        "speed": Field(float, "velocity", default=0.005, range=(1e-4, 0.1), doc="sweep speed"),
+        "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="depth below the surface that ends it"),
+        "tolerance": Field(float, "length", default=0.0002, range=(1e-6, 0.01), doc="reach of each waypoint"),
+    }
+    reads = ("contact_height",)
+    writes = ("lowest_height",)
+
+    def initialise(self) -> None:
+        super().initialise()
+        a = self.args
+        self.surface = float(self.read("contact_height"))
+        start = self.contact.tip()[:2]
+        step = np.zeros(2)
+        step["xy".index(a["axis"])] = a["distance"]
+        self.waypoints = [start + step, start - step]
+        self.lowest = (self.contact.tip()[2], start)
+
+    def update(self) -> Status:
+        a = self.args
+        tip = self.contact.tip()
+        if tip[2] < self.lowest[0]:
+            self.lowest = (float(tip[2]), tip[:2].copy())
+        if self.surface - tip[2] >= a["drop"]:
+            return self._done()
+        if self.waypoints and np.linalg.norm(self.waypoints[0] - tip[:2]) <= a["tolerance"]:
+            self.waypoints.pop(0)
+        if self.waypoints:
+            goal = self.waypoints[0]
+        else:  # both sides swept: back to the lowest point
+            goal = self.lowest[1]
+            if np.linalg.norm(goal - tip[:2]) <= a["tolerance"]:
+                return self._done()
+        self.move(_towards(tip[:2], goal, a["speed"]), self.surface - tip[2])
+        return Status.RUNNING
+
+    def _done(self) -> Status:
+        self.write("lowest_height", float(self.lowest[0]))
+        self.contact.hold()
+        return Status.SUCCESS
+
+
+@register
+class PenetrationFound(Condition):
+    """The verification verdict (003 section 4): the tip rests at least `depth` below the
+    surface found by ForceApproach, i.e. the sweeps found a penetration into the hole."""
+
+    params = {
+        "depth": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="below the surface that means a hole")
+    }
+    reads = ("contact_height",)
+    needs_robot = True
+
+    def check(self) -> bool | str:
+        hole = self.robot.perceived_hole_pose()
+        below = float(self.read("contact_height") - self.robot.tcp_pose().relative_to(hole).position[2])
+        depth = self.args["depth"]
+        return below >= depth or (
+            f"no penetration: the lowest point is {below * 1e3:.2f} mm below the surface (needs {depth * 1e3:g} mm)"
+        )
+
+
+@register
+class StochasticSearch(PressingSkill):
+    """Straight moves under a constant contact force to random points within a circle of
+    `diameter` around the perceived hole (003 eq. 18, Fig. 5) until the tip drops `drop` below
+    `contact_height`, or `max_time` has passed."""
+
+    params = {
+        **PressingSkill.params,
+        "diameter": Field(float, "length", default=0.015, range=(1e-4, 0.2), doc="search circle (003: 1.5 cm)"),
+        "speed": Field(float, "velocity", default=0.02, range=(1e-4, 0.2), doc="speed of the moves"),
+        "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="fall below the surface that ends it"),
+        "max_time": Field(float, "time", default=20.0, range=(0.1, 600.0), doc="give up after this"),
+        "seed": Field(int, default=0, range=(0, 2**31), doc="of the random increments"),
+    }
+    reads = ("contact_height",)
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.surface = float(self.read("contact_height"))
+        self.rng = np.random.default_rng(self.args["seed"])
+        self.goal = self.contact.tip()[:2]
+        self.deadline = self.now
+
+    def increment(self) -> np.ndarray:
+        """epsilon (003 eq. 18): uniform over the circle of the search diameter."""
+        radius = 0.5 * self.args["diameter"] * math.sqrt(self.rng.uniform())
+        angle = self.rng.uniform(0.0, 2.0 * math.pi)
+        return np.array([radius * math.cos(angle), radius * math.sin(angle)])
+
+    def update(self) -> Status:
+        a = self.args
+        tip = self.contact.tip()
+        sunk = self.surface - tip[2]
+        if sunk >= a["drop"]:
+            self.contact.hold()
+            return Status.SUCCESS
+        if self.now - self.started >= a["max_time"]:
+            return self.fail(f"no hole within the {a['diameter'] * 1e3:g} mm search circle after {a['max_time']:g} s")
+        if np.linalg.norm(self.goal - tip[:2]) <= 2e-4 or self.now > self.deadline:  # reached, or held up
+            self.goal = self.increment()
+            self.deadline = self.now + 1.5 * float(np.linalg.norm(self.goal - tip[:2])) / a["speed"] + 0.5
+        self.move(_towards(tip[:2], self.goal, a["speed"]), sunk)
+        return Status.RUNNING
+
+
+@register
+class NoPersistentWrenchError(Condition):
+    """The wrench stays near its expected value (003 eq. 12-13, 16: the force/torque error of
+    the nominal insertion): false once ||F - F_d|| > `force_tolerance` or ||M - M_d|| >
+    `torque_tolerance` has held for `persistence` without a break. Used as a guard, it stops a
+    nominal insertion that has hit the plate instead of the hole, so a fallback can take over."""
+
+    params = {
+        "expected": Field(
+            list, "force", default=[0.0] * 6, length=6, doc="F_d, M_d in the tcp frame (forces N, torques N m)"
+        ),
+        "force_tolerance": Field(float, "force", default=5.0, range=(0.0, 1e3), doc="largest force error"),
+        "torque_tolerance": Field(float, "torque", default=0.3, range=(0.0, 1e2), doc="largest torque error"),
+        "persistence": Field(float, "time", default=0.3, range=(0.0, 60.0), doc="how long an error must last"),
+    }
+    needs_robot = True
+    erring_since: float | None = None  # kept across ticks: a condition is initialised on every tick
+
+    def check(self) -> bool | str:
+        a = self.args
+        error = self.robot.wrench() - np.asarray(a["expected"], float)
+        force_error, torque_error = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
+        if force_error <= a["force_tolerance"] and torque_error <= a["torque_tolerance"]:
+            self.erring_since = None
+            return True
+        self.erring_since = self.now if self.erring_since is None else self.erring_since
+        lasted = self.now - self.erring_since
+        if lasted < a["persistence"]:
+            return True
+        self.erring_since = None  # a later activation of the guarded node starts afresh
+        return f"persistent F/T error for {lasted:.2f} s: force {force_error:.1f} N, torque {torque_error:.2f} N m"
