@@ -24,6 +24,13 @@ class ApproachHole(Skill):
         "gain": Field(float, "frequency", default=8.0, range=(0.1, 100.0), doc="position servo gain"),
         "max_speed": Field(float, "velocity", default=0.05, range=(1e-4, 1.0), doc="linear speed limit"),
         "max_rot_speed": Field(float, "angular_velocity", default=1.0, range=(1e-3, 10.0), doc="rotation speed limit"),
+        "orientation": Field(
+            str,
+            default="hole",
+            choices=("hole", "vertical"),
+            doc="peg axis onto the perceived hole axis, or vertical above the perceived hole position "
+            "when vision gives position only (004 S1: the hole's inclination is left to Align)",
+        ),
     }
     needs_robot = True
 
@@ -32,9 +39,14 @@ class ApproachHole(Skill):
         self.servo = PoseServo(a["gain"], a["gain"], a["max_speed"], a["max_rot_speed"])
         hole = self.robot.perceived_hole_pose()
         tcp = self.robot.tcp_pose()
-        # keep the peg's turn about its own axis: only tilt it onto the hole axis
-        upright = quat_mul(quat_between(tcp.z_axis, hole.z_axis), tcp.quaternion)
-        self.target = Pose(hole.transform_point(np.array([0.0, 0.0, a["height"]])), upright)
+        if a["orientation"] == "vertical":
+            axis = np.array([0.0, 0.0, 1.0])
+            position = hole.position + a["height"] * axis
+        else:
+            axis = hole.z_axis
+            position = hole.transform_point(np.array([0.0, 0.0, a["height"]]))
+        # keep the peg's turn about its own axis: only tilt it onto the axis
+        self.target = Pose(position, quat_mul(quat_between(tcp.z_axis, axis), tcp.quaternion))
 
     def update(self) -> Status:
         tcp = self.robot.tcp_pose()

@@ -133,6 +133,33 @@ def cmd_cell_render(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_train_contact_state(args: argparse.Namespace) -> int:
+    """Generate windows on the cell, train the 004 contact-state classifier, write it and its metrics."""
+    from pathlib import Path
+
+    from sim import load_cell
+    from skills.contact_state.train import TrainSettings, train_contact_state
+
+    settings = TrainSettings(seed=args.seed, train_episodes=args.episodes, epochs=args.epochs)
+    cell = load_cell(args.cell, _assignments(args.cell_param, "--cell-param"))
+    metrics = train_contact_state(cell, Path(args.out), settings)
+    held = metrics["held_out"]
+    print(
+        f"wrote {args.out}: {metrics['train_windows']} training windows, held-out accuracy "
+        f"{held['accuracy'] * 100:.2f} % on {held['windows']} windows; "
+        f"{metrics['generate_s']} s generating, {metrics['train_s']} s training"
+    )
+    return EXIT_OK
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from trees.report import plot_trace
+
+    out = plot_trace(args.trace, args.out, seed=args.seed, stages=args.stages)
+    print(f"wrote {out}")
+    return EXIT_OK
+
+
 def cmd_show(args: argparse.Namespace) -> int:
     from trees.loader import load_tree
     from trees.show import render_dot, render_text
@@ -298,6 +325,24 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--workers", type=_positive, default=1, metavar="K", help="run episodes in K processes")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
+
+    train = commands.add_parser("train", help="train a learned model on data a cell generates")
+    train_models = train.add_subparsers(dest="model", required=True, metavar="MODEL")
+    contact = train_models.add_parser("contact-state", help="the 1DCNN-GRU contact-state classifier (004)")
+    contact.add_argument("--out", default="skills/models/contact_state_1dcnn_gru.pt", metavar="FILE")
+    contact.add_argument("--seed", type=int, default=0, metavar="S", help="fixes data, initialisation, order")
+    contact.add_argument("--cell", default="inclined_lock", help="the cell that generates the data")
+    contact.add_argument("--episodes", type=_positive, default=200, metavar="N", help="training episodes")
+    contact.add_argument("--epochs", type=_positive, default=40, metavar="N")
+    cell_params(contact)
+    contact.set_defaults(func=cmd_train_contact_state)
+
+    report = commands.add_parser("report", help="plot a trace: force, torque, depth against time, stages shaded")
+    report.add_argument("trace", metavar="TRACE")
+    report.add_argument("--out", required=True, metavar="FILE.png")
+    report.add_argument("--seed", type=int, help="which episode of the trace (default: the first)")
+    report.add_argument("--stages", default=None, metavar="GLOB", help="nodes to shade (default: the root's children)")
+    report.set_defaults(func=cmd_report)
     return parser
 
 

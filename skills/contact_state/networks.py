@@ -1,0 +1,62 @@
+"""The 1DCNN-GRU of 004 Table 1 and the baselines of 004 Table 2 (GRU, LSTM, 1DCNN,
+1DCNN-LSTM). torch is imported inside `build`, never at module import."""
+
+from __future__ import annotations
+
+from typing import Any
+
+ARCHITECTURES = ("1dcnn-gru", "gru", "lstm", "1dcnn", "1dcnn-lstm")
+
+
+def build(arch: str, n_classes: int = 12, channels: int = 6, length: int = 25, dropout: float = 0.25) -> Any:
+    """A torch module mapping (batch, length, channels) to class logits (batch, n_classes).
+
+    1dcnn-gru is 004 Table 1 layer for layer: Conv1D 32 (k 3, same) -> MaxPool 2 (25 -> 13) ->
+    Conv1D 64 -> MaxPool 2 (13 -> 7) -> Dropout -> GRU 128 -> Dense 12; 608, 6208, 74496 and
+    1548 parameters as the table lists."""
+    import torch
+    from torch import nn
+
+    if arch not in ARCHITECTURES:
+        raise ValueError(f"unknown architecture {arch!r}; one of {', '.join(ARCHITECTURES)}")
+
+    def features() -> nn.Module:
+        return nn.Sequential(
+            nn.Conv1d(channels, 32, 3, padding=1),
+            nn.ReLU(),
+            nn.MaxPool1d(2, ceil_mode=True),
+            nn.Conv1d(32, 64, 3, padding=1),
+            nn.ReLU(),
+            nn.MaxPool1d(2, ceil_mode=True),
+            nn.Dropout(dropout),
+        )
+
+    class Recurrent(nn.Module):
+        """Optional conv front end, then a GRU or LSTM whose last hidden state feeds Dense."""
+
+        def __init__(self, cell: str, conv: bool) -> None:
+            super().__init__()
+            self.conv = features() if conv else None
+            rnn = nn.GRU if cell == "gru" else nn.LSTM
+            self.rnn = rnn(64 if conv else channels, 128, batch_first=True)
+            self.head = nn.Linear(128, n_classes)
+
+        def forward(self, x: torch.Tensor) -> torch.Tensor:
+            if self.conv is not None:
+                x = self.conv(x.transpose(1, 2)).transpose(1, 2)
+            out, _ = self.rnn(x)
+            return self.head(out[:, -1])
+
+    class Convolutional(nn.Module):
+        def __init__(self) -> None:
+            super().__init__()
+            self.conv = features()
+            self.head = nn.Linear(64 * ((length + 3) // 4), n_classes)
+
+        def forward(self, x: torch.Tensor) -> torch.Tensor:
+            return self.head(self.conv(x.transpose(1, 2)).flatten(1))
+
+    if arch == "1dcnn":
+        return Convolutional()
+    cell = "gru" if arch.endswith("gru") else "lstm"
+    return Recurrent(cell, conv=arch.startswith("1dcnn"))

@@ -1,0 +1,127 @@
+"""Training and evaluating the contact-state classifiers (004 sec. 4.1, Table 2) on windows the
+data generator takes from a cell. Training seeds and held-out seeds never overlap."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from skills.contact_state.data import generate
+from skills.contact_state.labels import N_CLASSES
+
+HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 1, 2, ...
+
+
+@dataclass(frozen=True)
+class TrainSettings:
+    arch: str = "1dcnn-gru"
+    seed: int = 0
+    train_episodes: int = 200
+    test_episodes: int = 50
+    epochs: int = 40
+    batch: int = 64
+    lr: float = 2e-3
+
+
+def training_seeds(settings: TrainSettings) -> range:
+    start = settings.seed * settings.train_episodes
+    return range(start, start + settings.train_episodes)
+
+
+def held_out_seeds(n: int, offset: int = 0) -> range:
+    return range(HELD_OUT_SEEDS + offset, HELD_OUT_SEEDS + offset + n)
+
+
+def fit(arch: str, x: np.ndarray, y: np.ndarray, settings: TrainSettings) -> tuple[Any, np.ndarray, np.ndarray, float]:
+    """Train one network; returns it with the input normalisation and the last epoch's loss."""
+    import torch
+
+    from skills.contact_state.networks import build
+
+    torch.manual_seed(settings.seed)
+    rng = np.random.default_rng(settings.seed)
+    mean = x.reshape(-1, x.shape[-1]).mean(0)
+    std = x.reshape(-1, x.shape[-1]).std(0) + 1e-6
+    xt = torch.from_numpy(((x - mean) / std).astype(np.float32))
+    yt = torch.from_numpy(y)
+    net = build(arch, N_CLASSES)
+    optimiser = torch.optim.Adam(net.parameters(), lr=settings.lr)
+    schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, settings.epochs)
+    loss_fn = torch.nn.CrossEntropyLoss()
+    loss_value = float("nan")
+    for _ in range(settings.epochs):
+        net.train()
+        order = torch.from_numpy(rng.permutation(len(xt)))
+        total = 0.0
+        for start in range(0, len(order), settings.batch):
+            idx = order[start : start + settings.batch]
+            optimiser.zero_grad()
+            loss = loss_fn(net(xt[idx]), yt[idx])
+            loss.backward()
+            optimiser.step()
+            total += float(loss.detach()) * len(idx)
+        schedule.step()
+        loss_value = total / len(xt)
+    net.eval()
+    return net, mean.astype(np.float32), std.astype(np.float32), loss_value
+
+
+def evaluate(net: Any, mean: np.ndarray, std: np.ndarray, x: np.ndarray, y: np.ndarray) -> dict[str, Any]:
+    """Accuracy, cross-entropy and confusion matrix on windows (the metrics of 004 Table 2)."""
+    import torch
+
+    with torch.no_grad():
+        logits = net(torch.from_numpy(((x - mean) / std).astype(np.float32)))
+        loss = float(torch.nn.functional.cross_entropy(logits, torch.from_numpy(y)))
+        predicted = logits.argmax(1).numpy()
+    confusion = np.zeros((N_CLASSES, N_CLASSES), int)
+    np.add.at(confusion, (y, predicted), 1)
+    # a neighbouring class still turns the peg within 45 deg of the right way
+    near = np.minimum((predicted - y) % N_CLASSES, (y - predicted) % N_CLASSES) <= 1
+    return {
+        "accuracy": float((predicted == y).mean()),
+        "within_one_class": float(near.mean()),
+        "loss": loss,
+        "windows": len(y),
+        "confusion": confusion.tolist(),
+    }
+
+
+def save(net: Any, arch: str, mean: np.ndarray, std: np.ndarray, out: Path, meta: dict[str, Any]) -> None:
+    import torch
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    state = {k: v.detach().clone() for k, v in net.state_dict().items()}
+    torch.save(
+        {"arch": arch, "state_dict": state, "mean": mean.tolist(), "std": std.tolist(), "window": 25, **meta}, out
+    )
+
+
+def train_contact_state(cell: Any, out: Path, settings: TrainSettings) -> dict[str, Any]:
+    """Generate data from `cell`, train `settings.arch`, write the model to `out` and its
+    metrics next to it (`out` with .json). Same seed, same model."""
+    started = time.perf_counter()
+    x_train, y_train = generate(cell, training_seeds(settings))
+    x_test, y_test = generate(cell, held_out_seeds(settings.test_episodes))
+    generated = time.perf_counter()
+    net, mean, std, train_loss = fit(settings.arch, x_train, y_train, settings)
+    trained = time.perf_counter()
+    metrics = {
+        "arch": settings.arch,
+        "settings": asdict(settings),
+        "train_windows": len(y_train),
+        "train_class_counts": np.bincount(y_train, minlength=N_CLASSES).tolist(),
+        "train_loss": train_loss,
+        "held_out": evaluate(net, mean, std, x_test, y_test),
+        "held_out_seeds": [HELD_OUT_SEEDS, HELD_OUT_SEEDS + settings.test_episodes],
+        "generate_s": round(generated - started, 1),
+        "train_s": round(trained - generated, 1),
+    }
+    save(net, settings.arch, mean, std, out, {"seed": settings.seed})
+    out.with_suffix(".json").write_text(json.dumps(metrics, indent=2) + "\n")
+    return metrics

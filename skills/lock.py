@@ -1,0 +1,281 @@
+"""The six states of 004's lock insertion (Fig. 4) as leaves: S1 Approach is position control
+(skills.motion.ApproachHole); S2 Contact to S6 Complete run the one velocity admittance
+controller (004 eq. 9) with their own M_d, B_d, F_d (004 Table 3) and exit on C2-C5. Align, Fit
+and Insertion take the torque set-points t_dx, t_dy from the contact-state classifier each tick
+(004 Table 4). The tree file holds the tables as parameter values; the defaults here are the same.
+
+Heights: the contact point is where C2 held; the drop dh is how far the tip has since moved
+along the peg's own axis (004 Fig. 9's p_z^c), which is the hole axis once the peg is aligned."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+from py_trees.common import Status
+
+from core.fields import Field
+from skills.base import Skill
+from skills.contact_state.labels import TABLE4_TORQUES
+from skills.contact_state.window import WrenchWindow
+from skills.controllers.admittance import Admittance
+from skills.controllers.spiral import ArchimedeanSpiral
+from skills.registry import register
+
+# 004 Table 3: M_d, B_d and F_d per state (SI: kg, kg m^2; N s/m, N m s/rad; N, N m)
+TABLE3: dict[str, dict[str, list[float]]] = {
+    "S2": {
+        "inertia": [50, 50, 80, 0.5, 0.5, 0.5],
+        "damping": [1e3, 1e3, 1e3, 10, 10, 10],
+        "wrench": [0, 0, 10, 0, 0, 0],
+    },
+    "S3": {
+        "inertia": [50, 50, 50, 0.08, 0.08, 0.5],
+        "damping": [1e3, 1e3, 1e3, 1.6, 1.6, 10],
+        "wrench": [0, 0, 10, 0, 0, 0],
+    },
+    "S4": {"inertia": [50, 50, 50, 0.1, 0.1, 0.5], "damping": [1e3, 1e3, 1e3, 2, 2, 10], "wrench": [0, 0, 12, 0, 0, 0]},
+    "S5": {
+        "inertia": [50, 50, 50, 0.5, 0.5, 0.5],
+        "damping": [1e3, 1e3, 1e3, 10, 10, 10],
+        "wrench": [0, 0, 20, 0, 0, 0],
+    },
+    "S6": {
+        "inertia": [50, 50, 50, 0.5, 0.5, 0.5],
+        "damping": [1e3, 1e3, 1e3, 10, 10, 10],
+        "wrench": [0, 0, 0, 0, 0, 0],
+    },
+}
+
+
+def _gains(state: str) -> dict[str, Field]:
+    row = TABLE3[state]
+    return {
+        "inertia": Field(list, None, default=row["inertia"], length=6, doc="M_d (004 Table 3): kg, kg m^2"),
+        "damping": Field(list, None, default=row["damping"], length=6, doc="B_d (004 Table 3): N s/m, N m s/rad"),
+        "wrench": Field(list, None, default=row["wrench"], length=6, doc="F_d (004 Table 3) in tcp: N, N m"),
+    }
+
+
+LOST = {
+    "lost_force": Field(float, "force", default=1.0, range=(0.0, 100.0), doc="axial force below which contact is lost"),
+    "lost_time": Field(float, "time", default=0.15, range=(0.0, 10.0), doc="how long before contact counts as lost"),
+}
+
+CLASSIFIED = {
+    "model": Field(
+        str, default="contact_state_1dcnn_gru.pt", doc="contact-state model: a path or a file in skills/models"
+    ),
+    "tdx": Field(list, "torque", default=list(TABLE4_TORQUES[:, 0]), length=12, doc="t_dx per class (004 Table 4)"),
+    "tdy": Field(list, "torque", default=list(TABLE4_TORQUES[:, 1]), length=12, doc="t_dy per class (004 Table 4)"),
+}
+
+
+class AdmittanceState(Skill):
+    """One state of 004 Fig. 4 under velocity admittance in the tcp frame. Subclasses name their
+    exit condition (`done`) and may set the torques (`torque_setpoint`) or a desired velocity."""
+
+    base_params: ClassVar[dict[str, Field]] = {}
+    reads: ClassVar[tuple[str, ...]] = ("contact_point", "ft_window")
+    needs_robot = True
+
+    def initialise(self) -> None:
+        a = self.args
+        self.controller = Admittance(np.array(a["inertia"]), np.array(a["damping"]), self.robot.control_period)
+        tcp = self.robot.tcp_pose()
+        twist = self.robot.tcp_twist()
+        rot = tcp.rotation.T  # start from the current motion: states switch without a jolt
+        self.controller.reset(np.concatenate([rot @ twist[:3], rot @ twist[3:]]))
+        self.started = self.now
+        self.low_since: float | None = None
+        self.window: WrenchWindow = self.read("ft_window", None) or WrenchWindow()
+        self.contact_point = self.read("contact_point", None)
+
+    def drop(self) -> float:
+        """dh: travel of the tip along the peg axis since the contact point (004 Fig. 9, p_z^c)."""
+        if self.contact_point is None:
+            return 0.0
+        tcp = self.robot.tcp_pose()
+        return float((np.asarray(self.contact_point) - tcp.position) @ tcp.z_axis)
+
+    def done(self, wrench: np.ndarray) -> bool:
+        raise NotImplementedError
+
+    def torque_setpoint(self) -> np.ndarray | None:
+        return None
+
+    def desired_velocity(self) -> np.ndarray | None:
+        return None
+
+    def contact_lost(self, wrench: np.ndarray) -> bool:
+        if "lost_force" not in self.args:
+            return False
+        if wrench[2] >= self.args["lost_force"]:
+            self.low_since = None
+            return False
+        if self.low_since is None:
+            self.low_since = self.now
+        return self.now - self.low_since > self.args["lost_time"]
+
+    def update(self) -> Status:
+        wrench = self.robot.wrench()
+        self.window.push(wrench)
+        if self.done(wrench):
+            self.robot.command_twist(np.zeros(6), "tcp")
+            return Status.SUCCESS
+        if self.contact_lost(wrench):
+            return self.fail(f"contact lost (axial force {wrench[2]:.1f} N)")
+        desired = np.array(self.args["wrench"], float)
+        torques = self.torque_setpoint()
+        if torques is not None:
+            desired[3:5] = torques
+        velocity = self.controller.step(wrench, desired, self.desired_velocity())
+        self.robot.command_twist(velocity, "tcp")
+        return Status.RUNNING
+
+
+class ClassifiedState(AdmittanceState):
+    """A state whose t_dx, t_dy come from the contact-state classifier every tick (004 sec. 3.5)."""
+
+    def initialise(self) -> None:
+        super().initialise()
+        from skills.contact_state.classifier import load
+
+        self.classifier = load(self.args["model"])
+        self.table = np.stack([self.args["tdx"], self.args["tdy"]], axis=1)
+        self.state_class: int | None = None
+
+    def torque_setpoint(self) -> np.ndarray | None:
+        if not self.window.full:
+            return np.zeros(2)
+        self.state_class = self.classifier.predict(self.window.array())
+        return self.table[self.state_class]
+
+
+@register
+class Contact(AdmittanceState):
+    """S2: move along the peg axis under admittance until the contact force is steady (C2)."""
+
+    params = {
+        **_gains("S2"),
+        "force_tolerance": Field(float, "force", default=1.5, range=(0.0, 50.0), doc="C2: |F_z - F_dz| within this"),
+        "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="C2: for this long"),
+    }
+    reads = ()
+    writes = ("contact_point", "ft_window")
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.window = WrenchWindow()
+        self.steady_since: float | None = None
+
+    def done(self, wrench: np.ndarray) -> bool:
+        if abs(wrench[2] - self.args["wrench"][2]) > self.args["force_tolerance"]:
+            self.steady_since = None
+            return False
+        if self.steady_since is None:
+            self.steady_since = self.now
+        if self.now - self.steady_since < self.args["settle"]:
+            return False
+        self.write("contact_point", self.robot.tcp_pose().position.copy())
+        self.write("ft_window", self.window)
+        return True
+
+
+@register
+class Align(ClassifiedState):
+    """S3: turn the peg by the classified torques while a slow spiral in V_d finds the bore,
+    until the tip drops into it (C3)."""
+
+    params = {
+        **_gains("S3"),
+        **CLASSIFIED,
+        **LOST,
+        "drop_to_fit": Field(float, "length", default=0.002, range=(0.0, 0.1), doc="C3: dh that starts Fit"),
+        "search_pitch": Field(float, "length", default=0.0005, range=(1e-5, 0.01), doc="spiral pitch of V_d"),
+        "search_speed": Field(float, "velocity", default=0.005, range=(0.0, 0.1), doc="spiral speed; 0: none"),
+        "search_radius": Field(float, "length", default=0.004, range=(1e-4, 0.05), doc="spiral stops growing here"),
+    }
+
+    def initialise(self) -> None:
+        super().initialise()
+        a = self.args
+        self.spiral = ArchimedeanSpiral(a["search_pitch"], max(a["search_speed"], 1e-9), a["search_radius"])
+
+    def desired_velocity(self) -> np.ndarray | None:
+        """V_d of eq. 9: the lateral velocity of an Archimedean spiral in the tcp x-y plane."""
+        if self.args["search_speed"] <= 0:
+            return None
+        t, dt = self.now - self.started, self.robot.control_period
+        if self.spiral.exhausted(t + dt):
+            return None
+        velocity = np.zeros(6)
+        velocity[:2] = (self.spiral.offset(t + dt) - self.spiral.offset(t)) / dt
+        return velocity
+
+    def done(self, wrench: np.ndarray) -> bool:
+        return self.drop() >= self.args["drop_to_fit"]
+
+
+@register
+class Fit(ClassifiedState):
+    """S4: slower turning (more torque damping), 12 N down, until the tip is in deeper (C4)."""
+
+    params = {
+        **_gains("S4"),
+        **CLASSIFIED,
+        **LOST,
+        "drop_to_insert": Field(float, "length", default=0.007, range=(0.0, 0.1), doc="C4: dh that starts Insertion"),
+    }
+
+    def done(self, wrench: np.ndarray) -> bool:
+        return self.drop() >= self.args["drop_to_insert"]
+
+
+@register
+class Insertion(ClassifiedState):
+    """S5: stiff turning, 20 N down, until the insertion depth is reached (C5)."""
+
+    params = {
+        **_gains("S5"),
+        **CLASSIFIED,
+        **LOST,
+        "depth": Field(float, "length", default=0.022, range=(0.0, 0.5), doc="C5: insertion depth to reach"),
+    }
+
+    def done(self, wrench: np.ndarray) -> bool:
+        return self.robot.insertion_depth() >= self.args["depth"]
+
+
+@register
+class Complete(AdmittanceState):
+    """S6: F_d = 0, the peg comes to rest in the bore; SUCCESS after `hold`."""
+
+    params = {**_gains("S6"), "hold": Field(float, "time", default=0.2, range=(0.0, 10.0), doc="rest this long")}
+    reads = ()
+
+    def done(self, wrench: np.ndarray) -> bool:
+        return self.now - self.started >= self.args["hold"]
+
+
+@register
+class BackOff(AdmittanceState):
+    """Retreat along the peg axis (V_d of eq. 9, F_d = 0) by `distance`: Align's recovery."""
+
+    params = {
+        **_gains("S6"),
+        "distance": Field(float, "length", default=0.003, range=(0.0, 0.1), doc="how far to retreat"),
+        "speed": Field(float, "velocity", default=0.01, range=(1e-4, 0.1), doc="retreat speed"),
+    }
+    reads = ()
+
+    def initialise(self) -> None:
+        super().initialise()
+        self.origin = self.robot.tcp_pose().position.copy()
+
+    def desired_velocity(self) -> np.ndarray | None:
+        return np.array([0.0, 0.0, self.args["speed"], 0.0, 0.0, 0.0])
+
+    def done(self, wrench: np.ndarray) -> bool:
+        tcp = self.robot.tcp_pose()
+        return float((tcp.position - self.origin) @ tcp.z_axis) >= self.args["distance"]

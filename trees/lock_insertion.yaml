@@ -1,0 +1,81 @@
+pegbt: 1
+name: lock_insertion
+doc: Six-state insertion of a key into a lock base inclined up to 35 deg (paper 004, Fig. 4, Tables 3-4).
+cell: ../sim/cells/inclined_lock.yaml
+params:
+  force_limit: "50 N"
+  model: contact_state_1dcnn_gru.pt   # the shipped 1DCNN-GRU; a path to your own model works too
+  align_time: "4 s"
+  depth: "22 mm"
+root:
+  sequence:
+    - skill: ApproachHole                 # S1: position control above the perceived hole (C1)
+      name: S1_Approach
+      with: {orientation: vertical, height: "8 mm", tolerance: "0.3 mm", angle_tolerance: "0.5 deg"}
+      timeout: "3 s"
+    - sequence:                           # contact lost in S3-S5 -> back to Contact
+        - skill: Contact                  # S2 (C2: steady contact force)
+          name: S2_Contact
+          with:
+            inertia: [50, 50, 80, 0.5, 0.5, 0.5]
+            damping: [1000, 1000, 1000, 10, 10, 10]
+            wrench: [0, 0, 10, 0, 0, 0]
+            force_tolerance: "1.5 N"
+            settle: "0.1 s"
+          timeout: "4 s"
+        - fallback:                       # Align not converging in time -> back off, retry
+            - skill: Align                # S3 (C3: the tip drops into the bore)
+              name: S3_Align
+              with:
+                inertia: [50, 50, 50, 0.08, 0.08, 0.5]
+                damping: [1000, 1000, 1000, 1.6, 1.6, 10]
+                wrench: [0, 0, 10, 0, 0, 0]
+                model: "${model}"
+                tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]
+                tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]
+                drop_to_fit: "2 mm"
+                search_pitch: "0.5 mm"
+                search_speed: "5 mm/s"
+                search_radius: "4 mm"
+              timeout: "${align_time}"
+            - sequence:
+                - skill: BackOff
+                  with: {distance: "3 mm", speed: "10 mm/s"}
+                  timeout: "1 s"
+                - skill: Fail
+                  with: {reason: "Align did not converge: backed off to retry"}
+              name: back_off
+          name: align
+          retry: 3
+        - skill: Fit                      # S4 (C4: deeper in)
+          name: S4_Fit
+          with:
+            inertia: [50, 50, 50, 0.1, 0.1, 0.5]
+            damping: [1000, 1000, 1000, 2, 2, 10]
+            wrench: [0, 0, 12, 0, 0, 0]
+            model: "${model}"
+            drop_to_insert: "7 mm"
+          timeout: "4 s"
+        - skill: Insertion                # S5 (C5: insertion depth reached)
+          name: S5_Insertion
+          with:
+            inertia: [50, 50, 50, 0.5, 0.5, 0.5]
+            damping: [1000, 1000, 1000, 10, 10, 10]
+            wrench: [0, 0, 20, 0, 0, 0]
+            model: "${model}"
+            depth: "${depth}"
+          timeout: "5 s"
+      name: contact_to_insertion
+      retry: 3
+    - skill: Complete                     # S6: F_d = 0, at rest in the bore
+      name: S6_Complete
+      with:
+        inertia: [50, 50, 50, 0.5, 0.5, 0.5]
+        damping: [1000, 1000, 1000, 10, 10, 10]
+        wrench: [0, 0, 0, 0, 0, 0]
+        hold: "0.2 s"
+    - condition: Inserted
+  guard:
+    condition: ForceBelow
+    with: {limit: "${force_limit}"}
+  name: lock_insertion

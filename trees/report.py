@@ -1,0 +1,119 @@
+"""`pegbt report TRACE --out FILE.png`: force, torque and insertion depth against time with the
+stages of a run shaded (the plots of 004 Fig. 9-11, 001's likewise). Works on any tree's trace:
+the stages shaded are the root's children unless a glob names other nodes."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from fnmatch import fnmatchcase
+from pathlib import Path
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Span:
+    path: str
+    start: float
+    end: float
+    status: str
+
+
+def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Status records and samples of one episode (the first in the file unless `seed`)."""
+    statuses, samples = [], []
+    with open(trace) as f:
+        for line in f:
+            record = json.loads(line)
+            if record.get("type") not in ("status", "sample"):
+                continue  # the run header
+            if seed is None:
+                seed = record.get("seed")
+            if record.get("seed") != seed:
+                continue
+            (statuses if record.get("type") == "status" else samples).append(record)
+    return statuses, samples
+
+
+def _depth(path: str) -> int:
+    return path.strip("/").count("/")
+
+
+def stage_spans(statuses: list[dict[str, Any]], glob: str | None = None) -> list[Span]:
+    """Each activation (RUNNING until it stops) of the nodes matching `glob`, or of the root's
+    children when no glob is given."""
+    root_depth = min((_depth(r["path"]) for r in statuses), default=0)
+
+    def wanted(path: str) -> bool:
+        if glob is not None:
+            return fnmatchcase(path, glob) and "@guard" not in path
+        return _depth(path) == root_depth + 1 and "@guard" not in path
+
+    spans, open_at = [], {}
+    for record in statuses:
+        path = record["path"]
+        if not wanted(path):
+            continue
+        if record["new"] == "RUNNING" and path not in open_at:
+            open_at[path] = record["t"]
+        elif record["new"] != "RUNNING" and path in open_at:
+            spans.append(Span(path, open_at.pop(path), record["t"], record["new"]))
+    end = max((r["t"] for r in statuses), default=0.0)
+    spans += [Span(p, t, end, "RUNNING") for p, t in open_at.items()]
+    return sorted(spans, key=lambda s: s.start)
+
+
+def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stages: str | None = None) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    statuses, samples = read_trace(trace, seed)
+    if not samples:
+        raise ValueError(f"{trace}: no sensor samples for this episode (run with --trace)")
+    t = np.array([s["t"] for s in samples])
+    wrench = np.array([s["wrench"] for s in samples])
+    depth = np.array([s["depth"] for s in samples]) * 1e3
+    spans = stage_spans(statuses, stages)
+    names = list(dict.fromkeys(s.path.rsplit("/", 1)[-1] for s in spans))
+    colours = {n: plt.cm.tab10(i % 10) for i, n in enumerate(names)}
+
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    rows = [
+        (wrench[:, :3], ["$F_x$", "$F_y$", "$F_z$"], "force (N)"),
+        (wrench[:, 3:], ["$T_x$", "$T_y$", "$T_z$"], "torque (N m)"),
+        (depth[:, None], ["depth"], "insertion depth (mm)"),
+    ]
+    for ax, (values, labels, ylabel) in zip(axes, rows, strict=True):
+        for span in spans:
+            name = span.path.rsplit("/", 1)[-1]
+            ax.axvspan(span.start, span.end, color=colours[name], alpha=0.15, lw=0)
+        for k, label in enumerate(labels):
+            ax.plot(t, values[:, k], lw=0.9, label=label)
+        ax.set_ylabel(ylabel)
+        ax.legend(loc="upper left", fontsize=8, ncol=3)
+        ax.grid(alpha=0.3)
+    for span in spans:
+        name = span.path.rsplit("/", 1)[-1]
+        axes[0].text(
+            (span.start + span.end) / 2,
+            1.02,
+            name,
+            transform=axes[0].get_xaxis_transform(),
+            ha="center",
+            va="bottom",
+            fontsize=7,
+            rotation=30,
+            color=colours[name],
+        )
+    axes[-1].set_xlabel("simulation time (s)")
+    episode = samples[0].get("seed")
+    fig.suptitle(f"{Path(trace).name}, episode seed {episode}", y=0.995, fontsize=10)
+    fig.tight_layout()
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
