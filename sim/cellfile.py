@@ -45,6 +45,7 @@ HOLE = {
     "y": _length(0.0, "position on the fixture's top face", -1.0, 1.0),
     "key_width": _length(0.0, "width of a key slot along the hole's +x; 0: none"),
     "key_depth": _length(0.0, "radial reach of the key slot beyond the bore"),
+    "chamfer": _length(0.0, "45 deg chamfer leg at the bore's entry (not along a key slot); 0: none", 0.0, 0.005),
 }
 
 SCHEMA: dict[str, Field | Section] = {
@@ -62,7 +63,7 @@ SCHEMA: dict[str, Field | Section] = {
             "other_holes": Field(object, default=[], doc="further holes on the plate (a list of hole mappings)"),
             "size": Field(list, "length", [0.08, 0.08], (0.005, 2.0), "plate extent x, y", length=2),
             "floor": _length(0.01, "material below the deepest hole", 1e-3, 1.0),
-            "ring_boxes": Field(int, default=32, range=(8, 256), doc="boxes around a round bore (DESIGN 6)"),
+            "ring_boxes": Field(int, default=32, range=(8, 256), doc="convex pieces around a round bore (DESIGN 6)"),
             "position": Field(list, "length", [0.5, 0.0, 0.1], (-5.0, 5.0), "top-face centre in world", length=3),
             "tilt": Field(float, "angle", 0.0, (-1.2, 1.2), "inclination of the hole axis from vertical"),
             "tilt_direction": Field(float, "angle", 0.0, (-7.0, 7.0), "azimuth towards which it leans"),
@@ -110,10 +111,10 @@ SCHEMA: dict[str, Field | Section] = {
             "servo_damping": Field(float, "damping", 400.0, (0.0, 1e6), "twist-mode servo damping"),
             "servo_rot_damping": Field(float, "rotational_damping", 2.0, (0.0, 1e4), "twist-mode orientation damping"),
             "max_force": Field(float, "force", 200.0, (1.0, 1e5), "actuator saturation (torques: a tenth, in N m)"),
-        },
             "wrist_range": Field(
                 float, "angle", 6.283185307179586, (0.0, 20.0), "largest turn about the peg axis from the start"
             ),
+        },
         "how the peg is moved",
     ),
     "sensors": Section(
@@ -252,12 +253,18 @@ def _check_geometry(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> N
 def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[HoleConfig, ...]:
     holes = [v["fixture"]["hole"]]
     fixture = node.value["fixture"]
+    nodes = [fixture.value["hole"]]
     others = fixture.value.get("other_holes")
     if others is not None:
         if not others.is_sequence:
             diags.append(others.diag("other_holes: expected a list of hole mappings"))
         else:
             holes += [check_mapping(item, HOLE, diags, owner="fixture.other_holes") for item in others.value]
+            nodes += others.value
+    for hole, where in zip(holes, nodes, strict=True):
+        if hole.get("chamfer", 0.0) >= hole.get("depth", 1.0):
+            chamfer, depth = hole["chamfer"] * 1e3, hole["depth"] * 1e3
+            diags.append(where.value["chamfer"].diag(f"chamfer {chamfer:g} mm does not fit the {depth:g} mm deep hole"))
     return tuple(HoleConfig(**h) for h in holes if len(h) == len(HOLE))
 
 
@@ -301,8 +308,8 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             servo_stiffness=(arm["servo_stiffness"], arm["servo_rot_stiffness"]),
             servo_damping=(arm["servo_damping"], arm["servo_rot_damping"]),
             max_force=arm["max_force"],
-        ),
             wrist_range=arm["wrist_range"],
+        ),
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),
             noise=(ft["force_noise"], ft["torque_noise"]),

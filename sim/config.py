@@ -19,6 +19,7 @@ class HoleConfig:
     y: float = 0.0
     key_width: float = 0.0  # a key slot along the hole's +x; 0 means none
     key_depth: float = 0.0  # how far the slot reaches beyond the bore, radially
+    chamfer: float = 0.0  # 45 deg chamfer leg at the bore's entry (not along a key slot); 0: none
 
 
 @dataclass(frozen=True)
@@ -28,7 +29,7 @@ class FixtureConfig:
     size_x: float  # plate extent
     size_y: float
     floor: float  # thickness below the deepest hole
-    ring_boxes: int  # boxes around a round hole (DESIGN 6: 32 for 25.3 mm)
+    ring_boxes: int  # convex pieces around a round hole, one per side of its polygon (DESIGN 6: 32)
     position: tuple[float, float, float]  # top face centre in world
     tilt: float  # inclination of the hole axis from world z (004: up to 35 deg)
     tilt_direction: float  # azimuth towards which it leans: any mix of the two horizontal axes
@@ -60,8 +61,8 @@ class EmbodimentConfig:
     servo_stiffness: tuple[float, float]  # twist-mode tracking servo, linear and angular
     servo_damping: tuple[float, float]
     max_force: float  # actuator saturation, N (and N m for torques / 10)
-
     wrist_range: float = 6.283185307179586  # rad (360 deg): largest turn about the peg axis from the start
+
 
 @dataclass(frozen=True)
 class ForceSensorConfig:

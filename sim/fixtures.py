@@ -1,8 +1,9 @@
 """MjSpec builders for fixtures (plates with holes) and pegs, from `sim.config` parameters.
 
-Holes are walls of convex boxes (DESIGN 6: meshes collide by their convex hull, so a bore must
+A hole's walls are convex pieces (DESIGN 6: meshes collide by their convex hull, so a bore must
 be built from convex pieces). A fixture is one plate: every hole owns a square cell of the plate,
-and the rest of the plate is filled with boxes around those cells.
+cut into one piece per side of the bore's polygon, and the rest of the plate is filled with boxes
+around those cells.
 """
 
 from __future__ import annotations
@@ -17,17 +18,20 @@ import numpy as np
 from sim.config import FixtureConfig, HoleConfig, PegConfig
 
 WALL = 0.006  # m of material between a bore (or its key slot) and its cell's edge
+SEAM = 1.02  # pieces span this much more than their share of the circle: seams hide in the neighbour
+SLIVER = 1e-9  # m^2: a piece the slot leaves with less plan area is dropped (no hull for a flat one)
 FIXTURE_RGBA = (0.62, 0.64, 0.68, 1.0)
 PEG_RGBA = (0.85, 0.45, 0.15, 1.0)
+
+Polygon = list[np.ndarray]  # convex, counter-clockwise, in the fixture's top-face plane
 
 
 @dataclass(frozen=True)
 class Box:
-    """An axis-aligned box in the fixture frame, unless `yaw` turns it about z."""
+    """An axis-aligned box in the fixture frame."""
 
     centre: tuple[float, float, float]
     half: tuple[float, float, float]
-    yaw: float = 0.0
 
 
 def cell_half(hole: HoleConfig) -> float:
@@ -40,58 +44,78 @@ def _slab(x0: float, x1: float, y0: float, y1: float, z0: float, z1: float) -> B
     return Box(((x0 + x1) / 2, (y0 + y1) / 2, (z0 + z1) / 2), ((x1 - x0) / 2, (y1 - y0) / 2, (z1 - z0) / 2))
 
 
-def _round_walls(hole: HoleConfig, boxes: int) -> list[Box]:
-    """A bore of radius R as `boxes` boxes whose inner faces are tangent to the circle; each box
-    reaches out to the cell's square edge. With half-width R tan(pi/N) neighbours meet exactly at
-    their inner corners; a little more hides the seam inside the neighbour."""
-    radius = hole.size / 2
-    half_cell = cell_half(hole)
-    half_width = radius * math.tan(math.pi / boxes) * 1.02
-    slot = hole.key_width / 2 if hole.key_width > 0 else None
-    walls: list[Box] = []
-    slot_reach = 0.0
-    for k in range(boxes):
-        angle = 2 * math.pi * k / boxes
-        c, s = math.cos(angle), math.sin(angle)
-        outer = half_cell / max(abs(c), abs(s))
-        corners_y = [r * s + d * c for r in (radius, outer) for d in (-half_width, half_width)]
-        if slot is not None and c > 0 and min(corners_y) < slot and max(corners_y) > -slot:
-            slot_reach = max(slot_reach, max(abs(y) for y in corners_y))
-            continue
-        mid = (radius + outer) / 2
-        walls.append(
-            Box((mid * c, mid * s, -hole.depth / 2), ((outer - radius) / 2, half_width, hole.depth / 2), angle)
-        )
-    if slot is not None:
-        walls += _slot_walls(hole, slot, slot_reach, half_cell)
-    return [Box((b.centre[0] + hole.x, b.centre[1] + hole.y, b.centre[2]), b.half, b.yaw) for b in walls]
+def _clip(poly: Polygon, normal: np.ndarray, offset: float) -> Polygon:
+    """The part of a convex polygon where normal . p >= offset (Sutherland-Hodgman, one edge)."""
+    out: Polygon = []
+    for a, b in zip(poly, poly[1:] + poly[:1], strict=True):
+        da, db = normal @ a - offset, normal @ b - offset
+        if da >= 0:
+            out.append(a)
+        if da * db < 0:
+            out.append(a + (b - a) * da / (da - db))
+    return out
 
 
-def _slot_walls(hole: HoleConfig, slot: float, reach: float, half_cell: float) -> list[Box]:
-    """Side walls and back wall of a key slot along the hole's +x, replacing the ring boxes the
-    slot cut away. Their inner ends sit on the bore circle at the slot edge, so they never
-    narrow the bore."""
-    radius = hole.size / 2
-    start = math.sqrt(radius**2 - slot**2)
-    back = radius + hole.key_depth
-    z0, z1 = -hole.depth, 0.0
-    return [
-        _slab(start, half_cell, slot, max(reach, slot + WALL), z0, z1),
-        _slab(start, half_cell, -max(reach, slot + WALL), -slot, z0, z1),
-        _slab(back, half_cell, -slot, slot, z0, z1),
-    ]
+def _area(poly: Polygon) -> float:
+    return 0.5 * sum(a[0] * b[1] - a[1] * b[0] for a, b in zip(poly, poly[1:] + poly[:1], strict=True))
 
 
-def _square_walls(hole: HoleConfig) -> list[Box]:
-    a, c = hole.size / 2, cell_half(hole)
-    z0 = -hole.depth
-    local = [
-        _slab(a, c, -c, c, z0, 0.0),
-        _slab(-c, -a, -c, c, z0, 0.0),
-        _slab(-a, a, a, c, z0, 0.0),
-        _slab(-a, a, -c, -a, z0, 0.0),
-    ]
-    return [Box((b.centre[0] + hole.x, b.centre[1] + hole.y, b.centre[2]), b.half) for b in local]
+def _sector(c: float, sides: int, k: int, inradius: float) -> tuple[Polygon, np.ndarray]:
+    """Side k of a bore that is a regular polygon with `sides` sides tangent to a circle of radius
+    `inradius`: the hole's square cell between the rays through the side's ends, outside the
+    side. Each sector reaches a little past its rays into its neighbours, so the sectors tile the
+    cell without gaps (a ring of boxes leaves wedges between their outer ends); the overlap never
+    narrows the bore, since a side extended past its end lies behind the neighbouring side.
+    Returns the plan polygon and the side's outward normal."""
+    theta, half = 2 * math.pi * k / sides, SEAM * math.pi / sides
+    square = [np.array(p) for p in ((-c, -c), (c, -c), (c, c), (-c, c))]
+    poly = _clip(square, np.array([-math.sin(theta - half), math.cos(theta - half)]), 0.0)
+    poly = _clip(poly, np.array([math.sin(theta + half), -math.cos(theta + half)]), 0.0)
+    normal = np.array([math.cos(theta), math.sin(theta)])
+    return _clip(poly, normal, inradius), normal
+
+
+def _around_slot(hole: HoleConfig, poly: Polygon, normal: np.ndarray) -> list[Polygon]:
+    """A sector on the slot's side (+x) split along the slot's edges; the slot's back wall is a
+    box (`_slot_back`)."""
+    if hole.key_width <= 0 or normal[0] <= 0:
+        return [poly]
+    slot = hole.key_width / 2
+    return [_clip(poly, np.array([0.0, 1.0]), slot), _clip(poly, np.array([0.0, -1.0]), slot)]
+
+
+def _slot_back(hole: HoleConfig) -> Box:
+    c, slot = cell_half(hole), hole.key_width / 2
+    return _slab(hole.x + hole.size / 2 + hole.key_depth, hole.x + c, hole.y - slot, hole.y + slot, -hole.depth, 0.0)
+
+
+def _extrude(poly: Polygon, normal: np.ndarray, inradius: float, hole: HoleConfig) -> np.ndarray:
+    """Vertices of a sector's solid: the plan polygon from the bore's bottom up to the top face,
+    less a 45 deg chamfer of leg `hole.chamfer` along the bore edge (the half-space
+    normal . p - z >= inradius + chamfer). Vertices closer to the bore than the chamfer leg sit
+    where the chamfer crosses their vertical edge; MuJoCo takes the convex hull."""
+    chamfer = hole.chamfer
+    verts = []
+    for p in poly:
+        verts.append((*p, -hole.depth))
+        verts.append((*p, min(0.0, normal @ p - inradius - chamfer)))
+    verts += [(*p, 0.0) for p in _clip(poly, normal, inradius + chamfer)]
+    return np.unique(np.round(np.array(verts), 12), axis=0) + np.array([hole.x, hole.y, 0.0])
+
+
+def hole_pieces(hole: HoleConfig, ring: int) -> list[np.ndarray]:
+    """The convex pieces, as vertex arrays in the fixture frame, of a hole's cell: `ring` sides
+    around a round bore, four around a square one (a square is the 4-sided case). The chamfer
+    skips a key slot's edges: a key goes in aligned."""
+    sides = ring if hole.shape == "round" else 4
+    inradius, c = hole.size / 2, cell_half(hole)
+    pieces = []
+    for k in range(sides):
+        poly, normal = _sector(c, sides, k, inradius)
+        for part in _around_slot(hole, poly, normal):
+            if len(part) >= 3 and _area(part) > SLIVER:
+                pieces.append(_extrude(part, normal, inradius, hole))
+    return pieces
 
 
 def _filler(fixture: FixtureConfig, depth: float) -> list[Box]:
@@ -112,10 +136,12 @@ def _filler(fixture: FixtureConfig, depth: float) -> list[Box]:
 
 
 def fixture_boxes(fixture: FixtureConfig) -> list[Box]:
+    """Everything of the plate but the holes' pieces: filler, slot back walls, bottoms, floor."""
     depth = max(h.depth for h in fixture.holes)
     boxes = _filler(fixture, depth)
     for hole in fixture.holes:
-        boxes += _round_walls(hole, fixture.ring_boxes) if hole.shape == "round" else _square_walls(hole)
+        if hole.key_width > 0:
+            boxes.append(_slot_back(hole))
         if hole.depth < depth:  # a shallower hole gets its own bottom
             c = cell_half(hole)
             boxes.append(_slab(hole.x - c, hole.x + c, hole.y - c, hole.y + c, -depth, -hole.depth))
@@ -130,10 +156,6 @@ def fixture_boxes(fixture: FixtureConfig) -> list[Box]:
         )
     )
     return boxes
-
-
-def yaw_quat(angle: float) -> list[float]:
-    return [math.cos(angle / 2), 0.0, 0.0, math.sin(angle / 2)]
 
 
 def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -> mujoco.MjsBody:
@@ -171,7 +193,15 @@ def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -
             type=mujoco.mjtGeom.mjGEOM_BOX,
             pos=list(box.centre),
             size=list(box.half),
-            quat=yaw_quat(box.yaw),
+            rgba=list(FIXTURE_RGBA),
+        )
+    pieces = [v for hole in fixture.holes for v in hole_pieces(hole, fixture.ring_boxes)]
+    for i, verts in enumerate(pieces):
+        spec.add_mesh(name=f"fixture_piece{i}_mesh", uservert=verts.ravel().tolist())
+        body.add_geom(
+            name=f"fixture_piece{i}",
+            type=mujoco.mjtGeom.mjGEOM_MESH,
+            meshname=f"fixture_piece{i}_mesh",
             rgba=list(FIXTURE_RGBA),
         )
     for i, hole in enumerate(fixture.holes):

@@ -11,6 +11,14 @@ from sim import load_cell
 from sim.episode import MujocoEpisode
 
 QUIET = {"sensors.force_torque.force_noise": 0.0, "sensors.force_torque.torque_noise": 0.0}
+SOFT = np.array([300.0, 300.0, 0.0, 2.0, 2.0, 4.0])  # compliant sideways and in tilt, free along the axis
+PUSH_DAMPING = np.array([90.0, 90.0, 150.0, 0.3, 0.3, 0.3])
+
+
+def compliant_push(ep: MujocoEpisode, target: Pose, push: float) -> None:
+    """Command one period of `push` newtons along -z of `target`, held to its axis only by soft
+    springs: where the peg goes is up to the contacts."""
+    ep.robot.command_wrench(np.array([0, 0, -push, 0, 0, 0]), target, SOFT, PUSH_DAMPING, target)
 
 
 def straight_insert(ep: MujocoEpisode, push: float = 10.0, limit: float = 4.0) -> bool:
@@ -21,7 +29,6 @@ def straight_insert(ep: MujocoEpisode, push: float = 10.0, limit: float = 4.0) -
     above = Pose(hole.transform_point(np.array([0.0, 0.0, 0.004])), hole.quaternion)
     stiff = np.array([800.0, 800.0, 800.0, 4.0, 4.0, 4.0])
     damp = np.array([90.0, 90.0, 90.0, 0.3, 0.3, 0.3])
-    soft = np.array([300.0, 300.0, 0.0, 2.0, 2.0, 4.0])
     descending = False
     while robot.time < limit and ep.abort_reason() is None:
         if not descending:
@@ -29,8 +36,7 @@ def straight_insert(ep: MujocoEpisode, push: float = 10.0, limit: float = 4.0) -
             descending = np.linalg.norm(rel.position) < 3e-4 and ep.axis_angle() < np.radians(0.5)
             robot.command_wrench(np.zeros(6), above, stiff, damp, hole)
         else:
-            damp_push = np.array([90.0, 90.0, 150.0, 0.3, 0.3, 0.3])
-            robot.command_wrench(np.array([0, 0, -push, 0, 0, 0]), hole, soft, damp_push, hole)
+            compliant_push(ep, hole, push)
         ep.advance()
         if robot.inserted():
             return True

@@ -61,6 +61,19 @@ def test_geometry_errors(tmp_path):
     ]
 
 
+def test_hole_chamfers_load_and_must_fit_their_holes(tmp_path):
+    config = load_cell_config("cranfield", {"fixture.hole.chamfer": "1 mm"})
+    assert [h.chamfer for h in config.fixture.holes] == [0.001, 0.0, 0.0, 0.0]
+    text = (
+        BAD.replace('"40 kg"}', '"2 mm", chamfer: "3 mm"}')
+        .replace('  tilte: "5 deg"\n', "")
+        .replace('"26 mm"', '"25 mm"')
+        .replace('["50 deg", "20 deg"]', "[0, 0]")
+        .replace("success: {}", 'success: {depth: "1 mm"}')
+    )
+    assert _errors(tmp_path, text) == ["DIR/cell.yaml:5:65: chamfer 3 mm does not fit the 2 mm deep hole"]
+
+
 def test_overrides_reach_nested_fields_and_are_checked():
     config = load_cell_config("inclined_lock", {"fixture.tilt": "20 deg", "random.peg_tilt": [0, "5 deg"]})
     assert math.isclose(config.fixture.tilt, math.radians(20))

@@ -1,5 +1,6 @@
 """Acceptance with real physics: the 25.0 mm peg goes fully into the 25.3 mm hole without the
-walls giving way, and a straight insertion works on every shipped cell."""
+walls giving way, a straight insertion works on every shipped cell, and a hole's chamfer guides
+in a peg that a plain push would leave on the top face."""
 
 from __future__ import annotations
 
@@ -11,7 +12,7 @@ import pytest
 from core.pose import Pose
 from sim import load_cell
 from sim.cellfile import cell_names
-from tests.sim.conftest import straight_insert
+from tests.sim.conftest import QUIET, compliant_push, straight_insert
 
 
 def test_vertical_push_with_spiral_inserts_fully_with_stiff_walls():
@@ -57,3 +58,30 @@ def test_vertical_push_with_spiral_inserts_fully_with_stiff_walls():
 def test_straight_insertion_along_true_axis(name, overrides):
     ep = load_cell(name, overrides).episode(3)
     assert straight_insert(ep), f"{name}: depth {ep.insertion_depth() * 1e3:.2f} mm, {ep.abort_reason()}"
+
+
+@pytest.mark.parametrize(("chamfer", "goes_in"), [("1 mm", True), ("0 mm", False)])
+def test_hole_chamfer_guides_an_offset_peg_in(chamfer, goes_in):
+    """1.2 mm off the axis is beyond the 0.15 mm radial clearance plus the peg's 0.5 mm chamfer,
+    so the peg's flat tip lands on the rim, but within reach of a 1 mm hole chamfer (0.15 + 0.5
+    + 1 mm): a plain compliant push, aimed where the peg already is, goes in only with it."""
+    start = {
+        "random.peg_offset": ["1.2 mm", "1.2 mm"],
+        "random.peg_tilt": [0, 0],
+        "random.peg_height": ["1 mm", "1 mm"],
+    }
+    cell = load_cell("round_hole", {**QUIET, **start, "random.hole_shift": [0, 0], "fixture.hole.chamfer": chamfer})
+    ep = cell.episode(0)
+    ep.monitor_substeps = True
+    hole = ep.true_hole_pose()
+    beside = ep.robot.tcp_pose().relative_to(hole).position * [1.0, 1.0, 0.0]
+    target = Pose(hole.transform_point(beside), hole.quaternion)
+    while ep.robot.time < 2.0 and not ep.robot.inserted():
+        compliant_push(ep, target, 10.0)
+        ep.advance()
+        assert ep.abort_reason() is None
+    assert ep.robot.inserted() == goes_in
+    if not goes_in:  # still on the top face, where it landed
+        assert ep.insertion_depth() < 0.5e-3
+        assert np.linalg.norm(ep.robot.tcp_pose().relative_to(hole).position[:2]) > 1.1e-3
+    assert ep.max_penetration < 0.1e-3
