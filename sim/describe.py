@@ -23,6 +23,8 @@ def _hole(hole: HoleConfig) -> str:
     text = f"{hole.shape} {_mm(hole.size)}, {_mm(hole.depth)} deep at ({_mm(hole.x)}, {_mm(hole.y)})"
     if hole.key_width > 0:
         text += f", key slot {_mm(hole.key_width)} wide reaching {_mm(hole.key_depth)}"
+    if hole.chamfer > 0:
+        text += f", {_mm(hole.chamfer)} chamfer"
     return text
 
 
