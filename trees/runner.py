@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import fnmatch
 import logging
 import time
 import traceback
@@ -105,11 +106,18 @@ class Recorder:
         self._tick_start = len(self.stages)
 
 
-def check_cell(tree: TreeSpec, cell: Cell) -> None:
-    """Refuse, before anything ticks, a tree whose skills need a robot the cell lacks."""
+def _substituted(path: str, substitutions: Substitutions) -> bool:
+    """The node at `path` is replaced by a stand-in, itself or with an ancestor."""
+    ancestors = [path[:i] for i, char in enumerate(path) if char == "/" and i > 0] + [path]
+    return any(fnmatch.fnmatchcase(p, pattern) for p in ancestors for pattern, _ in substitutions)
+
+
+def check_cell(tree: TreeSpec, cell: Cell, substitutions: Substitutions = ()) -> None:
+    """Refuse, before anything ticks, a tree whose skills need a robot the cell lacks (leaves
+    replaced by stand-ins need nothing: logic tests run robot trees on the clock cell)."""
     if cell.has_robot:
         return
-    needing = tree.leaves_needing_robot()
+    needing = [n for n in tree.leaves_needing_robot() if not _substituted(n.path, substitutions)]
     if needing:
         raise InputError(
             Diagnostic(n.file, n.line, n.col, f"{n.leaf.__name__} needs a robot, but cell '{cell.name}' has none")
@@ -128,7 +136,7 @@ def run_episode(
 ) -> EpisodeResult:
     """One episode: tick once per control period until the root finishes, the cell aborts,
     the time limit passes or Ctrl-C; then stop the root so every running leaf terminates."""
-    check_cell(tree, cell)
+    check_cell(tree, cell, substitutions)
     wall_start = time.perf_counter()
     episode = cell.episode(seed)
     clock = episode.clock
