@@ -333,7 +333,7 @@ def build_parser() -> argparse.ArgumentParser:
     contact.add_argument("--seed", type=int, default=0, metavar="S", help="fixes data, initialisation, order")
     contact.add_argument("--cell", default="inclined_lock", help="the cell that generates the data")
     contact.add_argument("--episodes", type=_positive, default=200, metavar="N", help="training episodes")
-    contact.add_argument("--epochs", type=_positive, default=40, metavar="N")
+    contact.add_argument("--epochs", type=_positive, default=30, metavar="N")
     cell_params(contact)
     contact.set_defaults(func=cmd_train_contact_state)
 

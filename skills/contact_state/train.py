@@ -23,7 +23,7 @@ class TrainSettings:
     seed: int = 0
     train_episodes: int = 200
     test_episodes: int = 50
-    epochs: int = 40
+    epochs: int = 30
     batch: int = 64
     lr: float = 2e-3
 

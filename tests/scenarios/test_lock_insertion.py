@@ -1,0 +1,45 @@
+"""The six-state lock insertion (004 Fig. 4) on the inclined_lock cell with the shipped
+classifier, with real physics."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+
+TREE = str(Path(__file__).resolve().parents[2] / "trees" / "lock_insertion.yaml")
+STATES = ["*/S1_Approach", "*/S2_Contact", "*/S3_Align", "*/S4_Fit", "*/S5_Insertion", "*/S6_Complete"]
+
+
+def test_a_fixed_seed_goes_through_s1_to_s6_in_order_and_ends_inserted(pegbt_run) -> None:
+    result = pegbt_run(TREE, seed=3)
+    assert_status(result, "SUCCESS")
+    assert_visited(result, [*STATES, "*/Inserted"])
+    starts = [result.stages_of(state)[0].start_s for state in STATES]
+    assert starts == sorted(starts)
+    assert result.peak_force_n is not None and result.peak_force_n < 50.0
+
+
+def test_when_align_always_fails_the_tree_backs_off_retries_and_fails_as_the_yaml_says(pegbt_run) -> None:
+    result = pegbt_run(TREE, seed=3, substitute={"*/S3_Align": StandIn.fail()})
+    assert_status(result, "FAILURE")
+    assert_fallback_entered(result, "*/align/back_off")
+    # retry 3 on `align` inside retry 3 on `contact_to_insertion`: nine back-offs, three contacts
+    assert len(result.stages_of("*/back_off/BackOff")) == 9
+    assert len(result.stages_of("*/S2_Contact")) == 3
+    assert (
+        result.reason
+        == "/lock_insertion/contact_to_insertion/align/back_off/Fail: Align did not converge: backed off to retry"
+    )
+    assert_never_reached(result, "*/S4_Fit")
+
+
+def test_the_force_guard_stops_a_peg_jammed_on_the_plate(pegbt_run) -> None:
+    """Align and Fit skipped: Insertion pushes the tilted key onto the plate with 20 N (Table 3)
+    and cannot go in; a 16 N limit, above what Contact presses with, trips on it."""
+    skipped = {"*/S3_Align": StandIn.succeed(), "*/S4_Fit": StandIn.succeed()}
+    result = pegbt_run(TREE, seed=3, params={"force_limit": "16 N"}, substitute=skipped)
+    assert_status(result, "FAILURE")
+    assert result.reason.startswith("/lock_insertion: guard 'ForceBelow' turned false: wrist force")
+    assert result.stages_of("*/S5_Insertion")[-1].status == "INVALID"  # stopped by the guard
+    assert_never_reached(result, "*/S6_Complete")

@@ -1,0 +1,66 @@
+"""The contact-state classifier: Table 4 labels from geometry, Table 1's network, the input
+window, and the shipped model's accuracy on held-out windows the cell generates here."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from skills.contact_state.classifier import DEFAULT_MODEL, resolve
+from skills.contact_state.labels import TABLE4_TORQUES, correction_rotation, label_from_geometry, turn_direction
+from skills.contact_state.window import WrenchWindow
+from skills.controllers.admittance import Admittance
+
+
+def _hole_axis(direction: float, tilt: float) -> np.ndarray:
+    """The hole axis in tcp that the rotation vector tilt * (cos d, sin d, 0) reaches from +z."""
+    axis = np.array([math.cos(direction), math.sin(direction), 0.0])
+    return math.cos(tilt) * np.array([0, 0, 1.0]) + math.sin(tilt) * np.cross(axis, [0, 0, 1.0])
+
+
+@pytest.mark.parametrize("k", range(12))
+def test_each_class_is_the_turn_its_table_4_torques_make(k: int) -> None:
+    direction = math.atan2(*turn_direction(k)[::-1])
+    hole_axis = _hole_axis(direction, math.radians(20))
+    assert correction_rotation(hole_axis) == pytest.approx(math.radians(20) * turn_direction(k)[:2])
+    assert label_from_geometry(hole_axis) == k
+    # eq. 9 in free motion turns the peg at -t_d / B_d: along the class's turn direction
+    omega = Admittance.steady_velocity(np.r_[0, 0, 0, TABLE4_TORQUES[k], 0], np.r_[1e3, 1e3, 1e3, 1.6, 1.6, 10])
+    assert omega[3:5] / np.linalg.norm(omega[3:5]) == pytest.approx(turn_direction(k))
+
+
+def test_the_1dcnn_gru_is_table_1_layer_for_layer() -> None:
+    torch = pytest.importorskip("torch")
+    from skills.contact_state.networks import build
+
+    net = build("1dcnn-gru")
+    counts = [sum(p.numel() for p in m.parameters()) for m in (net.conv[0], net.conv[3], net.rnn, net.head)]
+    assert counts == [608, 6208, 74496, 1548]
+    assert net(torch.zeros(2, 25, 6)).shape == (2, 12)
+    assert net.conv(torch.zeros(1, 6, 25)).shape == (1, 64, 7)  # 25 -> 13 -> 7 as Table 1
+
+
+def test_the_window_holds_moving_means_of_the_last_readings() -> None:
+    window = WrenchWindow(length=3, mean_of=2)
+    for value in (1.0, 3.0, 5.0, 7.0):
+        window.push(np.full(6, value))
+    assert window.full
+    assert window.array()[:, 0] == pytest.approx([2.0, 4.0, 6.0])
+
+
+def test_the_shipped_model_reaches_its_reported_accuracy_on_fresh_held_out_windows() -> None:
+    from sim import load_cell
+    from skills.contact_state.classifier import load
+    from skills.contact_state.data import generate
+    from skills.contact_state.train import held_out_seeds
+
+    metrics = json.loads(resolve(DEFAULT_MODEL).with_suffix(".json").read_text())
+    reported = metrics["held_out"]["accuracy"]
+    # seeds beyond the benchmark's held-out range: never used in training or in the metrics
+    x, y = generate(load_cell("inclined_lock"), held_out_seeds(6, offset=50_000))
+    assert len(y) > 50
+    accuracy = float((load(DEFAULT_MODEL).predict_batch(x) == y).mean())
+    assert accuracy >= reported - 0.1, f"{accuracy:.3f} on {len(y)} windows vs {reported:.3f} reported"
