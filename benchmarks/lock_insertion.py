@@ -73,9 +73,8 @@ def markdown(results: dict[str, dict[str, object]]) -> str:
     ]
     for case, r in results.items():
         peak = r["peak_force_n"]["max"] if r["peak_force_n"] else "-"
-        lines.append(
-            f"| {case} | {r['pose']} | {r['episodes']} | {r['success_rate'] * 100:.0f} % | {r['mean_time_s']} | {peak} |"
-        )
+        rate = f"{r['success_rate'] * 100:.0f} %"
+        lines.append(f"| {case} | {r['pose']} | {r['episodes']} | {rate} | {r['mean_time_s']} | {peak} |")
     return "\n".join(lines) + "\n"
 
 
