@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Protocol
@@ -137,7 +138,8 @@ def main(argv: list[str] | None = None) -> int:
         **summarise(batch.episodes),
     }
     path = write_result("perturbation_insertion", summary, args.out)
-    command = "python -m benchmarks.perturbation_insertion" + (" " + " ".join(argv) if argv else "")
+    given = sys.argv[1:] if argv is None else argv
+    command = " ".join(["python -m benchmarks.perturbation_insertion", *given])
     if args.table:
         Path(args.table).write_text(markdown(summary, command))
     print(markdown(summary, command))
