@@ -9,7 +9,8 @@ conditions that switch between them by themselves (the paper's operator switched
 
 `DepthAtLeast` is the switching condition a tree puts before Searching (the tip is already in
 the bore: no search) and before Aligning (already past the entrance: no aligning).
-The axial (key) error, perceived and corrected by `Reorient`, is `axial_error` below.
+The axial (key) error is estimated from perception (`axial_error`, corrected by a `slot_offset`
+that `TurnToKey` measures with the torque about the peg axis) and taken back by `Reorient`.
 """
 
 from __future__ import annotations
@@ -58,6 +59,14 @@ PAST_ENTRANCE = {
     "past_depth": Field(float, "length", default=0.0015, range=(0.0, 0.05), doc="tip depth past the entrance"),
     "max_tilt": Field(float, "angle", default=0.035, range=(0.0, 0.5), doc="peg axis within this of the hole's"),
 }
+
+
+SLOT_OFFSET = "slot_offset"  # blackboard: the key slot's turn from the perceived hole's +x (rad)
+
+
+def estimated_axial_error(tcp: Pose, hole: Pose, slot_offset: float) -> float:
+    """The axial error from the perceived hole pose, corrected by a measured slot offset."""
+    return math.remainder(axial_error(tcp, hole) - slot_offset, math.tau)
 
 
 class PerturbationStage(Skill):
@@ -201,9 +210,10 @@ class TurnToKey(PerturbationStage):
     Under the push, the peg is turned about its axis, first the way perception says, out to
     `sweep` and over to the other side; while the key tab slides on the face the torque is the
     friction's, and when the tab drops into its slot the slot's wall stops the turn and the
-    torque jumps. The turn there is the axial error (written as `axial_error`), held while the
-    tab goes past the entrance; a jump that does not let the tab in within `hold` is a snag
-    on the face, and the sweep goes on."""
+    torque jumps. The turn there is held while the tab goes past the entrance; a jump that does
+    not let the tab in within `hold` is a snag on the face, and the sweep goes on. Where the
+    slot caught the tab, against the perceived hole's +x, is written as `slot_offset`: what
+    perception's axial estimate was off by, for any later `Reorient` or `AxialErrorBelow`."""
 
     params = {
         **PerturbationStage.common,
@@ -213,7 +223,9 @@ class TurnToKey(PerturbationStage):
         "hold": Field(float, "time", default=0.3, range=(0.0, 10.0), doc="time a catch has to let the tab in"),
         **PAST_ENTRANCE,
     }
-    writes = ("axial_error",)
+    reads = (SLOT_OFFSET,)
+    writes = (SLOT_OFFSET,)
+    defaults = {SLOT_OFFSET: 0.0}
     hold_perceived_centre = False
 
     def pattern(self) -> Perturbation:
@@ -222,10 +234,10 @@ class TurnToKey(PerturbationStage):
     def initialise(self) -> None:
         super().initialise()
         self.base = self.target.quaternion
-        perceived = axial_error(self.robot.tcp_pose(), self.hole)
-        self.direction = -1.0 if perceived > 0 else 1.0
+        estimate = estimated_axial_error(self.robot.tcp_pose(), self.hole, self.read(SLOT_OFFSET))
+        self.direction = -1.0 if estimate > 0 else 1.0
         self.travel = 0.0  # sweep progress, advanced only while not caught
-        self.caught: tuple[float, float] | None = None  # (turn, time)
+        self.caught: tuple[float, float, float] | None = None  # (turn, time, tab angle in the hole frame)
 
     def done(self) -> bool:
         return past_entrance(self.robot, self.args["past_depth"], self.args["max_tilt"])
@@ -250,12 +262,12 @@ class TurnToKey(PerturbationStage):
         a = self.args
         if self.done():
             if self.caught is not None:
-                self.write("axial_error", -self.caught[0])
+                self.write(SLOT_OFFSET, self.caught[2])
             return Status.SUCCESS
         if self.caught is not None and self.now - self.caught[1] > a["hold"]:
             self.caught = None  # a snag, not the slot
         elif self.caught is None and abs(self.robot.wrench()[5]) >= a["catch_torque"]:
-            self.caught = (self.turn(), self.now)
+            self.caught = (self.turn(), self.now, axial_error(self.robot.tcp_pose(), self.hole))
         if self.caught is None:
             self.travel += a["rate"] * self.robot.control_period
         angle = self.caught[0] if self.caught is not None else self.sweep_angle()
@@ -292,13 +304,16 @@ class PastEntrance(Condition):
 
 @register
 class AxialErrorBelow(Condition):
-    """The perceived axial (key) error is within `limit`: what rubbing can absorb."""
+    """The estimated axial (key) error is within `limit`: what rubbing can absorb."""
 
     params = {"limit": Field(float, "angle", default=0.26, range=(0.0, math.pi), doc="largest axial error to rub out")}
+    reads = (SLOT_OFFSET,)
+    defaults = {SLOT_OFFSET: 0.0}
     needs_robot = True
 
     def check(self) -> bool | str:
-        error = axial_error(self.robot.tcp_pose(), self.robot.perceived_hole_pose())
+        robot = self.robot
+        error = estimated_axial_error(robot.tcp_pose(), robot.perceived_hole_pose(), self.read(SLOT_OFFSET))
         limit = self.args["limit"]
         return abs(error) <= limit or f"axial error {math.degrees(error):.1f} deg beyond {math.degrees(limit):g} deg"
 
@@ -314,10 +329,10 @@ class Reorient(Skill):
         "max_speed": Field(float, "velocity", default=0.05, range=(1e-4, 1.0), doc="linear speed limit"),
         "max_rot_speed": Field(float, "angular_velocity", default=6.0, range=(1e-3, 20.0), doc="turn rate limit"),
         "tolerance": Field(float, "angle", default=0.005, range=(1e-5, 0.5), doc="axial error left when done"),
+        "position_tolerance": Field(float, "length", default=0.0003, range=(1e-6, 0.01), doc="position error left"),
     }
-    reads = ("axial_error",)
-    defaults = {"axial_error": None}  # None: estimate it from perception
-    writes = ("axial_error",)
+    reads = (SLOT_OFFSET,)
+    defaults = {SLOT_OFFSET: 0.0}
     needs_robot = True
 
     def initialise(self) -> None:
@@ -325,13 +340,13 @@ class Reorient(Skill):
         self.servo = PoseServo(a["gain"], a["gain"], a["max_speed"], a["max_rot_speed"])
         hole = self.robot.perceived_hole_pose()
         tcp = self.robot.tcp_pose()
-        estimate = self.read("axial_error")
-        self.error = axial_error(tcp, hole) if estimate is None else float(estimate)
-        self.write("axial_error", self.error)
+        self.error = estimated_axial_error(tcp, hole, self.read(SLOT_OFFSET))
         turn = quat_from_axis_angle(hole.z_axis, -self.error)
         self.target = Pose(hole.transform_point(np.array([0.0, 0.0, a["height"]])), quat_mul(turn, upright(tcp, hole)))
 
     def update(self) -> Status:
+        # the turn is counted from here; a wrist already turned has less left, which the
+        # robot's clipping then shows as a turn that never reaches the tolerance (a timeout)
         reach = self.robot.wrist_range
         if abs(self.error) > reach:
             return self.fail(
@@ -339,9 +354,8 @@ class Reorient(Skill):
             )
         tcp = self.robot.tcp_pose()
         position_error, angle_error = self.servo.errors(tcp, self.target)
-        if position_error <= 3e-4 and angle_error <= self.args["tolerance"]:
+        if position_error <= self.args["position_tolerance"] and angle_error <= self.args["tolerance"]:
             self.robot.command_twist(np.zeros(6))
-            self.write("axial_error", None)  # taken back: the next estimate starts afresh
             return Status.SUCCESS
         self.robot.command_twist(self.servo.twist(tcp, self.target))
         return Status.RUNNING
