@@ -15,7 +15,7 @@ root:
       with: {speed: "10 mm/s", force: "3 N", max_travel: "20 mm"}
       timeout: "3 s"
     - skill: SpiralSearch
-      with: {force: "${push}", pitch: "0.8 mm", speed: "10 mm/s", radius: "${search_radius}", drop: "1 mm"}
+      with: {force: "${push}", pitch: "0.6 mm", speed: "5 mm/s", radius: "${search_radius}", drop: "1 mm"}
     - skill: Insert
       with: {force: "${push}", damping: "400 N s/m"}
       timeout: "5 s"
