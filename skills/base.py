@@ -19,11 +19,13 @@ _MISSING: Any = object()
 @dataclass
 class Context:
     """What every node of one episode shares: the cell's clock, the robot (None on the clock
-    cell), the blackboard, and the failures reported so far (sim time, node path, reason)."""
+    cell), the blackboard, the episode seed, and the failures reported so far (sim time, node
+    path, reason)."""
 
     clock: Clock
     robot: Robot | None
     blackboard: dict[str, Any] = field(default_factory=dict)
+    seed: int = 0  # the episode's: leaves that draw random numbers mix it into their own seed
     # bounded: a condition failing on every tick of a long episode must not grow memory
     failures: deque[tuple[float, str, str]] = field(default_factory=lambda: deque(maxlen=256))
 

@@ -265,14 +265,15 @@ class StochasticSearch(PressingSkill):
         "speed": Field(float, "velocity", default=0.02, range=(1e-4, 0.2), doc="speed of the moves"),
         "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="fall below the surface that ends it"),
         "max_time": Field(float, "time", default=20.0, range=(0.1, 600.0), doc="give up after this"),
-        "seed": Field(int, default=0, range=(0, 2**31), doc="of the random increments"),
+        "seed": Field(int, default=0, range=(0, 2**31), doc="of the increments, mixed with the episode seed"),
     }
     reads = ("contact_height",)
 
     def initialise(self) -> None:
         super().initialise()
         self.surface = float(self.read("contact_height"))
-        self.rng = np.random.default_rng(self.args["seed"])
+        # each episode draws its own points, and the same episode the same points again
+        self.rng = np.random.default_rng([self.ctx.seed, self.args["seed"]])
         self.goal = self.contact.tip()[:2]
         self.deadline = self.now
 

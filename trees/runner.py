@@ -140,7 +140,7 @@ def run_episode(
     wall_start = time.perf_counter()
     episode = cell.episode(seed)
     clock = episode.clock
-    ctx = Context(clock, episode.robot, {**tree.blackboard, **(blackboard or {})})
+    ctx = Context(clock, episode.robot, {**tree.blackboard, **(blackboard or {})}, seed)
     root = build(tree.root, ctx, substitutions)
     recorder = Recorder(ctx, trace)
     peak: float | None = None

@@ -1,6 +1,7 @@
 pegcell: 1
 name: cranfield
 doc: Cranfield-style base plate with round and square holes, its pose known only through 3D vision (paper 003).
+time_limit: "60 s"  # above the cranfield tree's own bound (52 s: approach, nominal, verification, 25 s search)
 fixture:
   kind: cranfield
   hole: {shape: round, size: "20.3 mm", depth: "30 mm", x: "-40 mm", y: "25 mm"}

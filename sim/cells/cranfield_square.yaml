@@ -1,6 +1,7 @@
 pegcell: 1
 name: cranfield_square
 doc: The Cranfield-style plate of `cranfield` with a square peg into its first square hole (paper 003).
+time_limit: "60 s"  # above the cranfield tree's own bound (52 s: approach, nominal, verification, 25 s search)
 fixture:
   kind: cranfield
   hole: {shape: square, size: "20.3 mm", depth: "30 mm", x: "-40 mm", y: "-30 mm"}

@@ -46,11 +46,12 @@ def test_an_offset_beyond_the_circle_fails_in_time_and_says_why(pegbt_run) -> No
     result = pegbt_run(TREE, seed=0, cell_params=offset(0.010))
     assert_status(result, "FAILURE")
     assert result.reason == (
-        f"{BRANCHES}/stochastic_search/StochasticSearch: no hole within the 15 mm search circle after 15 s"
+        f"{BRANCHES}/stochastic_search/StochasticSearch: no hole within the 15 mm search circle after 25 s"
     )
     assert_never_reached(result, "*/insert_again")
-    # bound: approach 4 s + nominal 5 s + verification 3 + 6 + 6 s + search 3 + 15 s, inside the 30 s episode
-    assert result.sim_time_s < 29.0
+    # the tree's bound: approach 4 s + nominal 5 s + verification 3 + 6 + 6 s + search 3 + 25 s,
+    # inside the cell's 60 s episode limit
+    assert result.sim_time_s < 52.0
     assert result.peak_force_n is not None and result.peak_force_n < FORCE_LIMIT
 
 

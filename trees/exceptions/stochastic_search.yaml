@@ -10,7 +10,7 @@ params:
   diameter: "15 mm"      # 003: 1.5 cm
   speed: "20 mm/s"
   drop: "1 mm"
-  max_time: "15 s"
+  max_time: "25 s"    # 003: the exception strategies took about 25 s
   seed: 0
 root:
   sequence:
