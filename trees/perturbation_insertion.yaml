@@ -21,6 +21,14 @@ root:
         - include: perturbation/stages.yaml
           with: {f_push: "${f_push}"}
       name: reorientation
+    - sequence:  # where the stages' own recovery ends: the hole beyond the spiral's reach (003)
+        - condition: AxialErrorBelow  # a key the wrist could not turn needs no search
+          with: {limit: "${rub_range}"}
+        - include: exceptions/stochastic_search.yaml
+          with: {force: "${f_push}"}
+        - include: perturbation/stages.yaml
+          with: {f_push: "${f_push}"}
+      name: exception_strategies
   guard:
     condition: ForceBelow
     with: {limit: "${force_limit}"}

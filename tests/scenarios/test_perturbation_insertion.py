@@ -68,8 +68,11 @@ def test_an_axial_error_beyond_the_wrist_range_fails_with_a_reason(pegbt_run) ->
         TREE, seed=0, cell_params={"random.peg_axial": ["90 deg", "90 deg"], "embodiment.wrist_range": "30 deg"}
     )
     assert_status(result, "FAILURE")
-    assert "beyond the wrist range 30 deg" in result.reason
+    assert "beyond the wrist range 30 deg" in result.stages_of("*/reorientation/Reorient")[0].reason
     assert_never_reached(result, REORIENTED + "/*")
+    # nor does the exception branch search for a hole the key cannot enter
+    assert result.reason.startswith("/perturbation_insertion/exception_strategies/AxialErrorBelow:")
+    assert_never_reached(result, "*/exception_strategies/stochastic_search*")
 
 
 # --- the switching logic without physics: every robot leaf replaced, on the clock cell --------
@@ -83,6 +86,7 @@ ROBOT_FREE = {
     "*/Aligning": StandIn.succeed(ticks=5),
     "*/TurnToKey": StandIn.succeed(ticks=5),
     "*/Inserting": StandIn.succeed(ticks=3),
+    "*/exception_strategies/stochastic_search": StandIn.fail(ticks=4, reason="no hole in the search circle"),
 }
 
 
@@ -142,6 +146,26 @@ def test_a_failed_search_fails_the_attempt_with_its_reason(pegbt_run) -> None:
     assert_status(result, "FAILURE")
     assert_never_reached(result, "*/Inserting")
     assert_visited(result, [AS_IS + SEARCH, "*/reorientation/Reorient", REORIENTED + SEARCH])
+
+
+def test_where_both_attempts_fail_the_exception_search_finds_the_hole(pegbt_run) -> None:
+    result = _logic(
+        pegbt_run,
+        **{"*/as_is": StandIn.fail(reason="stuck"), "*/reorientation": StandIn.fail(reason="stuck again")},
+        **{"*/exception_strategies/stochastic_search": StandIn.succeed(ticks=6)},
+        **{"*/in_the_bore": StandIn.succeed(), "*/past_the_entrance": StandIn.succeed()},
+    )
+    assert_status(result, "SUCCESS")
+    assert_fallback_entered(result, "/perturbation_insertion/exception_strategies")
+    assert_visited(result, ["*/exception_strategies/stochastic_search", "*/exception_strategies/stages/Inserting"])
+
+
+def test_at_a_large_perception_error_the_exception_branch_still_inserts(pegbt_run) -> None:
+    # 2.5 mm perception error: seed 4 leaves the hole beyond the spiral pattern's reach twice
+    result = pegbt_run(TREE, seed=4, cell_params={"sensors.perception.error_centre": "2.5 mm"})
+    assert_status(result, "SUCCESS")
+    assert_fallback_entered(result, "/perturbation_insertion/exception_strategies")
+    assert [s.status for s in result.stages_of("*/exception_strategies/stochastic_search")] == ["SUCCESS"]
 
 
 def test_the_root_force_guard_stops_the_tree(pegbt_run) -> None:
