@@ -13,40 +13,27 @@ from skills.controllers.pose_servo import PoseServo
 from skills.registry import register
 
 
-@register
-class ApproachHole(Skill):
-    """Move above the perceived hole, the peg axis along the hole axis (004 S1, exit C1)."""
+class ServoToPose(Skill):
+    """Base of the leaves that move the peg to a pose under position control (a velocity
+    servo, speedL) and succeed within a position and an orientation tolerance. Subclasses set
+    the goal in `goal()`, called once when the leaf starts."""
 
     params = {
-        "height": Field(float, "length", default=0.005, range=(0.0, 0.5), doc="tip height above the hole entry"),
-        "tolerance": Field(float, "length", default=0.0003, range=(1e-6, 0.05), doc="C1: position error to reach"),
+        "tolerance": Field(float, "length", default=0.0003, range=(1e-6, 0.05), doc="position error to reach"),
         "angle_tolerance": Field(float, "angle", default=0.01, range=(1e-5, 0.5), doc="orientation error to reach"),
         "gain": Field(float, "frequency", default=8.0, range=(0.1, 100.0), doc="position servo gain"),
         "max_speed": Field(float, "velocity", default=0.05, range=(1e-4, 1.0), doc="linear speed limit"),
-        "max_rot_speed": Field(float, "angular_velocity", default=1.0, range=(1e-3, 10.0), doc="rotation speed limit"),
-        "orientation": Field(
-            str,
-            default="hole",
-            choices=("hole", "vertical"),
-            doc="peg axis onto the perceived hole axis, or vertical above the perceived hole position "
-            "when vision gives position only (004 S1: the hole's inclination is left to Align)",
-        ),
+        "max_rot_speed": Field(float, "angular_velocity", default=1.0, range=(1e-3, 20.0), doc="rotation speed limit"),
     }
     needs_robot = True
+
+    def goal(self) -> Pose:
+        raise NotImplementedError
 
     def initialise(self) -> None:
         a = self.args
         self.servo = PoseServo(a["gain"], a["gain"], a["max_speed"], a["max_rot_speed"])
-        hole = self.robot.perceived_hole_pose()
-        tcp = self.robot.tcp_pose()
-        if a["orientation"] == "vertical":
-            axis = np.array([0.0, 0.0, 1.0])
-            position = hole.position + a["height"] * axis
-        else:
-            axis = hole.z_axis
-            position = hole.transform_point(np.array([0.0, 0.0, a["height"]]))
-        # keep the peg's turn about its own axis: only tilt it onto the axis
-        self.target = Pose(position, quat_mul(quat_between(tcp.z_axis, axis), tcp.quaternion))
+        self.target = self.goal()
 
     def update(self) -> Status:
         tcp = self.robot.tcp_pose()
@@ -56,6 +43,37 @@ class ApproachHole(Skill):
             return Status.SUCCESS
         self.robot.command_twist(self.servo.twist(tcp, self.target))
         return Status.RUNNING
+
+
+@register
+class ApproachHole(ServoToPose):
+    """Move above the perceived hole, the peg axis along the hole axis (004 S1, exit C1)."""
+
+    params = {
+        **ServoToPose.params,
+        "height": Field(float, "length", default=0.005, range=(0.0, 0.5), doc="tip height above the hole entry"),
+        "tolerance": Field(float, "length", default=0.0003, range=(1e-6, 0.05), doc="C1: position error to reach"),
+        "orientation": Field(
+            str,
+            default="hole",
+            choices=("hole", "vertical"),
+            doc="peg axis onto the perceived hole axis, or vertical above the perceived hole position "
+            "when vision gives position only (004 S1: the hole's inclination is left to Align)",
+        ),
+    }
+
+    def goal(self) -> Pose:
+        a = self.args
+        hole = self.robot.perceived_hole_pose()
+        tcp = self.robot.tcp_pose()
+        if a["orientation"] == "vertical":
+            axis = np.array([0.0, 0.0, 1.0])
+            position = hole.position + a["height"] * axis
+        else:
+            axis = hole.z_axis
+            position = hole.transform_point(np.array([0.0, 0.0, a["height"]]))
+        # keep the peg's turn about its own axis: only tilt it onto the axis
+        return Pose(position, quat_mul(quat_between(tcp.z_axis, axis), tcp.quaternion))
 
 
 @register

@@ -26,7 +26,7 @@ from core.pose import Pose, quat_between, quat_from_axis_angle, quat_mul
 from skills.base import Condition, Skill
 from skills.controllers.hybrid import HybridForcePosition
 from skills.controllers.perturbation import Perturbation, push, rub, spiral, wiggle
-from skills.controllers.pose_servo import PoseServo
+from skills.motion import ServoToPose
 from skills.registry import register
 from skills.robot import Robot
 
@@ -319,30 +319,26 @@ class AxialErrorBelow(Condition):
 
 
 @register
-class Reorient(Skill):
+class Reorient(ServoToPose):
     """Lift clear of the hole and turn the peg about its own axis by the estimated axial error,
     with the wrist, within the wrist range the robot has (001 section III does it in the hand)."""
 
     params = {
+        **ServoToPose.params,
         "height": Field(float, "length", default=0.004, range=(0.0, 0.1), doc="tip height above the entry to turn at"),
         "gain": Field(float, "frequency", default=10.0, range=(0.1, 100.0), doc="pose servo gain"),
-        "max_speed": Field(float, "velocity", default=0.05, range=(1e-4, 1.0), doc="linear speed limit"),
         "max_rot_speed": Field(float, "angular_velocity", default=6.0, range=(1e-3, 20.0), doc="turn rate limit"),
-        "tolerance": Field(float, "angle", default=0.005, range=(1e-5, 0.5), doc="axial error left when done"),
-        "position_tolerance": Field(float, "length", default=0.0003, range=(1e-6, 0.01), doc="position error left"),
+        "angle_tolerance": Field(float, "angle", default=0.005, range=(1e-5, 0.5), doc="axial error left when done"),
     }
     reads = (SLOT_OFFSET,)
     defaults = {SLOT_OFFSET: 0.0}
-    needs_robot = True
 
-    def initialise(self) -> None:
-        a = self.args
-        self.servo = PoseServo(a["gain"], a["gain"], a["max_speed"], a["max_rot_speed"])
+    def goal(self) -> Pose:
         hole = self.robot.perceived_hole_pose()
         tcp = self.robot.tcp_pose()
         self.error = estimated_axial_error(tcp, hole, self.read(SLOT_OFFSET))
         turn = quat_from_axis_angle(hole.z_axis, -self.error)
-        self.target = Pose(hole.transform_point(np.array([0.0, 0.0, a["height"]])), quat_mul(turn, upright(tcp, hole)))
+        return Pose(hole.transform_point(np.array([0.0, 0.0, self.args["height"]])), quat_mul(turn, upright(tcp, hole)))
 
     def update(self) -> Status:
         # the turn is counted from here; a wrist already turned has less left, which the
@@ -352,10 +348,4 @@ class Reorient(Skill):
             return self.fail(
                 f"axial error {math.degrees(self.error):.0f} deg beyond the wrist range {math.degrees(reach):.0f} deg"
             )
-        tcp = self.robot.tcp_pose()
-        position_error, angle_error = self.servo.errors(tcp, self.target)
-        if position_error <= self.args["position_tolerance"] and angle_error <= self.args["tolerance"]:
-            self.robot.command_twist(np.zeros(6))
-            return Status.SUCCESS
-        self.robot.command_twist(self.servo.twist(tcp, self.target))
-        return Status.RUNNING
+        return super().update()

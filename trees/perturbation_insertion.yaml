@@ -16,7 +16,7 @@ root:
       name: as_is
     - sequence:
         - skill: Reorient
-          with: {height: "4 mm", tolerance: "0.3 deg"}
+          with: {height: "4 mm", angle_tolerance: "0.3 deg"}
           timeout: "3 s"
         - include: perturbation/stages.yaml
           with: {f_push: "${f_push}"}
