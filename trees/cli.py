@@ -7,7 +7,7 @@ import json
 import os
 import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -57,24 +57,16 @@ def _write(path: str, text: str) -> None:
 # -- commands ---------------------------------------------------------------------------------
 
 
-def cmd_validate(args: argparse.Namespace) -> int:
-    from trees.loader import load_tree
-
+def _check_each(files: Sequence[str], check: Callable[[str], str]) -> int:
+    """Check every file, print `ok FILE (what)` for the good ones, then raise all problems."""
     problems: list[Diagnostic] = []
-    params = _assignments(args.param, "--param")
-    for file in args.trees:
+    for file in files:
         try:
-            tree = load_tree(file, params)
+            what = check(file)
         except InputError as exc:
             problems.extend(exc.diagnostics)
             continue
-        if tree.cell is not None and tree.cell != "clock":
-            try:
-                _check_cell_file(tree.cell)
-            except InputError as exc:
-                problems.extend(exc.diagnostics)
-                continue
-        print(f"ok  {file}  ({tree.node_count} nodes)")
+        print(f"ok  {file}  ({what})")
     if problems:
         raise InputError(problems)
     return EXIT_OK
@@ -86,18 +78,23 @@ def _check_cell_file(ref: str, overrides: dict[str, Any] | None = None) -> Any:
     return load_cell_config(ref, overrides)
 
 
+def cmd_validate(args: argparse.Namespace) -> int:
+    from trees.loader import load_tree
+
+    params = _assignments(args.param, "--param")
+
+    def check(file: str) -> str:
+        tree = load_tree(file, params)
+        if tree.cell is not None and tree.cell != "clock":
+            _check_cell_file(tree.cell)
+        return f"{tree.node_count} nodes"
+
+    return _check_each(args.trees, check)
+
+
 def cmd_cell_validate(args: argparse.Namespace) -> int:
-    problems: list[Diagnostic] = []
-    for ref in args.cells:
-        try:
-            config = _check_cell_file(ref, _assignments(args.cell_param, "--cell-param"))
-        except InputError as exc:
-            problems.extend(exc.diagnostics)
-            continue
-        print(f"ok  {ref}  ({config.name})")
-    if problems:
-        raise InputError(problems)
-    return EXIT_OK
+    overrides = _assignments(args.cell_param, "--cell-param")
+    return _check_each(args.cells, lambda ref: _check_cell_file(ref, overrides).name)
 
 
 def cmd_cell_params(args: argparse.Namespace) -> int:
