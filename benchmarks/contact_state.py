@@ -47,7 +47,8 @@ def main() -> None:
         "|---|---|---|---|---|",
     ]
     lines += [
-        f"| {a} | {r['loss']:.4f} | {r['accuracy'] * 100:.2f} % | {r['within_one_class'] * 100:.2f} % | {r['train_s']} |"
+        f"| {a} | {r['loss']:.4f} | {r['accuracy'] * 100:.2f} % | {r['within_one_class'] * 100:.2f} % "
+        f"| {r['train_s']} |"
         for a, r in rows.items()
     ]
     table = Path(__file__).resolve().parents[1] / "docs" / "contact_state_table2.md"

@@ -60,6 +60,13 @@ def _gains(state: str) -> dict[str, Field]:
 LOST = {
     "lost_force": Field(float, "force", default=1.0, range=(0.0, 100.0), doc="axial force below which contact is lost"),
     "lost_time": Field(float, "time", default=0.15, range=(0.0, 10.0), doc="how long before contact counts as lost"),
+    "lost_travel": Field(
+        float,
+        "length",
+        default=0.001,
+        range=(0.0, 0.1),
+        doc="unless the tip went this much deeper meanwhile: a peg running free down the bore is going in",
+    ),
 }
 
 CLASSIFIED = {
@@ -108,13 +115,19 @@ class AdmittanceState(Skill):
         return None
 
     def contact_lost(self, wrench: np.ndarray) -> bool:
+        """Axial force below `lost_force` for `lost_time` while the tip did not go `lost_travel`
+        deeper: the peg has lifted off or slipped away, not dropped into the bore."""
         if "lost_force" not in self.args:
             return False
         if wrench[2] >= self.args["lost_force"]:
             self.low_since = None
             return False
         if self.low_since is None:
-            self.low_since = self.now
+            self.low_since, self.drop_when_low = self.now, self.drop()
+            return False
+        if self.drop() - self.drop_when_low >= self.args["lost_travel"]:
+            self.low_since = None  # moving freely deeper into the bore
+            return False
         return self.now - self.low_since > self.args["lost_time"]
 
     def update(self) -> Status:
@@ -195,12 +208,37 @@ class Align(ClassifiedState):
         "search_pitch": Field(float, "length", default=0.0005, range=(1e-5, 0.01), doc="spiral pitch of V_d"),
         "search_speed": Field(float, "velocity", default=0.005, range=(0.0, 0.1), doc="spiral speed; 0: none"),
         "search_radius": Field(float, "length", default=0.004, range=(1e-4, 0.05), doc="spiral stops growing here"),
+        "slide_speed": Field(
+            float,
+            "velocity",
+            default=0.002,
+            range=(0.0, 0.1),
+            doc="C3: while the tip slides sideways faster than this the contact point moves with it, "
+            "so that C3 counts the drop into the bore and not the slide down the inclined plate",
+        ),
     }
+    writes = ("contact_point",)
 
     def initialise(self) -> None:
         super().initialise()
         a = self.args
         self.spiral = ArchimedeanSpiral(a["search_pitch"], max(a["search_speed"], 1e-9), a["search_radius"])
+        if self.contact_point is not None:
+            self.contact_point = np.array(self.contact_point, float)
+
+    def update(self) -> Status:
+        self.follow_slide()
+        return super().update()
+
+    def follow_slide(self) -> None:
+        """Move the contact point with the tip while the tip slides across the plate."""
+        if self.contact_point is None:
+            return
+        tcp = self.robot.tcp_pose()
+        velocity = self.robot.tcp_twist()[:3]
+        sideways = velocity - (velocity @ tcp.z_axis) * tcp.z_axis
+        if np.linalg.norm(sideways) > self.args["slide_speed"]:
+            self.contact_point = tcp.position.copy()
 
     def desired_velocity(self) -> np.ndarray | None:
         """V_d of eq. 9: the lateral velocity of an Archimedean spiral in the tcp x-y plane."""
@@ -214,7 +252,10 @@ class Align(ClassifiedState):
         return velocity
 
     def done(self, wrench: np.ndarray) -> bool:
-        return self.drop() >= self.args["drop_to_fit"]
+        if self.drop() < self.args["drop_to_fit"]:
+            return False
+        self.write("contact_point", self.contact_point)
+        return True
 
 
 @register

@@ -34,8 +34,9 @@ root:
                 tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]
                 tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]
                 drop_to_fit: "2 mm"
-                search_pitch: "0.5 mm"
-                search_speed: "5 mm/s"
+                slide_speed: "2 mm/s"             # C3 counts no drop while the tip slides down the plate
+                search_pitch: "1 mm"
+                search_speed: "8 mm/s"
                 search_radius: "4 mm"
               timeout: "${align_time}"
             - sequence:
@@ -54,6 +55,8 @@ root:
             damping: [1000, 1000, 1000, 2, 2, 10]
             wrench: [0, 0, 12, 0, 0, 0]
             model: "${model}"
+            tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]
+            tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]
             drop_to_insert: "7 mm"
           timeout: "4 s"
         - skill: Insertion                # S5 (C5: insertion depth reached)
@@ -63,6 +66,8 @@ root:
             damping: [1000, 1000, 1000, 10, 10, 10]
             wrench: [0, 0, 20, 0, 0, 0]
             model: "${model}"
+            tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]
+            tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]
             depth: "${depth}"
           timeout: "5 s"
       name: contact_to_insertion

@@ -22,7 +22,7 @@ class TrainSettings:
     arch: str = "1dcnn-gru"
     seed: int = 0
     train_episodes: int = 200
-    test_episodes: int = 50
+    test_episodes: int = 120
     epochs: int = 30
     batch: int = 64
     lr: float = 2e-3

@@ -59,8 +59,10 @@ def test_the_shipped_model_reaches_its_reported_accuracy_on_fresh_held_out_windo
 
     metrics = json.loads(resolve(DEFAULT_MODEL).with_suffix(".json").read_text())
     reported = metrics["held_out"]["accuracy"]
-    # seeds beyond the benchmark's held-out range: never used in training or in the metrics
-    x, y = generate(load_cell("inclined_lock"), held_out_seeds(6, offset=50_000))
-    assert len(y) > 50
+    # seeds beyond the benchmark's held-out range: never used in training or in the metrics;
+    # twelve episodes, one per class of Fig. 3
+    x, y = generate(load_cell("inclined_lock"), held_out_seeds(12, offset=50_000))
+    assert len(y) > 100
+    assert set(y.tolist()) == set(range(12))
     accuracy = float((load(DEFAULT_MODEL).predict_batch(x) == y).mean())
     assert accuracy >= reported - 0.1, f"{accuracy:.3f} on {len(y)} windows vs {reported:.3f} reported"
