@@ -8,11 +8,19 @@ from pathlib import Path
 from trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 TREE = str(Path(__file__).resolve().parents[2] / "trees" / "lock_insertion.yaml")
+# 004 Table 5 case 1, (alpha, beta) = (-25, -17) deg; seed 3 is one the shipped model takes in
+CASE1 = {
+    "fixture.tilt": "29.921865883277174 deg",
+    "fixture.tilt_direction": "125.882745330601 deg",
+    "random.hole_tilt": [0, 0],
+    "random.hole_tilt_direction": [0, 0],
+}
+SEED = 3
 STATES = ["*/S1_Approach", "*/S2_Contact", "*/S3_Align", "*/S4_Fit", "*/S5_Insertion", "*/S6_Complete"]
 
 
 def test_a_fixed_seed_goes_through_s1_to_s6_in_order_and_ends_inserted(pegbt_run) -> None:
-    result = pegbt_run(TREE, seed=3)
+    result = pegbt_run(TREE, seed=SEED, cell_params=CASE1)
     assert_status(result, "SUCCESS")
     assert_visited(result, [*STATES, "*/Inserted"])
     starts = [result.stages_of(state)[0].start_s for state in STATES]
@@ -21,7 +29,7 @@ def test_a_fixed_seed_goes_through_s1_to_s6_in_order_and_ends_inserted(pegbt_run
 
 
 def test_when_align_always_fails_the_tree_backs_off_retries_and_fails_as_the_yaml_says(pegbt_run) -> None:
-    result = pegbt_run(TREE, seed=3, substitute={"*/S3_Align": StandIn.fail()})
+    result = pegbt_run(TREE, seed=SEED, substitute={"*/S3_Align": StandIn.fail()})
     assert_status(result, "FAILURE")
     assert_fallback_entered(result, "*/align/back_off")
     # retry 3 on `align` inside retry 3 on `contact_to_insertion`: nine back-offs, three contacts
@@ -38,7 +46,7 @@ def test_the_force_guard_stops_a_peg_jammed_on_the_plate(pegbt_run) -> None:
     """Align and Fit skipped: Insertion pushes the tilted key onto the plate with 20 N (Table 3)
     and cannot go in; a 16 N limit, above what Contact presses with, trips on it."""
     skipped = {"*/S3_Align": StandIn.succeed(), "*/S4_Fit": StandIn.succeed()}
-    result = pegbt_run(TREE, seed=3, params={"force_limit": "16 N"}, substitute=skipped)
+    result = pegbt_run(TREE, seed=SEED, cell_params=CASE1, params={"force_limit": "16 N"}, substitute=skipped)
     assert_status(result, "FAILURE")
     assert result.reason.startswith("/lock_insertion: guard 'ForceBelow' turned false: wrist force")
     assert result.stages_of("*/S5_Insertion")[-1].status == "INVALID"  # stopped by the guard
