@@ -14,6 +14,11 @@ class MujocoCell:
         self.config = config
         self.name = config.name
         self.model = build_model(config)
+        self.episodes_started = 0
 
     def episode(self, seed: int) -> MujocoEpisode:
-        return MujocoEpisode(self.config, self.model, seed)
+        """A new episode. Episodes share the compiled model (each sets what it changes), so only
+        the newest one may advance: an older one raises instead of driving with another's gains."""
+        self.episodes_started += 1
+        number = self.episodes_started
+        return MujocoEpisode(self.config, self.model, seed, lambda: number == self.episodes_started)

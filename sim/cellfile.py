@@ -124,11 +124,20 @@ SCHEMA: dict[str, Field | Section] = {
                     "bias": Field(list, None, [0.0] * 6, (-100.0, 100.0), "zero offset F_0, T_0 (N, N m)", length=6),
                     "force_noise": Field(float, "force", 0.06, (0.0, 100.0), "Gaussian std (ATI Mini45: ~0.06 N)"),
                     "torque_noise": Field(float, "torque", 0.0015, (0.0, 10.0), "Gaussian std (ATI Mini45: ~1.5 mN m)"),
-                    "rate": Field(float, "frequency", 1000.0, (1.0, 1e5), "samples per second"),
+                    "rate": Field(
+                        float,
+                        "frequency",
+                        1000.0,
+                        (1.0, 1e5),
+                        "samples per second; read once per control period, so a rate above 1/control_period "
+                        "gives one fresh sample per tick and a lower one holds the last sample",
+                    ),
                     "filter": Field(
                         str, default="none", choices=("none", "moving_mean", "kalman"), doc="004 uses a moving mean"
                     ),
-                    "window": Field(int, default=5, range=(1, 1000), doc="moving-mean length in samples"),
+                    "window": Field(
+                        int, default=5, range=(1, 1000), doc="moving-mean length in samples taken (at most one a tick)"
+                    ),
                     "process_noise": Field(
                         float, "dimensionless", 0.3, (0.0, 100.0), "Kalman: random-walk std per sample, in noise stds"
                     ),
@@ -163,7 +172,6 @@ SCHEMA: dict[str, Field | Section] = {
             "solimp": Field(
                 list, None, [0.95, 0.99, 0.0005], None, "contact impedance dmin, dmax, width (m)", length=3
             ),
-            "friction": Field(float, "dimensionless", 0.3, (0.0, 5.0), "sliding friction"),
             "margin": _length(0.0, "contact margin"),
             "penetration_limit": _length(0.001, "a contact deeper than this ends the episode"),
         },
@@ -185,7 +193,7 @@ SCHEMA: dict[str, Field | Section] = {
             "hole_yaw": _range("angle", [0.0, 0.0], "fixture yaw"),
             "hole_tilt": _range("angle", [0.0, 0.0], "added to fixture.tilt"),
             "hole_tilt_direction": _range("angle", [0.0, 0.0], "added to fixture.tilt_direction"),
-            "friction": _range("dimensionless", [0.3, 0.3], "sliding friction"),
+            "friction": _range("dimensionless", [0.3, 0.3], "sliding friction of every contact"),
         },
         "per-episode draws, uniform in each range, from the episode seed",
     ),
@@ -335,7 +343,6 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             solver=phys["solver"],
             solref=tuple(phys["solref"]),
             solimp=tuple(phys["solimp"]),
-            friction=phys["friction"],
             margin=phys["margin"],
             penetration_limit=phys["penetration_limit"],
         ),

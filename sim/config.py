@@ -94,7 +94,6 @@ class PhysicsConfig:
     solver: str
     solref: tuple[float, float]
     solimp: tuple[float, float, float]
-    friction: float
     margin: float
     penetration_limit: float  # an episode ends when any contact is deeper than this
 

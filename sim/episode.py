@@ -4,6 +4,7 @@ period at a time with `mj_step(nstep=k)`, watches for physics faults, and publis
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import mujoco
@@ -27,11 +28,14 @@ def _draw(rng: np.random.Generator, r: Range) -> float:
 
 
 class MujocoEpisode:
-    def __init__(self, config: CellConfig, model: mujoco.MjModel, seed: int) -> None:
+    def __init__(
+        self, config: CellConfig, model: mujoco.MjModel, seed: int, is_newest: Callable[[], bool] = lambda: True
+    ) -> None:
         self.config = config
         self.model = model
         self.data = mujoco.MjData(model)
         self.seed = seed
+        self.is_newest = is_newest
         self.control_period = config.control_period
         self.time_limit = config.time_limit
         self.nstep = max(1, round(config.control_period / config.physics.timestep))
@@ -126,6 +130,8 @@ class MujocoEpisode:
         return float(self.data.time)
 
     def advance(self) -> None:
+        if not self.is_newest():
+            raise RuntimeError("a newer episode of this cell has started: its model settings are not this episode's")
         if self.fault is not None:
             return
         m, d = self.model, self.data
@@ -194,11 +200,14 @@ class MujocoEpisode:
 
     # --- readings (the robot reads these; tests and reports may read the true ones) ---------
 
-    def tcp_pose(self) -> Pose:
-        d, i = self.data, self.ids["tcp"]
+    def _site_pose(self, site: str) -> Pose:
+        d, i = self.data, self.ids[site]
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, d.site_xmat[i])
         return Pose(d.site_xpos[i].copy(), quat)
+
+    def tcp_pose(self) -> Pose:
+        return self._site_pose("tcp")
 
     def tcp_twist(self) -> np.ndarray:
         vel = np.empty(6)
@@ -206,10 +215,7 @@ class MujocoEpisode:
         return np.concatenate([vel[3:], vel[:3]])
 
     def true_hole_pose(self) -> Pose:
-        d, i = self.data, self.ids["hole"]
-        quat = np.empty(4)
-        mujoco.mju_mat2Quat(quat, d.site_xmat[i])
-        return Pose(d.site_xpos[i].copy(), quat)
+        return self._site_pose("hole")
 
     def frame_axes(self, frame: str | Pose) -> np.ndarray:
         if isinstance(frame, Pose):

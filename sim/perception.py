@@ -29,4 +29,7 @@ def perceive(config: PerceptionConfig, true_pose: Pose, rng: np.random.Generator
     if norm > config.error_max:
         offset *= config.error_max / norm
     rotation = rotvec_to_quat(config.angle_error * rng.standard_normal(3))
-    return Pose(true_pose.position + offset, quat_mul(rotation, true_pose.quaternion))
+    estimate = Pose(true_pose.position + offset, quat_mul(rotation, true_pose.quaternion))
+    for array in (estimate.position, estimate.quaternion):
+        array.setflags(write=False)  # handed to every leaf of the episode: none may change it
+    return estimate

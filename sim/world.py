@@ -40,7 +40,8 @@ def build_spec(cell: CellConfig) -> mujoco.MjSpec:
     main = spec.default.geom
     main.solref = list(phys.solref)
     main.solimp = [*phys.solimp, 0.5, 2.0]
-    main.friction = [phys.friction, 0.005, 0.0001]
+    # sliding friction is drawn per episode from random.friction; this is its build-time value
+    main.friction = [cell.random.friction.low, 0.005, 0.0001]
     main.margin = phys.margin
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture

@@ -68,6 +68,10 @@ class Skill(py_trees.behaviour.Behaviour):
     def keys_written(cls, params: Mapping[str, Any]) -> set[str]:
         return set(cls.writes)
 
+    def reset(self) -> None:
+        """Forget state kept across ticks; a guard calls it on its condition whenever the node
+        it guards starts, since a condition is initialised on every tick."""
+
     @property
     def robot(self) -> Robot:
         assert self.ctx.robot is not None, "the loader refuses robot skills on cells without a robot"

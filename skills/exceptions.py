@@ -317,6 +317,9 @@ class NoPersistentWrenchError(Condition):
     needs_robot = True
     erring_since: float | None = None  # kept across ticks: a condition is initialised on every tick
 
+    def reset(self) -> None:
+        self.erring_since = None
+
     def check(self) -> bool | str:
         a = self.args
         error = self.robot.wrench() - np.asarray(a["expected"], float)
@@ -328,5 +331,4 @@ class NoPersistentWrenchError(Condition):
         lasted = self.now - self.erring_since
         if lasted < a["persistence"]:
             return True
-        self.erring_since = None  # a later activation of the guarded node starts afresh
         return f"persistent F/T error for {lasted:.2f} s: force {force_error:.1f} N, torque {torque_error:.2f} N m"

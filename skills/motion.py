@@ -13,6 +13,11 @@ from skills.controllers.pose_servo import PoseServo
 from skills.registry import register
 
 
+def tilted_onto(tcp: Pose, axis: np.ndarray) -> np.ndarray:
+    """The tcp orientation with its z axis tilted onto `axis`, keeping its turn about itself."""
+    return quat_mul(quat_between(tcp.z_axis, axis), tcp.quaternion)
+
+
 class ServoToPose(Skill):
     """Base of the leaves that move the peg to a pose under position control (a velocity
     servo, speedL) and succeed within a position and an orientation tolerance. Subclasses set
@@ -72,8 +77,7 @@ class ApproachHole(ServoToPose):
         else:
             axis = hole.z_axis
             position = hole.transform_point(np.array([0.0, 0.0, a["height"]]))
-        # keep the peg's turn about its own axis: only tilt it onto the axis
-        return Pose(position, quat_mul(quat_between(tcp.z_axis, axis), tcp.quaternion))
+        return Pose(position, tilted_onto(tcp, axis))
 
 
 @register

@@ -22,18 +22,18 @@ import numpy as np
 from py_trees.common import Status
 
 from core.fields import Field
-from core.pose import Pose, quat_between, quat_from_axis_angle, quat_mul
+from core.pose import Pose, quat_from_axis_angle, quat_mul
 from skills.base import Condition, Skill
 from skills.controllers.hybrid import HybridForcePosition
 from skills.controllers.perturbation import Perturbation, push, rub, spiral, wiggle
-from skills.motion import ServoToPose
+from skills.motion import ServoToPose, tilted_onto
 from skills.registry import register
 from skills.robot import Robot
 
 
 def upright(tcp: Pose, hole: Pose) -> np.ndarray:
     """The tcp orientation tilted onto the hole axis, keeping its turn about its own axis."""
-    return quat_mul(quat_between(tcp.z_axis, hole.z_axis), tcp.quaternion)
+    return tilted_onto(tcp, hole.z_axis)
 
 
 def axial_error(tcp: Pose, hole: Pose) -> float:

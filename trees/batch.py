@@ -47,6 +47,16 @@ def _run_one(request: RunRequest, seed: int) -> EpisodeResult:
     return run_episode(tree, cell, seed, trace=request.trace)
 
 
+def _outcome(future: Future[EpisodeResult], seed: int) -> EpisodeResult:
+    """A worker's result, or a failed episode when the worker itself broke (killed, out of memory)."""
+    try:
+        return future.result()
+    except Exception as exc:  # noqa: BLE001 - the batch keeps every other episode
+        return EpisodeResult(
+            seed, "FAILURE", f"error: the worker process failed: {type(exc).__name__}: {exc}", 0.0, 0.0
+        )
+
+
 def run_batch(
     request: RunRequest,
     seeds: Sequence[int],
@@ -70,10 +80,10 @@ def run_batch(
         else:
             context = multiprocessing.get_context("spawn")
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-                futures: list[Future[EpisodeResult]] = [pool.submit(_run_one, request, s) for s in seeds]
+                futures: dict[Future[EpisodeResult], int] = {pool.submit(_run_one, request, s): s for s in seeds}
                 try:
                     for future in as_completed(futures):
-                        finished(future.result())
+                        finished(_outcome(future, futures[future]))
                 except KeyboardInterrupt:
                     pool.shutdown(wait=False, cancel_futures=True)
                     raise

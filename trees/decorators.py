@@ -7,7 +7,7 @@ from collections.abc import Iterator
 import py_trees
 from py_trees.common import Status
 
-from skills.base import Context
+from skills.base import Context, Skill
 
 
 class SimTimeout(py_trees.decorators.Decorator):
@@ -47,6 +47,8 @@ class Guard(py_trees.decorators.Decorator):
         condition.parent = self
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        if self.status != Status.RUNNING and isinstance(self.condition, Skill):
+            self.condition.reset()  # a new activation of the guarded node starts afresh
         yield from self.condition.tick()
         if self.condition.status != Status.SUCCESS:
             why = getattr(self.condition, "reason", "")

@@ -10,6 +10,8 @@ from fnmatch import fnmatchcase
 from pathlib import Path
 from typing import Any
 
+from core.diagnostics import Diagnostic, InputError
+
 
 @dataclass(frozen=True)
 class Span:
@@ -22,16 +24,22 @@ class Span:
 def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     """Status records and samples of one episode (the first in the file unless `seed`)."""
     statuses, samples = [], []
-    with open(trace) as f:
-        for line in f:
+    try:
+        lines = Path(trace).read_text(encoding="utf-8").splitlines()
+    except OSError as exc:
+        raise InputError([Diagnostic(str(trace), 0, 0, f"cannot read the trace: {exc.strerror}")]) from None
+    for number, line in enumerate(lines, 1):
+        try:
             record = json.loads(line)
-            if record.get("type") not in ("status", "sample"):
-                continue  # the run header
-            if seed is None:
-                seed = record.get("seed")
-            if record.get("seed") != seed:
-                continue
-            (statuses if record.get("type") == "status" else samples).append(record)
+        except json.JSONDecodeError as exc:
+            raise InputError([Diagnostic(str(trace), number, exc.colno, f"not a trace record: {exc.msg}")]) from None
+        if record.get("type") not in ("status", "sample"):
+            continue  # the run header
+        if seed is None:
+            seed = record.get("seed")
+        if record.get("seed") != seed:
+            continue
+        (statuses if record.get("type") == "status" else samples).append(record)
     return statuses, samples
 
 

@@ -138,7 +138,11 @@ def run_episode(
     the time limit passes or Ctrl-C; then stop the root so every running leaf terminates."""
     check_cell(tree, cell, substitutions)
     wall_start = time.perf_counter()
-    episode = cell.episode(seed)
+    try:
+        episode = cell.episode(seed)
+    except Exception as exc:  # noqa: BLE001 - a cell that cannot start this seed fails this episode only
+        logger.warning("episode %d could not start\n%s", seed, traceback.format_exc())
+        return EpisodeResult(seed, "FAILURE", f"error: the episode did not start: {exc}", 0.0, 0.0)
     clock = episode.clock
     ctx = Context(clock, episode.robot, {**tree.blackboard, **(blackboard or {})}, seed)
     root = build(tree.root, ctx, substitutions)
@@ -176,7 +180,11 @@ def run_episode(
     finally:  # also on Ctrl-C, which propagates once every running leaf has terminated
         end_time = clock.time
         if root.status == Status.RUNNING:
-            root.stop(Status.INVALID)
+            try:
+                root.stop(Status.INVALID)
+            except Exception as exc:  # noqa: BLE001 - a leaf's terminate() must not end the batch
+                reason = reason or f"error while stopping: {type(exc).__name__}: {exc}"
+                logger.warning("episode %d: stopping raised\n%s", seed, traceback.format_exc())
             recorder.end_tick(end_time)
         episode.close()
     status = root.status
