@@ -179,7 +179,7 @@ def run_episode(
         logger.warning("episode %d ended by an exception\n%s", seed, traceback.format_exc())
     finally:  # also on Ctrl-C, which propagates once every running leaf has terminated
         end_time = clock.time
-        if root.status == Status.RUNNING:
+        if root.status not in _DONE:  # RUNNING, or INVALID when a tick broke off half-way
             try:
                 root.stop(Status.INVALID)
             except Exception as exc:  # noqa: BLE001 - a leaf's terminate() must not end the batch

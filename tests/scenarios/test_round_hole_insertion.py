@@ -48,3 +48,26 @@ def test_a_physics_fault_fails_its_episode_and_the_batch_goes_on() -> None:
         assert episode.status == "FAILURE"
         assert episode.reason.startswith("physics: penetration")
         assert all(s.status != "RUNNING" for s in episode.stages)  # the root was stopped cleanly
+
+
+def test_workers_give_the_results_of_a_serial_run_with_physics() -> None:
+    from trees.batch import RunRequest, run_batch
+
+    request = RunRequest(TREE, cell_params={"time_limit": "1.5 s"})
+    serial, parallel = run_batch(request, range(3)), run_batch(request, range(3), workers=2)
+
+    def comparable(batch):
+        return [{k: v for k, v in e.to_json().items() if k != "wall_time_s"} for e in batch.episodes]
+
+    assert comparable(serial) == comparable(parallel)
+    assert {e.reason for e in serial.episodes} == {"time limit 1.5 s reached"}  # they did move
+
+
+def test_only_the_newest_episode_of_a_cell_may_advance() -> None:
+    from sim import load_cell
+
+    cell = load_cell("round_hole")
+    old, new = cell.episode(0), cell.episode(1)
+    new.advance()
+    with pytest.raises(RuntimeError, match="a newer episode of this cell has started"):
+        old.advance()

@@ -170,3 +170,58 @@ def test_robot_skills_are_refused_on_the_clock_cell(tree_file, monkeypatch) -> N
 
     with pytest.raises(InputError, match="NeedsArm needs a robot, but cell 'clock' has none"):
         run(tree_file("skill: NeedsArm"))
+
+
+class _BrokenCell(ClockCell):
+    """A clock cell whose odd seeds cannot start."""
+
+    def episode(self, seed: int):
+        if seed % 2:
+            raise RuntimeError("no such fixture")
+        return super().episode(seed)
+
+
+def test_an_episode_that_cannot_start_fails_alone(tree_file) -> None:
+    tree = load_tree(tree_file("skill: Succeed"))
+    results = [run_episode(tree, _BrokenCell(), seed) for seed in range(3)]
+    assert [r.status for r in results] == ["SUCCESS", "FAILURE", "SUCCESS"]
+    assert results[1].reason == "error: the episode did not start: no such fixture"
+
+
+def test_a_leaf_that_raises_fails_its_episode_with_the_error(tree_file, monkeypatch, terminated) -> None:
+    from skills.builtin import Wait
+
+    def broken(self):
+        raise ZeroDivisionError("bad gain")
+
+    monkeypatch.setattr(Wait, "update", broken)
+    result = run(tree_file("parallel:\n  - skill: Probe\n  - skill: Wait\n    with: {duration: 1}"))
+    assert_status(result, "FAILURE")
+    assert result.reason == "error: ZeroDivisionError: bad gain"
+    assert ("/t/Probe", "INVALID") in terminated  # the tree was still stopped
+
+
+def test_a_guard_forgets_its_condition_state_when_the_guarded_node_restarts(tree_file, monkeypatch) -> None:
+    from skills import registry
+    from skills.base import Condition
+
+    monkeypatch.setattr(registry, "_registered", dict(registry.skills()))
+
+    @registry.register
+    class CountsTicks(Condition):
+        """Holds for its first two ticks after a reset."""
+
+        count = 0
+
+        def reset(self) -> None:
+            self.count = 0
+
+        def check(self) -> bool | str:
+            self.count += 1
+            return self.count <= 2 or "too many ticks"
+
+    # each attempt runs three ticks; without the reset the second attempt would fail at once
+    body = "skill: Probe\nwith: {ticks: 1, result: FAILURE}\nguard: {condition: CountsTicks}\nretry: 2"
+    result = run(tree_file(body))
+    assert_status(result, "FAILURE")
+    assert result.reason == "/t: probe told to fail"
