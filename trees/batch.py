@@ -34,7 +34,8 @@ class RunRequest:
 _opened: dict[str, tuple[TreeSpec, Cell]] = {}
 
 
-def _open(request: RunRequest) -> tuple[TreeSpec, Cell]:
+def open_request(request: RunRequest) -> tuple[TreeSpec, Cell]:
+    """The validated tree and the cell of a request, loaded once per process."""
     key = request.key()
     if key not in _opened:
         tree = load_tree(request.tree_file, request.params)
@@ -43,7 +44,7 @@ def _open(request: RunRequest) -> tuple[TreeSpec, Cell]:
 
 
 def _run_one(request: RunRequest, seed: int) -> EpisodeResult:
-    tree, cell = _open(request)
+    tree, cell = open_request(request)
     return run_episode(tree, cell, seed, trace=request.trace)
 
 
@@ -64,7 +65,7 @@ def run_batch(
     on_result: Callable[[EpisodeResult], None] | None = None,
 ) -> BatchResult:
     """Episodes for `seeds`, in seed order. Ctrl-C keeps the episodes already finished."""
-    _, cell = _open(request)  # validates before any worker starts
+    _, cell = open_request(request)  # validates before any worker starts
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
     done: dict[int, EpisodeResult] = {}
 

@@ -9,7 +9,7 @@ import signal
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from core.diagnostics import Diagnostic, InputError
 from core.fields import parse_assignment
@@ -44,6 +44,20 @@ def _positive(text: str) -> int:
     if value < 1:
         raise argparse.ArgumentTypeError(f"expected at least 1, got {value}")
     return value
+
+
+def _open_trace(path: str, request: Any) -> TextIO:
+    """The trace file, opened before the batch starts, with its header record."""
+    from trees.batch import open_request
+
+    _, cell = open_request(request)
+    try:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        trace = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed once the batch ends
+    except OSError as exc:
+        raise InputError([Diagnostic(path, 0, 0, f"cannot write: {exc.strerror}")]) from None
+    trace.write(json.dumps({"type": "run", "tree": request.tree_file, "cell": cell.name}) + "\n")
+    return trace
 
 
 def _write(path: str, text: str) -> None:
@@ -222,6 +236,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     seeds = list(range(args.seed, args.seed + args.episodes))
     console = Console(stderr=True)
     successes = 0
+    trace = _open_trace(args.trace, request) if args.trace else None
     with Progress(
         TextColumn("[bold]episodes"),
         BarColumn(),
@@ -238,15 +253,19 @@ def cmd_run(args: argparse.Namespace) -> int:
             nonlocal successes
             successes += result.success
             progress.update(task, advance=1, ok=successes)
+            if trace is not None:  # streamed: a long batch never holds every sample in memory
+                trace.writelines(json.dumps(record) + "\n" for record in result.trace)
+                trace.flush()
+                result.trace = []
 
-        batch = run_batch(request, seeds, args.workers, advance)
+        try:
+            batch = run_batch(request, seeds, args.workers, advance)
+        finally:
+            if trace is not None:
+                trace.close()
     Console().print(summary(batch))
     if args.json:
         _write(args.json, json.dumps(batch.to_json(), indent=2) + "\n")
-    if args.trace:
-        records = [{"type": "run", "tree": batch.tree, "cell": batch.cell}]
-        records += [record for episode in batch.episodes for record in episode.trace]
-        _write(args.trace, "".join(json.dumps(r) + "\n" for r in records))
     if batch.interrupted:
         console.print(f"interrupted: kept the {len(batch.episodes)} finished episodes")
         return 130
