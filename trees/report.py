@@ -80,7 +80,9 @@ def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stag
 
     statuses, samples = read_trace(trace, seed)
     if not samples:
-        raise ValueError(f"{trace}: no sensor samples for this episode (run with --trace)")
+        raise InputError(
+            [Diagnostic(str(trace), 0, 0, "no sensor samples for this episode (a trace of a cell with sensors)")]
+        )
     t = np.array([s["t"] for s in samples])
     wrench = np.array([s["wrench"] for s in samples])
     depth = np.array([s["depth"] for s in samples]) * 1e3
