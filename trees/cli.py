@@ -348,7 +348,7 @@ def build_parser() -> argparse.ArgumentParser:
     contact.add_argument("--out", default="skills/models/contact_state_1dcnn_gru.pt", metavar="FILE")
     contact.add_argument("--seed", type=int, default=0, metavar="S", help="fixes data, initialisation, order")
     contact.add_argument("--cell", default="inclined_lock", help="the cell that generates the data")
-    contact.add_argument("--episodes", type=_positive, default=200, metavar="N", help="training episodes")
+    contact.add_argument("--episodes", type=_positive, default=500, metavar="N", help="training episodes")
     contact.add_argument("--epochs", type=_positive, default=30, metavar="N")
     cell_params(contact)
     contact.set_defaults(func=cmd_train_contact_state)

@@ -21,7 +21,7 @@ HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 
 class TrainSettings:
     arch: str = "1dcnn-gru"
     seed: int = 0
-    train_episodes: int = 200
+    train_episodes: int = 500
     test_episodes: int = 120
     epochs: int = 30
     batch: int = 64
