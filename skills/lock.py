@@ -95,6 +95,7 @@ class AdmittanceState(Skill):
         self.controller.reset(np.concatenate([rot @ twist[:3], rot @ twist[3:]]))
         self.started = self.now
         self.low_since: float | None = None
+        self.touched = False
         self.window: WrenchWindow = self.read("ft_window", None) or WrenchWindow()
         self.contact_point = self.read("contact_point", None)
 
@@ -120,8 +121,10 @@ class AdmittanceState(Skill):
         if "lost_force" not in self.args:
             return False
         if wrench[2] >= self.args["lost_force"]:
-            self.low_since = None
+            self.low_since, self.touched = None, True
             return False
+        if not self.touched:
+            return False  # after a back-off the state first has to come down onto the part again
         if self.low_since is None:
             self.low_since, self.drop_when_low = self.now, self.drop()
             return False
@@ -208,6 +211,14 @@ class Align(ClassifiedState):
         "search_pitch": Field(float, "length", default=0.0005, range=(1e-5, 0.01), doc="spiral pitch of V_d"),
         "search_speed": Field(float, "velocity", default=0.005, range=(0.0, 0.1), doc="spiral speed; 0: none"),
         "search_radius": Field(float, "length", default=0.004, range=(1e-4, 0.05), doc="spiral stops growing here"),
+        "centring_gain": Field(
+            float,
+            "frequency",
+            default=2.0,
+            range=(0.0, 50.0),
+            doc="V_d also pulls the tip at this rate towards the spiral's point around the perceived hole "
+            "position, so that the search stays centred there when the tip slid off it in S2; 0: none",
+        ),
         "slide_speed": Field(
             float,
             "velocity",
@@ -241,14 +252,23 @@ class Align(ClassifiedState):
             self.contact_point = tcp.position.copy()
 
     def desired_velocity(self) -> np.ndarray | None:
-        """V_d of eq. 9: the lateral velocity of an Archimedean spiral in the tcp x-y plane."""
-        if self.args["search_speed"] <= 0:
+        """V_d of eq. 9: the lateral velocity of an Archimedean spiral in the tcp x-y plane around
+        the perceived hole position, no faster than `search_speed` in all."""
+        a = self.args
+        if a["search_speed"] <= 0:
             return None
         t, dt = self.now - self.started, self.robot.control_period
         if self.spiral.exhausted(t + dt):
             return None
         velocity = np.zeros(6)
         velocity[:2] = (self.spiral.offset(t + dt) - self.spiral.offset(t)) / dt
+        if a["centring_gain"] > 0:
+            tcp = self.robot.tcp_pose()
+            centre = tcp.rotation.T @ (self.robot.perceived_hole_pose().position - tcp.position)
+            velocity[:2] += a["centring_gain"] * (centre[:2] + self.spiral.offset(t + dt))
+            speed = float(np.linalg.norm(velocity[:2]))
+            if speed > a["search_speed"]:
+                velocity[:2] *= a["search_speed"] / speed
         return velocity
 
     def done(self, wrench: np.ndarray) -> bool:

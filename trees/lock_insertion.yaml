@@ -38,6 +38,7 @@ root:
                 search_pitch: "1 mm"
                 search_speed: "8 mm/s"
                 search_radius: "4 mm"
+                centring_gain: "2 Hz"                # the spiral stays around the perceived hole position
               timeout: "${align_time}"
             - sequence:
                 - skill: BackOff

@@ -16,6 +16,13 @@ CASE1 = {
     "random.hole_tilt_direction": [0, 0],
 }
 SEED = 3
+# case 2, (alpha, beta) = (-18, 30) deg: on seed 0 the tip slides about 3 mm past the bore in S2
+CASE2 = {
+    "fixture.tilt": "34.5492411324196 deg",
+    "fixture.tilt_direction": "28.15716535121029 deg",
+    "random.hole_tilt": [0, 0],
+    "random.hole_tilt_direction": [0, 0],
+}
 STATES = ["*/S1_Approach", "*/S2_Contact", "*/S3_Align", "*/S4_Fit", "*/S5_Insertion", "*/S6_Complete"]
 
 
@@ -26,6 +33,16 @@ def test_a_fixed_seed_goes_through_s1_to_s6_in_order_and_ends_inserted(pegbt_run
     starts = [result.stages_of(state)[0].start_s for state in STATES]
     assert starts == sorted(starts)
     assert result.peak_force_n is not None and result.peak_force_n < 50.0
+
+
+def test_align_finds_the_bore_when_the_tip_slid_off_the_perceived_hole_in_contact(pegbt_run) -> None:
+    """Align's spiral stays centred on the perceived hole position (centring_gain), not on where
+    the tip came to rest on the inclined plate; with the spiral around the resting point
+    (`centring_gain: 0`) this episode times out in Align on every try until the 30 s limit."""
+    result = pegbt_run(TREE, seed=0, cell_params=CASE2)
+    assert_status(result, "SUCCESS")
+    assert_visited(result, [*STATES, "*/Inserted"])
+    assert len(result.stages_of("*/S2_Contact")) == 1  # no return to Contact was needed
 
 
 def test_when_align_always_fails_the_tree_backs_off_retries_and_fails_as_the_yaml_says(pegbt_run) -> None:
