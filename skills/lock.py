@@ -228,24 +228,16 @@ class Align(ClassifiedState):
             "so that C3 counts the drop into the bore and not the slide down the inclined plate",
         ),
     }
-    reads = ("contact_point", "ft_window", "search_time")
-    writes = ("contact_point", "search_time")
+    writes = ("contact_point",)
 
     def initialise(self) -> None:
         super().initialise()
         a = self.args
         self.spiral = ArchimedeanSpiral(a["search_pitch"], max(a["search_speed"], 1e-9), a["search_radius"])
-        # a retried Align goes on with the spiral where the last try left it, outwards, instead of
-        # searching the same small circles again; past `search_radius` it starts again at the centre
-        self.searched_before = float(self.read("search_time", 0.0))
         if self.contact_point is not None:
             self.contact_point = np.array(self.contact_point, float)
 
-    def search_time(self) -> float:
-        return (self.searched_before + self.now - self.started) % self.spiral.duration()
-
     def update(self) -> Status:
-        self.write("search_time", self.searched_before + self.now - self.started)
         self.follow_slide()
         return super().update()
 
@@ -265,10 +257,11 @@ class Align(ClassifiedState):
         a = self.args
         if a["search_speed"] <= 0:
             return None
-        t, dt = self.search_time(), self.robot.control_period
+        t, dt = self.now - self.started, self.robot.control_period
+        if self.spiral.exhausted(t + dt):
+            return None
         velocity = np.zeros(6)
-        if not self.spiral.exhausted(t + dt):
-            velocity[:2] = (self.spiral.offset(t + dt) - self.spiral.offset(t)) / dt
+        velocity[:2] = (self.spiral.offset(t + dt) - self.spiral.offset(t)) / dt
         if a["centring_gain"] > 0:
             tcp = self.robot.tcp_pose()
             centre = tcp.rotation.T @ (self.robot.perceived_hole_pose().position - tcp.position)

@@ -45,16 +45,6 @@ def test_align_finds_the_bore_when_the_tip_slid_off_the_perceived_hole_in_contac
     assert len(result.stages_of("*/S2_Contact")) == 1  # no return to Contact was needed
 
 
-def test_a_retried_align_searches_further_out_than_the_last_try(pegbt_run) -> None:
-    """Seed 25 of case 2 perceives the hole 3.5 mm off: more than one 4 s try of the spiral
-    reaches. Each retry goes on where the last left off (`search_time` on the blackboard); when
-    every try began again at the centre, the episode ran into the 30 s limit."""
-    result = pegbt_run(TREE, seed=25, cell_params=CASE2)
-    assert_status(result, "SUCCESS")
-    tries = result.stages_of("*/S3_Align")
-    assert len(tries) > 1 and all(t.reason == "timeout after 4 s" for t in tries[:-1])
-
-
 def test_when_align_always_fails_the_tree_backs_off_retries_and_fails_as_the_yaml_says(pegbt_run) -> None:
     result = pegbt_run(TREE, seed=SEED, substitute={"*/S3_Align": StandIn.fail()})
     assert_status(result, "FAILURE")
