@@ -146,14 +146,21 @@ def cmd_cell_render(args: argparse.Namespace) -> int:
 
 def cmd_train_contact_state(args: argparse.Namespace) -> int:
     """Generate windows on the cell, train the 004 contact-state classifier, write it and its metrics."""
-    from pathlib import Path
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from sim import load_cell
     from skills.contact_state.train import TrainSettings, train_contact_state
 
     settings = TrainSettings(seed=args.seed, train_episodes=args.episodes, epochs=args.epochs)
     cell = load_cell(args.cell, _assignments(args.cell_param, "--cell-param"))
-    metrics = train_contact_state(cell, Path(args.out), settings)
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+        tasks = {
+            "episode": bar.add_task("data from the cell", total=settings.train_episodes + settings.test_episodes),
+            "epoch": bar.add_task("training epochs", total=settings.epochs),
+        }
+        metrics = train_contact_state(cell, Path(args.out), settings, lambda what: bar.advance(tasks[what]))
     held = metrics["held_out"]
     print(
         f"wrote {args.out}: {metrics['train_windows']} training windows, held-out accuracy "

@@ -20,6 +20,7 @@ episodes give the true hole pose, as tests and data generators may read it."""
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -142,9 +143,13 @@ def episode_windows(episode: Any, rng: np.random.Generator, s: GeneratorSettings
 
 
 def generate(
-    cell: Any, seeds: range | list[int], settings: GeneratorSettings | None = None
+    cell: Any,
+    seeds: range | list[int],
+    settings: GeneratorSettings | None = None,
+    on_episode: Callable[[], None] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Windows and labels from one episode per seed; the same seeds give the same data."""
+    """Windows and labels from one episode per seed; the same seeds give the same data.
+    `on_episode` is called after each episode (a progress bar)."""
     s = settings or GeneratorSettings()
     xs, ys = [], []
     for seed in seeds:
@@ -153,4 +158,6 @@ def generate(
         episode.close()
         xs.append(x)
         ys.append(y)
+        if on_episode is not None:
+            on_episode()
     return np.concatenate(xs).astype(np.float32), np.concatenate(ys).astype(np.int64)

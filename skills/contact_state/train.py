@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -37,7 +38,9 @@ def held_out_seeds(n: int, offset: int = 0) -> range:
     return range(HELD_OUT_SEEDS + offset, HELD_OUT_SEEDS + offset + n)
 
 
-def fit(arch: str, x: np.ndarray, y: np.ndarray, settings: TrainSettings) -> tuple[Any, np.ndarray, np.ndarray, float]:
+def fit(
+    arch: str, x: np.ndarray, y: np.ndarray, settings: TrainSettings, on_epoch: Callable[[], None] | None = None
+) -> tuple[Any, np.ndarray, np.ndarray, float]:
     """Train one network; returns it with the input normalisation and the last epoch's loss."""
     import torch
 
@@ -67,6 +70,8 @@ def fit(arch: str, x: np.ndarray, y: np.ndarray, settings: TrainSettings) -> tup
             total += float(loss.detach()) * len(idx)
         schedule.step()
         loss_value = total / len(xt)
+        if on_epoch is not None:
+            on_epoch()
     net.eval()
     return net, mean.astype(np.float32), std.astype(np.float32), loss_value
 
@@ -102,14 +107,21 @@ def save(net: Any, arch: str, mean: np.ndarray, std: np.ndarray, out: Path, meta
     )
 
 
-def train_contact_state(cell: Any, out: Path, settings: TrainSettings) -> dict[str, Any]:
+Progress = Callable[[str], None]
+"""Told "episode" after each generated episode and "epoch" after each training epoch."""
+
+
+def train_contact_state(
+    cell: Any, out: Path, settings: TrainSettings, progress: Progress | None = None
+) -> dict[str, Any]:
     """Generate data from `cell`, train `settings.arch`, write the model to `out` and its
     metrics next to it (`out` with .json). Same seed, same model."""
+    tick = progress or (lambda _: None)
     started = time.perf_counter()
-    x_train, y_train = generate(cell, training_seeds(settings))
-    x_test, y_test = generate(cell, held_out_seeds(settings.test_episodes))
+    x_train, y_train = generate(cell, training_seeds(settings), on_episode=lambda: tick("episode"))
+    x_test, y_test = generate(cell, held_out_seeds(settings.test_episodes), on_episode=lambda: tick("episode"))
     generated = time.perf_counter()
-    net, mean, std, train_loss = fit(settings.arch, x_train, y_train, settings)
+    net, mean, std, train_loss = fit(settings.arch, x_train, y_train, settings, on_epoch=lambda: tick("epoch"))
     trained = time.perf_counter()
     metrics = {
         "arch": settings.arch,
