@@ -243,11 +243,6 @@ class MujocoEpisode:
         s = self.config.success
         return self.insertion_depth() >= s.depth and self.axis_angle() <= s.angle
 
-    def true_wrench(self) -> np.ndarray:
-        """Noise-free contact wrench on the peg in tcp, about the tip (004 eq. 1-2)."""
-        force, torque = self._sensor_frame_wrench()
-        return to_tcp(force, torque, self.flange, np.eye(3))
-
     def _sensor_frame_wrench(self) -> tuple[np.ndarray, np.ndarray]:
         d, m = self.data, self.model
         wrist = self.ids["wrist"]
