@@ -3,9 +3,10 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.pegbt-installed
-export MUJOCO_GL ?= egl  # headless rendering (software Mesa where there is no GPU)
+# headless rendering (software Mesa where there is no GPU)
+export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint bench
+.PHONY: demo test lint
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
