@@ -48,6 +48,15 @@ TABLE3: dict[str, dict[str, list[float]]] = {
 }
 
 
+def sliding(velocity: np.ndarray, axis: np.ndarray, slide_speed: float) -> bool:
+    """C3's test for a slide across the part: the tip moves sideways faster than `slide_speed`
+    and faster than along the peg axis. Sliding down a plate inclined by less than 45 deg to the
+    peg moves the tip more across than along its axis; dropping into the bore the other way."""
+    along = float(velocity @ axis)
+    sideways = float(np.linalg.norm(velocity - along * axis))
+    return sideways > slide_speed and sideways > abs(along)
+
+
 def _gains(state: str) -> dict[str, Field]:
     row = TABLE3[state]
     return {
@@ -224,8 +233,9 @@ class Align(ClassifiedState):
             "velocity",
             default=0.002,
             range=(0.0, 0.1),
-            doc="C3: while the tip slides sideways faster than this the contact point moves with it, "
-            "so that C3 counts the drop into the bore and not the slide down the inclined plate",
+            doc="C3: while the tip slides sideways faster than this (and than along the peg axis) the "
+            "contact point moves with it, so that C3 counts the drop into the bore and not the slide "
+            "down the inclined plate",
         ),
     }
     writes = ("contact_point",)
@@ -246,9 +256,7 @@ class Align(ClassifiedState):
         if self.contact_point is None:
             return
         tcp = self.robot.tcp_pose()
-        velocity = self.robot.tcp_twist()[:3]
-        sideways = velocity - (velocity @ tcp.z_axis) * tcp.z_axis
-        if np.linalg.norm(sideways) > self.args["slide_speed"]:
+        if sliding(self.robot.tcp_twist()[:3], tcp.z_axis, self.args["slide_speed"]):
             self.contact_point = tcp.position.copy()
 
     def desired_velocity(self) -> np.ndarray | None:

@@ -5,7 +5,7 @@ cell: ../sim/cells/inclined_lock.yaml
 params:
   force_limit: "50 N"
   model: contact_state_1dcnn_gru.pt   # the shipped 1DCNN-GRU; a path to your own model works too
-  align_time: "4 s"
+  align_time: "6 s"                  # Align gives up and backs off after this (the spiral then covers 3.9 mm)
   depth: "22 mm"
 root:
   sequence:
