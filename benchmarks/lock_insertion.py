@@ -2,7 +2,10 @@
 the four lock poses (alpha, beta) of Table 5 and on random inclinations up to 35 deg. Per case:
 success rate, mean time, time per state, peak force, and why each failure failed.
 
-    python -m benchmarks.lock_insertion [--episodes 100] [--workers 2] [--out FILE]
+    python -m benchmarks.lock_insertion [--episodes 100] [--workers 2] [--param NAME=VALUE] [--out FILE]
+
+`--param` overrides a tree parameter, e.g. `--param model=my_model.pt` to measure your own
+classifier (the markdown table is then not written over).
 """
 
 from __future__ import annotations
@@ -46,8 +49,8 @@ def case_cell_params(case: str) -> dict[str, object]:
     }
 
 
-def run_case(case: str, episodes: int, workers: int) -> dict[str, object]:
-    request = RunRequest(TREE, cell="inclined_lock", cell_params=case_cell_params(case))
+def run_case(case: str, episodes: int, workers: int, params: dict[str, str] | None = None) -> dict[str, object]:
+    request = RunRequest(TREE, params=params or {}, cell="inclined_lock", cell_params=case_cell_params(case))
     batch = run_batch(request, range(episodes), workers=workers)
     successes = [e for e in batch.episodes if e.success]
     per_state = {}
@@ -74,7 +77,8 @@ def markdown(results: dict[str, dict[str, object]]) -> str:
     for case, r in results.items():
         peak = r["peak_force_n"]["max"] if r["peak_force_n"] else "-"
         rate = f"{r['success_rate'] * 100:.0f} %"
-        lines.append(f"| {case} | {r['pose']} | {r['episodes']} | {rate} | {r['mean_time_s']} | {peak} |")
+        pose = f"({r['pose'][0]}, {r['pose'][1]})" if case in TABLE5 else r["pose"]
+        lines.append(f"| {case} | {pose} | {r['episodes']} | {rate} | {r['mean_time_s']} | {peak} |")
     return "\n".join(lines) + "\n"
 
 
@@ -83,15 +87,21 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=100, help="episodes per case (004: 100)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--cases", default=",".join([*TABLE5, "random"]))
+    parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="tree parameter")
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
-    results = {case: run_case(case, args.episodes, args.workers) for case in args.cases.split(",")}
+    params = dict(assignment.split("=", 1) for assignment in args.param)
+    results = {case: run_case(case, args.episodes, args.workers, params) for case in args.cases.split(",")}
     for case, r in results.items():
         print(case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
-    path = write_result("lock_insertion", {"episodes_per_case": args.episodes, "cases": results}, args.out)
-    table = Path(__file__).resolve().parents[1] / "docs" / "lock_insertion_table5.md"
-    table.write_text(markdown(results))
-    print(f"wrote {path} and {table}")
+    path = write_result(
+        "lock_insertion", {"episodes_per_case": args.episodes, "params": params, "cases": results}, args.out
+    )
+    print(f"wrote {path}")
+    if not params:
+        table = Path(__file__).resolve().parents[1] / "docs" / "lock_insertion_table5.md"
+        table.write_text(markdown(results))
+        print(f"wrote {table}")
 
 
 if __name__ == "__main__":

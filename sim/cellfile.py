@@ -155,6 +155,15 @@ SCHEMA: dict[str, Field | Section] = {
                         list, "length", [0.25, 0.1], (1e-3, 5.0), "half extents (003: 0.5 x 0.2 m)", length=2
                     ),
                     "angle_error": Field(float, "angle", 0.005, (0.0, 1.0), "orientation error std"),
+                    "bias": Field(
+                        list,
+                        "length",
+                        [0.0, 0.0, 0.0],
+                        (-1.0, 1.0),
+                        "systematic position error x, y, z in the world (a calibration offset), added to "
+                        "every estimate after the random error",
+                        length=3,
+                    ),
                 },
                 "vision estimate of the hole pose",
             ),
@@ -334,6 +343,7 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             workspace_centre=tuple(per["workspace_centre"]),
             workspace_half=tuple(per["workspace_half"]),
             angle_error=per["angle_error"],
+            bias=tuple(per["bias"]),
         ),
         physics=PhysicsConfig(
             timestep=phys["timestep"],

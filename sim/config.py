@@ -83,6 +83,7 @@ class PerceptionConfig:
     workspace_centre: tuple[float, float]
     workspace_half: tuple[float, float]  # 003: 0.5 x 0.2 m area
     angle_error: float  # std of orientation error, rad
+    bias: tuple[float, float, float]  # systematic position error (calibration offset), m
 
 
 @dataclass(frozen=True)

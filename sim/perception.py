@@ -20,14 +20,15 @@ def error_scale(config: PerceptionConfig, position: np.ndarray) -> float:
 
 def perceive(config: PerceptionConfig, true_pose: Pose, rng: np.random.Generator) -> Pose:
     """One vision estimate: a position error in the table plane, clipped at the cell's bound,
-    and a small orientation error. The peg's task frame is where the vision places it, so skills
-    never see the true pose."""
+    plus the cell's fixed bias, and a small orientation error. The peg's task frame is where the
+    vision places it, so skills never see the true pose."""
     sigma = error_scale(config, true_pose.position)
     offset = np.zeros(3)
     offset[:2] = sigma * rng.standard_normal(2)
     norm = np.linalg.norm(offset)
     if norm > config.error_max:
         offset *= config.error_max / norm
+    offset += np.asarray(config.bias)
     rotation = rotvec_to_quat(config.angle_error * rng.standard_normal(3))
     estimate = Pose(true_pose.position + offset, quat_mul(rotation, true_pose.quaternion))
     for array in (estimate.position, estimate.quaternion):

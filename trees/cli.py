@@ -15,6 +15,8 @@ from core.diagnostics import Diagnostic, InputError
 from core.fields import parse_assignment
 
 EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
+# `pegbt train contact-state --protocol`: the data protocols of skills.contact_state.data
+PROTOCOL_CHOICES = {"tree": ("tree",), "fig3": ("fig3",), "both": ("tree", "fig3")}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -150,21 +152,29 @@ def cmd_train_contact_state(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from sim import load_cell
-    from skills.contact_state.train import TrainSettings, train_contact_state
+    from skills.contact_state.train import TrainSettings, total_episodes, train_contact_state
 
-    settings = TrainSettings(seed=args.seed, train_episodes=args.episodes, epochs=args.epochs)
+    settings = TrainSettings(
+        seed=args.seed,
+        protocols=PROTOCOL_CHOICES[args.protocol],
+        train_episodes=args.episodes,
+        fig3_episodes=args.fig3_episodes,
+        test_episodes=args.test_episodes,
+        epochs=args.epochs,
+    )
     cell = load_cell(args.cell, _assignments(args.cell_param, "--cell-param"))
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
     with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
         tasks = {
-            "episode": bar.add_task("data from the cell", total=settings.train_episodes + settings.test_episodes),
+            "episode": bar.add_task("data from the cell", total=total_episodes(settings)),
             "epoch": bar.add_task("training epochs", total=settings.epochs),
         }
         metrics = train_contact_state(cell, Path(args.out), settings, lambda what: bar.advance(tasks[what]))
-    held = metrics["held_out"]
+    held = ", ".join(
+        f"{protocol} {m['accuracy'] * 100:.2f} % of {m['windows']}" for protocol, m in metrics["held_out"].items()
+    )
     print(
-        f"wrote {args.out}: {metrics['train_windows']} training windows, held-out accuracy "
-        f"{held['accuracy'] * 100:.2f} % on {held['windows']} windows; "
+        f"wrote {args.out}: {metrics['train_windows']} training windows; held-out accuracy {held} windows; "
         f"{metrics['generate_s']} s generating, {metrics['train_s']} s training"
     )
     return EXIT_OK
@@ -355,7 +365,21 @@ def build_parser() -> argparse.ArgumentParser:
     contact.add_argument("--out", default="skills/models/contact_state_1dcnn_gru.pt", metavar="FILE")
     contact.add_argument("--seed", type=int, default=0, metavar="S", help="fixes data, initialisation, order")
     contact.add_argument("--cell", default="inclined_lock", help="the cell that generates the data")
-    contact.add_argument("--episodes", type=_positive, default=500, metavar="N", help="training episodes")
+    contact.add_argument(
+        "--protocol",
+        choices=list(PROTOCOL_CHOICES),
+        default="both",
+        help="training data: as the tree drives the cell, as 004 Fig. 3 collects, or both (the shipped model)",
+    )
+    contact.add_argument(
+        "--episodes", type=_positive, default=400, metavar="N", help="training episodes as the tree drives the cell"
+    )
+    contact.add_argument(
+        "--fig3-episodes", type=_positive, default=720, metavar="N", help="training episodes as 004 Fig. 3 collects"
+    )
+    contact.add_argument(
+        "--test-episodes", type=_positive, default=120, metavar="N", help="held-out episodes per protocol"
+    )
     contact.add_argument("--epochs", type=_positive, default=30, metavar="N")
     cell_params(contact)
     contact.set_defaults(func=cmd_train_contact_state)

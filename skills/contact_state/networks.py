@@ -1,11 +1,13 @@
 """The 1DCNN-GRU of 004 Table 1 and the baselines of 004 Table 2 (GRU, LSTM, 1DCNN,
-1DCNN-LSTM). torch is imported inside `build`, never at module import."""
+1DCNN-LSTM, and the SVM of its reference [8] as a linear multi-class SVM on the flattened
+window). torch is imported inside `build`, never at module import."""
 
 from __future__ import annotations
 
 from typing import Any
 
-ARCHITECTURES = ("1dcnn-gru", "gru", "lstm", "1dcnn", "1dcnn-lstm")
+ARCHITECTURES = ("1dcnn-gru", "gru", "lstm", "1dcnn", "1dcnn-lstm", "svm")
+MARGIN_LOSS = ("svm",)  # trained on the multi-class hinge loss with an L2 penalty, not cross-entropy
 
 
 def build(arch: str, n_classes: int = 12, channels: int = 6, length: int = 25, dropout: float = 0.25) -> Any:
@@ -56,6 +58,8 @@ def build(arch: str, n_classes: int = 12, channels: int = 6, length: int = 25, d
         def forward(self, x: torch.Tensor) -> torch.Tensor:
             return self.head(self.conv(x.transpose(1, 2)).flatten(1))
 
+    if arch == "svm":  # one hyperplane per class over the window: Weston-Watkins hinge loss in training
+        return nn.Sequential(nn.Flatten(), nn.Linear(length * channels, n_classes))
     if arch == "1dcnn":
         return Convolutional()
     cell = "gru" if arch.endswith("gru") else "lstm"

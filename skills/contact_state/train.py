@@ -1,5 +1,7 @@
 """Training and evaluating the contact-state classifiers (004 sec. 4.1, Table 2) on windows the
-data generator takes from a cell. Training seeds and held-out seeds never overlap."""
+data generator takes from a cell under one or both of its protocols (`tree`, what the tree's
+states meet, for the shipped model; `fig3`, 004's own, for Table 2). Training seeds and held-out
+seeds never overlap; accuracy is always reported on held-out windows of both protocols."""
 
 from __future__ import annotations
 
@@ -12,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from skills.contact_state.data import generate
+from skills.contact_state.data import PROTOCOLS, GeneratorSettings, generate
 from skills.contact_state.labels import N_CLASSES
 
 HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 1, 2, ...
@@ -22,16 +24,22 @@ HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 
 class TrainSettings:
     arch: str = "1dcnn-gru"
     seed: int = 0
-    train_episodes: int = 500
-    test_episodes: int = 120
+    protocols: tuple[str, ...] = ("tree", "fig3")  # the data protocols trained on
+    train_episodes: int = 400  # under `tree`
+    fig3_episodes: int = 720  # under `fig3` (004 Fig. 3)
+    test_episodes: int = 120  # held out, per protocol
     epochs: int = 30
     batch: int = 64
     lr: float = 2e-3
 
 
-def training_seeds(settings: TrainSettings) -> range:
-    start = settings.seed * settings.train_episodes
-    return range(start, start + settings.train_episodes)
+def episodes(settings: TrainSettings, protocol: str) -> int:
+    return settings.fig3_episodes if protocol == "fig3" else settings.train_episodes
+
+
+def training_seeds(settings: TrainSettings, protocol: str = "tree") -> range:
+    n = episodes(settings, protocol)
+    return range(settings.seed * n, settings.seed * n + n)
 
 
 def held_out_seeds(n: int, offset: int = 0) -> range:
@@ -44,7 +52,7 @@ def fit(
     """Train one network; returns it with the input normalisation and the last epoch's loss."""
     import torch
 
-    from skills.contact_state.networks import build
+    from skills.contact_state.networks import MARGIN_LOSS, build
 
     torch.manual_seed(settings.seed)
     rng = np.random.default_rng(settings.seed)
@@ -53,9 +61,10 @@ def fit(
     xt = torch.from_numpy(((x - mean) / std).astype(np.float32))
     yt = torch.from_numpy(y)
     net = build(arch, N_CLASSES)
-    optimiser = torch.optim.Adam(net.parameters(), lr=settings.lr)
+    margin = arch in MARGIN_LOSS
+    optimiser = torch.optim.Adam(net.parameters(), lr=settings.lr, weight_decay=1e-4 if margin else 0.0)
     schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, settings.epochs)
-    loss_fn = torch.nn.CrossEntropyLoss()
+    loss_fn = torch.nn.MultiMarginLoss() if margin else torch.nn.CrossEntropyLoss()
     loss_value = float("nan")
     for _ in range(settings.epochs):
         net.train()
@@ -110,6 +119,30 @@ def save(net: Any, arch: str, mean: np.ndarray, std: np.ndarray, out: Path, meta
 Progress = Callable[[str], None]
 """Told "episode" after each generated episode and "epoch" after each training epoch."""
 
+Windows = tuple[np.ndarray, np.ndarray]
+
+
+def total_episodes(settings: TrainSettings) -> int:
+    """Episodes `dataset` runs: training under the chosen protocols, held out under all."""
+    return sum(episodes(settings, p) for p in settings.protocols) + len(PROTOCOLS) * settings.test_episodes
+
+
+def dataset(cell: Any, settings: TrainSettings, progress: Progress | None = None) -> tuple[Windows, dict[str, Windows]]:
+    """The training windows of `settings.protocols` together, and the held-out windows of every
+    protocol."""
+    tick = progress or (lambda _: None)
+    unknown = set(settings.protocols) - set(PROTOCOLS)
+    if unknown or not settings.protocols:
+        raise ValueError(f"protocols must be some of {', '.join(PROTOCOLS)}, not {sorted(unknown)}")
+    train, held_out = [], {}
+    for protocol in PROTOCOLS:
+        s = GeneratorSettings(protocol=protocol)
+        if protocol in settings.protocols:
+            train.append(generate(cell, training_seeds(settings, protocol), s, lambda: tick("episode")))
+        held_out[protocol] = generate(cell, held_out_seeds(settings.test_episodes), s, lambda: tick("episode"))
+    x, y = (np.concatenate(parts) for parts in zip(*train, strict=True))
+    return (x, y), held_out
+
 
 def train_contact_state(
     cell: Any, out: Path, settings: TrainSettings, progress: Progress | None = None
@@ -118,8 +151,7 @@ def train_contact_state(
     metrics next to it (`out` with .json). Same seed, same model."""
     tick = progress or (lambda _: None)
     started = time.perf_counter()
-    x_train, y_train = generate(cell, training_seeds(settings), on_episode=lambda: tick("episode"))
-    x_test, y_test = generate(cell, held_out_seeds(settings.test_episodes), on_episode=lambda: tick("episode"))
+    (x_train, y_train), held_out = dataset(cell, settings, progress)
     generated = time.perf_counter()
     net, mean, std, train_loss = fit(settings.arch, x_train, y_train, settings, on_epoch=lambda: tick("epoch"))
     trained = time.perf_counter()
@@ -129,7 +161,7 @@ def train_contact_state(
         "train_windows": len(y_train),
         "train_class_counts": np.bincount(y_train, minlength=N_CLASSES).tolist(),
         "train_loss": train_loss,
-        "held_out": evaluate(net, mean, std, x_test, y_test),
+        "held_out": {protocol: evaluate(net, mean, std, *windows) for protocol, windows in held_out.items()},
         "held_out_seeds": [HELD_OUT_SEEDS, HELD_OUT_SEEDS + settings.test_episodes],
         "generate_s": round(generated - started, 1),
         "train_s": round(trained - generated, 1),

@@ -59,12 +59,15 @@ def test_when_align_always_fails_the_tree_backs_off_retries_and_fails_as_the_yam
     assert_never_reached(result, "*/S4_Fit")
 
 
-def test_the_force_guard_stops_a_peg_jammed_on_the_plate(pegbt_run) -> None:
-    """Align and Fit skipped: Insertion pushes the tilted key onto the plate with 20 N (Table 3)
-    and cannot go in; a 16 N limit, above what Contact presses with, trips on it."""
-    skipped = {"*/S3_Align": StandIn.succeed(), "*/S4_Fit": StandIn.succeed()}
-    result = pegbt_run(TREE, seed=SEED, cell_params=CASE1, params={"force_limit": "16 N"}, substitute=skipped)
+def test_the_force_guard_stops_a_peg_jammed_against_the_lock_base(pegbt_run) -> None:
+    """A vision calibration 12 mm off in height (a cell override): S1's position control aims 4 mm
+    into the lock base, the key jams against it and the wrist force climbs until the root guard
+    stops the episode at its default 50 N, before any admittance state starts. The same seed
+    without the bias goes in (the first test)."""
+    jammed = {**CASE1, "sensors.perception.bias": ["0 mm", "0 mm", "-12 mm"]}
+    result = pegbt_run(TREE, seed=SEED, cell_params=jammed)
     assert_status(result, "FAILURE")
     assert result.reason.startswith("/lock_insertion: guard 'ForceBelow' turned false: wrist force")
-    assert result.stages_of("*/S5_Insertion")[-1].status == "INVALID"  # stopped by the guard
-    assert_never_reached(result, "*/S6_Complete")
+    assert result.reason.endswith("above the 50 N limit")
+    assert result.stages_of("*/S1_Approach")[-1].status == "INVALID"  # stopped by the guard
+    assert_never_reached(result, "*/S2_Contact")

@@ -4,6 +4,7 @@ perception error model."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from core.pose import Pose, quat_from_tilt, quat_mul
 from sim import load_cell
@@ -83,3 +84,13 @@ def test_perception_error_bounded_and_larger_at_the_edge():
     centre, edge = errors(0.5), errors(0.74)
     assert edge.max() <= 0.005 + 1e-12
     assert edge.mean() > 2 * centre.mean()
+
+
+def test_a_perception_bias_shifts_every_estimate_by_that_offset():
+    config = load_cell_config("inclined_lock", {"sensors.perception.bias": ["1 mm", "-2 mm", "-12 mm"]}).perception
+    true = Pose(np.array([0.45, 0.0, 0.15]), np.array([1.0, 0, 0, 0]))
+    unbiased = load_cell_config("inclined_lock").perception
+    for seed in range(5):
+        shifted = perceive(config, true, np.random.default_rng(seed)).position
+        plain = perceive(unbiased, true, np.random.default_rng(seed)).position
+        assert shifted - plain == pytest.approx([0.001, -0.002, -0.012], abs=1e-12)
