@@ -14,10 +14,12 @@ import argparse
 import math
 from collections import Counter
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from benchmarks._common import write_result
+from core.fields import parse_assignment
 from core.pose import quat_from_axis_angle, quat_mul, quat_to_matrix
 from trees.batch import RunRequest, run_batch
 
@@ -49,7 +51,7 @@ def case_cell_params(case: str) -> dict[str, object]:
     }
 
 
-def run_case(case: str, episodes: int, workers: int, params: dict[str, str] | None = None) -> dict[str, object]:
+def run_case(case: str, episodes: int, workers: int, params: dict[str, Any] | None = None) -> dict[str, object]:
     request = RunRequest(TREE, params=params or {}, cell="inclined_lock", cell_params=case_cell_params(case))
     batch = run_batch(request, range(episodes), workers=workers)
     successes = [e for e in batch.episodes if e.success]
@@ -90,7 +92,7 @@ def main() -> None:
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="tree parameter")
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
-    params = dict(assignment.split("=", 1) for assignment in args.param)
+    params = dict(parse_assignment(text, "--param") for text in args.param)
     results = {case: run_case(case, args.episodes, args.workers, params) for case in args.cases.split(",")}
     for case, r in results.items():
         print(case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
