@@ -1,8 +1,8 @@
 """004 Table 2 on windows the inclined_lock cell generates: 1DCNN-GRU against GRU, LSTM, 1DCNN,
 1DCNN-LSTM and a linear SVM, all trained on the same windows and tested on held-out seeds never
 trained on, under both data protocols. By default they train on `fig3`, 004's own protocol (the
-one its Table 2 reports); `--protocol tree` trains on what the tree's states meet, as the shipped
-model does.
+one its Table 2 reports); `--protocol tree` trains on what the tree's states meet, and
+`--protocol both` on both, as the shipped model does.
 
     python -m benchmarks.contact_state [--protocol fig3|tree|both] [--epochs 30] [--out FILE]
 """
