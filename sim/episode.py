@@ -104,14 +104,18 @@ class MujocoEpisode:
         axial = _draw(rng, rnd.peg_axial)
         azimuth = float(rng.uniform(0, 2 * math.pi))
         tilt_azimuth = float(rng.uniform(0, 2 * math.pi))
-        peg = self.config.peg
-        reach = peg.size / 2 * (1.0 if peg.shape == "round" else math.sqrt(2)) + peg.key_height
-        height += reach * math.sin(tilt)
+        height += self.peg_reach() * math.sin(tilt)
         local = np.array([offset * math.cos(azimuth), offset * math.sin(azimuth), height])
         quat = quat_mul(
             hole.quaternion, quat_mul(quat_from_tilt(tilt, tilt_azimuth), quat_from_axis_angle([0, 0, 1.0], axial))
         )
         self.set_tcp_pose(Pose(hole.transform_point(local), quat))
+
+    def peg_reach(self) -> float:
+        """How far the peg reaches from its own axis (corner or radius, plus a key tab): a peg
+        tilted by t needs its tip this times sin t above a face to start clear of it."""
+        peg = self.config.peg
+        return peg.size / 2 * (1.0 if peg.shape == "round" else math.sqrt(2)) + peg.key_height
 
     def set_tcp_pose(self, pose: Pose) -> None:
         """Teleport the peg (at rest) and servo it there; for setting up episodes and tests."""

@@ -94,8 +94,7 @@ def place_tilted(episode: Any, class_index: int, tilt: float, offset: np.ndarray
     hole = episode.true_hole_pose()
     direction = turn_direction(class_index)
     axis = np.array([-direction[0], -direction[1], 0.0])
-    reach = 0.011  # m: peg radius plus key tab, so that no part starts below the plate
-    tip = np.array([offset[0], offset[1], reach * math.sin(tilt) + 0.001])
+    tip = np.array([offset[0], offset[1], episode.peg_reach() * math.sin(tilt) + 0.001])  # clear of the plate
     episode.set_tcp_pose(Pose(hole.transform_point(tip), quat_mul(hole.quaternion, quat_from_axis_angle(axis, tilt))))
 
 
