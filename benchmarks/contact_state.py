@@ -14,9 +14,9 @@ import time
 from pathlib import Path
 
 from benchmarks._common import write_result
-from skills.contact_state.networks import ARCHITECTURES
-from skills.contact_state.train import TrainSettings, dataset, evaluate, fit
-from trees.cli import PROTOCOL_CHOICES
+from pegbt.skills.contact_state.networks import ARCHITECTURES
+from pegbt.skills.contact_state.train import TrainSettings, dataset, evaluate, fit
+from pegbt.trees.cli import PROTOCOL_CHOICES
 
 
 def main() -> None:
@@ -29,7 +29,7 @@ def main() -> None:
     parser.add_argument("--epochs", type=int, default=defaults.epochs)
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
-    from sim import load_cell
+    from pegbt.sim import load_cell
 
     base = TrainSettings(
         protocols=PROTOCOL_CHOICES[args.protocol],

@@ -17,8 +17,8 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from benchmarks._common import machine, write_result
-from trees.batch import RunRequest, run_batch
-from trees.result import EpisodeResult
+from pegbt.trees.batch import RunRequest, run_batch
+from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
 TREE = ROOT / "trees" / "perturbation_insertion.yaml"

@@ -18,8 +18,8 @@ import mujoco
 import numpy as np
 
 from benchmarks._common import write_result
-from sim import load_cell
-from sim.cellfile import cell_names
+from pegbt.sim import load_cell
+from pegbt.sim.cellfile import cell_names
 
 SOFT = np.array([300.0, 300.0, 0.0, 2.0, 2.0, 4.0])
 DAMP = np.array([90.0, 90.0, 250.0, 0.3, 0.3, 0.3])

@@ -19,12 +19,12 @@ import py_trees
 from py_trees.behaviour import Behaviour
 
 from benchmarks._common import write_result
-from skills.base import Context
-from skills.builtin import CheckBlackboard, Fail, Succeed, Wait
-from trees.build import build
-from trees.clock import TickClock
-from trees.loader import load_tree
-from trees.runner import Recorder
+from pegbt.skills.base import Context
+from pegbt.skills.leaves.builtin import CheckBlackboard, Fail, Succeed, Wait
+from pegbt.trees.build import build
+from pegbt.trees.clock import TickClock
+from pegbt.trees.loader import load_tree
+from pegbt.trees.runner import Recorder
 
 BRANCH = """
     - reactive_sequence:

@@ -9,9 +9,9 @@ from typing import Any
 
 import yaml
 
-from core.diagnostics import Diagnostic, InputError, did_you_mean
-from core.units import DIMENSIONS, UnitError, parse_quantity
-from core.yamlnodes import Node, from_plain
+from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
+from pegbt.core.units import DIMENSIONS, UnitError, parse_quantity
+from pegbt.core.yamlnodes import Node, from_plain
 
 
 class _Required:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import re
 
-from core.diagnostics import did_you_mean
+from pegbt.core.diagnostics import did_you_mean
 
 Exponents = tuple[int, int, int, int]  # m, kg, s, rad
 

@@ -8,7 +8,7 @@ from typing import Any
 
 import yaml
 
-from core.diagnostics import Diagnostic, InputError
+from pegbt.core.diagnostics import Diagnostic, InputError
 
 
 @dataclass(slots=True)

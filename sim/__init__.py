@@ -10,13 +10,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from sim.cell import MujocoCell
+    from pegbt.sim.cell import MujocoCell
 
 
 def load_cell(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> MujocoCell:
     """A cell by name (`round_hole` is `sim/cells/round_hole.yaml`) or by path, with
     `--cell-param` overrides (`{"fixture.tilt": "20 deg"}`). Raises `core.diagnostics.InputError`."""
-    from sim.cell import MujocoCell
-    from sim.cellfile import load_cell_config
+    from pegbt.sim.cell import MujocoCell
+    from pegbt.sim.cellfile import load_cell_config
 
     return MujocoCell(load_cell_config(ref, overrides))

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from sim.config import CellConfig
-from sim.episode import MujocoEpisode
-from sim.world import build_model
+from pegbt.sim.config import CellConfig
+from pegbt.sim.episode import MujocoEpisode
+from pegbt.sim.world import build_model
 
 
 class MujocoCell:

@@ -8,10 +8,10 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from core.diagnostics import Diagnostic, InputError, did_you_mean
-from core.fields import REQUIRED, Field, Section, apply_override, check_mapping
-from core.yamlnodes import Node, load_file
-from sim.config import (
+from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
+from pegbt.core.fields import REQUIRED, Field, Section, apply_override, check_mapping
+from pegbt.core.yamlnodes import Node, load_file
+from pegbt.sim.config import (
     CellConfig,
     EmbodimentConfig,
     FixtureConfig,

@@ -7,8 +7,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from sim.cellfile import load_cell_config
-from sim.config import CellConfig, HoleConfig, Range
+from pegbt.sim.cellfile import load_cell_config
+from pegbt.sim.config import CellConfig, HoleConfig, Range
 
 
 def _mm(value: float) -> str:

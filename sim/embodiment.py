@@ -20,8 +20,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from core.pose import Pose, quat_mul, quat_to_matrix, rotvec_to_quat
-from sim.config import EmbodimentConfig
+from pegbt.core.pose import Pose, quat_mul, quat_to_matrix, rotvec_to_quat
+from pegbt.sim.config import EmbodimentConfig
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
 

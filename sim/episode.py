@@ -10,13 +10,13 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
-from sim.config import CellConfig, Range
-from sim.embodiment import ArmDriver
-from sim.perception import perceive
-from sim.robot import SimRobot
-from sim.sensors import ForceSensor, contact_wrench, to_tcp
-from sim.world import fixture_quat
+from pegbt.core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
+from pegbt.sim.config import CellConfig, Range
+from pegbt.sim.embodiment import ArmDriver
+from pegbt.sim.perception import perceive
+from pegbt.sim.robot import SimRobot
+from pegbt.sim.sensors import ForceSensor, contact_wrench, to_tcp
+from pegbt.sim.world import fixture_quat
 
 STREAMS = ("peg", "hole", "perception", "friction", "sensor")  # append only: order fixes seeds
 WARNINGS = [w for w in mujoco.mjtWarning.__members__.values() if w != mujoco.mjtWarning.mjNWARNING]

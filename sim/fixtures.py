@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from sim.config import FixtureConfig, HoleConfig, PegConfig
+from pegbt.sim.config import FixtureConfig, HoleConfig, PegConfig
 
 WALL = 0.006  # m of material between a bore (or its key slot) and its cell's edge
 SEAM = 1.02  # pieces span this much more than their share of the circle: seams hide in the neighbour

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.pose import Pose, quat_mul, rotvec_to_quat
-from sim.config import PerceptionConfig
+from pegbt.core.pose import Pose, quat_mul, rotvec_to_quat
+from pegbt.sim.config import PerceptionConfig
 
 
 def error_scale(config: PerceptionConfig, position: np.ndarray) -> float:

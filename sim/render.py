@@ -8,7 +8,7 @@ import matplotlib.image
 import mujoco
 import numpy as np
 
-from sim.cell import MujocoCell
+from pegbt.sim.cell import MujocoCell
 
 
 def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height: int = 480, seed: int = 0) -> Path:

@@ -7,11 +7,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from core.pose import Pose
-from sim.wrist import WristLimit
+from pegbt.core.pose import Pose
+from pegbt.sim.wrist import WristLimit
 
 if TYPE_CHECKING:
-    from sim.episode import MujocoEpisode
+    from pegbt.sim.episode import MujocoEpisode
 
 
 class SimRobot:

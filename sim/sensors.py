@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.config import ForceSensorConfig
+from pegbt.sim.config import ForceSensorConfig
 
 
 def contact_wrench(

@@ -5,10 +5,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
-from sim.config import CellConfig
-from sim.embodiment import add_floating_arm
-from sim.fixtures import add_fixture, add_peg
+from pegbt.core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
+from pegbt.sim.config import CellConfig
+from pegbt.sim.embodiment import add_floating_arm
+from pegbt.sim.fixtures import add_fixture, add_peg
 
 INTEGRATORS = {
     "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,

@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from core.pose import Pose, quat_conj, quat_from_axis_angle, quat_mul
+from pegbt.core.pose import Pose, quat_conj, quat_from_axis_angle, quat_mul
 
 
 def turn_about_axis(start: np.ndarray, quat: np.ndarray) -> float:

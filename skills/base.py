@@ -10,8 +10,8 @@ from typing import Any, ClassVar, Literal
 import py_trees
 from py_trees.common import Status
 
-from core.fields import Field
-from skills.robot import Clock, Robot
+from pegbt.core.fields import Field
+from pegbt.skills.robot import Clock, Robot
 
 _MISSING: Any = object()
 

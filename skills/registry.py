@@ -8,9 +8,13 @@ import warnings
 from importlib.metadata import entry_points
 from typing import TypeVar
 
-from skills.base import Skill
+from pegbt.skills.base import Skill
 
 ENTRY_POINT_GROUP = "pegbt.skills"
+LEAF_MODULES = tuple(
+    f"pegbt.skills.leaves.{family}"
+    for family in ("builtin", "conditions", "servo", "admittance", "perturbation", "pressing")
+)
 
 S = TypeVar("S", bound=type[Skill])
 
@@ -33,7 +37,7 @@ def skills() -> dict[str, type[Skill]]:
     global _loaded
     if not _loaded:
         _loaded = True
-        for module in ("skills.builtin", "skills.assembly"):
+        for module in LEAF_MODULES:
             importlib.import_module(module)
         for entry in entry_points(group=ENTRY_POINT_GROUP):
             try:

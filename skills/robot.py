@@ -13,7 +13,7 @@ from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
-from core.pose import Pose
+from pegbt.core.pose import Pose
 
 Frame = Literal["world", "tcp"] | Pose
 """The frame a command is expressed in: `world`, `tcp`, or any frame given by its world pose

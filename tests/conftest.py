@@ -10,9 +10,9 @@ os.environ.setdefault("MUJOCO_GL", "egl")  # headless rendering; must precede th
 import pytest
 from py_trees.common import Status
 
-from core.fields import Field
-from skills.base import Skill
-from skills.registry import register
+from pegbt.core.fields import Field
+from pegbt.skills.base import Skill
+from pegbt.skills.registry import register
 
 TERMINATED: list[tuple[str, str]] = []  # (path, status) of every Probe.terminate call
 

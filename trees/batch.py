@@ -9,12 +9,12 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from trees.cell import Cell
-from trees.cells import open_cell
-from trees.loader import load_tree
-from trees.result import BatchResult, EpisodeResult
-from trees.runner import run_episode
-from trees.spec import TreeSpec
+from pegbt.trees.cell import Cell
+from pegbt.trees.cells import open_cell
+from pegbt.trees.loader import load_tree
+from pegbt.trees.result import BatchResult, EpisodeResult
+from pegbt.trees.runner import run_episode
+from pegbt.trees.spec import TreeSpec
 
 
 @dataclass(frozen=True)

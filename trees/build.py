@@ -13,9 +13,9 @@ import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import ParallelPolicy
 
-from skills.base import Context
-from trees.decorators import Guard, SimTimeout
-from trees.spec import NodeSpec
+from pegbt.skills.base import Context
+from pegbt.trees.decorators import Guard, SimTimeout
+from pegbt.trees.spec import NodeSpec
 
 StandInFactory = Callable[[NodeSpec, Context], Behaviour]
 """Builds a replacement for a node matched by a substitution rule (see trees.testing)."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
-from skills.robot import Clock, Robot
+from pegbt.skills.robot import Clock, Robot
 
 
 class Episode(Protocol):

@@ -5,14 +5,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from trees.cell import Cell
-from trees.clock import ClockCell
+from pegbt.trees.cell import Cell
+from pegbt.trees.clock import ClockCell
 
 
 def open_cell(ref: str | None, overrides: Mapping[str, Any] | None = None) -> Cell:
     """`clock` (the default without a cell) or a cell name / file for `sim.load_cell`."""
     if ref is None or ref == "clock":
         return ClockCell(overrides)
-    from sim import load_cell  # mujoco loads only for physics runs
+    from pegbt.sim import load_cell  # mujoco loads only for physics runs
 
     return load_cell(ref, dict(overrides or {}))

@@ -11,8 +11,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
-from core.diagnostics import Diagnostic, InputError
-from core.fields import parse_assignment
+from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.fields import parse_assignment
 
 EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
 # `pegbt train contact-state --protocol`: the data protocols of skills.contact_state.data
@@ -50,7 +50,7 @@ def _positive(text: str) -> int:
 
 def _open_trace(path: str, request: Any) -> TextIO:
     """The trace file, opened before the batch starts, with its header record."""
-    from trees.batch import open_request
+    from pegbt.trees.batch import open_request
 
     _, cell = open_request(request)
     try:
@@ -89,13 +89,13 @@ def _check_each(files: Sequence[str], check: Callable[[str], str]) -> int:
 
 
 def _check_cell_file(ref: str, overrides: dict[str, Any] | None = None) -> Any:
-    from sim.cellfile import load_cell_config  # the schema only: no mujoco
+    from pegbt.sim.cellfile import load_cell_config  # the schema only: no mujoco
 
     return load_cell_config(ref, overrides)
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from trees.loader import load_tree
+    from pegbt.trees.loader import load_tree
 
     params = _assignments(args.param, "--param")
 
@@ -114,8 +114,8 @@ def cmd_cell_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_cell_params(args: argparse.Namespace) -> int:
-    from core.fields import flatten
-    from sim.cellfile import SCHEMA
+    from pegbt.core.fields import flatten
+    from pegbt.sim.cellfile import SCHEMA
 
     rows = [
         (path, field.describe_type(), "required" if field.required else repr(field.default), field.doc)
@@ -129,7 +129,7 @@ def cmd_cell_params(args: argparse.Namespace) -> int:
 
 
 def cmd_cell_show(args: argparse.Namespace) -> int:
-    from sim.describe import describe_cell
+    from pegbt.sim.describe import describe_cell
 
     print(describe_cell(args.cell, _assignments(args.cell_param, "--cell-param")))
     return EXIT_OK
@@ -137,8 +137,8 @@ def cmd_cell_show(args: argparse.Namespace) -> int:
 
 def cmd_cell_render(args: argparse.Namespace) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")  # headless: no display on a cell computer or in CI
-    from sim import load_cell
-    from sim.render import render_cell
+    from pegbt.sim import load_cell
+    from pegbt.sim.render import render_cell
 
     cell = load_cell(args.cell, _assignments(args.cell_param, "--cell-param"))
     out = render_cell(cell, args.out, args.width, args.height, args.seed)
@@ -151,8 +151,8 @@ def cmd_train_contact_state(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from sim import load_cell
-    from skills.contact_state.train import TrainSettings, total_episodes, train_contact_state
+    from pegbt.sim import load_cell
+    from pegbt.skills.contact_state.train import TrainSettings, total_episodes, train_contact_state
 
     settings = TrainSettings(
         seed=args.seed,
@@ -181,7 +181,7 @@ def cmd_train_contact_state(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from trees.report import plot_trace
+    from pegbt.trees.report import plot_trace
 
     out = plot_trace(args.trace, args.out, seed=args.seed, stages=args.stages)
     print(f"wrote {out}")
@@ -189,8 +189,8 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_show(args: argparse.Namespace) -> int:
-    from trees.loader import load_tree
-    from trees.show import render_dot, render_text
+    from pegbt.trees.loader import load_tree
+    from pegbt.trees.show import render_dot, render_text
 
     tree = load_tree(args.tree, _assignments(args.param, "--param"))
     print(render_text(tree))
@@ -203,7 +203,7 @@ def cmd_skills(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.table import Table
 
-    from skills.registry import skills
+    from pegbt.skills.registry import skills
 
     console = Console()
     for name, cls in sorted(skills().items()):
@@ -226,7 +226,7 @@ def cmd_skills(args: argparse.Namespace) -> int:
 
 
 def cmd_schema(args: argparse.Namespace) -> int:
-    from trees.schema import tree_schema
+    from pegbt.trees.schema import tree_schema
 
     text = json.dumps(tree_schema(), indent=2) + "\n"
     if args.out:
@@ -240,8 +240,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from trees.batch import RunRequest, run_batch
-    from trees.summary import summary
+    from pegbt.trees.batch import RunRequest, run_batch
+    from pegbt.trees.summary import summary
 
     request = RunRequest(
         tree_file=args.tree,

@@ -5,9 +5,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-from core.diagnostics import InputError
-from core.fields import Field, check_mapping
-from core.yamlnodes import Node, from_plain
+from pegbt.core.diagnostics import InputError
+from pegbt.core.fields import Field, check_mapping
+from pegbt.core.yamlnodes import Node, from_plain
 
 CLOCK_FIELDS = {
     "control_period": Field(float, "time", default=0.008, range=(1e-4, 1.0), doc="tick period"),

@@ -7,7 +7,7 @@ from collections.abc import Iterator
 import py_trees
 from py_trees.common import Status
 
-from skills.base import Context, Skill
+from pegbt.skills.base import Context, Skill
 
 
 class SimTimeout(py_trees.decorators.Decorator):

@@ -11,12 +11,12 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from core.diagnostics import Diagnostic, InputError, did_you_mean
-from core.fields import Field, check_mapping
-from core.units import UnitError
-from core.yamlnodes import Node, from_plain, load_file
-from skills.registry import skills
-from trees.spec import COMPOSITES, DECORATOR_ORDER, KINDS, MODIFIERS, Modifier, NodeSpec, TreeSpec
+from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
+from pegbt.core.fields import Field, check_mapping
+from pegbt.core.units import UnitError
+from pegbt.core.yamlnodes import Node, from_plain, load_file
+from pegbt.skills.registry import skills
+from pegbt.trees.spec import COMPOSITES, DECORATOR_ORDER, KINDS, MODIFIERS, Modifier, NodeSpec, TreeSpec
 
 FORMAT_VERSION = 1
 HEADER_KEYS = ("pegbt", "name", "doc", "cell", "params", "blackboard", "root")

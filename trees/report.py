@@ -10,7 +10,7 @@ from fnmatch import fnmatchcase
 from pathlib import Path
 from typing import Any
 
-from core.diagnostics import Diagnostic, InputError
+from pegbt.core.diagnostics import Diagnostic, InputError
 
 
 @dataclass(frozen=True)

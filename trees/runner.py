@@ -12,12 +12,12 @@ from typing import Any
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from core.diagnostics import Diagnostic, InputError
-from skills.base import Context
-from trees.build import Substitutions, build
-from trees.cell import Cell
-from trees.result import EpisodeResult, Stage
-from trees.spec import TreeSpec
+from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.skills.base import Context
+from pegbt.trees.build import Substitutions, build
+from pegbt.trees.cell import Cell
+from pegbt.trees.result import EpisodeResult, Stage
+from pegbt.trees.spec import TreeSpec
 
 _DONE = (Status.SUCCESS, Status.FAILURE)
 logger = logging.getLogger("pegbt")

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from skills.registry import skills
-from trees.spec import COMPOSITES
+from pegbt.skills.registry import skills
+from pegbt.trees.spec import COMPOSITES
 
 
 def tree_schema() -> dict[str, Any]:

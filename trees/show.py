@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from trees.spec import NodeSpec, TreeSpec
+from pegbt.trees.spec import NodeSpec, TreeSpec
 
 
 def _written(value: Any) -> str:

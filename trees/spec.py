@@ -6,7 +6,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from skills.base import Skill
+from pegbt.skills.base import Skill
 
 COMPOSITES = ("sequence", "fallback", "reactive_sequence", "reactive_fallback", "parallel")
 LEAVES = ("skill", "condition")

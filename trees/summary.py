@@ -7,7 +7,7 @@ from collections import Counter, defaultdict
 from rich.console import Group
 from rich.table import Table
 
-from trees.result import BatchResult
+from pegbt.trees.result import BatchResult
 
 
 def summary(batch: BatchResult) -> Group:

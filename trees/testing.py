@@ -20,13 +20,13 @@ from typing import Any
 import pytest
 from py_trees.common import Status
 
-from skills.base import Context, Skill
-from trees.cell import Cell
-from trees.cells import open_cell
-from trees.loader import load_tree
-from trees.result import EpisodeResult
-from trees.runner import run_episode
-from trees.spec import NodeSpec
+from pegbt.skills.base import Context, Skill
+from pegbt.trees.cell import Cell
+from pegbt.trees.cells import open_cell
+from pegbt.trees.loader import load_tree
+from pegbt.trees.result import EpisodeResult
+from pegbt.trees.runner import run_episode
+from pegbt.trees.spec import NodeSpec
 
 __all__ = [
     "StandIn",

@@ -25,7 +25,7 @@ class ContactStateClassifier:
     def __init__(self, artefact: dict[str, Any]) -> None:
         import torch
 
-        from skills.contact_state.networks import build
+        from pegbt.skills.contact_state.networks import build
 
         torch.set_num_threads(1)  # one window per tick: threads only contend with the workers
         self.arch = artefact["arch"]

@@ -36,12 +36,18 @@ from typing import Any
 
 import numpy as np
 
-from core.pose import Pose, quat_between, quat_from_axis_angle, quat_mul
-from skills.contact_state.labels import N_CLASSES, correction_rotation, label_from_geometry, torques, turn_direction
-from skills.contact_state.window import WrenchWindow
-from skills.controllers.admittance import Admittance
-from skills.controllers.spiral import ArchimedeanSpiral
-from skills.lock import TABLE3, sliding
+from pegbt.core.pose import Pose, quat_between, quat_from_axis_angle, quat_mul
+from pegbt.skills.contact_state.labels import (
+    N_CLASSES,
+    correction_rotation,
+    label_from_geometry,
+    torques,
+    turn_direction,
+)
+from pegbt.skills.contact_state.window import WrenchWindow
+from pegbt.skills.controllers.admittance import Admittance
+from pegbt.skills.controllers.spiral import ArchimedeanSpiral
+from pegbt.skills.leaves.admittance import TABLE3, sliding
 
 PROTOCOLS = ("tree", "fig3")
 

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from skills.contact_state.data import PROTOCOLS, GeneratorSettings, generate
-from skills.contact_state.labels import N_CLASSES
+from pegbt.skills.contact_state.data import PROTOCOLS, GeneratorSettings, generate
+from pegbt.skills.contact_state.labels import N_CLASSES
 
 HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 1, 2, ...
 
@@ -52,7 +52,7 @@ def fit(
     """Train one network; returns it with the input normalisation and the last epoch's loss."""
     import torch
 
-    from skills.contact_state.networks import MARGIN_LOSS, build
+    from pegbt.skills.contact_state.networks import MARGIN_LOSS, build
 
     torch.manual_seed(settings.seed)
     rng = np.random.default_rng(settings.seed)

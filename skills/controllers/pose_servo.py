@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core.pose import Pose, quat_conj, quat_mul, quat_to_rotvec
+from pegbt.core.pose import Pose, quat_conj, quat_mul, quat_to_rotvec
 
 
 @dataclass(frozen=True)

@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from core.units import UnitError, parse_quantity
+from pegbt.core.units import UnitError, parse_quantity
 
 
 @pytest.mark.parametrize(

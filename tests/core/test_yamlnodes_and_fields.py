@@ -1,8 +1,8 @@
 import pytest
 
-from core.diagnostics import Diagnostic, InputError
-from core.fields import Field, Section, apply_override, check_mapping, parse_assignment
-from core.yamlnodes import load_file, load_text
+from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.fields import Field, Section, apply_override, check_mapping, parse_assignment
+from pegbt.core.yamlnodes import load_file, load_text
 
 
 def test_nodes_know_where_they_were_written() -> None:

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from trees.testing import assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+from pegbt.trees.testing import assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 TREE = str(Path(__file__).resolve().parents[2] / "trees" / "cranfield_insertion.yaml")
 BRANCHES = "/cranfield/nominal_or_exceptions/recover/exception_strategies"

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 TREE = str(Path(__file__).resolve().parents[2] / "trees" / "lock_insertion.yaml")
 # 004 Table 5 case 1, (alpha, beta) = (-25, -17) deg; seed 3 is one the shipped model takes in

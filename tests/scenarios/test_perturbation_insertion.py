@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from benchmarks.perturbation_insertion import table_i_case
-from trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 TREE = str(Path(__file__).resolve().parents[2] / "trees" / "perturbation_insertion.yaml")
 AS_IS = "/perturbation_insertion/as_is/stages"

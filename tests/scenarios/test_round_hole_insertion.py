@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from trees.testing import StandIn, assert_never_reached, assert_status, assert_visited
+from pegbt.trees.testing import StandIn, assert_never_reached, assert_status, assert_visited
 
 TREE = str(Path(__file__).resolve().parents[2] / "trees" / "round_hole_insertion.yaml")
 STAGES = ["*/ApproachHole", "*/Touch", "*/SpiralSearch", "*/Insert"]
@@ -38,7 +38,7 @@ def test_the_force_guard_stops_the_tree(pegbt_run) -> None:
 
 
 def test_a_physics_fault_fails_its_episode_and_the_batch_goes_on() -> None:
-    from trees.batch import RunRequest, run_batch
+    from pegbt.trees.batch import RunRequest, run_batch
 
     # a 1 um penetration bound: the first firm contact counts as a fault
     request = RunRequest(TREE, cell="round_hole", cell_params={"physics.penetration_limit": "0.001 mm"})
@@ -51,7 +51,7 @@ def test_a_physics_fault_fails_its_episode_and_the_batch_goes_on() -> None:
 
 
 def test_workers_give_the_results_of_a_serial_run_with_physics() -> None:
-    from trees.batch import RunRequest, run_batch
+    from pegbt.trees.batch import RunRequest, run_batch
 
     request = RunRequest(TREE, cell_params={"time_limit": "1.5 s"})
     serial, parallel = run_batch(request, range(3)), run_batch(request, range(3), workers=2)
@@ -64,7 +64,7 @@ def test_workers_give_the_results_of_a_serial_run_with_physics() -> None:
 
 
 def test_only_the_newest_episode_of_a_cell_may_advance() -> None:
-    from sim import load_cell
+    from pegbt.sim import load_cell
 
     cell = load_cell("round_hole")
     old, new = cell.episode(0), cell.episode(1)

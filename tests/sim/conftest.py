@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.pose import Pose
-from sim import load_cell
-from sim.episode import MujocoEpisode
+from pegbt.core.pose import Pose
+from pegbt.sim import load_cell
+from pegbt.sim.episode import MujocoEpisode
 
 QUIET = {"sensors.force_torque.force_noise": 0.0, "sensors.force_torque.torque_noise": 0.0}
 SOFT = np.array([300.0, 300.0, 0.0, 2.0, 2.0, 4.0])  # compliant sideways and in tilt, free along the axis

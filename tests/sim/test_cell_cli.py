@@ -5,7 +5,7 @@ from __future__ import annotations
 import matplotlib.image
 import numpy as np
 
-from trees.cli import main
+from pegbt.trees.cli import main
 
 
 def test_cell_show_names_the_clearance(capsys) -> None:

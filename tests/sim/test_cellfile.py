@@ -7,8 +7,8 @@ import math
 
 import pytest
 
-from core.diagnostics import InputError
-from sim.cellfile import cell_names, load_cell_config
+from pegbt.core.diagnostics import InputError
+from pegbt.sim.cellfile import cell_names, load_cell_config
 
 SHIPPED = {"round_hole", "large_hole", "large_hole_small", "keyhole", "inclined_lock", "cranfield"}
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sim import load_cell
+from pegbt.sim import load_cell
 
 
 def _trajectory(cell, seed: int) -> np.ndarray:

@@ -10,9 +10,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from sim.cellfile import load_cell_config
-from sim.config import FixtureConfig, HoleConfig
-from sim.fixtures import add_fixture, cell_half
+from pegbt.sim.cellfile import load_cell_config
+from pegbt.sim.config import FixtureConfig, HoleConfig
+from pegbt.sim.fixtures import add_fixture, cell_half
 
 STEP = 5e-4  # ray spacing, m: a quarter of the ~2 mm wedge gaps the box rings used to leave
 EDGE = 5e-5  # rays this close to an edge of the opening may hit either side: not checked

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from core.pose import Pose
-from sim import load_cell
-from sim.cellfile import cell_names
+from pegbt.core.pose import Pose
+from pegbt.sim import load_cell
+from pegbt.sim.cellfile import cell_names
 from tests.sim.conftest import QUIET, compliant_push, straight_insert
 
 

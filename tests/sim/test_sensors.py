@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.pose import Pose, quat_from_tilt, quat_mul
-from sim import load_cell
-from sim.cellfile import load_cell_config
-from sim.perception import perceive
-from sim.sensors import WrenchFilter
-from skills.robot import Robot
+from pegbt.core.pose import Pose, quat_from_tilt, quat_mul
+from pegbt.sim import load_cell
+from pegbt.sim.cellfile import load_cell_config
+from pegbt.sim.perception import perceive
+from pegbt.sim.sensors import WrenchFilter
+from pegbt.skills.robot import Robot
 
 
 def _press_on_face(ep, tilt: float) -> None:

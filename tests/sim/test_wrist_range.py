@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-import sim
-from core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
-from sim.wrist import WristLimit, turn_about_axis
+from pegbt import sim
+from pegbt.core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
+from pegbt.sim.wrist import WristLimit, turn_about_axis
 
 Z = np.array([0.0, 0.0, 1.0])
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skills.controllers.admittance import Admittance
+from pegbt.skills.controllers.admittance import Admittance
 
 T = 0.008
 # 004 Table 3, S2 Contact

@@ -9,10 +9,10 @@ import math
 import numpy as np
 import pytest
 
-from skills.contact_state.classifier import DEFAULT_MODEL, resolve
-from skills.contact_state.labels import TABLE4_TORQUES, correction_rotation, label_from_geometry, turn_direction
-from skills.contact_state.window import WrenchWindow
-from skills.controllers.admittance import Admittance
+from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, resolve
+from pegbt.skills.contact_state.labels import TABLE4_TORQUES, correction_rotation, label_from_geometry, turn_direction
+from pegbt.skills.contact_state.window import WrenchWindow
+from pegbt.skills.controllers.admittance import Admittance
 
 
 def _hole_axis(direction: float, tilt: float) -> np.ndarray:
@@ -34,7 +34,7 @@ def test_each_class_is_the_turn_its_table_4_torques_make(k: int) -> None:
 
 def test_the_1dcnn_gru_is_table_1_layer_for_layer() -> None:
     torch = pytest.importorskip("torch")
-    from skills.contact_state.networks import build
+    from pegbt.skills.contact_state.networks import build
 
     net = build("1dcnn-gru")
     counts = [sum(p.numel() for p in m.parameters()) for m in (net.conv[0], net.conv[3], net.rnn, net.head)]
@@ -53,10 +53,10 @@ def test_the_window_holds_moving_means_of_the_last_readings() -> None:
 
 @pytest.mark.parametrize("protocol", ["fig3", "tree"])
 def test_the_shipped_model_reaches_its_reported_accuracy_on_fresh_held_out_windows(protocol: str) -> None:
-    from sim import load_cell
-    from skills.contact_state.classifier import load
-    from skills.contact_state.data import GeneratorSettings, generate
-    from skills.contact_state.train import held_out_seeds
+    from pegbt.sim import load_cell
+    from pegbt.skills.contact_state.classifier import load
+    from pegbt.skills.contact_state.data import GeneratorSettings, generate
+    from pegbt.skills.contact_state.train import held_out_seeds
 
     metrics = json.loads(resolve(DEFAULT_MODEL).with_suffix(".json").read_text())
     reported = metrics["held_out"][protocol]["accuracy"]
@@ -74,7 +74,7 @@ def test_the_shipped_model_reaches_its_reported_accuracy_on_fresh_held_out_windo
 @pytest.mark.parametrize("arch", ["1dcnn-gru", "gru", "lstm", "1dcnn", "1dcnn-lstm", "svm"])
 def test_every_table_2_method_maps_a_window_to_12_class_scores(arch: str) -> None:
     torch = pytest.importorskip("torch")
-    from skills.contact_state.networks import build
+    from pegbt.skills.contact_state.networks import build
 
     assert build(arch)(torch.zeros(3, 25, 6)).shape == (3, 12)
 
@@ -84,7 +84,7 @@ def test_pegbt_train_contact_state_is_reproducible_by_seed(tmp_path) -> None:
     pytest.importorskip("torch")
     import torch
 
-    from trees.cli import main
+    from pegbt.trees.cli import main
 
     sizes = ["--episodes", "2", "--fig3-episodes", "3", "--test-episodes", "2", "--epochs", "2", "--seed", "7"]
     for name in ("a.pt", "b.pt"):

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from core.pose import Pose, quat_between, quat_from_axis_angle, quat_to_matrix, quat_to_rotvec
-from skills.controllers.pose_servo import PoseServo
-from skills.controllers.spiral import ArchimedeanSpiral
+from pegbt.core.pose import Pose, quat_between, quat_from_axis_angle, quat_to_matrix, quat_to_rotvec
+from pegbt.skills.controllers.pose_servo import PoseServo
+from pegbt.skills.controllers.spiral import ArchimedeanSpiral
 
 
 def test_spiral_radius_grows_one_pitch_per_turn_at_constant_path_speed() -> None:

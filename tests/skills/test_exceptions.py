@@ -8,8 +8,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import pytest
 
-from skills.base import Context
-from skills.exceptions import NoPersistentWrenchError, StochasticSearch
+from pegbt.skills.base import Context
+from pegbt.skills.leaves.pressing import NoPersistentWrenchError, StochasticSearch
 
 
 @dataclass

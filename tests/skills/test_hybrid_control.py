@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 
-from core.pose import Pose, quat_from_axis_angle, quat_from_tilt
-from skills.controllers.hybrid import HybridForcePosition
+from pegbt.core.pose import Pose, quat_from_axis_angle, quat_from_tilt
+from pegbt.skills.controllers.force_position import HybridForcePosition
 
 CONTROL = HybridForcePosition(position_gain=500.0, rotation_gain=2.0, damping=100.0, rotation_damping=0.2)
 TILTED_HOLE = Pose(np.array([0.5, 0.1, 0.1]), quat_from_tilt(0.4, 1.0))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from skills.controllers.hybrid_force import HybridForceVelocity
+from pegbt.skills.controllers.force_velocity import HybridForceVelocity
 
 
 def test_selection_matrices_are_complementary_and_separate_the_dofs() -> None:

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
-from skills.perturbation import axial_error, estimated_axial_error, tilt, upright
+from pegbt.core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
+from pegbt.skills.leaves.perturbation import axial_error, estimated_axial_error, tilt, upright
 
 Z = np.array([0.0, 0.0, 1.0])
 HOLE = Pose(np.array([0.5, 0.0, 0.1]), quat_from_axis_angle(Z, 0.4))  # a hole turned 0.4 rad about z

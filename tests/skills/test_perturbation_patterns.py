@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from skills.controllers.perturbation import SinePerturbation, push, rub, spiral, wiggle
+from pegbt.skills.controllers.perturbation_patterns import SinePerturbation, push, rub, spiral, wiggle
 
 TIMES = np.linspace(0.0, 3.0, 37)
 

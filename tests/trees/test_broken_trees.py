@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from core.diagnostics import InputError
-from trees.loader import load_tree
+from pegbt.core.diagnostics import InputError
+from pegbt.trees.loader import load_tree
 
 BROKEN = Path(__file__).parent / "broken"
 CASES = sorted(BROKEN.glob("*.yaml"))

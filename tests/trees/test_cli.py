@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from trees.batch import RunRequest, run_batch
-from trees.cli import main
+from pegbt.trees.batch import RunRequest, run_batch
+from pegbt.trees.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
@@ -154,7 +154,7 @@ def test_the_schema_accepts_the_shipped_trees_and_rejects_typos(tmp_path) -> Non
     import jsonschema
     import yaml
 
-    from trees.schema import tree_schema
+    from pegbt.trees.schema import tree_schema
 
     validator = jsonschema.Draft202012Validator(tree_schema())
     for tree in [ROOT / "examples" / "logic.yaml", *sorted((ROOT / "trees").glob("**/*.yaml"))]:

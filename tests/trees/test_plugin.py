@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 LOGIC = str(Path(__file__).resolve().parents[2] / "examples" / "logic.yaml")
 

@@ -8,8 +8,8 @@ from pathlib import Path
 import matplotlib.image
 import numpy as np
 
-from trees.cli import main
-from trees.report import read_trace, stage_spans
+from pegbt.trees.cli import main
+from pegbt.trees.report import read_trace, stage_spans
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = str(ROOT / "trees" / "round_hole_insertion.yaml")

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from trees.clock import ClockCell
-from trees.loader import load_tree
-from trees.runner import run_episode
-from trees.testing import assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+from pegbt.trees.clock import ClockCell
+from pegbt.trees.loader import load_tree
+from pegbt.trees.runner import run_episode
+from pegbt.trees.testing import assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 CLOCK = ClockCell()
 
@@ -158,9 +158,9 @@ def test_sibling_names_are_made_unique(tree_file) -> None:
 
 
 def test_robot_skills_are_refused_on_the_clock_cell(tree_file, monkeypatch) -> None:
-    from core.diagnostics import InputError
-    from skills import registry
-    from skills.base import Skill
+    from pegbt.core.diagnostics import InputError
+    from pegbt.skills import registry
+    from pegbt.skills.base import Skill
 
     monkeypatch.setattr(registry, "_registered", dict(registry.skills()))  # this test's skill stays here
 
@@ -189,7 +189,7 @@ def test_an_episode_that_cannot_start_fails_alone(tree_file) -> None:
 
 
 def test_a_leaf_that_raises_fails_its_episode_with_the_error(tree_file, monkeypatch, terminated) -> None:
-    from skills.builtin import Wait
+    from pegbt.skills.leaves.builtin import Wait
 
     def broken(self):
         raise ZeroDivisionError("bad gain")
@@ -202,8 +202,8 @@ def test_a_leaf_that_raises_fails_its_episode_with_the_error(tree_file, monkeypa
 
 
 def test_a_guard_forgets_its_condition_state_when_the_guarded_node_restarts(tree_file, monkeypatch) -> None:
-    from skills import registry
-    from skills.base import Condition
+    from pegbt.skills import registry
+    from pegbt.skills.base import Condition
 
     monkeypatch.setattr(registry, "_registered", dict(registry.skills()))
 

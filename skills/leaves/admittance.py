@@ -14,13 +14,13 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Status
 
-from core.fields import Field
-from skills.base import Skill
-from skills.contact_state.labels import TABLE4_TORQUES
-from skills.contact_state.window import WrenchWindow
-from skills.controllers.admittance import Admittance
-from skills.controllers.spiral import ArchimedeanSpiral
-from skills.registry import register
+from pegbt.core.fields import Field
+from pegbt.skills.base import Skill
+from pegbt.skills.contact_state.labels import TABLE4_TORQUES
+from pegbt.skills.contact_state.window import WrenchWindow
+from pegbt.skills.controllers.admittance import Admittance
+from pegbt.skills.controllers.spiral import ArchimedeanSpiral
+from pegbt.skills.registry import register
 
 # 004 Table 3: M_d, B_d and F_d per state (SI: kg, kg m^2; N s/m, N m s/rad; N, N m)
 TABLE3: dict[str, dict[str, list[float]]] = {
@@ -164,7 +164,7 @@ class ClassifiedState(AdmittanceState):
 
     def initialise(self) -> None:
         super().initialise()
-        from skills.contact_state.classifier import load
+        from pegbt.skills.contact_state.classifier import load
 
         self.classifier = load(self.args["model"])
         self.table = np.stack([self.args["tdx"], self.args["tdy"]], axis=1)

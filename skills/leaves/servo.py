@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 from py_trees.common import Status
 
-from core.fields import Field
-from core.pose import Pose, quat_between, quat_mul
-from skills.base import Skill
-from skills.controllers.pose_servo import PoseServo
-from skills.registry import register
+from pegbt.core.fields import Field
+from pegbt.core.pose import Pose, quat_between, quat_mul
+from pegbt.skills.base import Skill
+from pegbt.skills.controllers.pose_servo import PoseServo
+from pegbt.skills.registry import register
 
 
 def tilted_onto(tcp: Pose, axis: np.ndarray) -> np.ndarray:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from core.fields import Field
-from skills.base import Condition
-from skills.registry import register
+from pegbt.core.fields import Field
+from pegbt.skills.base import Condition
+from pegbt.skills.registry import register
 
 
 @register

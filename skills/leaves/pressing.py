@@ -1,5 +1,5 @@
 """The exception strategies of 003 (section 4, Fig. 4-5) as leaves, all under the hybrid
-velocity/force law of 003 eq. 19-23 (skills.controllers.hybrid_force), in the perceived hole
+velocity/force law of 003 eq. 19-23 (skills.controllers.force_velocity), in the perceived hole
 frame (its x-y plane is the plate's surface, +z out of the plate):
 
 - ForceApproach: z under force control until the plate pushes back with F_d (003 "Approaching");
@@ -18,12 +18,13 @@ import math
 import numpy as np
 from py_trees.common import Status
 
-from core.fields import Field
-from core.pose import Pose
-from skills.base import Condition, Skill
-from skills.controllers.hybrid_force import HybridForceVelocity
-from skills.registry import register
-from skills.robot import Robot
+from pegbt.core.fields import Field
+from pegbt.core.pose import Pose
+from pegbt.skills.base import Condition, Skill
+from pegbt.skills.controllers.force_velocity import HybridForceVelocity
+from pegbt.skills.controllers.spiral import ArchimedeanSpiral
+from pegbt.skills.registry import register
+from pegbt.skills.robot import Robot
 
 
 class SurfaceContact:
@@ -332,3 +333,40 @@ class NoPersistentWrenchError(Condition):
         if lasted < a["persistence"]:
             return True
         return f"persistent F/T error for {lasted:.2f} s: force {force_error:.1f} N, torque {torque_error:.2f} N m"
+
+
+@register
+class SpiralSearch(PressingSkill):
+    """Spiral on the surface under a constant push until the tip drops `drop` below the contact."""
+
+    params = {
+        **PressingSkill.params,
+        "pitch": Field(float, "length", default=0.0008, range=(1e-5, 0.05), doc="distance between turns"),
+        "speed": Field(float, "velocity", default=0.01, range=(1e-4, 0.2), doc="speed along the spiral"),
+        "radius": Field(float, "length", default=0.006, range=(1e-4, 0.1), doc="give up beyond this radius"),
+        "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="fall below the contact height"),
+        "tracking_gain": Field(float, "frequency", default=10.0, range=(0.0, 1e3), doc="pull back onto the path"),
+    }
+    reads = ("contact_height",)
+
+    def initialise(self) -> None:
+        super().initialise()
+        a = self.args
+        self.spiral = ArchimedeanSpiral(a["pitch"], a["speed"], a["radius"])
+        self.surface = float(self.read("contact_height"))
+        self.centre = self.contact.tip()[:2]
+
+    def update(self) -> Status:
+        tip = self.contact.tip()
+        if self.surface - tip[2] >= self.args["drop"]:
+            self.contact.hold()
+            return Status.SUCCESS
+        t = self.now - self.started
+        if self.spiral.exhausted(t):
+            return self.fail(f"no hole within {self.args['radius'] * 1e3:g} mm of the perceived one")
+        # v_v of 003 eq. 19 in x, y: the path's own velocity plus a pull back onto it
+        dt = self.robot.control_period
+        ahead = self.centre + self.spiral.offset(t + dt)
+        feed_forward = (ahead - (self.centre + self.spiral.offset(t))) / dt
+        self.move(feed_forward + self.args["tracking_gain"] * (ahead - tip[:2]), self.surface - tip[2])
+        return Status.RUNNING

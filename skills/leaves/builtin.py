@@ -7,9 +7,9 @@ from typing import Any
 
 from py_trees.common import Status
 
-from core.fields import Field
-from skills.base import Condition, Skill
-from skills.registry import register
+from pegbt.core.fields import Field
+from pegbt.skills.base import Condition, Skill
+from pegbt.skills.registry import register
 
 
 @register

@@ -1,0 +1,1 @@
+"""The leaf families: what a tree file names under `skill:` and `condition:`."""
