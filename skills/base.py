@@ -1,4 +1,5 @@
-"""The leaf base class: declared parameters and blackboard keys, sim-time access, reasons."""
+"""The leaf base class: declared parameters, blackboard keys and capabilities, sim-time access,
+reasons. Leaves reach the cell only through the capabilities they declare (`needs`)."""
 
 from __future__ import annotations
 
@@ -7,30 +8,73 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal
 
+import numpy as np
 import py_trees
 from py_trees.common import Status
 
 from pegbt.core.fields import Field
-from pegbt.skills.robot import Clock, Robot
+from pegbt.core.pose import Pose
+from pegbt.skills.capabilities import CartesianArm, Clock, Frame, HoleEstimate, WristSensor
 
 _MISSING: Any = object()
 
 
 @dataclass
 class Context:
-    """What every node of one episode shares: the cell's clock, the robot (None on the clock
-    cell), the blackboard, the episode seed, and the failures reported so far (sim time, node
-    path, reason)."""
+    """What every node of one episode shares: the cell's clock, the capabilities the cell
+    provides (name -> provider, see pegbt.skills.capabilities), the blackboard, the episode
+    seed, the failures reported so far (sim time, node path, reason), and learned models given
+    in place of the ones leaves would load (role -> model; data generators put an oracle here)."""
 
     clock: Clock
-    robot: Robot | None
+    capabilities: Mapping[str, Any] = field(default_factory=dict)
     blackboard: dict[str, Any] = field(default_factory=dict)
     seed: int = 0  # the episode's: leaves that draw random numbers mix it into their own seed
     # bounded: a condition failing on every tick of a long episode must not grow memory
     failures: deque[tuple[float, str, str]] = field(default_factory=lambda: deque(maxlen=256))
+    models: Mapping[str, Any] = field(default_factory=dict)
+    commander: Any = None  # the leaf whose arm command is in force (None: holding)
 
     def report_failure(self, path: str, reason: str) -> None:
         self.failures.append((self.clock.time, path, reason))
+
+
+class _CommandingArm:
+    """A leaf's view of the arm: the same arm, noting which leaf's command is in force, so that
+    a leaf that stops holds the arm only if its own command is still the one running."""
+
+    __slots__ = ("_arm", "_ctx", "_leaf")
+
+    def __init__(self, arm: CartesianArm, ctx: Context, leaf: Skill) -> None:
+        self._arm, self._ctx, self._leaf = arm, ctx, leaf
+
+    @property
+    def control_period(self) -> float:
+        return self._arm.control_period
+
+    @property
+    def wrist_range(self) -> float:
+        return self._arm.wrist_range
+
+    def tcp_pose(self) -> Pose:
+        return self._arm.tcp_pose()
+
+    def tcp_twist(self) -> np.ndarray:
+        return self._arm.tcp_twist()
+
+    def command_twist(self, twist: np.ndarray, frame: Frame = "world") -> None:
+        self._ctx.commander = self._leaf
+        self._arm.command_twist(twist, frame)
+
+    def command_wrench(
+        self, wrench: np.ndarray, target: Pose, stiffness: np.ndarray, damping: np.ndarray, frame: Frame = "world"
+    ) -> None:
+        self._ctx.commander = self._leaf
+        self._arm.command_wrench(wrench, target, stiffness, damping, frame)
+
+    def hold(self) -> None:
+        self._ctx.commander = None
+        self._arm.hold()
 
 
 class Skill(py_trees.behaviour.Behaviour):
@@ -45,7 +89,8 @@ class Skill(py_trees.behaviour.Behaviour):
     reads: ClassVar[tuple[str, ...]] = ()
     writes: ClassVar[tuple[str, ...]] = ()
     defaults: ClassVar[Mapping[str, Any]] = {}  # read keys with a default need no writer
-    needs_robot: ClassVar[bool] = False
+    needs: ClassVar[frozenset[str]] = frozenset()  # capabilities (pegbt.skills.capabilities.CAPABILITIES)
+    paper: ClassVar[str] = ""  # where the leaf comes from, shown by `pegbt skills` ("004 Fig. 4, S3")
 
     def __init__(self, name: str, params: Mapping[str, Any], ctx: Context, path: str, remap: Mapping[str, str]) -> None:
         super().__init__(name)
@@ -54,6 +99,7 @@ class Skill(py_trees.behaviour.Behaviour):
         self.path = path
         self.remap = dict(remap)
         self.reason = ""
+        self._arm_view: _CommandingArm | None = None
 
     @classmethod
     def summary(cls) -> str:
@@ -72,10 +118,33 @@ class Skill(py_trees.behaviour.Behaviour):
         """Forget state kept across ticks; a guard calls it on its condition whenever the node
         it guards starts, since a condition is initialised on every tick."""
 
+    def capability(self, name: str) -> Any:
+        """The provider of a declared capability; the runner refuses, before anything ticks, a
+        cell that lacks one a leaf of the tree needs."""
+        assert name in self.needs, f"{type(self).__name__} uses '{name}' without declaring it in `needs`"
+        return self.ctx.capabilities[name]
+
     @property
-    def robot(self) -> Robot:
-        assert self.ctx.robot is not None, "the loader refuses robot skills on cells without a robot"
-        return self.ctx.robot
+    def arm(self) -> CartesianArm:
+        if self._arm_view is None:
+            self._arm_view = _CommandingArm(self.capability("arm"), self.ctx, self)
+        return self._arm_view
+
+    @property
+    def wrist(self) -> WristSensor:
+        return self.capability("wrist")
+
+    @property
+    def perception(self) -> HoleEstimate:
+        return self.capability("perception")
+
+    def terminate(self, new_status: Status) -> None:
+        """A leaf that stops while its own arm command is still in force holds the arm, so that
+        a preempted, halted or finished leaf never leaves its last command running. Subclasses
+        that override this call it."""
+        if self.ctx.commander is self:
+            self.ctx.commander = None
+            self.ctx.capabilities["arm"].hold()
 
     @property
     def now(self) -> float:

@@ -1,10 +1,18 @@
-"""The skill registry: built-in leaves, this project's skills, and third-party skills from the
-`pegbt.skills` entry point group (each entry point names a module that registers on import)."""
+"""The skill registry: the names a tree file may use under `skill:` and `condition:`, as an
+object handed to the loader (BehaviorTree.CPP's factory), never a module-global table.
+
+Leaf modules mark their classes with `@register`; a registry takes them in by module:
+`SkillRegistry.default()` holds this project's leaf families and every module named by the
+`pegbt.skills` entry point group (`[project.entry-points."pegbt.skills"] mine = "my_pkg.skills"`;
+an entry point may also name a function `my_pkg.skills:install`, called with the registry).
+Tests build their own: `SkillRegistry.default().with_skills(Probe)`.
+"""
 
 from __future__ import annotations
 
 import importlib
 import warnings
+from collections.abc import Iterable, Iterator
 from importlib.metadata import entry_points
 from typing import TypeVar
 
@@ -12,36 +20,80 @@ from pegbt.skills.base import Skill
 
 ENTRY_POINT_GROUP = "pegbt.skills"
 LEAF_MODULES = tuple(
-    f"pegbt.skills.leaves.{family}"
-    for family in ("builtin", "conditions", "servo", "admittance", "perturbation", "pressing")
+    f"pegbt.skills.leaves.{family}" for family in ("builtin", "conditions", "servo", "admittance", "perturbation", "pressing")
 )
 
 S = TypeVar("S", bound=type[Skill])
 
-_registered: dict[str, type[Skill]] = {}
-_loaded = False
+_marked: dict[str, list[type[Skill]]] = {}  # module -> the leaf classes it marked, in order
 
 
 def register(cls: S) -> S:
-    """Class decorator: make a leaf usable in tree files under its class name."""
-    name = cls.__name__
-    existing = _registered.get(name)
-    if existing is not None and existing is not cls:
-        raise ValueError(f"skill name '{name}' is registered twice ({existing.__module__}, {cls.__module__})")
-    _registered[name] = cls
+    """Class decorator: mark a leaf for the registries that take in its module. It is used in
+    tree files under its class name."""
+    _marked.setdefault(cls.__module__, []).append(cls)
     return cls
 
 
-def skills() -> dict[str, type[Skill]]:
-    """Every registered leaf by name (skills and conditions), loading entry points once."""
-    global _loaded
-    if not _loaded:
-        _loaded = True
+class SkillRegistry:
+    """Leaf classes by the name tree files use (skills and conditions share one namespace)."""
+
+    def __init__(self, skills: Iterable[type[Skill]] = ()) -> None:
+        self._skills: dict[str, type[Skill]] = {}
+        for cls in skills:
+            self.add(cls)
+
+    @classmethod
+    def default(cls) -> SkillRegistry:
+        """This project's leaves and the third-party ones of the `pegbt.skills` entry points."""
+        registry = cls()
         for module in LEAF_MODULES:
-            importlib.import_module(module)
+            registry.add_module(module)
         for entry in entry_points(group=ENTRY_POINT_GROUP):
             try:
-                entry.load()
+                if entry.attr:
+                    entry.load()(registry)
+                else:
+                    registry.add_module(entry.module)
             except Exception as exc:  # noqa: BLE001 - a broken plug-in must not take the CLI down
                 warnings.warn(f"pegbt: cannot load skills from {entry.value}: {exc}", stacklevel=2)
-    return _registered
+        return registry
+
+    def add(self, cls: type[Skill], name: str | None = None) -> type[Skill]:
+        name = name or cls.__name__
+        existing = self._skills.get(name)
+        if existing is not None and existing is not cls:
+            raise ValueError(f"skill name '{name}' is registered twice ({existing.__module__}, {cls.__module__})")
+        self._skills[name] = cls
+        return cls
+
+    def add_module(self, module: str) -> None:
+        """Import `module` and add every leaf it or its submodules marked with `@register`."""
+        importlib.import_module(module)
+        for owner, classes in list(_marked.items()):
+            if owner == module or owner.startswith(module + "."):
+                for cls in classes:
+                    self.add(cls)
+
+    def with_skills(self, *classes: type[Skill]) -> SkillRegistry:
+        """A copy with `classes` added: a test's own leaves, leaving this registry as it was."""
+        copy = SkillRegistry()
+        copy._skills = dict(self._skills)
+        for cls in classes:
+            copy.add(cls)
+        return copy
+
+    def get(self, name: str) -> type[Skill] | None:
+        return self._skills.get(name)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._skills
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._skills)
+
+    def __len__(self) -> int:
+        return len(self._skills)
+
+    def items(self) -> Iterator[tuple[str, type[Skill]]]:
+        return iter(self._skills.items())

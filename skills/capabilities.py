@@ -1,0 +1,149 @@
+"""What a skill may ask of a cell, one protocol per capability (docs/design.md, "Capability
+protocols"). A leaf declares the capabilities it needs by name (`Skill.needs`); a cell, or a
+real-robot backend (ur_rtde, franky, ROS 2), provides the ones it has, structurally: nothing here
+is inherited. `pegbt validate --cell` and `pegbt run` refuse a tree whose leaves need what the
+cell lacks, before anything ticks.
+
+Conventions (docs/design.md, "Frames, units, signs"): SI units; poses in `world` unless named
+otherwise; 6-vectors are [linear(3), angular(3)]; the `tcp` frame sits at the peg tip with +z
+along the peg away from the tip; the `hole` frame has its origin at the hole's entry centre with
++z out of the hole, so insertion moves along -z.
+
+None of these reads the simulator's truth: success and ground truth belong to the episode's task
+(`pegbt.trees.cell.Task`), which skills never see.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, Protocol, runtime_checkable
+
+import numpy as np
+
+from pegbt.core.pose import Pose
+
+Frame = Literal["world", "tcp"] | Pose
+"""The frame a command is expressed in: `world`, `tcp`, or any frame given by its world pose
+(pass the perceived hole pose to command in the hole frame)."""
+
+
+@runtime_checkable
+class Clock(Protocol):
+    @property
+    def time(self) -> float:
+        """Simulation (or robot) time in s since the episode began."""
+        ...
+
+
+@runtime_checkable
+class CartesianArm(Protocol):
+    """An arm commanded at its tool centre point, one command per control period."""
+
+    @property
+    def control_period(self) -> float:
+        """Seconds between two ticks; one command per tick."""
+        ...
+
+    @property
+    def wrist_range(self) -> float:
+        """Largest turn (rad) the wrist can give the peg about its own axis, either way, from
+        its orientation at the start of the episode; commands beyond it are clipped."""
+        ...
+
+    def tcp_pose(self) -> Pose:
+        """Pose of the `tcp` frame in `world`."""
+        ...
+
+    def tcp_twist(self) -> np.ndarray:
+        """Twist [v (m/s), w (rad/s)] of the `tcp` frame, in `world`."""
+        ...
+
+    def command_twist(self, twist: np.ndarray, frame: Frame = "world") -> None:
+        """Velocity control (a UR's speedL): track this twist of `tcp` until the next command."""
+        ...
+
+    def command_wrench(
+        self,
+        wrench: np.ndarray,
+        target: Pose,
+        stiffness: np.ndarray,
+        damping: np.ndarray,
+        frame: Frame = "world",
+    ) -> None:
+        """Torque control with Cartesian impedance: apply
+        wrench + K (target - tcp) - D twist at `tcp`, with K, D diagonal in `frame`."""
+        ...
+
+    def hold(self) -> None:
+        """Stop: hold the current pose until the next command. Every leaf that commands motion
+        calls it when it stops, so that a halted leaf never leaves its last command running."""
+        ...
+
+
+@runtime_checkable
+class WristSensor(Protocol):
+    """A wrist force/torque sensor between the arm's flange and the peg."""
+
+    def wrench(self) -> np.ndarray:
+        """Latest reading: the wrench (N, N m) the environment exerts on the peg, in `tcp`,
+        gravity-compensated (004 eq. 1-2), with the sensor's bias, noise, sample rate and filter."""
+        ...
+
+    def zero(self) -> None:
+        """Take the present reading as zero (tare), as one zeroes a real sensor out of contact."""
+        ...
+
+
+@runtime_checkable
+class HoleEstimate(Protocol):
+    """Perception of the hole: where vision places it, error included."""
+
+    def perceived_hole_pose(self) -> Pose:
+        """The hole's `hole` frame in `world` as the vision system reports it."""
+        ...
+
+
+@dataclass(frozen=True)
+class RGBDFrame:
+    """One camera frame: colour (h, w, 3) uint8, metric depth (h, w) in m (0 where nothing is
+    seen), the 3x3 pinhole intrinsics, and the camera's pose in `world` (+z along the view)."""
+
+    rgb: np.ndarray
+    depth: np.ndarray
+    intrinsics: np.ndarray
+    pose: Pose
+    time: float
+
+
+@runtime_checkable
+class Camera(Protocol):
+    """An RGB-D camera; rendering is costly, so a frame is taken only when a leaf asks."""
+
+    def frame(self) -> RGBDFrame: ...
+
+
+@runtime_checkable
+class Hand(Protocol):
+    """A torque-controlled multi-finger hand (001 sec. II-III)."""
+
+    def joint_positions(self) -> np.ndarray:
+        """Finger joint angles (rad), finger by finger."""
+        ...
+
+    def fingertip_positions(self) -> np.ndarray:
+        """(fingers, 3) fingertip positions in the hand's palm frame (m)."""
+        ...
+
+    def command_joint_torques(self, torques: np.ndarray) -> None:
+        """Joint torques (N m) until the next command."""
+        ...
+
+
+CAPABILITIES: dict[str, tuple[type, str]] = {
+    "arm": (CartesianArm, "a Cartesian arm"),
+    "wrist": (WristSensor, "a wrist force/torque sensor"),
+    "perception": (HoleEstimate, "a hole estimate (perception)"),
+    "camera": (Camera, "an RGB-D camera"),
+    "hand": (Hand, "a dexterous hand"),
+}
+"""Capability name -> (protocol, what it is, in words for diagnostics)."""
