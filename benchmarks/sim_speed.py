@@ -1,7 +1,8 @@
-"""Speed of each shipped cell (DESIGN 1: benchmarks write JSON, never timed test assertions).
+"""Speed of each shipped cell (docs/design.md, "Runner, CLI, tests":
+benchmarks write JSON, never timed test assertions).
 
 physics_steps_per_s: mj_step alone, the peg pressed into its hole.
-closed_loop_rtf: simulated seconds per wall second with one Robot command every control period
+closed_loop_rtf: simulated seconds per wall second with one arm command every control period
 (8 ms), reading the wrench and pose each period, as a tree would.
 
     python -m benchmarks.sim_speed [--out FILE] [--seconds 5]
@@ -27,15 +28,15 @@ DAMP = np.array([90.0, 90.0, 250.0, 0.3, 0.3, 0.3])
 
 def closed_loop(cell, seconds: float) -> tuple[float, object]:
     ep = cell.episode(0)
-    hole = ep.true_hole_pose()
-    robot = ep.robot
+    hole = ep.task.true_hole_pose()
+    arm, wrist = ep.capabilities["arm"], ep.capabilities["wrist"]
     start = time.perf_counter()
-    while robot.time < seconds and ep.abort_reason() is None:
-        robot.wrench()
-        robot.tcp_pose()
-        robot.command_wrench(np.array([0, 0, -10.0, 0, 0, 0]), hole, SOFT, DAMP, hole)
+    while ep.clock.time < seconds and ep.task.should_terminate_episode() is None:
+        wrist.wrench()
+        arm.tcp_pose()
+        arm.command_wrench(np.array([0, 0, -10.0, 0, 0, 0]), hole, SOFT, DAMP, hole)
         ep.advance()
-    return robot.time / (time.perf_counter() - start), ep
+    return ep.clock.time / (time.perf_counter() - start), ep
 
 
 def raw_steps(ep, steps: int = 4000) -> float:

@@ -3,7 +3,8 @@
     python benchmarks/tick_overhead.py [--ticks 20000] [--out FILE]
 
 Target (issue 2): ratio <= 1.10 for the bare tick. Also reported: the runner's full tick loop
-(status tracking for stages and the trace) against the bare hand-built tick.
+(status tracking by the TickWatcher feeding the stage and trace observers) against the bare
+hand-built tick.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ from pegbt.skills.leaves.builtin import CheckBlackboard, Fail, Succeed, Wait
 from pegbt.trees.build import build
 from pegbt.trees.clock import TickClock
 from pegbt.trees.loader import load_tree
-from pegbt.trees.runner import Recorder
+from pegbt.trees.observers import StageRecorder, TickWatcher, TraceRecorder
 
 BRANCH = """
     - reactive_sequence:
@@ -68,21 +69,21 @@ def count(root: Behaviour) -> int:
     return 1 + sum(count(c) for c in root.children)
 
 
-def time_ticks(root: Behaviour, clock: TickClock, ticks: int, recorder: Recorder | None) -> float:
+def time_ticks(root: Behaviour, clock: TickClock, ticks: int, watcher: TickWatcher | None) -> float:
     gc.collect()
     gc.disable()  # as timeit does: collections would land on whichever variant runs when they fall due
     start = time.perf_counter()
     for _ in range(ticks):
         now = clock.time
-        if recorder is None:
+        if watcher is None:
             for _node in root.tick():
                 pass
         else:
             for node in root.tick():
                 path = node.pegbt_path
                 if path is not None:
-                    recorder.seen(node, path, now)
-            recorder.end_tick(now)
+                    watcher.visit(node, path, now)
+            watcher.end_tick(now)
         clock.ticks += 1
     elapsed = time.perf_counter() - start
     gc.enable()
@@ -105,11 +106,13 @@ def main() -> None:
     for _ in range(args.repeats):
         for variant in samples:
             clock = TickClock(0.008)
-            ctx = Context(clock, None, {"go": True})
+            ctx = Context(clock, {}, {"go": True})
             root = by_hand(ctx) if variant == "hand" else build(spec.root, ctx)
             nodes[variant] = count(root)
-            recorder = Recorder(ctx, trace=True) if variant == "yaml_with_runner_tracking" else None
-            samples[variant].append(time_ticks(root, clock, args.ticks, recorder))
+            watcher = (
+                TickWatcher(ctx, [StageRecorder(), TraceRecorder()]) if variant == "yaml_with_runner_tracking" else None
+            )
+            samples[variant].append(time_ticks(root, clock, args.ticks, watcher))
     best = {k: min(v) for k, v in samples.items()}
     result = {
         "nodes": nodes,

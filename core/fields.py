@@ -23,6 +23,12 @@ REQUIRED: Any = _Required()
 
 _TYPE_NAMES = {float: "number", int: "integer", bool: "true/false", str: "string", list: "list"}
 
+# Per-component dimensions of the 6-vectors [linear(3), angular(3)] leaves take
+WRENCH = ("force",) * 3 + ("torque",) * 3
+STIFFNESS = ("stiffness",) * 3 + ("rotational_stiffness",) * 3
+DAMPING = ("damping",) * 3 + ("rotational_damping",) * 3
+INERTIA = ("mass",) * 3 + ("inertia",) * 3  # M_d of an admittance: kg on the forces, kg m^2 on the torques
+
 
 @dataclass(frozen=True)
 class Field:
@@ -30,7 +36,7 @@ class Field:
     (any YAML value). Numbers and vectors may carry a unit `dimension` (see core.units)."""
 
     type: type = float
-    dimension: str | None = None
+    dimension: str | tuple[str, ...] | None = None  # a tuple: one per component of a vector
     default: Any = REQUIRED
     range: tuple[float, float] | None = None
     doc: str = ""
@@ -38,16 +44,26 @@ class Field:
     length: int | None = None  # for vectors
 
     def __post_init__(self) -> None:
-        if self.dimension is not None and self.dimension not in DIMENSIONS:
-            raise ValueError(f"unknown dimension {self.dimension!r}")
+        for dimension in self._dimensions():
+            if dimension is not None and dimension not in DIMENSIONS:
+                raise ValueError(f"unknown dimension {dimension!r}")
+        if isinstance(self.dimension, tuple) and (self.type is not list or len(self.dimension) != self.length):
+            raise ValueError("per-component dimensions need a list field of that length")
+
+    def _dimensions(self) -> tuple[str | None, ...]:
+        return self.dimension if isinstance(self.dimension, tuple) else (self.dimension,)
+
+    def _dimension_of(self, index: int) -> str | None:
+        return self.dimension[index] if isinstance(self.dimension, tuple) else self.dimension
 
     @property
     def required(self) -> bool:
         return self.default is REQUIRED
 
-    def _number(self, value: Any) -> float:
-        if self.dimension is not None:
-            return parse_quantity(value, self.dimension)
+    def _number(self, value: Any, index: int = 0) -> float:
+        dimension = self._dimension_of(index)
+        if dimension is not None:
+            return parse_quantity(value, dimension)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise UnitError(f"expected a number, got {value!r}")
         return float(value)
@@ -86,7 +102,12 @@ class Field:
                 raise UnitError(f"expected a list of {self.length or ''} numbers, got {value!r}")
             if self.length is not None and len(value) != self.length:
                 raise UnitError(f"expected {self.length} values, got {len(value)}")
-            numbers = [self._number(v) for v in value]
+            numbers = []
+            for index, item in enumerate(value):
+                try:
+                    numbers.append(self._number(item, index))
+                except UnitError as exc:
+                    raise UnitError(f"component {index + 1}: {exc}") from None
             for number in numbers:
                 self._check_range(number)
             return numbers
@@ -98,6 +119,8 @@ class Field:
             base = " | ".join(self.choices)
         if self.type is list and self.length:
             base = f"list[{self.length}]"
+        if isinstance(self.dimension, tuple):
+            return f"{base} ({', '.join(dict.fromkeys(self.dimension))})"
         return f"{base} ({self.dimension})" if self.dimension else base
 
     def json_schema(self) -> dict[str, Any]:

@@ -55,6 +55,12 @@ def quat_to_rotvec(q: np.ndarray) -> np.ndarray:
     return 2.0 * np.arctan2(s, q[0]) * q[1:] / s
 
 
+def orientation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Rotation vector (rad, in world) of target * current^-1: the turn that takes the current
+    orientation onto the target, the orientation part of a pose error."""
+    return quat_to_rotvec(quat_mul(target, quat_conj(current)))
+
+
 def rotvec_to_quat(v: np.ndarray) -> np.ndarray:
     angle = float(np.linalg.norm(v))
     return quat_from_axis_angle(v, angle) if angle > 0 else np.array([1.0, 0.0, 0.0, 0.0])

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from pegbt.sim.cell import MujocoCell
+    from pegbt.sim.config import CellConfig
 
 
 def load_cell(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> MujocoCell:
@@ -20,3 +21,10 @@ def load_cell(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> Mu
     from pegbt.sim.cellfile import load_cell_config
 
     return MujocoCell(load_cell_config(ref, overrides))
+
+
+def cell_capabilities(config: CellConfig) -> frozenset[str]:
+    """The capabilities (`pegbt.skills.capabilities.CAPABILITIES`) a MuJoCo cell built from
+    `config` provides, known from the cell file alone: `pegbt validate --cell` checks a tree
+    against them without importing mujoco."""
+    return frozenset({"arm", "wrist", "perception"})

@@ -1,24 +1,21 @@
-"""A MuJoCo assembly cell: one compiled model per cell file, one `MujocoEpisode` per seed."""
+"""A MuJoCo assembly cell (the `Cell` contract of `pegbt.trees.cell`, structurally): one compiled
+model per cell file, never changed, and one `MujocoEpisode` per seed, each over its own copy."""
 
 from __future__ import annotations
 
+from pegbt.sim import cell_capabilities
 from pegbt.sim.config import CellConfig
 from pegbt.sim.episode import MujocoEpisode
 from pegbt.sim.world import build_model
 
 
 class MujocoCell:
-    has_robot = True
-
     def __init__(self, config: CellConfig) -> None:
         self.config = config
         self.name = config.name
-        self.model = build_model(config)
-        self.episodes_started = 0
+        self.capabilities = cell_capabilities(config)
+        self.model, self._ids = build_model(config)
 
     def episode(self, seed: int) -> MujocoEpisode:
-        """A new episode. Episodes share the compiled model (each sets what it changes), so only
-        the newest one may advance: an older one raises instead of driving with another's gains."""
-        self.episodes_started += 1
-        number = self.episodes_started
-        return MujocoEpisode(self.config, self.model, seed, lambda: number == self.episodes_started)
+        """A new episode; episodes of one cell are independent and may advance side by side."""
+        return MujocoEpisode(self.config, self.model, self._ids, seed)

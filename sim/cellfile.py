@@ -52,7 +52,9 @@ SCHEMA: dict[str, Field | Section] = {
     "pegcell": Field(int, default=FORMAT, range=(FORMAT, FORMAT), doc="cell-file format version"),
     "name": Field(str, doc="the cell's name"),
     "doc": Field(str, default="", doc="one line on what the cell is for"),
-    "control_period": Field(float, "time", 0.008, (1e-3, 0.1), "seconds per tick (DESIGN 2: 8 ms, UR5 rate)"),
+    "control_period": Field(
+        float, "time", 0.008, (1e-3, 0.1), 'seconds per tick (docs/design.md, "The loop": 8 ms, UR5 rate)'
+    ),
     "time_limit": Field(float, "time", 30.0, (0.01, 3600.0), "simulation time before an episode is cut off"),
     "fixture": Section(
         {
@@ -63,13 +65,18 @@ SCHEMA: dict[str, Field | Section] = {
             "other_holes": Field(object, default=[], doc="further holes on the plate (a list of hole mappings)"),
             "size": Field(list, "length", [0.08, 0.08], (0.005, 2.0), "plate extent x, y", length=2),
             "floor": _length(0.01, "material below the deepest hole", 1e-3, 1.0),
-            "ring_boxes": Field(int, default=32, range=(8, 256), doc="convex pieces around a round bore (DESIGN 6)"),
+            "ring_boxes": Field(
+                int, default=32, range=(8, 256), doc='convex pieces around a round bore (docs/design.md, "Cells")'
+            ),
             "position": Field(list, "length", [0.5, 0.0, 0.1], (-5.0, 5.0), "top-face centre in world", length=3),
             "tilt": Field(float, "angle", 0.0, (-1.2, 1.2), "inclination of the hole axis from vertical"),
             "tilt_direction": Field(float, "angle", 0.0, (-7.0, 7.0), "azimuth towards which it leans"),
             "yaw": Field(float, "angle", 0.0, (-7.0, 7.0), "turn about the fixture's own axis"),
             "mount": Field(
-                str, default="rigid", choices=("rigid", "compliant"), doc="compliant: held by a second arm (001, 004)"
+                str,
+                default="rigid",
+                choices=("rigid", "compliant"),
+                doc="compliant: held by a second arm (001, 004), which the hole estimate follows",
             ),
             "mount_stiffness": Field(float, "stiffness", 2.0e4, (1.0, 1e8), "linear spring of a compliant mount"),
             "mount_rot_stiffness": Field(
@@ -184,7 +191,7 @@ SCHEMA: dict[str, Field | Section] = {
             "margin": _length(0.0, "contact margin"),
             "penetration_limit": _length(0.001, "a contact deeper than this ends the episode"),
         },
-        "MuJoCo options (DESIGN 6: measured for 25.0 mm in 25.3 mm)",
+        'MuJoCo options (docs/design.md, "Cells": measured for 25.0 mm in 25.3 mm)',
     ),
     "random": Section(
         {

@@ -29,7 +29,7 @@ class FixtureConfig:
     size_x: float  # plate extent
     size_y: float
     floor: float  # thickness below the deepest hole
-    ring_boxes: int  # convex pieces around a round hole, one per side of its polygon (DESIGN 6: 32)
+    ring_boxes: int  # convex pieces around a round hole, one per side of its polygon (docs/design.md, "Cells": 32)
     position: tuple[float, float, float]  # top face centre in world
     tilt: float  # inclination of the hole axis from world z (004: up to 35 deg)
     tilt_direction: float  # azimuth towards which it leans: any mix of the two horizontal axes

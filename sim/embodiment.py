@@ -1,5 +1,6 @@
 """The floating compliant end effector: three slides and a ball joint carrying the peg, driven by
-MuJoCo actuators so that nothing runs in Python between two commands (DESIGN 2).
+MuJoCo actuators so that nothing runs in Python between two commands (docs/design.md, "The
+loop").
 
 Twelve actuators act on the `tcp` site relative to a mocap `setpoint` site (site transmission
 with a reference site: the actuator length is the tcp's displacement from the setpoint, in the
@@ -13,78 +14,103 @@ setpoint's frame, projected on the gear):
 
 The gears hold the axes of the frame a command names, so stiffness and damping are diagonal in
 that frame whatever the setpoint's orientation: sum_k K_k f_k f_k^T = R K R^T.
+
+`add_floating_arm` returns handles, the spec elements it created: with `sim.fixtures`, this is
+the only module that spells an element's name; `sim.handles` turns the handles into ids.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
 
 from pegbt.core.pose import Pose, quat_mul, quat_to_matrix, rotvec_to_quat
-from pegbt.sim.config import EmbodimentConfig
+from pegbt.sim.config import EmbodimentConfig, PegConfig
+from pegbt.sim.fixtures import PegHandles, add_peg
+
+if TYPE_CHECKING:
+    from pegbt.sim.handles import Ids
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
 
 
-def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, flange_height: float) -> mujoco.MjsBody:
-    """Add the end-effector body (its frame is the tcp frame), the setpoint mocap body, the
-    actuators and the wrist force/torque sensors. Returns the end-effector body, to which the
-    peg is attached."""
+@dataclass(frozen=True)
+class ArmHandles:
+    slides: tuple[mujoco.MjsJoint, ...]  # x, y, z; then the ball: the ee's pose is 7 consecutive qpos
+    ball: mujoco.MjsJoint
+    setpoint: mujoco.MjsBody  # mocap
+    servos: tuple[mujoco.MjsActuator, ...]  # in AXES order
+    drives: tuple[mujoco.MjsActuator, ...]
+    force: mujoco.MjsSensor  # the wrist force/torque sensor, at the peg's wrist site
+    torque: mujoco.MjsSensor
+    peg: PegHandles
+
+
+def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig) -> ArmHandles:
+    """Add the end-effector body (its frame is the tcp frame) carrying the peg
+    (`sim.fixtures.add_peg`), the setpoint mocap body, the actuators and the wrist force/torque
+    sensors."""
     ee = spec.worldbody.add_body(name="ee")
     ee.gravcomp = 1.0  # the arm's own weight is the arm controller's business, not the sensor's
-    for i, axis in enumerate(np.eye(3)):
+    slides = tuple(
         ee.add_joint(name=f"ee_slide{i}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=list(axis))
-    ee.add_joint(name="ee_ball", type=mujoco.mjtJoint.mjJNT_BALL)
-    ee.mass, ee.ipos, ee.inertia = arm.mass, [0, 0, flange_height], [arm.inertia] * 3
+        for i, axis in enumerate(np.eye(3))
+    )
+    ball = ee.add_joint(name="ee_ball", type=mujoco.mjtJoint.mjJNT_BALL)
+    ee.mass, ee.ipos, ee.inertia = arm.mass, [0, 0, peg.grasp_length], [arm.inertia] * 3
     ee.explicitinertial = True
 
     setpoint = spec.worldbody.add_body(name="setpoint", mocap=True)
-    setpoint.add_site(name="setpoint", size=[0.001, 0, 0], group=4)
+    setpoint_site = setpoint.add_site(name="setpoint", size=[0.001, 0, 0], group=4)
+    payload = add_peg(spec, ee, peg)
 
+    servos, drives = [], []
     for k, axis in enumerate(AXES):
         gear = [0.0] * 6
         gear[k] = 1.0
         limit = arm.max_force if k < 3 else arm.max_force / 10
         common = dict(
             trntype=mujoco.mjtTrn.mjTRN_SITE,
-            target="tcp",
-            refsite="setpoint",
+            target=payload.tcp.name,
+            refsite=setpoint_site.name,
             gear=gear,
             forcelimited=True,
             forcerange=[-limit, limit],
         )
-        spec.add_actuator(
-            name=f"servo_{axis}",
-            dyntype=mujoco.mjtDyn.mjDYN_INTEGRATOR,
-            gaintype=mujoco.mjtGain.mjGAIN_FIXED,
-            biastype=mujoco.mjtBias.mjBIAS_AFFINE,
-            **common,
+        servos.append(
+            spec.add_actuator(
+                name=f"servo_{axis}",
+                dyntype=mujoco.mjtDyn.mjDYN_INTEGRATOR,
+                gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+                biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+                **common,
+            )
         )
-        spec.add_actuator(
-            name=f"drive_{axis}",
-            gaintype=mujoco.mjtGain.mjGAIN_FIXED,
-            biastype=mujoco.mjtBias.mjBIAS_AFFINE,
-            **common,
+        drives.append(
+            spec.add_actuator(
+                name=f"drive_{axis}",
+                gaintype=mujoco.mjtGain.mjGAIN_FIXED,
+                biastype=mujoco.mjtBias.mjBIAS_AFFINE,
+                **common,
+            )
         )
-    spec.add_sensor(
-        name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="wrist"
-    )
-    spec.add_sensor(
-        name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname="wrist"
-    )
-    return ee
+    site = mujoco.mjtObj.mjOBJ_SITE
+    wrist = payload.wrist.name
+    force = spec.add_sensor(name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=site, objname=wrist)
+    torque = spec.add_sensor(name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=site, objname=wrist)
+    return ArmHandles(slides, ball, setpoint, tuple(servos), tuple(drives), force, torque, payload)
 
 
 class ArmDriver:
-    """Turns one Robot command into actuator parameters, once per control period."""
+    """Turns one arm command into actuator parameters, once per control period, in one
+    episode's own model and data."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, arm: EmbodimentConfig) -> None:
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, arm: EmbodimentConfig) -> None:
         self.model, self.data = model, data
-        self.servo = np.array([model.actuator(f"servo_{a}").id for a in AXES])
-        self.drive = np.array([model.actuator(f"drive_{a}").id for a in AXES])
-        self.servo_act = np.array([model.actuator_actadr[i] for i in self.servo])
-        self.mocap = model.body("setpoint").mocapid[0]
-        self.tcp = model.site("tcp").id
+        self.servo, self.drive, self.servo_act, self.mocap = ids.servo, ids.drive, ids.servo_act, ids.setpoint
         lin_k, rot_k = arm.servo_stiffness
         lin_d, rot_d = arm.servo_damping
         self.servo_k = np.array([lin_k] * 3 + [rot_k] * 3)
@@ -129,7 +155,7 @@ class ArmDriver:
         self.data.mocap_quat[self.mocap] = quat / np.linalg.norm(quat)
         self.data.act[self.servo_act] = 0.0
 
-    def hold(self, pose: Pose) -> None:
+    def servo_to(self, pose: Pose) -> None:
         """Servo to a fixed pose (the start of an episode)."""
         self.data.act[self.servo_act] = 0.0
         self._place(pose, np.eye(3))

@@ -1,9 +1,12 @@
 """MjSpec builders for fixtures (plates with holes) and pegs, from `sim.config` parameters.
 
-A hole's walls are convex pieces (DESIGN 6: meshes collide by their convex hull, so a bore must
-be built from convex pieces). A fixture is one plate: every hole owns a square cell of the plate,
-cut into one piece per side of the bore's polygon, and the rest of the plate is filled with boxes
-around those cells.
+A hole's walls are convex pieces (docs/design.md, "Cells": meshes collide by their convex hull,
+so a bore must be built from convex pieces). A fixture is one plate: every hole owns a square
+cell of the plate, cut into one piece per side of the bore's polygon, and the rest of the plate
+is filled with boxes around those cells.
+
+The builders return handles, the spec elements they created: with `sim.embodiment`, this is the
+only module that spells an element's name; `sim.handles` turns the handles into ids.
 """
 
 from __future__ import annotations
@@ -24,6 +27,19 @@ FIXTURE_RGBA = (0.62, 0.64, 0.68, 1.0)
 PEG_RGBA = (0.85, 0.45, 0.15, 1.0)
 
 Polygon = list[np.ndarray]  # convex, counter-clockwise, in the fixture's top-face plane
+
+
+@dataclass(frozen=True)
+class FixtureHandles:
+    body: mujoco.MjsBody
+    holes: tuple[mujoco.MjsSite, ...]  # each hole's `hole` frame, in the order of FixtureConfig.holes
+
+
+@dataclass(frozen=True)
+class PegHandles:
+    body: mujoco.MjsBody  # its frame is `tcp`
+    tcp: mujoco.MjsSite
+    wrist: mujoco.MjsSite  # where the force/torque sensor sits
 
 
 @dataclass(frozen=True)
@@ -158,10 +174,11 @@ def fixture_boxes(fixture: FixtureConfig) -> list[Box]:
     return boxes
 
 
-def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -> mujoco.MjsBody:
+def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -> FixtureHandles:
     """Add the fixture at its configured position and the given orientation. A compliant mount
     is three slides and three hinges with springs at the fixture's base: a second arm holding
-    it. Each hole gets a site `hole<i>` in the `hole` frame (DESIGN 3)."""
+    it. Each hole gets a site `hole<i>` in the `hole` frame (docs/design.md, "Frames, units,
+    signs")."""
     body = spec.worldbody.add_body(name="fixture", pos=list(fixture.position), quat=list(quat))
     if fixture.mount == "compliant":
         body.gravcomp = 1.0  # the holding arm carries the fixture's weight
@@ -204,9 +221,11 @@ def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -
             meshname=f"fixture_piece{i}_mesh",
             rgba=list(FIXTURE_RGBA),
         )
-    for i, hole in enumerate(fixture.holes):
+    holes = tuple(
         body.add_site(name=f"hole{i}", pos=[hole.x, hole.y, 0.0], size=[0.002, 0, 0], rgba=[0, 0.6, 0, 0.3])
-    return body
+        for i, hole in enumerate(fixture.holes)
+    )
+    return FixtureHandles(body, holes)
 
 
 def _frustum(spec: mujoco.MjSpec, name: str, peg: PegConfig) -> None:
@@ -222,7 +241,13 @@ def _frustum(spec: mujoco.MjSpec, name: str, peg: PegConfig) -> None:
     spec.add_mesh(name=name, uservert=verts)
 
 
-def add_peg(spec: mujoco.MjSpec, parent: mujoco.MjsBody, peg: PegConfig) -> mujoco.MjsBody:
+def peg_reach(peg: PegConfig) -> float:
+    """How far the peg reaches from its own axis (corner or radius, plus a key tab): a peg
+    tilted by t needs its tip this times sin t above a face to start clear of it."""
+    return peg.size / 2 * (1.0 if peg.shape == "round" else math.sqrt(2)) + peg.key_height
+
+
+def add_peg(spec: mujoco.MjSpec, parent: mujoco.MjsBody, peg: PegConfig) -> PegHandles:
     """The peg as a body whose frame is `tcp`: origin at the tip, +z up the peg. Its wrist
     site, where the force/torque sensor sits, is at the grasp."""
     body = parent.add_body(name="peg")
@@ -249,6 +274,6 @@ def add_peg(spec: mujoco.MjSpec, parent: mujoco.MjsBody, peg: PegConfig) -> mujo
     body.ipos = [0, 0, peg.length / 2]
     body.inertia = [peg.mass * (3 * r2 + peg.length**2) / 12] * 2 + [peg.mass * r2 / 2]
     body.explicitinertial = True
-    body.add_site(name="tcp", size=[0.002, 0, 0])
-    body.add_site(name="wrist", pos=[0, 0, peg.grasp_length], size=[0.003, 0, 0])
-    return body
+    tcp = body.add_site(name="tcp", size=[0.002, 0, 0])
+    wrist = body.add_site(name="wrist", pos=[0, 0, peg.grasp_length], size=[0.003, 0, 0])
+    return PegHandles(body, tcp, wrist)

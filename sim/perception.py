@@ -1,7 +1,10 @@
 """The hole pose as a vision system reports it (003: Kinect point-cloud pose estimation, errors up
-to 5 mm, larger at the edges of the workspace where calibration and distortion are worst)."""
+to 5 mm, larger at the edges of the workspace where calibration and distortion are worst), and
+`SimHoleEstimate`, the `perception` capability that serves it."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 
@@ -34,3 +37,25 @@ def perceive(config: PerceptionConfig, true_pose: Pose, rng: np.random.Generator
     for array in (estimate.position, estimate.quaternion):
         array.setflags(write=False)  # handed to every leaf of the episode: none may change it
     return estimate
+
+
+class SimHoleEstimate:
+    """The HoleEstimate capability of a MuJoCo episode: one estimate (`perceive`), taken when the
+    episode starts. On a rigid mount that estimate stands. A compliant mount is a second arm
+    holding the part (001, 004), whose own kinematics report where it has moved the part: there
+    the estimate follows the hole, its error staying fixed in the hole's frame, so a fixture
+    yielding under a push is not mistaken for the peg going deeper."""
+
+    def __init__(self, estimate: Pose, true_hole: Callable[[], Pose] | None = None) -> None:
+        self._estimate = estimate
+        self._true_hole = true_hole
+        if true_hole is not None:
+            self._error = estimate.relative_to(true_hole())  # the estimate in the hole's own frame
+
+    def perceived_hole_pose(self) -> Pose:
+        if self._true_hole is None:
+            return self._estimate
+        estimate = self._true_hole().compose(self._error)
+        for array in (estimate.position, estimate.quaternion):
+            array.setflags(write=False)
+        return estimate

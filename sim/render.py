@@ -13,8 +13,8 @@ from pegbt.sim.cell import MujocoCell
 
 def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height: int = 480, seed: int = 0) -> Path:
     episode = cell.episode(seed)
-    model, data = cell.model, episode.data
-    hole = episode.true_hole_pose()
+    model, data = episode.model, episode.data  # the episode's own copy, its fixture where it drew it
+    hole = episode.task.true_hole_pose()
     camera = mujoco.MjvCamera()
     camera.lookat[:] = hole.position + np.array([0.0, 0.0, 0.01])
     camera.distance = 3.0 * max(cell.config.fixture.size_x, cell.config.fixture.size_y, 0.08)

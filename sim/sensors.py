@@ -1,11 +1,14 @@
-"""The wrist force/torque sensor as a skill sees it: gravity compensation (004 eq. 1-2), moved
-to the tcp, with the cell's bias, noise, sample rate and filter."""
+"""The wrist force/torque sensor as a skill sees it (docs/design.md, "Frames, units, signs"):
+gravity compensation (004 eq. 1-2), moved to the tcp, with the cell's bias, noise, sample rate
+and filter; `SimWristSensor` is the `wrist` capability."""
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 
-from pegbt.sim.config import ForceSensorConfig
+from pegbt.sim.config import CellConfig, ForceSensorConfig
+from pegbt.sim.handles import Ids
 
 
 def contact_wrench(
@@ -100,3 +103,41 @@ class ForceSensor:
         noisy = true_wrench_sensor + self.bias + self.std * self.rng.standard_normal(6)
         self.value = self.filter(noisy)
         return True
+
+
+class SimWristSensor:
+    """The WristSensor capability of a MuJoCo episode: MuJoCo's force/torque reading at the
+    wrist site, compensated for the peg's weight, through the `ForceSensor` model, in `tcp`."""
+
+    def __init__(
+        self, model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, config: CellConfig, rng: np.random.Generator
+    ) -> None:
+        self._model, self._data, self._ids = model, data, ids
+        self._sensor = ForceSensor(config.force_sensor, rng)
+        self._flange = np.array([0.0, 0.0, config.peg.grasp_length])  # the wrist site in tcp
+        self._payload_mass = float(model.body_mass[ids.peg])
+        self._reading = np.zeros(6)
+        self._tare = np.zeros(6)
+        self.update()
+
+    def update(self) -> None:
+        """Sample if a sample is due at the data's time; the episode calls it after each period."""
+        d, ids = self._data, self._ids
+        force, torque = contact_wrench(
+            d.sensordata[ids.force : ids.force + 3],
+            d.sensordata[ids.torque : ids.torque + 3],
+            d.site_xmat[ids.wrist].reshape(3, 3),
+            d.site_xpos[ids.wrist],
+            self._payload_mass,
+            d.xipos[ids.peg],
+            self._model.opt.gravity,
+        )
+        if self._sensor.update(float(d.time), np.concatenate([force, torque])):
+            v = self._sensor.value
+            self._reading = to_tcp(v[:3], v[3:], self._flange, np.eye(3))
+
+    def wrench(self) -> np.ndarray:
+        return self._reading - self._tare
+
+    def zero(self) -> None:
+        self._tare = self._reading.copy()

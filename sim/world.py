@@ -1,14 +1,18 @@
-"""Assemble a cell's MjSpec: physics options, fixture, arm and peg; compile it once per cell."""
+"""Assemble a cell's MjSpec (physics options, fixture, arm and peg) and compile it once per cell,
+resolving the builders' handles into the ids its episodes use."""
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
 from pegbt.core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import add_floating_arm
-from pegbt.sim.fixtures import add_fixture, add_peg
+from pegbt.sim.embodiment import ArmHandles, add_floating_arm
+from pegbt.sim.fixtures import FixtureHandles, add_fixture
+from pegbt.sim.handles import Ids, resolve_ids
 
 INTEGRATORS = {
     "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -20,13 +24,21 @@ CONES = {"elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC, "pyramidal": mujoco.mjtCone
 SOLVERS = {"newton": mujoco.mjtSolver.mjSOL_NEWTON, "cg": mujoco.mjtSolver.mjSOL_CG, "pgs": mujoco.mjtSolver.mjSOL_PGS}
 
 
+@dataclass(frozen=True)
+class CellHandles:
+    """What `build_spec` created, as spec elements."""
+
+    fixture: FixtureHandles
+    arm: ArmHandles  # with the peg it carries
+
+
 def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
     """Yaw about the fixture's own axis, then lean it by `tilt` towards `direction`: any
     inclination about the two horizontal axes (004)."""
     return quat_mul(quat_from_tilt(tilt, direction), quat_from_axis_angle([0, 0, 1.0], yaw))
 
 
-def build_spec(cell: CellConfig) -> mujoco.MjSpec:
+def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     spec = mujoco.MjSpec()
     spec.modelname = cell.name
     opt, phys = spec.option, cell.physics
@@ -45,12 +57,14 @@ def build_spec(cell: CellConfig) -> mujoco.MjSpec:
     main.margin = phys.margin
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture
-    add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
-    ee = add_floating_arm(spec, cell.embodiment, cell.peg.grasp_length)
-    add_peg(spec, ee, cell.peg)
+    fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
+    arm = add_floating_arm(spec, cell.embodiment, cell.peg)
     spec.worldbody.add_light(name="key", pos=[0.3, -0.3, 0.8], dir=[-0.3, 0.3, -0.8])
-    return spec
+    return spec, CellHandles(fixture, arm)
 
 
-def build_model(cell: CellConfig) -> mujoco.MjModel:
-    return build_spec(cell).compile()
+def build_model(cell: CellConfig) -> tuple[mujoco.MjModel, Ids]:
+    """The compiled model and its ids, resolved while the spec that holds the handles lives."""
+    spec, handles = build_spec(cell)
+    model = spec.compile()
+    return model, resolve_ids(model, handles)

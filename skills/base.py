@@ -100,6 +100,7 @@ class Skill(py_trees.behaviour.Behaviour):
         self.remap = dict(remap)
         self.reason = ""
         self._arm_view: _CommandingArm | None = None
+        self.reset()
 
     @classmethod
     def summary(cls) -> str:
@@ -115,8 +116,9 @@ class Skill(py_trees.behaviour.Behaviour):
         return set(cls.writes)
 
     def reset(self) -> None:
-        """Forget state kept across ticks; a guard calls it on its condition whenever the node
-        it guards starts, since a condition is initialised on every tick."""
+        """Set up state kept across ticks, which `initialise()` cannot hold for a condition (a
+        condition is initialised on every tick). Called once at construction, and by a guard on
+        its condition whenever the node it guards starts."""
 
     def capability(self, name: str) -> Any:
         """The provider of a declared capability; the runner refuses, before anything ticks, a

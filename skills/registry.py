@@ -20,7 +20,8 @@ from pegbt.skills.base import Skill
 
 ENTRY_POINT_GROUP = "pegbt.skills"
 LEAF_MODULES = tuple(
-    f"pegbt.skills.leaves.{family}" for family in ("builtin", "conditions", "servo", "admittance", "perturbation", "pressing")
+    f"pegbt.skills.leaves.{family}"
+    for family in ("builtin", "conditions", "servo", "admittance", "perturbation", "pressing")
 )
 
 S = TypeVar("S", bound=type[Skill])

@@ -1,4 +1,10 @@
-"""Test-only leaves, registered for the whole suite."""
+"""Test-only leaves and the registry that holds them.
+
+The leaves are not `@register`ed: no global table learns of them. A test that loads a tree using
+them takes the `registry` fixture (a fresh `SkillRegistry.default()` with TEST_LEAVES added) and
+passes it on: `load_tree(file, registry=registry)`, `main([...], registry=registry)`,
+`run_batch(request, seeds, registry=registry)`, `pegbt_run(tree, registry=registry)`. A test
+with leaves of its own extends it: `registry.with_skills(MyLeaf)`."""
 
 from __future__ import annotations
 
@@ -12,12 +18,11 @@ from py_trees.common import Status
 
 from pegbt.core.fields import Field
 from pegbt.skills.base import Skill
-from pegbt.skills.registry import register
+from pegbt.skills.registry import SkillRegistry
 
 TERMINATED: list[tuple[str, str]] = []  # (path, status) of every Probe.terminate call
 
 
-@register
 class Probe(Skill):
     """Test leaf: RUNNING for `ticks` ticks, then `result`; records every terminate()."""
 
@@ -40,6 +45,15 @@ class Probe(Skill):
 
     def terminate(self, new_status: Status) -> None:
         TERMINATED.append((self.path, new_status.name))
+
+
+TEST_LEAVES: tuple[type[Skill], ...] = (Probe,)
+
+
+@pytest.fixture
+def registry() -> SkillRegistry:
+    """This project's leaves and the test leaves, in a registry of this test's own."""
+    return SkillRegistry.default().with_skills(*TEST_LEAVES)
 
 
 @pytest.fixture

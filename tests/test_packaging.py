@@ -4,6 +4,7 @@ fresh virtual environment, and no module of the project imports a layer by its f
 from __future__ import annotations
 
 import ast
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -32,9 +33,12 @@ def test_no_import_by_folder_name(path: Path) -> None:
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    out = tmp_path_factory.mktemp("wheel")
+    """The wheel, built from a copy of the checkout so that the build leaves nothing in it."""
+    source, out = tmp_path_factory.mktemp("checkout") / "pegbt", tmp_path_factory.mktemp("wheel")
+    leftovers = (".venv", ".git", "build", "*.egg-info", "__pycache__", ".*_cache", "out")
+    shutil.copytree(ROOT, source, ignore=shutil.ignore_patterns(*leftovers))
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", str(out), str(ROOT)],
+        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "--no-build-isolation", "-w", str(out), str(source)],
         check=True,
         capture_output=True,
     )

@@ -1,4 +1,8 @@
-"""Run episodes for a range of seeds, serially or in worker processes, with identical results."""
+"""Run episodes for a range of seeds, serially or in worker processes, with identical results.
+
+A worker process gets the request (plain data) and the skill registry, which pickles as the
+names and classes it holds: classes travel by reference, so a worker imports their modules
+again. Without a registry, each process builds `SkillRegistry.default()`."""
 
 from __future__ import annotations
 
@@ -9,8 +13,9 @@ from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cell import Cell
-from pegbt.trees.cells import open_cell
+from pegbt.trees.cells import check_cell, open_cell
 from pegbt.trees.loader import load_tree
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.runner import run_episode
@@ -31,20 +36,27 @@ class RunRequest:
         return json.dumps(asdict(self), sort_keys=True, default=str)
 
 
-_opened: dict[str, tuple[TreeSpec, Cell]] = {}
+_opened: dict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell]] = {}
 
 
-def open_request(request: RunRequest) -> tuple[TreeSpec, Cell]:
-    """The validated tree and the cell of a request, loaded once per process."""
-    key = request.key()
+def _registry_key(registry: SkillRegistry | None) -> tuple[tuple[str, str, str], ...] | None:
+    """What a registry holds, by value: a registry that crossed into a worker is a new object."""
+    if registry is None:
+        return None
+    return tuple((name, cls.__module__, cls.__qualname__) for name, cls in registry.items())
+
+
+def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> tuple[TreeSpec, Cell]:
+    """The validated tree and the cell of a request, loaded once per process and registry."""
+    key = (request.key(), _registry_key(registry))
     if key not in _opened:
-        tree = load_tree(request.tree_file, request.params)
+        tree = load_tree(request.tree_file, request.params, registry=registry)
         _opened[key] = (tree, open_cell(request.cell or tree.cell, request.cell_params))
     return _opened[key]
 
 
-def _run_one(request: RunRequest, seed: int) -> EpisodeResult:
-    tree, cell = open_request(request)
+def _run_one(request: RunRequest, seed: int, registry: SkillRegistry | None = None) -> EpisodeResult:
+    tree, cell = open_request(request, registry)
     return run_episode(tree, cell, seed, trace=request.trace)
 
 
@@ -63,9 +75,13 @@ def run_batch(
     seeds: Sequence[int],
     workers: int = 1,
     on_result: Callable[[EpisodeResult], None] | None = None,
+    registry: SkillRegistry | None = None,
 ) -> BatchResult:
-    """Episodes for `seeds`, in seed order. Ctrl-C keeps the episodes already finished."""
-    _, cell = open_request(request)  # validates before any worker starts
+    """Episodes for `seeds`, in seed order. Ctrl-C keeps the episodes already finished. The
+    tree, the cell and the cell's capabilities are checked here, before any worker starts, so
+    bad input is an InputError rather than a batch of failed episodes."""
+    tree, cell = open_request(request, registry)
+    check_cell(tree, cell)
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
     done: dict[int, EpisodeResult] = {}
 
@@ -77,11 +93,13 @@ def run_batch(
     try:
         if workers <= 1:
             for seed in seeds:
-                finished(_run_one(request, seed))
+                finished(_run_one(request, seed, registry))
         else:
             context = multiprocessing.get_context("spawn")
             with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
-                futures: dict[Future[EpisodeResult], int] = {pool.submit(_run_one, request, s): s for s in seeds}
+                futures: dict[Future[EpisodeResult], int] = {
+                    pool.submit(_run_one, request, s, registry): s for s in seeds
+                }
                 try:
                     for future in as_completed(futures):
                         finished(_outcome(future, futures[future]))

@@ -1,8 +1,10 @@
 """Turn a validated NodeSpec into py_trees behaviours for one episode.
 
 Composites are py_trees' own, so a tree from YAML ticks at the cost of one built by hand.
-Every behaviour carries `pegbt_path` (the node's path on its outermost wrapper, None inside)
-and `pegbt_branch` (True on a fallback child after the first), which the runner reads."""
+Every behaviour carries `pegbt_path` (the node's path on its outermost wrapper, None inside),
+`pegbt_branch` (True on a fallback child after the first), which the runner reads each tick,
+and `pegbt_node` (the NodeSpec it was built from, on the node and on each of its wrappers), which
+the runner reads only when something raised, to name the node and where the file wrote it."""
 
 from __future__ import annotations
 
@@ -23,10 +25,17 @@ StandInFactory = Callable[[NodeSpec, Context], Behaviour]
 Substitutions = Sequence[tuple[str, StandInFactory]]
 
 
-def _mark(behaviour: Behaviour, path: str | None, branch: bool = False) -> Behaviour:
+def _mark(behaviour: Behaviour, spec: NodeSpec, path: str | None) -> Behaviour:
     behaviour.pegbt_path = path  # type: ignore[attr-defined]
-    behaviour.pegbt_branch = branch  # type: ignore[attr-defined]
+    behaviour.pegbt_node = spec  # type: ignore[attr-defined]
+    behaviour.pegbt_branch = False  # type: ignore[attr-defined]  # a parent fallback sets it afterwards
     return behaviour
+
+
+def substituted(path: str, substitutions: Substitutions) -> bool:
+    """The node at `path` is replaced by a stand-in, itself or with an ancestor."""
+    ancestors = [path[:i] for i, char in enumerate(path) if char == "/" and i > 0] + [path]
+    return any(fnmatch.fnmatchcase(p, pattern) for p in ancestors for pattern, _ in substitutions)
 
 
 def _core(spec: NodeSpec, ctx: Context, substitutions: Substitutions) -> Behaviour:
@@ -50,7 +59,7 @@ def _core(spec: NodeSpec, ctx: Context, substitutions: Substitutions) -> Behavio
 
 def build(spec: NodeSpec, ctx: Context, substitutions: Substitutions = ()) -> Behaviour:
     """The behaviour for `spec` and its subtree, wrapped in its modifiers (innermost first)."""
-    behaviour = _mark(_core(spec, ctx, substitutions), None)
+    behaviour = _mark(_core(spec, ctx, substitutions), spec, None)
     for modifier in spec.modifiers:
         name = f"{spec.name}@{modifier.kind}"
         if modifier.kind == "guard":
@@ -64,5 +73,5 @@ def build(spec: NodeSpec, ctx: Context, substitutions: Substitutions = ()) -> Be
             behaviour = py_trees.decorators.Repeat(name, behaviour, num_success=modifier.value)
         else:
             behaviour = py_trees.decorators.Inverter(name, behaviour)
-        _mark(behaviour, None)
-    return _mark(behaviour, spec.path)
+        _mark(behaviour, spec, None)
+    return _mark(behaviour, spec, spec.path)

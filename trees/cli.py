@@ -1,4 +1,18 @@
-"""The `pegbt` command line. Exit codes: 0 done, 1 success rate below --require, 2 bad input."""
+"""The `pegbt` command line. Exit codes: 0 done, 1 success rate below --require, 2 bad input.
+
+Commands from plug-ins: every entry point of the group `pegbt.commands` names a function
+`add(subparsers)` that is given the `argparse` subparsers action of `pegbt` and adds its
+command with `subparsers.add_parser(NAME, help=...)`, its options, and
+`set_defaults(func=handler)`; `handler(args) -> int` returns the exit code and may raise
+`pegbt.core.diagnostics.InputError`, printed as `file:line:col: message` lines with exit code 2.
+`args.registry` is the SkillRegistry of the run (None: `SkillRegistry.default()`).
+`pegbt.core.arguments` holds the option types the built-in commands use. An `add` runs every
+time `pegbt` starts, `--help` included: it imports nothing heavy (torch, mujoco), leaving that to
+its handler. A plug-in that fails to load is a warning, never the end of the CLI.
+
+    [project.entry-points."pegbt.commands"]
+    train = "pegbt.skills.contact_state.command:add"     # `pegbt train contact-state`
+"""
 
 from __future__ import annotations
 
@@ -7,16 +21,20 @@ import json
 import os
 import signal
 import sys
+import warnings
 from collections.abc import Callable, Sequence
+from importlib.metadata import entry_points
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
+from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate
 from pegbt.core.diagnostics import Diagnostic, InputError
-from pegbt.core.fields import parse_assignment
+
+if TYPE_CHECKING:
+    from pegbt.skills.registry import SkillRegistry
 
 EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
-# `pegbt train contact-state --protocol`: the data protocols of skills.contact_state.data
-PROTOCOL_CHOICES = {"tree": ("tree",), "fig3": ("fig3",), "both": ("tree", "fig3")}
+COMMANDS_GROUP = "pegbt.commands"
 
 
 class _Parser(argparse.ArgumentParser):
@@ -24,35 +42,11 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
-def _assignments(values: Sequence[str] | None, option: str) -> dict[str, Any]:
-    return dict(parse_assignment(text, option) for text in values or ())
-
-
-def _rate(text: str) -> float:
-    try:
-        value = float(text.rstrip("%")) / (100.0 if text.endswith("%") else 1.0)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a rate like 0.95 or 95%, got {text!r}") from None
-    if not 0.0 <= value <= 1.0:
-        raise argparse.ArgumentTypeError(f"a rate lies in [0, 1], got {text!r}")
-    return value
-
-
-def _positive(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1, got {value}")
-    return value
-
-
-def _open_trace(path: str, request: Any) -> TextIO:
+def _open_trace(path: str, request: Any, registry: SkillRegistry | None) -> TextIO:
     """The trace file, opened before the batch starts, with its header record."""
     from pegbt.trees.batch import open_request
 
-    _, cell = open_request(request)
+    _, cell = open_request(request, registry)
     try:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
         trace = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed once the batch ends
@@ -95,21 +89,30 @@ def _check_cell_file(ref: str, overrides: dict[str, Any] | None = None) -> Any:
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
+    """Each tree, and its leaves' needs against the capabilities of `--cell`, else of the tree's
+    own `cell:` when it names one, known from the cell file alone (no mujoco)."""
+    from pegbt.trees.cells import cell_capabilities, check_capabilities
     from pegbt.trees.loader import load_tree
 
-    params = _assignments(args.param, "--param")
+    params = assignments(args.param, "--param")
+    cells: dict[str, tuple[str, frozenset[str]]] = {}
 
     def check(file: str) -> str:
-        tree = load_tree(file, params)
-        if tree.cell is not None and tree.cell != "clock":
-            _check_cell_file(tree.cell)
-        return f"{tree.node_count} nodes"
+        tree = load_tree(file, params, registry=args.registry)
+        ref = args.cell or tree.cell
+        if ref is None:
+            return f"{tree.node_count} nodes"
+        if ref not in cells:
+            cells[ref] = cell_capabilities(ref)
+        name, capabilities = cells[ref]
+        check_capabilities(tree, name, capabilities)
+        return f"{tree.node_count} nodes, cell {name}"
 
     return _check_each(args.trees, check)
 
 
 def cmd_cell_validate(args: argparse.Namespace) -> int:
-    overrides = _assignments(args.cell_param, "--cell-param")
+    overrides = assignments(args.cell_param, "--cell-param")
     return _check_each(args.cells, lambda ref: _check_cell_file(ref, overrides).name)
 
 
@@ -131,7 +134,7 @@ def cmd_cell_params(args: argparse.Namespace) -> int:
 def cmd_cell_show(args: argparse.Namespace) -> int:
     from pegbt.sim.describe import describe_cell
 
-    print(describe_cell(args.cell, _assignments(args.cell_param, "--cell-param")))
+    print(describe_cell(args.cell, assignments(args.cell_param, "--cell-param")))
     return EXIT_OK
 
 
@@ -140,43 +143,9 @@ def cmd_cell_render(args: argparse.Namespace) -> int:
     from pegbt.sim import load_cell
     from pegbt.sim.render import render_cell
 
-    cell = load_cell(args.cell, _assignments(args.cell_param, "--cell-param"))
+    cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
     out = render_cell(cell, args.out, args.width, args.height, args.seed)
     print(f"wrote {out}")
-    return EXIT_OK
-
-
-def cmd_train_contact_state(args: argparse.Namespace) -> int:
-    """Generate windows on the cell, train the 004 contact-state classifier, write it and its metrics."""
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-    from pegbt.sim import load_cell
-    from pegbt.skills.contact_state.train import TrainSettings, total_episodes, train_contact_state
-
-    settings = TrainSettings(
-        seed=args.seed,
-        protocols=PROTOCOL_CHOICES[args.protocol],
-        train_episodes=args.episodes,
-        fig3_episodes=args.fig3_episodes,
-        test_episodes=args.test_episodes,
-        epochs=args.epochs,
-    )
-    cell = load_cell(args.cell, _assignments(args.cell_param, "--cell-param"))
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
-    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
-        tasks = {
-            "episode": bar.add_task("data from the cell", total=total_episodes(settings)),
-            "epoch": bar.add_task("training epochs", total=settings.epochs),
-        }
-        metrics = train_contact_state(cell, Path(args.out), settings, lambda what: bar.advance(tasks[what]))
-    held = ", ".join(
-        f"{protocol} {m['accuracy'] * 100:.2f} % of {m['windows']}" for protocol, m in metrics["held_out"].items()
-    )
-    print(
-        f"wrote {args.out}: {metrics['train_windows']} training windows; held-out accuracy {held} windows; "
-        f"{metrics['generate_s']} s generating, {metrics['train_s']} s training"
-    )
     return EXIT_OK
 
 
@@ -192,7 +161,7 @@ def cmd_show(args: argparse.Namespace) -> int:
     from pegbt.trees.loader import load_tree
     from pegbt.trees.show import render_dot, render_text
 
-    tree = load_tree(args.tree, _assignments(args.param, "--param"))
+    tree = load_tree(args.tree, assignments(args.param, "--param"), registry=args.registry)
     print(render_text(tree))
     if args.dot:
         _write(args.dot, render_dot(tree))
@@ -200,14 +169,19 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_skills(args: argparse.Namespace) -> int:
+    """Every leaf of the registry: its family (the module under pegbt.skills.leaves), the paper
+    it comes from, the capabilities it needs in words, its blackboard keys and parameters."""
     from rich.console import Console
     from rich.table import Table
 
-    from pegbt.skills.registry import skills
+    from pegbt.skills.registry import SkillRegistry
+    from pegbt.trees.cells import capability_words, join_words
 
+    registry = args.registry if args.registry is not None else SkillRegistry.default()
     console = Console()
-    for name, cls in sorted(skills().items()):
-        table = Table(title=f"{cls.kind} {name}: {cls.summary()}", title_justify="left", expand=False)
+    for name, cls in sorted(registry.items()):
+        family = cls.__module__.removeprefix("pegbt.skills.leaves.")
+        table = Table(title=f"{cls.kind} {name} ({family}): {cls.summary()}", title_justify="left", expand=False)
         for column in ("parameter", "type", "default", "range", "doc"):
             table.add_column(column)
         for param, field in cls.params.items():
@@ -215,20 +189,21 @@ def cmd_skills(args: argparse.Namespace) -> int:
             span = f"[{field.range[0]:g}, {field.range[1]:g}]" if field.range else ""
             table.add_row(param, field.describe_type(), default, span, field.doc)
         console.print(table)
-        keys = [
-            f"reads {', '.join(cls.reads)}" if cls.reads else "",
-            f"writes {', '.join(cls.writes)}" if cls.writes else "",
-        ]
-        extra = "; ".join(k for k in keys if k) + ("; needs a robot" if cls.needs_robot else "")
-        if extra.strip("; "):
-            console.print(f"  blackboard/robot: {extra.strip('; ')}")
+        facts = {
+            "family": family,
+            "paper": cls.paper,
+            "needs": join_words(capability_words(cls.needs)) if cls.needs else "",
+            "reads": ", ".join(cls.reads),
+            "writes": ", ".join(cls.writes),
+        }
+        console.print("  " + "; ".join(f"{k}: {v}" for k, v in facts.items() if v), markup=False, highlight=False)
     return EXIT_OK
 
 
 def cmd_schema(args: argparse.Namespace) -> int:
     from pegbt.trees.schema import tree_schema
 
-    text = json.dumps(tree_schema(), indent=2) + "\n"
+    text = json.dumps(tree_schema(args.registry), indent=2) + "\n"
     if args.out:
         _write(args.out, text)
     else:
@@ -245,15 +220,15 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     request = RunRequest(
         tree_file=args.tree,
-        params=_assignments(args.param, "--param"),
+        params=assignments(args.param, "--param"),
         cell=args.cell,
-        cell_params=_assignments(args.cell_param, "--cell-param"),
+        cell_params=assignments(args.cell_param, "--cell-param"),
         trace=bool(args.trace),
     )
     seeds = list(range(args.seed, args.seed + args.episodes))
     console = Console(stderr=True)
     successes = 0
-    trace = _open_trace(args.trace, request) if args.trace else None
+    trace = _open_trace(args.trace, request, args.registry) if args.trace else None
     with Progress(
         TextColumn("[bold]episodes"),
         BarColumn(),
@@ -276,7 +251,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 result.trace = []
 
         try:
-            batch = run_batch(request, seeds, args.workers, advance)
+            batch = run_batch(request, seeds, args.workers, advance, args.registry)
         finally:
             if trace is not None:
                 trace.close()
@@ -304,6 +279,11 @@ def build_parser() -> argparse.ArgumentParser:
 
     validate = commands.add_parser("validate", help="check tree files; every problem as file:line:col")
     validate.add_argument("trees", nargs="+", metavar="TREE")
+    validate.add_argument(
+        "--cell",
+        help="also check the leaves' needs against this cell's capabilities ('clock', a cell name or file); "
+        "default: each tree's own cell",
+    )
     params(validate)
     validate.set_defaults(func=cmd_validate)
 
@@ -322,67 +302,39 @@ def build_parser() -> argparse.ArgumentParser:
     cell = commands.add_parser("cell", help="look at cells: validate, show, render")
     cell_commands = cell.add_subparsers(dest="cell_command", required=True, parser_class=_Parser)
 
-    def cell_params(sub: argparse.ArgumentParser) -> None:
-        sub.add_argument("--cell-param", action="append", metavar="PATH=VALUE", help="override a cell parameter")
-
     cell_validate = cell_commands.add_parser("validate", help="check cell files; every problem as file:line:col")
     cell_validate.add_argument("cells", nargs="+", metavar="CELL")
-    cell_params(cell_validate)
+    add_cell_params(cell_validate)
     cell_validate.set_defaults(func=cmd_cell_validate)
     cell_commands.add_parser("params", help="every cell parameter path, for --cell-param").set_defaults(
         func=cmd_cell_params
     )
     cell_show = cell_commands.add_parser("show", help="fixture, dimensions, clearance, embodiment, sensors, ranges")
     cell_show.add_argument("cell", metavar="CELL", help="a cell name (round_hole) or file")
-    cell_params(cell_show)
+    add_cell_params(cell_show)
     cell_show.set_defaults(func=cmd_cell_show)
     cell_render = cell_commands.add_parser("render", help="render the cell offscreen to a PNG")
     cell_render.add_argument("cell", metavar="CELL")
     cell_render.add_argument("--out", required=True, metavar="FILE.png")
-    cell_render.add_argument("--width", type=_positive, default=640)
-    cell_render.add_argument("--height", type=_positive, default=480)
+    cell_render.add_argument("--width", type=positive_int, default=640)
+    cell_render.add_argument("--height", type=positive_int, default=480)
     cell_render.add_argument("--seed", type=int, default=0, help="the episode whose start is shown")
-    cell_params(cell_render)
+    add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 
     run = commands.add_parser("run", help="tick a tree on a cell for some episodes")
     run.add_argument("tree", metavar="TREE")
     run.add_argument("--cell", help="'clock', a cell name (round_hole) or a cell file; default: the tree's cell")
-    run.add_argument("--episodes", type=_positive, default=1, metavar="N")
+    run.add_argument("--episodes", type=positive_int, default=1, metavar="N")
     run.add_argument("--seed", type=int, default=0, metavar="S", help="episode i uses seed S+i")
     params(run)
-    cell_params(run)
+    add_cell_params(run)
     run.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
     run.add_argument("--trace", metavar="OUT", help="write status changes and sensor samples as JSON Lines")
-    run.add_argument("--require", type=_rate, metavar="RATE", help="exit 1 below this success rate")
-    run.add_argument("--workers", type=_positive, default=1, metavar="K", help="run episodes in K processes")
+    run.add_argument("--require", type=rate, metavar="RATE", help="exit 1 below this success rate")
+    run.add_argument("--workers", type=positive_int, default=1, metavar="K", help="run episodes in K processes")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
-
-    train = commands.add_parser("train", help="train a learned model on data a cell generates")
-    train_models = train.add_subparsers(dest="model", required=True, metavar="MODEL")
-    contact = train_models.add_parser("contact-state", help="the 1DCNN-GRU contact-state classifier (004)")
-    contact.add_argument("--out", default="skills/models/contact_state_1dcnn_gru.pt", metavar="FILE")
-    contact.add_argument("--seed", type=int, default=0, metavar="S", help="fixes data, initialisation, order")
-    contact.add_argument("--cell", default="inclined_lock", help="the cell that generates the data")
-    contact.add_argument(
-        "--protocol",
-        choices=list(PROTOCOL_CHOICES),
-        default="both",
-        help="training data: as the tree drives the cell, as 004 Fig. 3 collects, or both (the shipped model)",
-    )
-    contact.add_argument(
-        "--episodes", type=_positive, default=400, metavar="N", help="training episodes as the tree drives the cell"
-    )
-    contact.add_argument(
-        "--fig3-episodes", type=_positive, default=720, metavar="N", help="training episodes as 004 Fig. 3 collects"
-    )
-    contact.add_argument(
-        "--test-episodes", type=_positive, default=120, metavar="N", help="held-out episodes per protocol"
-    )
-    contact.add_argument("--epochs", type=_positive, default=30, metavar="N")
-    cell_params(contact)
-    contact.set_defaults(func=cmd_train_contact_state)
 
     report = commands.add_parser("report", help="plot a trace: force, torque, depth against time, stages shaded")
     report.add_argument("trace", metavar="TRACE")
@@ -390,13 +342,26 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("--seed", type=int, help="which episode of the trace (default: the first)")
     report.add_argument("--stages", default=None, metavar="GLOB", help="nodes to shade (default: the root's children)")
     report.set_defaults(func=cmd_report)
+    _add_plugin_commands(commands)
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
+def _add_plugin_commands(commands: Any) -> None:
+    """The commands of the `pegbt.commands` entry points (see the module docstring)."""
+    for entry in entry_points(group=COMMANDS_GROUP):
+        try:
+            entry.load()(commands)
+        except Exception as exc:  # noqa: BLE001 - a broken plug-in must not take the CLI down
+            warnings.warn(f"pegbt: cannot add the commands of {entry.name} ({entry.value}): {exc}", stacklevel=2)
+
+
+def main(argv: Sequence[str] | None = None, registry: SkillRegistry | None = None) -> int:
+    """Run `pegbt` with `argv`; `registry` replaces `SkillRegistry.default()` for every command
+    that loads trees (tests pass one holding their own leaves)."""
     if hasattr(signal, "SIGPIPE"):  # `pegbt ... | head` ends quietly, as Unix tools do
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     args = build_parser().parse_args(argv)
+    args.registry = registry
     try:
         return args.func(args)
     except InputError as exc:

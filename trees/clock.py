@@ -1,12 +1,16 @@
-"""The built-in `clock` cell: only a clock, for logic trees and their tests. No physics."""
+"""The built-in `clock` cell: only a clock, for logic trees and their tests. No physics, no
+capabilities, so a tree whose leaves need any is refused on it (unless they are stood in for),
+and a task that judges by the tree alone (docs/design.md, "The loop")."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from types import MappingProxyType
 from typing import Any
 
 from pegbt.core.diagnostics import InputError
 from pegbt.core.fields import Field, check_mapping
+from pegbt.core.verdict import Verdict
 from pegbt.core.yamlnodes import Node, from_plain
 
 CLOCK_FIELDS = {
@@ -27,25 +31,33 @@ class TickClock:
         return self.ticks * self.period
 
 
+class ClockTask:
+    """The judge of a logic tree: there is no world to look at, so the tree's own outcome is
+    the episode's, nothing ends the episode early, and there is no ground truth to report."""
+
+    def should_terminate_episode(self) -> str | None:
+        return None
+
+    def judge(self, tree_status: str) -> Verdict:
+        return Verdict(tree_status == "SUCCESS", "" if tree_status == "SUCCESS" else f"the tree ended {tree_status}")
+
+    def metrics(self) -> dict[str, Any]:
+        return {}
+
+
 class ClockEpisode:
-    robot = None
+    """One episode of the clock cell: a tick count and nothing else."""
+
+    capabilities: Mapping[str, Any] = MappingProxyType({})
 
     def __init__(self, period: float, time_limit: float) -> None:
         self.clock = TickClock(period)
         self.control_period = period
         self.time_limit = time_limit
+        self.task = ClockTask()
 
     def advance(self) -> None:
         self.clock.ticks += 1
-
-    def abort_reason(self) -> str | None:
-        return None
-
-    def wrist_force(self) -> float | None:
-        return None
-
-    def sample(self) -> dict[str, Any] | None:
-        return None
 
     def close(self) -> None:
         pass
@@ -53,7 +65,7 @@ class ClockEpisode:
 
 class ClockCell:
     name = "clock"
-    has_robot = False
+    capabilities: frozenset[str] = frozenset()
 
     def __init__(self, overrides: Mapping[str, Any] | None = None) -> None:
         diagnostics: list = []

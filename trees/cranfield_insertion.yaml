@@ -9,6 +9,9 @@ params:
   push: "10 N"
   search: stochastic_search   # or spiral_search: the file under exceptions/
   sweep: "4 mm"               # d_x = d_y of the verification
+  depth: "26 mm"              # along the perceived axis: 1 mm past the cells' 25 mm success depth (bores 30 mm)
+  insert_stiffness: ["200 N/m", "200 N/m", 0, "2 N m/rad", "2 N m/rad", "2 N m/rad"]
+  insert_damping: ["400 N s/m", "400 N s/m", "400 N s/m", "0.1 N m s/rad", "0.1 N m s/rad", "0.1 N m s/rad"]
 root:
   sequence:
     - skill: ApproachHole
@@ -17,7 +20,11 @@ root:
     - fallback:
         - skill: Insert
           name: nominal_insert
-          with: {force: "${push}", damping: "400 N s/m"}
+          with:
+            push_force: "${push}"
+            depth: "${depth}"
+            stiffness: "${insert_stiffness}"
+            damping: "${insert_damping}"
           guard:
             condition: NoPersistentWrenchError
             with: {force_tolerance: "5 N", torque_tolerance: "0.3 N m", persistence: "0.3 s"}
@@ -25,17 +32,21 @@ root:
         - sequence:
             - fallback:
                 - include: exceptions/verification.yaml
-                  with: {force: "${push}", d_x: "${sweep}", d_y: "${sweep}"}
+                  with: {push_force: "${push}", d_x: "${sweep}", d_y: "${sweep}"}
                 - include: "exceptions/${search}.yaml"
-                  with: {force: "${push}"}
+                  with: {push_force: "${push}"}
               name: exception_strategies
             - skill: Insert
               name: insert_again
-              with: {force: "${push}", damping: "400 N s/m"}
+              with:
+                push_force: "${push}"
+                depth: "${depth}"
+                stiffness: "${insert_stiffness}"
+                damping: "${insert_damping}"
               timeout: "5 s"
           name: recover
       name: nominal_or_exceptions
   guard:
     condition: ForceBelow
-    with: {limit: "${force_limit}"}
+    with: {max_force: "${force_limit}"}
   name: cranfield

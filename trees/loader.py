@@ -15,7 +15,7 @@ from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
 from pegbt.core.fields import Field, check_mapping
 from pegbt.core.units import UnitError
 from pegbt.core.yamlnodes import Node, from_plain, load_file
-from pegbt.skills.registry import skills
+from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.spec import COMPOSITES, DECORATOR_ORDER, KINDS, MODIFIERS, Modifier, NodeSpec, TreeSpec
 
 FORMAT_VERSION = 1
@@ -34,10 +34,13 @@ def load_tree(
     file: str | Path,
     params: Mapping[str, Any] | None = None,
     blackboard: Mapping[str, Any] | None = None,
+    registry: SkillRegistry | None = None,
 ) -> TreeSpec:
     """Load and validate `file`. `params` override the tree's params (values as a user would
-    write them in YAML); `blackboard` names keys the caller initialises. Raises InputError."""
-    loader = _Loader()
+    write them in YAML); `blackboard` names keys the caller initialises; `registry` holds the
+    names `skill:` and `condition:` may use (default `SkillRegistry.default()`: this project's
+    leaves and the `pegbt.skills` entry points). Raises InputError."""
+    loader = _Loader(registry if registry is not None else SkillRegistry.default())
     override_site = Node(None, "--param", 0, 0)
     overrides = {name: from_plain(value, Node(None, f"--param {name}", 0, 0)) for name, value in (params or {}).items()}
     tree = loader.load_file(Path(file), str(file), overrides, override_site, ())
@@ -50,9 +53,9 @@ def load_tree(
 
 
 class _Loader:
-    def __init__(self) -> None:
+    def __init__(self, registry: SkillRegistry) -> None:
         self.diagnostics: list[Diagnostic] = []
-        self.registry = skills()
+        self.registry = registry
         self.included_blackboard: dict[str, Any] = {}
 
     def error(self, node: Node, message: str) -> None:
@@ -102,7 +105,8 @@ class _Loader:
             return None
         if not root.explicit_name:
             root.name = name
-        if cell is not None:
+        if cell is not None and (cell.endswith((".yaml", ".yml")) or "/" in cell):
+            # a cell file is relative to the tree file; a bare name (`clock`, `round_hole`) stays a name
             cell = os.path.normpath(os.path.join(os.path.dirname(shown), cell))
         return TreeSpec(name, doc_text, shown, root, {k: v.plain() for k, v in params.items()}, initial, cell)
 
@@ -239,8 +243,8 @@ class _Loader:
             self.error(name_node, f"'{kind}' takes the name of a registered {kind}, got {name!r}")
             return None
         cls = self.registry.get(name)
-        same_kind = [n for n, c in self.registry.items() if c.kind == kind]
         if cls is None:
+            same_kind = [n for n, c in self.registry.items() if c.kind == kind]
             self.error(name_node, f"unknown {kind} '{name}'{did_you_mean(name, same_kind)}")
             return None
         if cls.kind != kind:

@@ -6,7 +6,11 @@ params:
   force_limit: "50 N"
   model: contact_state_1dcnn_gru.pt   # the shipped 1DCNN-GRU; a path to your own model works too
   align_time: "6 s"                  # Align gives up and backs off after this (the spiral then covers 3.9 mm)
-  depth: "22 mm"
+  depth: "24 mm"                     # C5, along the perceived hole axis: 2 mm past the cell's 22 mm success
+                                     # depth, room for perception's error along an axis inclined 35 deg (bore 26 mm)
+  success_depth: "22 mm"             # what the final check asks, as the inclined_lock cell's task does
+  tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]   # 004 Table 4 t_dx per class, N m
+  tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]   # 004 Table 4 t_dy per class, N m
 root:
   sequence:
     - skill: ApproachHole                 # S1: position control above the perceived hole (C1)
@@ -19,7 +23,7 @@ root:
           with:
             inertia: [50, 50, 80, 0.5, 0.5, 0.5]
             damping: [1000, 1000, 1000, 10, 10, 10]
-            wrench: [0, 0, 10, 0, 0, 0]
+            wrench: ["0 N", "0 N", "10 N", "0 N m", "0 N m", "0 N m"]
             force_tolerance: "1.5 N"
             settle: "0.1 s"
           timeout: "4 s"
@@ -29,10 +33,10 @@ root:
               with:
                 inertia: [50, 50, 50, 0.08, 0.08, 0.5]
                 damping: [1000, 1000, 1000, 1.6, 1.6, 10]
-                wrench: [0, 0, 10, 0, 0, 0]
+                wrench: ["0 N", "0 N", "10 N", "0 N m", "0 N m", "0 N m"]
                 model: "${model}"
-                tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]
-                tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]
+                tdx: "${tdx}"
+                tdy: "${tdy}"
                 drop_to_fit: "2 mm"
                 slide_speed: "2 mm/s"             # C3 counts no drop while the tip slides down the plate
                 search_pitch: "1 mm"
@@ -54,10 +58,10 @@ root:
           with:
             inertia: [50, 50, 50, 0.1, 0.1, 0.5]
             damping: [1000, 1000, 1000, 2, 2, 10]
-            wrench: [0, 0, 12, 0, 0, 0]
+            wrench: ["0 N", "0 N", "12 N", "0 N m", "0 N m", "0 N m"]
             model: "${model}"
-            tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]
-            tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]
+            tdx: "${tdx}"
+            tdy: "${tdy}"
             drop_to_insert: "7 mm"
           timeout: "4 s"
         - skill: Insertion                # S5 (C5: insertion depth reached)
@@ -65,10 +69,10 @@ root:
           with:
             inertia: [50, 50, 50, 0.5, 0.5, 0.5]
             damping: [1000, 1000, 1000, 10, 10, 10]
-            wrench: [0, 0, 20, 0, 0, 0]
+            wrench: ["0 N", "0 N", "20 N", "0 N m", "0 N m", "0 N m"]
             model: "${model}"
-            tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]
-            tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]
+            tdx: "${tdx}"
+            tdy: "${tdy}"
             depth: "${depth}"
           timeout: "5 s"
       name: contact_to_insertion
@@ -81,7 +85,8 @@ root:
         wrench: [0, 0, 0, 0, 0, 0]
         hold: "0.2 s"
     - condition: Inserted
+      with: {depth: "${success_depth}", max_tilt: "3 deg"}
   guard:
     condition: ForceBelow
-    with: {limit: "${force_limit}"}
+    with: {max_force: "${force_limit}"}
   name: lock_insertion

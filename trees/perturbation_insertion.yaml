@@ -4,32 +4,32 @@ doc: Keyhole insertion by perturbation patterns under hybrid force-position cont
 cell: ../sim/cells/keyhole.yaml
 params:
   force_limit: "60 N"
-  f_push: "10 N"
+  push_force: "10 N"
   rub_range: "15 deg"
 root:
   fallback:
     - sequence:
         - condition: AxialErrorBelow
-          with: {limit: "${rub_range}"}
+          with: {max_axial_error: "${rub_range}"}
         - include: perturbation/stages.yaml
-          with: {f_push: "${f_push}"}
+          with: {push_force: "${push_force}"}
       name: as_is
     - sequence:
         - skill: Reorient
           with: {height: "4 mm", angle_tolerance: "0.3 deg"}
           timeout: "3 s"
         - include: perturbation/stages.yaml
-          with: {f_push: "${f_push}"}
+          with: {push_force: "${push_force}"}
       name: reorientation
     - sequence:  # where the stages' own recovery ends: the hole beyond the spiral's reach (003)
         - condition: AxialErrorBelow  # a key the wrist could not turn needs no search
-          with: {limit: "${rub_range}"}
+          with: {max_axial_error: "${rub_range}"}
         - include: exceptions/stochastic_search.yaml
-          with: {force: "${f_push}"}
+          with: {push_force: "${push_force}"}
         - include: perturbation/stages.yaml
-          with: {f_push: "${f_push}"}
+          with: {push_force: "${push_force}"}
       name: exception_strategies
   guard:
     condition: ForceBelow
-    with: {limit: "${force_limit}"}
+    with: {max_force: "${force_limit}"}
   name: perturbation_insertion

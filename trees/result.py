@@ -20,11 +20,17 @@ class Stage:
 
 @dataclass
 class EpisodeResult:
+    """One episode. `status` is the task's verdict (docs/design.md, "The loop"): a tree can
+    succeed without the task agreeing (SUCCESS with the peg not in), so the tree's own final
+    status is kept beside it in `tree_status`: SUCCESS, FAILURE, RUNNING when the episode was
+    cut short (time limit, the task ended it, an error), INVALID when it never ticked."""
+
     seed: int
     status: str  # SUCCESS or FAILURE
     reason: str
     sim_time_s: float
     wall_time_s: float
+    tree_status: str = "INVALID"
     stages: list[Stage] = field(default_factory=list)
     fallbacks_entered: list[str] = field(default_factory=list)
     peak_force_n: float | None = None

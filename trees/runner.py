@@ -1,129 +1,31 @@
-"""Tick a tree against a cell on simulation time (DESIGN section 2) and record what happened."""
+"""Tick a tree against a cell on simulation time and ask the cell's task what came of it
+(docs/design.md, "The loop" and "The task and judge"). What happened along the way is recorded
+by observers (`pegbt.trees.observers`): the runner's own give the stages, fallbacks, peak force
+and trace of the EpisodeResult, and callers may attach more."""
 
 from __future__ import annotations
 
-import fnmatch
 import logging
 import time
 import traceback
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
-from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.skills.base import Context
 from pegbt.trees.build import Substitutions, build
 from pegbt.trees.cell import Cell
-from pegbt.trees.result import EpisodeResult, Stage
-from pegbt.trees.spec import TreeSpec
+from pegbt.trees.cells import check_cell
+from pegbt.trees.observers import Observer, PeakForce, Run, StageRecorder, TickWatcher, TraceRecorder, hooks
+from pegbt.trees.result import EpisodeResult
+from pegbt.trees.spec import NodeSpec, TreeSpec
+
+__all__ = ["check_cell", "run_episode"]
 
 _DONE = (Status.SUCCESS, Status.FAILURE)
 logger = logging.getLogger("pegbt")
-
-
-class Recorder:
-    """Turns the nodes each tick visits into stages, status-change events and fallback entries.
-
-    Work per tick is proportional to the nodes ticked plus the nodes running, never the tree."""
-
-    def __init__(self, ctx: Context, trace: bool) -> None:
-        self.ctx = ctx
-        self.trace = trace
-        self.stages: list[Stage] = []
-        self.events: list[dict[str, Any]] = []
-        self.fallbacks: list[str] = []
-        self._running: dict[str, tuple[Behaviour, Stage]] = {}
-        self._last: dict[str, Stage] = {}
-        self._status: dict[str, Status] = {}
-        self._previous_tick = -1.0
-        self._tick_start = 0  # index of the first stage opened this tick
-
-    def _reason(self, path: str, now: float) -> str:
-        for when, where, reason in reversed(self.ctx.failures):
-            if when < now - 1e-12:
-                break
-            if where == path or where.startswith((path + "/", path + "@")):
-                return reason if where == path else f"{where}: {reason}"
-        return ""
-
-    def _changed(self, path: str, new: Status, now: float, reason: str) -> None:
-        old = self._status.get(path, Status.INVALID)
-        if new == old:
-            return
-        self._status[path] = new
-        if self.trace:
-            self.events.append(
-                {"type": "status", "t": now, "path": path, "old": old.name, "new": new.name, "reason": reason}
-            )
-
-    def seen(self, node: Behaviour, path: str, now: float) -> None:
-        new = node.status
-        reason = self._reason(path, now) if new == Status.FAILURE else ""
-        running = self._running.get(path)
-        if running is not None:
-            if new != Status.RUNNING:
-                running[1].status, running[1].end_s, running[1].reason = new.name, now, reason
-                del self._running[path]
-        else:
-            if node.pegbt_branch and path not in self.fallbacks:  # type: ignore[attr-defined]
-                self.fallbacks.append(path)
-            last = self._last.get(path)
-            if (
-                new != Status.RUNNING
-                and last is not None
-                and last.status == new.name
-                and last.end_s is not None
-                and last.end_s >= self._previous_tick - 1e-12
-            ):
-                last.end_s = now  # a check repeated every tick with the same outcome is one stage
-            else:
-                stage = Stage(path, new.name, now, None if new == Status.RUNNING else now, reason)
-                self._insert(stage)
-                self._last[path] = stage
-                if new == Status.RUNNING:
-                    self._running[path] = (node, stage)
-        self._changed(path, new, now, reason)
-
-    def _insert(self, stage: Stage) -> None:
-        # ticks yield children before their parent: list a parent before its children of this tick
-        inner = (stage.path + "/", stage.path + "@")
-        for index in range(self._tick_start, len(self.stages)):
-            if self.stages[index].path.startswith(inner):
-                self.stages.insert(index, stage)
-                return
-        self.stages.append(stage)
-
-    def end_tick(self, now: float) -> None:
-        """Close the stages of nodes that a parent stopped without ticking them."""
-        for path, (node, stage) in list(self._running.items()):
-            if node.status != Status.RUNNING:
-                stage.status, stage.end_s = node.status.name, now
-                del self._running[path]
-                self._changed(path, node.status, now, "")
-        self._previous_tick = now
-        self._tick_start = len(self.stages)
-
-
-def _substituted(path: str, substitutions: Substitutions) -> bool:
-    """The node at `path` is replaced by a stand-in, itself or with an ancestor."""
-    ancestors = [path[:i] for i, char in enumerate(path) if char == "/" and i > 0] + [path]
-    return any(fnmatch.fnmatchcase(p, pattern) for p in ancestors for pattern, _ in substitutions)
-
-
-def check_cell(tree: TreeSpec, cell: Cell, substitutions: Substitutions = ()) -> None:
-    """Refuse, before anything ticks, a tree whose skills need a robot the cell lacks (leaves
-    replaced by stand-ins need nothing: logic tests run robot trees on the clock cell)."""
-    if cell.has_robot:
-        return
-    needing = [n for n in tree.leaves_needing_robot() if not _substituted(n.path, substitutions)]
-    if needing:
-        raise InputError(
-            Diagnostic(n.file, n.line, n.col, f"{n.leaf.__name__} needs a robot, but cell '{cell.name}' has none")
-            for n in needing
-            if n.leaf is not None
-        )
 
 
 def run_episode(
@@ -133,9 +35,15 @@ def run_episode(
     substitutions: Substitutions = (),
     trace: bool = False,
     blackboard: Mapping[str, Any] | None = None,
+    observers: Sequence[Observer] = (),
+    models: Mapping[str, Any] | None = None,
 ) -> EpisodeResult:
-    """One episode: tick once per control period until the root finishes, the cell aborts,
-    the time limit passes or Ctrl-C; then stop the root so every running leaf terminates."""
+    """One episode: tick once per control period until the root finishes, the task ends the
+    episode, the time limit passes or Ctrl-C; then stop the root so every running leaf
+    terminates, and let the task judge. `observers` see every tick besides the runner's own;
+    `models` go to the leaves as `Context.models` (role -> model, in place of the ones they
+    would load). Raises InputError, before anything ticks, when the cell lacks a capability a
+    leaf needs."""
     check_cell(tree, cell, substitutions)
     wall_start = time.perf_counter()
     try:
@@ -143,72 +51,114 @@ def run_episode(
     except Exception as exc:  # noqa: BLE001 - a cell that cannot start this seed fails this episode only
         logger.warning("episode %d could not start\n%s", seed, traceback.format_exc())
         return EpisodeResult(seed, "FAILURE", f"error: the episode did not start: {exc}", 0.0, 0.0)
-    clock = episode.clock
-    ctx = Context(clock, episode.robot, {**tree.blackboard, **(blackboard or {})}, seed)
+    clock, task = episode.clock, episode.task
+    ctx = Context(
+        clock, episode.capabilities, {**tree.blackboard, **(blackboard or {})}, seed, models=dict(models or {})
+    )
     root = build(tree.root, ctx, substitutions)
-    recorder = Recorder(ctx, trace)
-    peak: float | None = None
-    reason = ""
+    run = Run(tree, cell, seed, episode, ctx, root)
+    stages, peak = StageRecorder(), PeakForce()
+    recorder = TraceRecorder() if trace else None
+    everyone: list[Observer] = [stages, peak, *([recorder] if recorder else []), *observers]
+    watcher = TickWatcher(ctx, everyone)
+    advanced = hooks(everyone, "advanced")
+    stop_reason = error = ""
     try:
+        for observer in everyone:
+            observer.episode_started(run)
         while True:
             now = clock.time
-            if trace:
-                sample = episode.sample()
-                if sample is not None:
-                    recorder.events.append({"type": "sample", "t": now, **sample})
             for node in root.tick():
                 path = node.pegbt_path  # type: ignore[attr-defined]
                 if path is not None:
-                    recorder.seen(node, path, now)
-            recorder.end_tick(now)
+                    watcher.visit(node, path, now)
+            watcher.end_tick(now)
             if root.status in _DONE:
                 break
             episode.advance()
-            force = episode.wrist_force()
-            if force is not None:
-                peak = force if peak is None else max(peak, force)
-            abort = episode.abort_reason()
-            if abort:
-                reason = abort
+            for hook in advanced:
+                hook(run)
+            stop_reason = task.should_terminate_episode() or ""
+            if stop_reason:
                 break
             if clock.time >= episode.time_limit - 1e-9:
-                reason = f"time limit {episode.time_limit:g} s reached"
+                stop_reason = f"time limit {episode.time_limit:g} s reached"
                 break
     except Exception as exc:  # noqa: BLE001 - a broken episode must not end the batch
-        reason = f"error: {type(exc).__name__}: {exc}"
+        error = _error_reason(exc, "error")
         logger.warning("episode %d ended by an exception\n%s", seed, traceback.format_exc())
     finally:  # also on Ctrl-C, which propagates once every running leaf has terminated
         end_time = clock.time
+        tree_status = root.status.name if root.status in _DONE else "RUNNING"
         if root.status not in _DONE:  # RUNNING, or INVALID when a tick broke off half-way
             try:
                 root.stop(Status.INVALID)
             except Exception as exc:  # noqa: BLE001 - a leaf's terminate() must not end the batch
-                reason = reason or f"error while stopping: {type(exc).__name__}: {exc}"
+                error = error or _error_reason(exc, "error while stopping")
                 logger.warning("episode %d: stopping raised\n%s", seed, traceback.format_exc())
-            recorder.end_tick(end_time)
+            watcher.end_tick(end_time)
         episode.close()
-    status = root.status
-    if status == Status.SUCCESS and not reason:
-        outcome = "SUCCESS"
-    else:
-        outcome = "FAILURE"
-        if not reason:
-            reason = _failure_reason(ctx)
-    return EpisodeResult(
+    # the first thing that ended the episode is its reason: a terminate() that raises while the
+    # time limit stops the tree still fails the episode, as the time limit
+    status, reason = "FAILURE", stop_reason or error
+    if not error:
+        try:
+            verdict = task.judge(tree_status)
+        except Exception as exc:  # noqa: BLE001 - as any other error of the episode
+            verdict, reason = None, _error_reason(exc, "error in the task's judge")
+            logger.warning("episode %d: the judge raised\n%s", seed, traceback.format_exc())
+        if verdict is not None and verdict.success:
+            status = "SUCCESS"
+        elif verdict is not None:
+            reason = stop_reason or _failure_reason(ctx, tree_status, verdict.reason)
+    result = EpisodeResult(
         seed=seed,
-        status=outcome,
+        status=status,
         reason=reason,
         sim_time_s=end_time,
         wall_time_s=time.perf_counter() - wall_start,
-        stages=recorder.stages,
-        fallbacks_entered=recorder.fallbacks,
-        peak_force_n=peak,
-        trace=[{"seed": seed, **event} for event in recorder.events],
+        tree_status=tree_status,
+        stages=stages.stages,
+        fallbacks_entered=stages.fallbacks,
+        peak_force_n=peak.peak,
+        trace=recorder.records if recorder is not None else [],
     )
+    try:
+        for observer in everyone:
+            observer.episode_ended(run, result)
+    except Exception as exc:  # noqa: BLE001 - an observer's bug fails this episode, not the batch
+        result.status, result.reason = "FAILURE", _error_reason(exc, "error")
+        logger.warning("episode %d: an observer raised\n%s", seed, traceback.format_exc())
+    return result
 
 
-def _failure_reason(ctx: Context) -> str:
+def _failure_reason(ctx: Context, tree_status: str, verdict_reason: str) -> str:
+    """Why a finished episode failed: the judge's word when the tree itself succeeded, else the
+    last failure a node reported."""
+    if tree_status == "SUCCESS":
+        return verdict_reason or "the task judged the episode a failure"
     if not ctx.failures:
         return "the root failed"
     _, path, reason = ctx.failures[-1]
     return f"{path}: {reason}"
+
+
+def _error_reason(exc: BaseException, what: str) -> str:
+    """`error in /tree/node (file:line:col): KeyError: 'x'`, naming the innermost node whose
+    code was running when `exc` was raised (found from the traceback, so the happy path pays
+    nothing), or `error: KeyError: 'x'` when no node's code was (the cell, an observer)."""
+    node = _raising_node(exc)
+    where = f" in {node.path} ({node.file}:{node.line}:{node.col})" if node is not None else ""
+    return f"{what}{where}: {type(exc).__name__}: {exc}"
+
+
+def _raising_node(exc: BaseException) -> NodeSpec | None:
+    """The NodeSpec of the innermost behaviour whose method is on `exc`'s traceback: the leaf
+    whose initialise/update/terminate raised, or the decorator or composite if none did."""
+    for frame, _ in reversed(list(traceback.walk_tb(exc.__traceback__))):
+        owner = frame.f_locals.get("self")
+        if isinstance(owner, Behaviour):
+            spec = getattr(owner, "pegbt_node", None)
+            if spec is not None:
+                return spec
+    return None

@@ -4,11 +4,14 @@ from __future__ import annotations
 
 from typing import Any
 
-from pegbt.skills.registry import skills
+from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.spec import COMPOSITES
 
 
-def tree_schema() -> dict[str, Any]:
+def tree_schema(registry: SkillRegistry | None = None) -> dict[str, Any]:
+    """The schema of tree files whose leaves are those of `registry` (default
+    `SkillRegistry.default()`), each with its parameters."""
+    registry = registry if registry is not None else SkillRegistry.default()
     node_ref = {"$ref": "#/$defs/node"}
     modifiers: dict[str, Any] = {
         "name": {"type": "string", "description": "node name, a path component"},
@@ -25,7 +28,7 @@ def tree_schema() -> dict[str, Any]:
         if kind == "parallel":
             properties["policy"] = {"enum": ["all", "one"]}
         variants.append({"type": "object", "required": [kind], "properties": properties, "additionalProperties": False})
-    for name, cls in sorted(skills().items()):
+    for name, cls in sorted(registry.items()):
         params = {p: f.json_schema() for p, f in cls.params.items()}
         required = [p for p, f in cls.params.items() if f.required]
         with_schema: dict[str, Any] = {"type": "object", "properties": params, "additionalProperties": False}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator
+from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -71,5 +72,11 @@ class TreeSpec:
     def node_count(self) -> int:
         return sum(1 for _ in self.root.walk())
 
-    def leaves_needing_robot(self) -> list[NodeSpec]:
-        return [n for n in self.root.walk() if n.leaf is not None and n.leaf.needs_robot]
+    def unmet_needs(self, available: AbstractSet[str]) -> list[tuple[NodeSpec, frozenset[str]]]:
+        """Each leaf (guards included) that needs capabilities outside `available`, with those
+        it lacks: what a cell must provide before the tree may tick on it."""
+        return [
+            (n, n.leaf.needs - available)
+            for n in self.root.walk()
+            if n.leaf is not None and not n.leaf.needs <= available
+        ]

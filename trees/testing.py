@@ -8,7 +8,8 @@
 
 Substitution replaces every node whose path matches a glob by a scripted stand-in (like
 BehaviorTree.CPP's substitution rules); the node's own modifiers (timeout, retry, guard, ...)
-stay around the stand-in.
+stay around the stand-in. A test's own leaves go into a registry of its own, never into a
+global table: `pegbt_run(tree, registry=SkillRegistry.default().with_skills(MyLeaf))`.
 """
 
 from __future__ import annotations
@@ -21,9 +22,11 @@ import pytest
 from py_trees.common import Status
 
 from pegbt.skills.base import Context, Skill
+from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cell import Cell
 from pegbt.trees.cells import open_cell
 from pegbt.trees.loader import load_tree
+from pegbt.trees.observers import Observer
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
 from pegbt.trees.spec import NodeSpec
@@ -109,14 +112,19 @@ def run_tree(
     substitute: Mapping[str, Callable[[NodeSpec, Context], Any]] | None = None,
     blackboard: Mapping[str, Any] | None = None,
     trace: bool = False,
+    registry: SkillRegistry | None = None,
+    observers: Sequence[Observer] = (),
+    models: Mapping[str, Any] | None = None,
 ) -> EpisodeResult:
-    """Load `tree`, run one episode on `cell` (default: the tree's own, else `clock`) and seed."""
-    spec = load_tree(tree, params, blackboard)
+    """Load `tree` with `registry` (default: `SkillRegistry.default()`), run one episode on
+    `cell` (default: the tree's own, else `clock`) and seed, with `observers` attached and
+    `models` given to the leaves (see `pegbt.trees.runner.run_episode`)."""
+    spec = load_tree(tree, params, blackboard, registry)
     reference = cell or spec.cell or "clock"
     key = repr((reference, sorted((cell_params or {}).items())))
     if key not in _cells:  # building a MuJoCo cell once per test session keeps the suite quick
         _cells[key] = open_cell(reference, cell_params)
-    return run_episode(spec, _cells[key], seed, tuple((substitute or {}).items()), trace, blackboard)
+    return run_episode(spec, _cells[key], seed, tuple((substitute or {}).items()), trace, blackboard, observers, models)
 
 
 @pytest.fixture

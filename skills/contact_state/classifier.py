@@ -13,6 +13,7 @@ import numpy as np
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
 DEFAULT_MODEL = "contact_state_1dcnn_gru.pt"
+ROLE = "contact_state"  # the key under which a Context gives a model in place of the file (an oracle)
 
 
 def resolve(model: str) -> Path:

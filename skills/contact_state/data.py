@@ -25,7 +25,7 @@ The hole inclination comes from the cell's own random range (inclined_lock: up t
 direction), which covers 004 Table 5's poses.
 
 This module never imports the simulator: the caller passes a cell (`sim.load_cell(...)`) whose
-episodes give the true hole pose, as tests and data generators may read it."""
+episodes' tasks give the true hole pose, as tests and data generators may read it."""
 
 from __future__ import annotations
 
@@ -86,10 +86,9 @@ def _gains(state: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 def place_as_s1(episode: Any, height: float) -> None:
     """Where S1 (ApproachHole, orientation vertical) leaves the peg: vertical, `height` above the
     perceived hole position, turned about its own axis as the episode drew it."""
-    robot = episode.robot
     up = np.array([0.0, 0.0, 1.0])
-    tcp = robot.tcp_pose()
-    position = robot.perceived_hole_pose().position + height * up
+    tcp = episode.capabilities["arm"].tcp_pose()
+    position = episode.capabilities["perception"].perceived_hole_pose().position + height * up
     episode.set_tcp_pose(Pose(position, quat_mul(quat_between(tcp.z_axis, up), tcp.quaternion)))
 
 
@@ -97,10 +96,10 @@ def place_tilted(episode: Any, class_index: int, tilt: float, offset: np.ndarray
     """004 Fig. 3b: the peg at the true hole mouth, tilted by `tilt` so that turning it along the
     class's direction (labels.turn_direction) lines it up: the peg is the hole frame turned about
     -direction, so the correction rotation is +tilt * direction."""
-    hole = episode.true_hole_pose()
+    hole = episode.task.true_hole_pose()
     direction = turn_direction(class_index)
     axis = np.array([-direction[0], -direction[1], 0.0])
-    tip = np.array([offset[0], offset[1], episode.peg_reach() * math.sin(tilt) + 0.001])  # clear of the plate
+    tip = np.array([offset[0], offset[1], episode.task.peg_reach() * math.sin(tilt) + 0.001])  # clear of the plate
     episode.set_tcp_pose(Pose(hole.transform_point(tip), quat_mul(hole.quaternion, quat_from_axis_angle(axis, tilt))))
 
 
@@ -138,39 +137,39 @@ def episode_windows(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Windows (n, 25, 6) and labels (n,) from one episode of the cell: the `tree` protocol, or
     `fig3` turning along `fig3_class`."""
-    robot = episode.robot
+    arm, wrist, clock, task = episode.capabilities["arm"], episode.capabilities["wrist"], episode.clock, episode.task
     if fig3_class is None:
         place_as_s1(episode, s.height)
     else:
         _start_fig3(episode, fig3_class, rng, s)
     inertia, damping, wrench_d = _gains("S2")
-    controller = Admittance(inertia, damping, robot.control_period)
+    controller = Admittance(inertia, damping, arm.control_period)
     window, actor = WrenchWindow(), _Actor(rng, s)
     spiral = ArchimedeanSpiral(s.search_pitch, s.search_speed, s.search_radius)
     windows, labels = [], []
-    state, steady, contact, tick, since = "S2", 0, None, 0, robot.time
-    while episode.abort_reason() is None:
-        wrench = robot.wrench()
+    state, steady, contact, tick, since = "S2", 0, None, 0, clock.time
+    while task.should_terminate_episode() is None:
+        wrench = wrist.wrench()
         window.push(wrench)
-        tcp = robot.tcp_pose()
-        hole_axis = tcp.rotation.T @ episode.true_hole_pose().z_axis
+        tcp = arm.tcp_pose()
+        hole_axis = tcp.rotation.T @ task.true_hole_pose().z_axis
         true_class = label_from_geometry(hole_axis)
         if state == "S2":
-            if robot.time - since > s.contact_time:
+            if clock.time - since > s.contact_time:
                 break
             steady = steady + 1 if abs(wrench[2] - wrench_d[2]) < s.force_tolerance else 0
             if steady >= s.settle_ticks:
-                state, contact, since = "S3", tcp.position.copy(), robot.time
+                state, contact, since = "S3", tcp.position.copy(), clock.time
                 inertia, damping, wrench_d = _gains("S3")
                 controller.set_gains(inertia, damping)
         else:
-            if state == "S3" and sliding(robot.tcp_twist()[:3], tcp.z_axis, s.slide_speed):
+            if state == "S3" and sliding(arm.tcp_twist()[:3], tcp.z_axis, s.slide_speed):
                 contact = tcp.position.copy()
             drop = float((contact - tcp.position) @ tcp.z_axis)
-            if robot.time - since > (s.align_time if state == "S3" else s.fit_time):
+            if clock.time - since > (s.align_time if state == "S3" else s.fit_time):
                 break
             if state == "S3" and drop >= s.drop_to_fit:
-                state, since = "S4", robot.time
+                state, since = "S4", clock.time
                 inertia, damping, wrench_d = _gains("S4")
                 controller.set_gains(inertia, damping)
             elif state == "S4" and drop >= s.drop_to_insert:
@@ -184,11 +183,11 @@ def episode_windows(
             labels.append(true_class)
         desired, v_d = wrench_d.copy(), np.zeros(6)
         if state != "S2":
-            desired[3:5] = torques(actor.act(true_class, robot.time) if fig3_class is None else fig3_class)
-        t, dt = robot.time - since, robot.control_period
+            desired[3:5] = torques(actor.act(true_class, clock.time) if fig3_class is None else fig3_class)
+        t, dt = clock.time - since, arm.control_period
         if state == "S3" and not spiral.exhausted(t + dt):
             v_d[:2] = (spiral.offset(t + dt) - spiral.offset(t)) / dt
-        robot.command_twist(controller.step(wrench, desired, v_d), "tcp")
+        arm.command_twist(controller.step(wrench, desired, v_d), "tcp")
         episode.advance()
         tick += 1
     if not windows:

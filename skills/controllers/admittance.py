@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from pegbt.core.vectors import vector6
+
 
 class Admittance:
     """Per-axis velocity admittance, 6 axes [x, y, z, rx, ry, rz] of one frame.
@@ -32,9 +34,7 @@ class Admittance:
     def set_gains(self, inertia: np.ndarray, damping: np.ndarray) -> None:
         """Change M_d and B_d (a state switch, 004 Table 3) keeping the velocity: the motion
         stays continuous across states."""
-        inertia, damping = np.asarray(inertia, float), np.asarray(damping, float)
-        if inertia.shape != (6,) or damping.shape != (6,):
-            raise ValueError("inertia and damping need 6 components [x, y, z, rx, ry, rz]")
+        inertia, damping = vector6(inertia, "inertia"), vector6(damping, "damping")
         if np.any(inertia < 0) or np.any(damping < 0) or np.any(inertia + self.period * damping <= 0):
             raise ValueError("M_d and B_d must be non-negative with M_d + T B_d > 0 on every axis")
         self.inertia, self.damping = inertia, damping

@@ -14,9 +14,9 @@ exert on the tool in contact. Out of contact F_m = 0 and the tool moves at -K_F 
 same law approaches a surface and then presses on it with F_d (003 eq. 22-23 for the height:
 z_k = z_0 + sum_i dt k_F (F_z,i - F_d)).
 
-Sign convention: F_m is the wrench the environment exerts on the peg (skills.robot), so a push
+Sign convention: F_m is the wrench the environment exerts on the peg (pegbt.skills.capabilities.WristSensor), so a push
 down onto a surface reads +z, and a positive F_d,z presses down. Plain numpy, no robot: the
-leaves in skills/exceptions.py and skills/search.py express F_m and v_v in their task frame and
+leaves in pegbt.skills.leaves.pressing express F_m and v_v in their task frame and
 send v_r as a twist in that frame.
 """
 
@@ -27,14 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FORCE_AXES = 6
-
-
-def _vector(values: Sequence[float] | np.ndarray, name: str) -> np.ndarray:
-    array = np.asarray(values, float).reshape(-1)
-    if array.shape != (FORCE_AXES,):
-        raise ValueError(f"{name} needs 6 components [x, y, z, rx, ry, rz], got {array.shape[0]}")
-    return array
+from pegbt.core.vectors import clip_norm, vector6
 
 
 @dataclass(frozen=True)
@@ -47,14 +40,14 @@ class HybridForceVelocity:
     max_force_speed: float = np.inf  # clip of the linear force-controlled speed (free-space approach)
 
     def __post_init__(self) -> None:
-        selection = _vector(self.selection, "selection")
+        selection = vector6(self.selection, "selection")
         if not np.all((selection == 0.0) | (selection == 1.0)):
             raise ValueError("selection entries are 0 (force-controlled) or 1 (velocity-controlled)")
-        if np.any(_vector(self.force_gain, "force_gain") < 0.0):
+        if np.any(vector6(self.force_gain, "force_gain") < 0.0):
             raise ValueError("force gains are admittances and cannot be negative")
         object.__setattr__(self, "selection", selection)
-        object.__setattr__(self, "force_gain", _vector(self.force_gain, "force_gain"))
-        object.__setattr__(self, "desired_wrench", _vector(self.desired_wrench, "desired_wrench"))
+        object.__setattr__(self, "force_gain", vector6(self.force_gain, "force_gain"))
+        object.__setattr__(self, "desired_wrench", vector6(self.desired_wrench, "desired_wrench"))
 
     @classmethod
     def pressing(
@@ -84,13 +77,10 @@ class HybridForceVelocity:
 
     def velocity(self, desired_velocity: Sequence[float] | np.ndarray, measured_wrench: np.ndarray) -> np.ndarray:
         """v_r (003 eq. 19) from v_v and F_m, both in the task frame."""
-        v_v = _vector(desired_velocity, "desired_velocity")
-        f_m = _vector(measured_wrench, "measured_wrench")
+        v_v = vector6(desired_velocity, "desired_velocity")
+        f_m = vector6(measured_wrench, "measured_wrench")
         force_part = self.force_gain * self.force_selection * (f_m - self.desired_wrench)
-        linear = force_part[:3]
-        speed = float(np.linalg.norm(linear))
-        if speed > self.max_force_speed:
-            force_part[:3] = linear * (self.max_force_speed / speed)
+        force_part[:3] = clip_norm(force_part[:3], self.max_force_speed)
         return self.selection * v_v + force_part
 
     @staticmethod

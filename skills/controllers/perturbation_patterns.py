@@ -6,7 +6,7 @@ Every pattern is the general form (001 eq. 16-18)
     w_i(t) = a_i sin(b_i t + c_i) + d_i,   i = 1..6,   w = diag(a) vsin(t b + c) + d,
 
 with w = [f_x, f_y, f_z, tau_x, tau_y, tau_z] in the task frame. Here the task frame is the hole
-frame of DESIGN 3 (+z out of the hole), so the push of eq. 19 points along -z: the paper's
+frame of docs/design.md, "Frames, units, signs" (+z out of the hole), so the push of eq. 19 points along -z: the paper's
 d_3 = f_push becomes d_3 = -f_push. The spiral (eq. 22) has a time-varying amplitude; sums of
 patterns (eq. 23-26) are `PerturbationSum`s, built with `+`.
 """
@@ -18,14 +18,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pegbt.core.vectors import vector6
+
 _ZERO6 = np.zeros(6)
-
-
-def _vec6(values: object) -> np.ndarray:
-    vector = np.asarray(values, float).reshape(-1)
-    if vector.shape != (6,):
-        raise ValueError(f"a perturbation coefficient is a 6-vector, got shape {vector.shape}")
-    return vector
 
 
 class Perturbation:
@@ -54,7 +49,7 @@ class SinePerturbation(Perturbation):
 
     def __post_init__(self) -> None:
         for name in ("a", "b", "c", "d"):
-            object.__setattr__(self, name, _vec6(getattr(self, name)))
+            object.__setattr__(self, name, vector6(getattr(self, name), f"perturbation coefficient {name}"))
 
     def amplitude(self, t: float) -> np.ndarray:
         """The vector a; the spiral overrides it with its time-varying amplitude."""

@@ -33,6 +33,11 @@ class ArchimedeanSpiral:
         r = self.pitch * theta / (2.0 * math.pi)
         return np.array([r * math.cos(theta), r * math.sin(theta)])
 
+    def velocity(self, t: float, dt: float) -> np.ndarray:
+        """The path's mean lateral velocity over the next `dt`: what a velocity command issued at
+        t must be for the tip to be on the path at t + dt."""
+        return (self.offset(t + dt) - self.offset(t)) / dt
+
     def exhausted(self, t: float) -> bool:
         return self.radius(t) > self.max_radius
 

@@ -1,8 +1,10 @@
-"""The six states of 004's lock insertion (Fig. 4) as leaves: S1 Approach is position control
-(skills.motion.ApproachHole); S2 Contact to S6 Complete run the one velocity admittance
-controller (004 eq. 9) with their own M_d, B_d, F_d (004 Table 3) and exit on C2-C5. Align, Fit
-and Insertion take the torque set-points t_dx, t_dy from the contact-state classifier each tick
-(004 Table 4). The tree file holds the tables as parameter values; the defaults here are the same.
+"""The admittance family: the six states of 004's lock insertion (Fig. 4) as leaves. S1
+Approach is position control (pegbt.skills.leaves.servo.ApproachHole); S2 Contact to S6
+Complete run the one velocity admittance controller (004 eq. 9) with their own M_d, B_d, F_d
+(004 Table 3) and exit on C2-C5. Align, Fit and Insertion take the torque set-points t_dx, t_dy
+from the contact-state classifier each tick (004 Table 4). The tree file holds the tables as
+parameter values; the defaults here are the same. Insertion's depth (C5) is measured against
+the perceived hole.
 
 Heights: the contact point is where C2 held; the drop dh is how far the tip has since moved
 along the peg's own axis (004 Fig. 9's p_z^c), which is the hole axis once the peg is aligned."""
@@ -14,13 +16,16 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Status
 
-from pegbt.core.fields import Field
+from pegbt.core.fields import DAMPING, INERTIA, WRENCH, Field
+from pegbt.core.vectors import clip_norm, rotate6
 from pegbt.skills.base import Skill
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
+from pegbt.skills.geometry import insertion_depth
 from pegbt.skills.registry import register
+from pegbt.skills.timing import HeldFor
 
 # 004 Table 3: M_d, B_d and F_d per state (SI: kg, kg m^2; N s/m, N m s/rad; N, N m)
 TABLE3: dict[str, dict[str, list[float]]] = {
@@ -60,9 +65,9 @@ def sliding(velocity: np.ndarray, axis: np.ndarray, slide_speed: float) -> bool:
 def _gains(state: str) -> dict[str, Field]:
     row = TABLE3[state]
     return {
-        "inertia": Field(list, None, default=row["inertia"], length=6, doc="M_d (004 Table 3): kg, kg m^2"),
-        "damping": Field(list, None, default=row["damping"], length=6, doc="B_d (004 Table 3): N s/m, N m s/rad"),
-        "wrench": Field(list, None, default=row["wrench"], length=6, doc="F_d (004 Table 3) in tcp: N, N m"),
+        "inertia": Field(list, INERTIA, default=row["inertia"], length=6, doc="M_d (004 Table 3): kg, kg m^2"),
+        "damping": Field(list, DAMPING, default=row["damping"], length=6, doc="B_d (004 Table 3): N s/m, N m s/rad"),
+        "wrench": Field(list, WRENCH, default=row["wrench"], length=6, doc="F_d (004 Table 3) in tcp: N, N m"),
     }
 
 
@@ -93,17 +98,17 @@ class AdmittanceState(Skill):
 
     base_params: ClassVar[dict[str, Field]] = {}
     reads: ClassVar[tuple[str, ...]] = ("contact_point", "ft_window")
-    needs_robot = True
+    needs = frozenset({"arm", "wrist"})
+    paper = "004 Fig. 4, eq. 9, Table 3"
 
     def initialise(self) -> None:
         a = self.args
-        self.controller = Admittance(np.array(a["inertia"]), np.array(a["damping"]), self.robot.control_period)
-        tcp = self.robot.tcp_pose()
-        twist = self.robot.tcp_twist()
-        rot = tcp.rotation.T  # start from the current motion: states switch without a jolt
-        self.controller.reset(np.concatenate([rot @ twist[:3], rot @ twist[3:]]))
+        self.controller = Admittance(np.array(a["inertia"]), np.array(a["damping"]), self.arm.control_period)
+        tcp = self.arm.tcp_pose()
+        # start from the current motion, in tcp: states switch without a jolt
+        self.controller.reset(rotate6(tcp.rotation.T, self.arm.tcp_twist()))
         self.started = self.now
-        self.low_since: float | None = None
+        self.low = HeldFor()
         self.touched = False
         self.window: WrenchWindow = self.read("ft_window", None) or WrenchWindow()
         self.contact_point = self.read("contact_point", None)
@@ -112,7 +117,7 @@ class AdmittanceState(Skill):
         """dh: travel of the tip along the peg axis since the contact point (004 Fig. 9, p_z^c)."""
         if self.contact_point is None:
             return 0.0
-        tcp = self.robot.tcp_pose()
+        tcp = self.arm.tcp_pose()
         return float((np.asarray(self.contact_point) - tcp.position) @ tcp.z_axis)
 
     def done(self, wrench: np.ndarray) -> bool:
@@ -130,23 +135,22 @@ class AdmittanceState(Skill):
         if "lost_force" not in self.args:
             return False
         if wrench[2] >= self.args["lost_force"]:
-            self.low_since, self.touched = None, True
+            self.low.reset()
+            self.touched = True
             return False
         if not self.touched:
             return False  # after a back-off the state first has to come down onto the part again
-        if self.low_since is None:
-            self.low_since, self.drop_when_low = self.now, self.drop()
+        if self.low.since is None:
+            self.drop_when_low = self.drop()
+        elif self.drop() - self.drop_when_low >= self.args["lost_travel"]:
+            self.low.reset()  # moving freely deeper into the bore
             return False
-        if self.drop() - self.drop_when_low >= self.args["lost_travel"]:
-            self.low_since = None  # moving freely deeper into the bore
-            return False
-        return self.now - self.low_since > self.args["lost_time"]
+        return self.low.update(True, self.now) > self.args["lost_time"]
 
     def update(self) -> Status:
-        wrench = self.robot.wrench()
+        wrench = self.wrist.wrench()
         self.window.push(wrench)
         if self.done(wrench):
-            self.robot.command_twist(np.zeros(6), "tcp")
             return Status.SUCCESS
         if self.contact_lost(wrench):
             return self.fail(f"contact lost (axial force {wrench[2]:.1f} N)")
@@ -155,7 +159,7 @@ class AdmittanceState(Skill):
         if torques is not None:
             desired[3:5] = torques
         velocity = self.controller.step(wrench, desired, self.desired_velocity())
-        self.robot.command_twist(velocity, "tcp")
+        self.arm.command_twist(velocity, "tcp")
         return Status.RUNNING
 
 
@@ -164,9 +168,10 @@ class ClassifiedState(AdmittanceState):
 
     def initialise(self) -> None:
         super().initialise()
-        from pegbt.skills.contact_state.classifier import load
+        from pegbt.skills.contact_state.classifier import ROLE, load
 
-        self.classifier = load(self.args["model"])
+        # a data generator gives an oracle in place of the learnt model (Context.models)
+        self.classifier = self.ctx.models.get(ROLE) or load(self.args["model"])
         self.table = np.stack([self.args["tdx"], self.args["tdy"]], axis=1)
         self.state_class: int | None = None
 
@@ -188,21 +193,18 @@ class Contact(AdmittanceState):
     }
     reads = ()
     writes = ("contact_point", "ft_window")
+    paper = "004 Fig. 4, S2"
 
     def initialise(self) -> None:
         super().initialise()
         self.window = WrenchWindow()
-        self.steady_since: float | None = None
+        self.steady = HeldFor()
 
     def done(self, wrench: np.ndarray) -> bool:
-        if abs(wrench[2] - self.args["wrench"][2]) > self.args["force_tolerance"]:
-            self.steady_since = None
+        steady = abs(wrench[2] - self.args["wrench"][2]) <= self.args["force_tolerance"]
+        if not steady or self.steady.update(steady, self.now) < self.args["settle"]:
             return False
-        if self.steady_since is None:
-            self.steady_since = self.now
-        if self.now - self.steady_since < self.args["settle"]:
-            return False
-        self.write("contact_point", self.robot.tcp_pose().position.copy())
+        self.write("contact_point", self.arm.tcp_pose().position.copy())
         self.write("ft_window", self.window)
         return True
 
@@ -239,6 +241,8 @@ class Align(ClassifiedState):
         ),
     }
     writes = ("contact_point",)
+    needs = frozenset({"arm", "wrist", "perception"})
+    paper = "004 Fig. 4, S3"
 
     def initialise(self) -> None:
         super().initialise()
@@ -255,8 +259,8 @@ class Align(ClassifiedState):
         """Move the contact point with the tip while the tip slides across the plate."""
         if self.contact_point is None:
             return
-        tcp = self.robot.tcp_pose()
-        if sliding(self.robot.tcp_twist()[:3], tcp.z_axis, self.args["slide_speed"]):
+        tcp = self.arm.tcp_pose()
+        if sliding(self.arm.tcp_twist()[:3], tcp.z_axis, self.args["slide_speed"]):
             self.contact_point = tcp.position.copy()
 
     def desired_velocity(self) -> np.ndarray | None:
@@ -265,18 +269,16 @@ class Align(ClassifiedState):
         a = self.args
         if a["search_speed"] <= 0:
             return None
-        t, dt = self.now - self.started, self.robot.control_period
+        t, dt = self.now - self.started, self.arm.control_period
         if self.spiral.exhausted(t + dt):
             return None
         velocity = np.zeros(6)
-        velocity[:2] = (self.spiral.offset(t + dt) - self.spiral.offset(t)) / dt
+        velocity[:2] = self.spiral.velocity(t, dt)
         if a["centring_gain"] > 0:
-            tcp = self.robot.tcp_pose()
-            centre = tcp.rotation.T @ (self.robot.perceived_hole_pose().position - tcp.position)
+            tcp = self.arm.tcp_pose()
+            centre = tcp.rotation.T @ (self.perception.perceived_hole_pose().position - tcp.position)
             velocity[:2] += a["centring_gain"] * (centre[:2] + self.spiral.offset(t + dt))
-            speed = float(np.linalg.norm(velocity[:2]))
-            if speed > a["search_speed"]:
-                velocity[:2] *= a["search_speed"] / speed
+            velocity[:2] = clip_norm(velocity[:2], a["search_speed"])
         return velocity
 
     def done(self, wrench: np.ndarray) -> bool:
@@ -296,6 +298,7 @@ class Fit(ClassifiedState):
         **LOST,
         "drop_to_insert": Field(float, "length", default=0.007, range=(0.0, 0.1), doc="C4: dh that starts Insertion"),
     }
+    paper = "004 Fig. 4, S4"
 
     def done(self, wrench: np.ndarray) -> bool:
         return self.drop() >= self.args["drop_to_insert"]
@@ -309,11 +312,15 @@ class Insertion(ClassifiedState):
         **_gains("S5"),
         **CLASSIFIED,
         **LOST,
-        "depth": Field(float, "length", default=0.022, range=(0.0, 0.5), doc="C5: insertion depth to reach"),
+        "depth": Field(
+            float, "length", default=0.022, range=(0.0, 0.5), doc="C5: tip depth below the perceived hole entry"
+        ),
     }
+    needs = frozenset({"arm", "wrist", "perception"})
+    paper = "004 Fig. 4, S5"
 
     def done(self, wrench: np.ndarray) -> bool:
-        return self.robot.insertion_depth() >= self.args["depth"]
+        return insertion_depth(self.arm.tcp_pose(), self.perception.perceived_hole_pose()) >= self.args["depth"]
 
 
 @register
@@ -322,6 +329,7 @@ class Complete(AdmittanceState):
 
     params = {**_gains("S6"), "hold": Field(float, "time", default=0.2, range=(0.0, 10.0), doc="rest this long")}
     reads = ()
+    paper = "004 Fig. 4, S6"
 
     def done(self, wrench: np.ndarray) -> bool:
         return self.now - self.started >= self.args["hold"]
@@ -337,14 +345,15 @@ class BackOff(AdmittanceState):
         "speed": Field(float, "velocity", default=0.01, range=(1e-4, 0.1), doc="retreat speed"),
     }
     reads = ()
+    paper = "004 (recovery from S3)"
 
     def initialise(self) -> None:
         super().initialise()
-        self.origin = self.robot.tcp_pose().position.copy()
+        self.origin = self.arm.tcp_pose().position.copy()
 
     def desired_velocity(self) -> np.ndarray | None:
         return np.array([0.0, 0.0, self.args["speed"], 0.0, 0.0, 0.0])
 
     def done(self, wrench: np.ndarray) -> bool:
-        tcp = self.robot.tcp_pose()
+        tcp = self.arm.tcp_pose()
         return float((tcp.position - self.origin) @ tcp.z_axis) >= self.args["distance"]

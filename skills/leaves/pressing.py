@@ -1,14 +1,14 @@
-"""The exception strategies of 003 (section 4, Fig. 4-5) as leaves, all under the hybrid
-velocity/force law of 003 eq. 19-23 (skills.controllers.force_velocity), in the perceived hole
-frame (its x-y plane is the plate's surface, +z out of the plate):
+"""The pressing family: leaves that press the peg onto a surface under the hybrid
+velocity/force law of 003 (eq. 19-23, pegbt.skills.controllers.force_velocity) while moving over
+it, in the perceived hole frame (its x-y plane is the plate's surface, +z out of the plate).
+They are 003's exception strategies (section 4, Fig. 4-5) and the blind spiral search:
 
 - ForceApproach: z under force control until the plate pushes back with F_d (003 "Approaching");
 - SweepForLowest: a line +-d along x or y under a constant contact force, then back to where the
   tip was lowest (003 "Verification", Fig. 4);
 - PenetrationFound: the verification verdict, the lowest point is below the surface;
 - StochasticSearch: straight moves to random points within a circle (003 eq. 18, Fig. 5);
-- NoPersistentWrenchError: a guard for the nominal insertion, false once the wrench has left its
-  expected value for a while (003: exception strategies start on high force/torque errors).
+- SpiralSearch: an Archimedean spiral in the surface plane until the peg drops into the hole.
 """
 
 from __future__ import annotations
@@ -18,70 +18,62 @@ import math
 import numpy as np
 from py_trees.common import Status
 
-from pegbt.core.fields import Field
+from pegbt.core.fields import DAMPING, STIFFNESS, Field
 from pegbt.core.pose import Pose
+from pegbt.core.vectors import clip_norm, rotate6
 from pegbt.skills.base import Condition, Skill
+from pegbt.skills.capabilities import CartesianArm, WristSensor
 from pegbt.skills.controllers.force_velocity import HybridForceVelocity
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
 from pegbt.skills.registry import register
-from pegbt.skills.robot import Robot
+from pegbt.skills.timing import HeldFor
 
 
 class SurfaceContact:
-    """The hybrid law bound to a robot and a task frame. Each tick it reads F_m and the tip in
-    that frame, computes v_r (003 eq. 19), integrates it into the reference pose y (eq. 20) and
-    has the robot track y with a Cartesian impedance, as the paper's compliant arm does (the
-    lead of y over the tip presses with F_d in z; a bounded lead keeps a blocked move from
-    building up force). Shared by every leaf that presses the peg onto a surface while moving
-    over it (these leaves and skills.search.SpiralSearch)."""
+    """The hybrid law bound to an arm, a wrist sensor and a task frame. Each tick it reads F_m and
+    the tip in that frame, computes v_r (003 eq. 19), integrates it into the reference pose y
+    (eq. 20) and has the arm track y with a Cartesian impedance, as the paper's compliant arm does
+    (the lead of y over the tip presses with F_d in z; a bounded lead keeps a blocked move from
+    building up force). Shared by every leaf of this family."""
 
     def __init__(
         self,
-        robot: Robot,
+        arm: CartesianArm,
+        wrist: WristSensor,
         frame: Pose,
         law: HybridForceVelocity,
         stiffness: np.ndarray,
         damping: np.ndarray,
         max_lead: float,
     ) -> None:
-        self.robot, self.frame, self.law = robot, frame, law
+        self.arm, self.wrist, self.frame, self.law = arm, wrist, frame, law
         self.stiffness, self.damping, self.max_lead = stiffness, damping, max_lead
-        tcp = robot.tcp_pose()
+        tcp = arm.tcp_pose()
         self.reference = tcp.relative_to(frame).position  # y of eq. 20, in the task frame
         self.orientation = tcp.quaternion
 
     def wrench(self) -> np.ndarray:
-        """F_m in the task frame (the robot gives it in tcp, about the tip)."""
-        rotation = self.frame.rotation.T @ self.robot.tcp_pose().rotation
-        measured = self.robot.wrench()
-        return np.concatenate([rotation @ measured[:3], rotation @ measured[3:]])
+        """F_m in the task frame (the sensor gives it in tcp, about the tip)."""
+        return rotate6(self.frame.rotation.T @ self.arm.tcp_pose().rotation, self.wrist.wrench())
 
     def tip(self) -> np.ndarray:
         """The peg tip in the task frame: [x, y] on the surface plane and z the height."""
-        return self.robot.tcp_pose().relative_to(self.frame).position
+        return self.arm.tcp_pose().relative_to(self.frame).position
 
     def command(self, lateral_velocity: np.ndarray, law: HybridForceVelocity | None = None) -> None:
         v_v = np.zeros(6)
         v_v[:2] = lateral_velocity
         v_r = (law or self.law).velocity(v_v, self.wrench())
-        reference = HybridForceVelocity.integrate(self.reference, v_r[:3], self.robot.control_period)
+        reference = HybridForceVelocity.integrate(self.reference, v_r[:3], self.arm.control_period)
         tip = self.tip()
-        lead = reference - tip
-        norm = float(np.linalg.norm(lead))
-        self.reference = tip + lead * (self.max_lead / norm) if norm > self.max_lead else reference
+        self.reference = tip + clip_norm(reference - tip, self.max_lead)
         target = Pose(self.frame.transform_point(self.reference), self.orientation)
-        self.robot.command_wrench(np.zeros(6), target, self.stiffness, self.damping, self.frame)
-
-    def hold(self) -> None:
-        self.command(np.zeros(2))
+        self.arm.command_wrench(np.zeros(6), target, self.stiffness, self.damping, self.frame)
 
 
 def _towards(current: np.ndarray, goal: np.ndarray, speed: float, gain: float = 10.0) -> np.ndarray:
     """Lateral v_v of a straight move to `goal`: proportional near it, `speed` further away."""
-    error = goal - current
-    velocity = gain * error
-    norm = float(np.linalg.norm(velocity))
-    return velocity * (speed / norm) if norm > speed else velocity
+    return clip_norm(gain * (goal - current), speed)
 
 
 class PressingSkill(Skill):
@@ -92,7 +84,9 @@ class PressingSkill(Skill):
     not the path, place the peg while it drops in instead of it being dragged over the rim."""
 
     params = {
-        "force": Field(float, "force", default=10.0, range=(0.1, 100.0), doc="F_d: contact force along -z of the hole"),
+        "push_force": Field(
+            float, "force", default=10.0, range=(0.1, 100.0), doc="F_d: contact force along -z of the hole"
+        ),
         "force_damping": Field(
             float, "damping", default=200.0, range=(10.0, 1e6), doc="1/k_F (003 eq. 22): force error per z speed"
         ),
@@ -100,33 +94,44 @@ class PressingSkill(Skill):
             float, "damping", default=200.0, range=(10.0, 1e6), doc="force error per lateral speed while centring"
         ),
         "max_speed": Field(float, "velocity", default=0.02, range=(1e-4, 0.2), doc="cap of the force-controlled speed"),
-        "stiffness": Field(float, "stiffness", default=2000.0, range=(1.0, 1e6), doc="impedance tracking y"),
-        "rot_stiffness": Field(float, "rotational_stiffness", default=20.0, range=(0.01, 1e4), doc="holds the tilt"),
-        "damping": Field(float, "damping", default=100.0, range=(0.0, 1e5), doc="lateral impedance damping"),
-        "axial_damping": Field(float, "damping", default=400.0, range=(0.0, 1e5), doc="slows the drop"),
+        "stiffness": Field(
+            list,
+            STIFFNESS,
+            default=[2000.0, 2000.0, 2000.0, 20.0, 20.0, 20.0],
+            length=6,
+            doc="impedance tracking y, in the hole frame (the rotational part holds the tilt)",
+        ),
+        "damping": Field(
+            list,
+            DAMPING,
+            default=[100.0, 100.0, 400.0, 1.0, 1.0, 1.0],
+            length=6,
+            doc="impedance damping in the hole frame (along z it slows the drop)",
+        ),
         "max_lead": Field(float, "length", default=0.006, range=(1e-4, 0.05), doc="largest lead of y over the tip"),
         "dip": Field(float, "length", default=0.0002, range=(1e-6, 0.05), doc="sinking that stops the lateral motion"),
         "dwell": Field(float, "time", default=0.2, range=(0.0, 5.0), doc="how long to let the peg drop in"),
     }
-    needs_robot = True
+    needs = frozenset({"arm", "wrist", "perception"})
+    paper = "003 sec. 4, eq. 18-23"
 
     def initialise(self) -> None:
         a = self.args
-        # the rotations stay velocity-controlled at zero: the impedance's rot_stiffness lets the peg tilt
-        law = HybridForceVelocity.pressing(a["force"], 1.0 / a["force_damping"], max_force_speed=a["max_speed"])
+        # the rotations stay velocity-controlled at zero: the impedance's rotational stiffness lets the peg tilt
+        law = HybridForceVelocity.pressing(a["push_force"], 1.0 / a["force_damping"], max_force_speed=a["max_speed"])
         self.centring = HybridForceVelocity(
             selection=np.array([0.0, 0.0, 0.0, *law.selection[3:]]),
             force_gain=np.array([1.0 / a["lateral_damping"]] * 2 + list(law.force_gain[2:])),
             desired_wrench=law.desired_wrench,
             max_force_speed=a["max_speed"],
         )
-        k, kr, d = a["stiffness"], a["rot_stiffness"], a["damping"]
         self.contact = SurfaceContact(
-            self.robot,
-            self.robot.perceived_hole_pose(),
+            self.arm,
+            self.wrist,
+            self.perception.perceived_hole_pose(),
             law,
-            stiffness=np.array([k, k, k, kr, kr, kr]),
-            damping=np.array([d, d, a["axial_damping"], 0.05 * kr, 0.05 * kr, 0.05 * kr]),
+            stiffness=np.array(a["stiffness"]),
+            damping=np.array(a["damping"]),
             max_lead=a["max_lead"],
         )
         self.started = self.now
@@ -154,7 +159,9 @@ class ForceApproach(PressingSkill):
 
     params = {
         **PressingSkill.params,
-        "tolerance": Field(float, "force", default=1.0, range=(0.01, 50.0), doc="|F_z - F_d| that counts as settled"),
+        "force_tolerance": Field(
+            float, "force", default=1.0, range=(0.01, 50.0), doc="|F_z - F_d| that counts as settled"
+        ),
         "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="how long the force must stay settled"),
         "max_travel": Field(float, "length", default=0.03, range=(1e-4, 1.0), doc="fail without a surface after this"),
     }
@@ -163,22 +170,18 @@ class ForceApproach(PressingSkill):
     def initialise(self) -> None:
         super().initialise()
         self.start_height = self.contact.tip()[2]
-        self.settled_since: float | None = None
+        self.settled = HeldFor()
 
     def update(self) -> Status:
         a = self.args
         height = self.contact.tip()[2]
         if self.start_height - height > a["max_travel"]:
             return self.fail(f"no surface within {a['max_travel'] * 1e3:g} mm")
-        if abs(self.contact.wrench()[2] - a["force"]) <= a["tolerance"]:
-            self.settled_since = self.now if self.settled_since is None else self.settled_since
-            if self.now - self.settled_since >= a["settle"]:
-                self.write("contact_height", float(height))
-                self.contact.hold()
-                return Status.SUCCESS
-        else:
-            self.settled_since = None
-        self.contact.hold()
+        settled = abs(self.contact.wrench()[2] - a["push_force"]) <= a["force_tolerance"]
+        if self.settled.update(settled, self.now) >= a["settle"] and settled:
+            self.write("contact_height", float(height))
+            return Status.SUCCESS
+        self.contact.command(np.zeros(2))
         return Status.RUNNING
 
 
@@ -230,7 +233,6 @@ class SweepForLowest(PressingSkill):
 
     def _done(self) -> Status:
         self.write("lowest_height", float(self.lowest[0]))
-        self.contact.hold()
         return Status.SUCCESS
 
 
@@ -243,11 +245,12 @@ class PenetrationFound(Condition):
         "depth": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="below the surface that means a hole")
     }
     reads = ("contact_height",)
-    needs_robot = True
+    needs = frozenset({"arm", "perception"})
+    paper = "003 sec. 4 (verification)"
 
     def check(self) -> bool | str:
-        hole = self.robot.perceived_hole_pose()
-        below = float(self.read("contact_height") - self.robot.tcp_pose().relative_to(hole).position[2])
+        hole = self.perception.perceived_hole_pose()
+        below = float(self.read("contact_height") - self.arm.tcp_pose().relative_to(hole).position[2])
         depth = self.args["depth"]
         return below >= depth or (
             f"no penetration: the lowest point is {below * 1e3:.2f} mm below the surface (needs {depth * 1e3:g} mm)"
@@ -289,7 +292,6 @@ class StochasticSearch(PressingSkill):
         tip = self.contact.tip()
         sunk = self.surface - tip[2]
         if sunk >= a["drop"]:
-            self.contact.hold()
             return Status.SUCCESS
         if self.now - self.started >= a["max_time"]:
             return self.fail(f"no hole within the {a['diameter'] * 1e3:g} mm search circle after {a['max_time']:g} s")
@@ -301,44 +303,11 @@ class StochasticSearch(PressingSkill):
 
 
 @register
-class NoPersistentWrenchError(Condition):
-    """The wrench stays near its expected value (003 eq. 12-13, 16: the force/torque error of
-    the nominal insertion): false once ||F - F_d|| > `force_tolerance` or ||M - M_d|| >
-    `torque_tolerance` has held for `persistence` without a break. Used as a guard, it stops a
-    nominal insertion that has hit the plate instead of the hole, so a fallback can take over."""
-
-    params = {
-        "expected": Field(
-            list, "force", default=[0.0] * 6, length=6, doc="F_d, M_d in the tcp frame (forces N, torques N m)"
-        ),
-        "force_tolerance": Field(float, "force", default=5.0, range=(0.0, 1e3), doc="largest force error"),
-        "torque_tolerance": Field(float, "torque", default=0.3, range=(0.0, 1e2), doc="largest torque error"),
-        "persistence": Field(float, "time", default=0.3, range=(0.0, 60.0), doc="how long an error must last"),
-    }
-    needs_robot = True
-    erring_since: float | None = None  # kept across ticks: a condition is initialised on every tick
-
-    def reset(self) -> None:
-        self.erring_since = None
-
-    def check(self) -> bool | str:
-        a = self.args
-        error = self.robot.wrench() - np.asarray(a["expected"], float)
-        force_error, torque_error = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
-        if force_error <= a["force_tolerance"] and torque_error <= a["torque_tolerance"]:
-            self.erring_since = None
-            return True
-        self.erring_since = self.now if self.erring_since is None else self.erring_since
-        lasted = self.now - self.erring_since
-        if lasted < a["persistence"]:
-            return True
-        return f"persistent F/T error for {lasted:.2f} s: force {force_error:.1f} N, torque {torque_error:.2f} N m"
-
-
-@register
 class SpiralSearch(PressingSkill):
-    """Spiral on the surface under a constant push until the tip drops `drop` below the contact."""
+    """Spiral on the surface under a constant push until the tip drops `drop` below the contact
+    (the conventional blind search 000 sec. 1 and 004's references name)."""
 
+    paper = "003 eq. 19-22 (law); 000 sec. 1 (search)"
     params = {
         **PressingSkill.params,
         "pitch": Field(float, "length", default=0.0008, range=(1e-5, 0.05), doc="distance between turns"),
@@ -359,14 +328,12 @@ class SpiralSearch(PressingSkill):
     def update(self) -> Status:
         tip = self.contact.tip()
         if self.surface - tip[2] >= self.args["drop"]:
-            self.contact.hold()
             return Status.SUCCESS
         t = self.now - self.started
         if self.spiral.exhausted(t):
             return self.fail(f"no hole within {self.args['radius'] * 1e3:g} mm of the perceived one")
         # v_v of 003 eq. 19 in x, y: the path's own velocity plus a pull back onto it
-        dt = self.robot.control_period
+        dt = self.arm.control_period
         ahead = self.centre + self.spiral.offset(t + dt)
-        feed_forward = (ahead - (self.centre + self.spiral.offset(t))) / dt
-        self.move(feed_forward + self.args["tracking_gain"] * (ahead - tip[:2]), self.surface - tip[2])
+        self.move(self.spiral.velocity(t, dt) + self.args["tracking_gain"] * (ahead - tip[:2]), self.surface - tip[2])
         return Status.RUNNING

@@ -66,3 +66,16 @@ def test_overrides_set_dotted_paths_and_name_the_option() -> None:
     ]
     with pytest.raises(InputError, match="expected NAME=VALUE"):
         parse_assignment("depth", "--param")
+
+
+def test_a_six_vector_takes_a_unit_per_component() -> None:
+    from pegbt.core.fields import WRENCH
+
+    wrench = Field(list, WRENCH, length=6)
+    assert wrench.coerce(["0 N", "0 N", "10 N", "0 N m", "0 N m", "20 N mm"]) == pytest.approx([0, 0, 10.0, 0, 0, 0.02])
+    assert wrench.coerce([0, 0, 10, 0, 0, 0]) == [0, 0, 10, 0, 0, 0]  # bare numbers are SI
+    assert wrench.describe_type() == "list[6] (force, torque)"
+    with pytest.raises(ValueError, match=r"component 4: '1 N' is a force, expected a torque"):
+        wrench.coerce(["0 N", "0 N", "10 N", "1 N", "0 N m", "0 N m"])
+    with pytest.raises(ValueError, match="per-component dimensions"):
+        Field(list, WRENCH, length=3)

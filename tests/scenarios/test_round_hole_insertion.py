@@ -61,13 +61,3 @@ def test_workers_give_the_results_of_a_serial_run_with_physics() -> None:
 
     assert comparable(serial) == comparable(parallel)
     assert {e.reason for e in serial.episodes} == {"time limit 1.5 s reached"}  # they did move
-
-
-def test_only_the_newest_episode_of_a_cell_may_advance() -> None:
-    from pegbt.sim import load_cell
-
-    cell = load_cell("round_hole")
-    old, new = cell.episode(0), cell.episode(1)
-    new.advance()
-    with pytest.raises(RuntimeError, match="a newer episode of this cell has started"):
-        old.advance()

@@ -1,5 +1,5 @@
-"""Shared drivers for the physics tests. They read the true hole pose, which tests may do and
-skills may not, to check the cell rather than any strategy."""
+"""Shared drivers for the physics tests. They read the true hole pose from the episode's task,
+which tests may do and skills may not, to check the cell rather than any strategy."""
 
 from __future__ import annotations
 
@@ -18,27 +18,27 @@ PUSH_DAMPING = np.array([90.0, 90.0, 150.0, 0.3, 0.3, 0.3])
 def compliant_push(ep: MujocoEpisode, target: Pose, push: float) -> None:
     """Command one period of `push` newtons along -z of `target`, held to its axis only by soft
     springs: where the peg goes is up to the contacts."""
-    ep.robot.command_wrench(np.array([0, 0, -push, 0, 0, 0]), target, SOFT, PUSH_DAMPING, target)
+    ep.capabilities["arm"].command_wrench(np.array([0, 0, -push, 0, 0, 0]), target, SOFT, PUSH_DAMPING, target)
 
 
 def straight_insert(ep: MujocoEpisode, push: float = 10.0, limit: float = 4.0) -> bool:
     """Servo the peg onto the true hole axis, aligned with the hole (key included), then push
     along -z of the hole with lateral and angular compliance until inserted or `limit` s."""
-    hole = ep.true_hole_pose()
-    robot = ep.robot
+    task, arm = ep.task, ep.capabilities["arm"]
+    hole = task.true_hole_pose()
     above = Pose(hole.transform_point(np.array([0.0, 0.0, 0.004])), hole.quaternion)
     stiff = np.array([800.0, 800.0, 800.0, 4.0, 4.0, 4.0])
     damp = np.array([90.0, 90.0, 90.0, 0.3, 0.3, 0.3])
     descending = False
-    while robot.time < limit and ep.abort_reason() is None:
+    while ep.clock.time < limit and task.should_terminate_episode() is None:
         if not descending:
-            rel = robot.tcp_pose().relative_to(above)
-            descending = np.linalg.norm(rel.position) < 3e-4 and ep.axis_angle() < np.radians(0.5)
-            robot.command_wrench(np.zeros(6), above, stiff, damp, hole)
+            rel = arm.tcp_pose().relative_to(above)
+            descending = np.linalg.norm(rel.position) < 3e-4 and task.axis_angle() < np.radians(0.5)
+            arm.command_wrench(np.zeros(6), above, stiff, damp, hole)
         else:
             compliant_push(ep, hole, push)
         ep.advance()
-        if robot.inserted():
+        if task.inserted():
             return True
     return False
 

@@ -94,7 +94,7 @@ def test_describe_names_dimensions_without_mujoco():
     import subprocess
     import sys
 
-    code = "import sys; from sim.describe import describe_cell as d; print(d('keyhole'), 'mujoco' in sys.modules)"
+    code = "import sys; from pegbt.sim.describe import describe_cell as d; print(d('keyhole'), 'mujoco' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert "clearance   0.5 mm on the diameter" in out
     assert "key slot 6.5 mm wide" in out

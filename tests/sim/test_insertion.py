@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from pegbt.core.pose import Pose
+from pegbt.core.verdict import Verdict
 from pegbt.sim import load_cell
 from pegbt.sim.cellfile import cell_names
 from tests.sim.conftest import QUIET, compliant_push, straight_insert
@@ -26,28 +27,28 @@ def test_vertical_push_with_spiral_inserts_fully_with_stiff_walls():
         },
     )
     ep = cell.episode(7)
-    ep.monitor_substeps = True  # see every physics step's deepest contact, not only each period's
-    robot, hole = ep.robot, ep.true_hole_pose()
-    assert math.isclose(np.linalg.norm(robot.tcp_pose().relative_to(hole).position[:2]), 0.0005, rel_tol=1e-6)
+    ep.physics.monitor_substeps = True  # see every physics step's deepest contact, not only each period's
+    arm, task, hole = ep.capabilities["arm"], ep.task, ep.task.true_hole_pose()
+    assert math.isclose(np.linalg.norm(arm.tcp_pose().relative_to(hole).position[:2]), 0.0005, rel_tol=1e-6)
     compliance = np.array([300.0, 300.0, 0.0, 1.0, 1.0, 1.0])
     damping = np.array([40.0, 40.0, 250.0, 0.05, 0.05, 0.05])  # lands on the bottom at 40 mm/s
     steady = []
-    while robot.time < 3.0:
-        t = robot.time
+    while ep.clock.time < 3.0:
+        t = ep.clock.time
         radius, angle = min(3e-4 * t, 1e-3), 3 * math.pi * t  # a small spiral (001 eq. 22)
         target = Pose(
             hole.transform_point(np.array([radius * math.cos(angle), radius * math.sin(angle), 0.0])), hole.quaternion
         )
-        robot.command_wrench(np.array([0, 0, -10.0, 0, 0, 0]), target, compliance, damping, "world")
+        arm.command_wrench(np.array([0, 0, -10.0, 0, 0, 0]), target, compliance, damping, "world")
         ep.advance()
-        assert ep.abort_reason() is None
+        assert task.should_terminate_episode() is None
         if t > 2.0:
-            steady.append(ep._check_penetration())
+            steady.append(ep.physics.penetration())
     depth = ep.config.target_hole.depth
-    assert robot.insertion_depth() > depth - 1e-4  # on the bottom of the 40 mm bore
-    assert robot.inserted()
+    assert task.insertion_depth() > depth - 1e-4  # on the bottom of the 40 mm bore
+    assert task.inserted()
     assert max(steady) < 0.05e-3
-    assert ep.max_penetration < 0.1e-3
+    assert ep.physics.max_penetration < 0.1e-3
 
 
 @pytest.mark.parametrize(
@@ -57,7 +58,9 @@ def test_vertical_push_with_spiral_inserts_fully_with_stiff_walls():
 )
 def test_straight_insertion_along_true_axis(name, overrides):
     ep = load_cell(name, overrides).episode(3)
-    assert straight_insert(ep), f"{name}: depth {ep.insertion_depth() * 1e3:.2f} mm, {ep.abort_reason()}"
+    assert straight_insert(ep), f"{name}: {ep.task.judge('SUCCESS').reason}, {ep.task.should_terminate_episode()}"
+    assert ep.task.judge("SUCCESS") == Verdict(True)
+    assert ep.task.metrics()["depth"] >= ep.config.success.depth
 
 
 @pytest.mark.parametrize(("chamfer", "goes_in"), [("1 mm", True), ("0 mm", False)])
@@ -72,16 +75,16 @@ def test_hole_chamfer_guides_an_offset_peg_in(chamfer, goes_in):
     }
     cell = load_cell("round_hole", {**QUIET, **start, "random.hole_shift": [0, 0], "fixture.hole.chamfer": chamfer})
     ep = cell.episode(0)
-    ep.monitor_substeps = True
-    hole = ep.true_hole_pose()
-    beside = ep.robot.tcp_pose().relative_to(hole).position * [1.0, 1.0, 0.0]
+    ep.physics.monitor_substeps = True
+    arm, task, hole = ep.capabilities["arm"], ep.task, ep.task.true_hole_pose()
+    beside = arm.tcp_pose().relative_to(hole).position * [1.0, 1.0, 0.0]
     target = Pose(hole.transform_point(beside), hole.quaternion)
-    while ep.robot.time < 2.0 and not ep.robot.inserted():
+    while ep.clock.time < 2.0 and not task.inserted():
         compliant_push(ep, target, 10.0)
         ep.advance()
-        assert ep.abort_reason() is None
-    assert ep.robot.inserted() == goes_in
+        assert task.should_terminate_episode() is None
+    assert task.inserted() == goes_in
     if not goes_in:  # still on the top face, where it landed
-        assert ep.insertion_depth() < 0.5e-3
-        assert np.linalg.norm(ep.robot.tcp_pose().relative_to(hole).position[:2]) > 1.1e-3
-    assert ep.max_penetration < 0.1e-3
+        assert task.insertion_depth() < 0.5e-3
+        assert np.linalg.norm(arm.tcp_pose().relative_to(hole).position[:2]) > 1.1e-3
+    assert ep.physics.max_penetration < 0.1e-3

@@ -1,5 +1,5 @@
-"""The wrist wrench against MuJoCo's own contact forces, free-space readings, filters, and the
-perception error model."""
+"""The wrist wrench against MuJoCo's own contact forces, free-space readings, zeroing, filters,
+the arm's twist tracking and hold, and the perception error model."""
 
 from __future__ import annotations
 
@@ -11,56 +11,81 @@ from pegbt.sim import load_cell
 from pegbt.sim.cellfile import load_cell_config
 from pegbt.sim.perception import perceive
 from pegbt.sim.sensors import WrenchFilter
-from pegbt.skills.robot import Robot
 
 
 def _press_on_face(ep, tilt: float) -> None:
     """Rest the peg, tilted, on the fixture's top face beside the hole, pressing with 8 N."""
-    hole = ep.true_hole_pose()
+    hole, arm = ep.task.true_hole_pose(), ep.capabilities["arm"]
     quat = quat_mul(hole.quaternion, quat_from_tilt(tilt, 0.3))
     target = Pose(hole.transform_point(np.array([0.0, 0.03, -0.001])), quat)
     stiffness = np.array([2000.0, 2000.0, 0.0, 20.0, 20.0, 20.0])
     damping = np.array([200.0, 200.0, 200.0, 1.0, 1.0, 1.0])
     ep.set_tcp_pose(Pose(target.position + hole.z_axis * 0.004, quat))
-    while ep.robot.time < 1.5:
-        ep.robot.command_wrench(np.array([0, 0, -8.0, 0, 0, 0]), target, stiffness, damping, hole)
+    while ep.clock.time < 1.5:
+        arm.command_wrench(np.array([0, 0, -8.0, 0, 0, 0]), target, stiffness, damping, hole)
         ep.advance()
 
 
 def test_compensated_wrench_matches_contact_forces_at_rest(round_cell):
     ep = round_cell.episode(0)
     _press_on_face(ep, np.radians(10))
-    truth = ep.contact_wrench_from_contacts()
+    truth, reading = ep.task.contact_wrench_from_contacts(), ep.capabilities["wrist"].wrench()
     assert np.linalg.norm(truth[:3]) > 7.0
-    assert np.abs(ep.robot.wrench()[:3] - truth[:3]).max() < 0.05
-    assert np.abs(ep.robot.wrench()[3:] - truth[3:]).max() < 0.005
+    assert np.abs(reading[:3] - truth[:3]).max() < 0.05
+    assert np.abs(reading[3:] - truth[3:]).max() < 0.005
 
 
 def test_slow_free_motion_reads_zero_within_noise():
     cell = load_cell("round_hole", {"random.peg_tilt": ["30 deg", "30 deg"], "random.peg_height": ["20 mm", "20 mm"]})
     ep = cell.episode(1)
     readings = []
-    while ep.robot.time < 1.0:
-        ep.robot.command_twist(np.array([0.005, 0.0, 0.002, 0.0, 0.05, 0.0]), "tcp")
+    while ep.clock.time < 1.0:
+        ep.capabilities["arm"].command_twist(np.array([0.005, 0.0, 0.002, 0.0, 0.05, 0.0]), "tcp")
         ep.advance()
-        readings.append(ep.robot.wrench())
+        readings.append(ep.capabilities["wrist"].wrench())
     readings = np.array(readings[10:])
     noise = cell.config.force_sensor.noise
     assert np.abs(readings[:, :3].mean(axis=0)).max() < 0.02
     assert readings[:, :3].std() < 1.5 * noise[0]
-    assert ep.contact_wrench_from_contacts().any() == False  # noqa: E712 - truly no contact
+    assert ep.task.contact_wrench_from_contacts().any() == False  # noqa: E712 - truly no contact
 
 
-def test_robot_satisfies_protocol_and_tracks_twist(round_cell):
+def test_zeroing_subtracts_the_present_reading_from_every_later_one():
+    cell = load_cell("round_hole")  # with the sensor's noise: the tare is one noisy reading
+    zeroed, plain = cell.episode(5), cell.episode(5)
+    wrist = zeroed.capabilities["wrist"]
+    _press_on_face(zeroed, 0.0)
+    _press_on_face(plain, 0.0)
+    tare = wrist.wrench()
+    assert np.linalg.norm(tare[:3]) > 7.0
+    wrist.zero()
+    assert not wrist.wrench().any()
+    for ep in (zeroed, plain):
+        ep.capabilities["arm"].command_twist(np.array([0.0, 0.0, 0.02, 0, 0, 0]))  # lift off
+        for _ in range(20):
+            ep.advance()
+    assert np.array_equal(wrist.wrench(), plain.capabilities["wrist"].wrench() - tare)
+    assert np.linalg.norm(wrist.wrench()[:3] + tare[:3]) < 0.5  # off the face: minus the press
+
+
+def test_the_arm_tracks_a_twist_and_holds(round_cell):
     ep = round_cell.episode(2)
-    assert isinstance(ep.robot, Robot)
-    start = ep.robot.tcp_pose().position
+    arm = ep.capabilities["arm"]
+    start = arm.tcp_pose().position
     for _ in range(125):
-        ep.robot.command_twist(np.array([0.0, 0.01, 0.0, 0, 0, 0]))
+        arm.command_twist(np.array([0.0, 0.01, 0.0, 0, 0, 0]))
         ep.advance()
-    moved = ep.robot.tcp_pose().position - start
+    moved = arm.tcp_pose().position - start
     assert abs(moved[1] - 0.01) < 2e-4 and abs(moved[0]) < 1e-4
-    assert abs(ep.robot.tcp_twist()[1] - 0.01) < 1e-4
+    assert abs(arm.tcp_twist()[1] - 0.01) < 1e-4
+    arm.hold()
+    for _ in range(25):
+        ep.advance()
+    stopped = arm.tcp_pose().position
+    for _ in range(25):
+        ep.advance()
+    assert np.linalg.norm(arm.tcp_pose().position - stopped) < 1e-6
+    assert np.linalg.norm(stopped - start - moved) < 1e-3  # stopped where it was, not back at the start
 
 
 def test_filters_reduce_noise():

@@ -35,15 +35,15 @@ def test_at_the_limit_only_the_outward_turn_is_removed() -> None:
     np.testing.assert_allclose(limit.clip_angular(at_limit, np.array([0.0, 0.0, -0.5]), np.eye(3)), [0, 0, -0.5])
 
 
-def test_the_sim_robot_stops_at_the_wrist_range() -> None:
+def test_the_sim_arm_stops_at_the_wrist_range() -> None:
     cell = sim.load_cell("keyhole", {"embodiment.wrist_range": "30 deg", "random.peg_axial": ["0 deg", "0 deg"]})
     episode = cell.episode(0)
-    robot = episode.robot
-    assert math.isclose(robot.wrist_range, math.radians(30))
-    start = robot.tcp_pose()
+    arm = episode.capabilities["arm"]
+    assert math.isclose(arm.wrist_range, math.radians(30))
+    start = arm.tcp_pose()
     target = Pose(start.position, quat_mul(start.quaternion, quat_from_axis_angle(Z, math.radians(90))))
     for _ in range(100):
-        robot.command_wrench(np.zeros(6), target, np.full(6, 500.0), np.array([200.0] * 3 + [0.2] * 3))
+        arm.command_wrench(np.zeros(6), target, np.full(6, 500.0), np.array([200.0] * 3 + [0.2] * 3))
         episode.advance()
-    turn = turn_about_axis(start.quaternion, robot.tcp_pose().quaternion)
+    turn = turn_about_axis(start.quaternion, arm.tcp_pose().quaternion)
     assert math.radians(25) < turn < math.radians(31)

@@ -26,7 +26,7 @@ def test_spiral_radius_grows_one_pitch_per_turn_at_constant_path_speed() -> None
 
 
 def test_pose_servo_is_proportional_and_saturates() -> None:
-    servo = PoseServo(gain=5.0, rot_gain=2.0, max_speed=0.05, max_rot_speed=0.5)
+    servo = PoseServo(gain=5.0, rot_gain=2.0, max_speed=0.05, max_angular_speed=0.5)
     here = Pose.identity()
     near = Pose(np.array([0.001, 0.0, -0.002]), quat_from_axis_angle([0, 0, 1], 0.1))
     twist = servo.twist(here, near)

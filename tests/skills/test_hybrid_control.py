@@ -9,7 +9,9 @@ import numpy as np
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_from_tilt
 from pegbt.skills.controllers.force_position import HybridForcePosition
 
-CONTROL = HybridForcePosition(position_gain=500.0, rotation_gain=2.0, damping=100.0, rotation_damping=0.2)
+CONTROL = HybridForcePosition(
+    stiffness=np.array([500.0, 500.0, 800.0, 2.0, 2.0, 2.0]), damping=np.array([100.0] * 3 + [0.2] * 3)
+)
 TILTED_HOLE = Pose(np.array([0.5, 0.1, 0.1]), quat_from_tilt(0.4, 1.0))
 
 
@@ -57,4 +59,4 @@ def test_the_robot_command_realises_eq_27() -> None:
     torque = r @ (command.wrench[3:] - d_rot @ r.T @ twist[3:]) + r @ k_rot @ r.T @ np.zeros(3)
     expected = CONTROL.task_wrench(TILTED_HOLE, target, tcp, twist, w)
     np.testing.assert_allclose(np.concatenate([force, torque]), expected, atol=1e-12)
-    assert command.stiffness[2] == 0.0 and math.isclose(command.stiffness[0], 500.0)
+    assert command.stiffness[2] == 0.0 and math.isclose(command.stiffness[0], 500.0)  # Sigma frees z

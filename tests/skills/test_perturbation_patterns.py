@@ -64,5 +64,5 @@ def test_stages_are_sums_of_patterns() -> None:  # eq. 23-26
 
 
 def test_a_coefficient_must_be_a_six_vector() -> None:
-    with pytest.raises(ValueError, match="6-vector"):
+    with pytest.raises(ValueError, match="needs 6 components"):
         SinePerturbation(a=[1.0, 2.0])

@@ -56,3 +56,18 @@ def test_assertions_explain_what_happened(pegbt_run) -> None:
         assert_visited(result, ["*/Nothing"])
     with pytest.raises(AssertionError, match="started, expected no node"):
         assert_never_reached(result, "*/recover")
+
+
+def test_pegbt_run_takes_a_registry_and_observers(pegbt_run, registry, tree_file) -> None:
+    from pegbt.trees.observers import Observer
+
+    class Ticks(Observer):
+        count = 0
+
+        def tick_ended(self, now: float) -> None:
+            self.count += 1
+
+    ticks = Ticks()
+    result = pegbt_run(tree_file("skill: Probe\nwith: {ticks: 2}"), registry=registry, observers=[ticks])
+    assert_status(result, "SUCCESS")
+    assert ticks.count == 3

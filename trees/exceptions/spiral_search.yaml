@@ -5,7 +5,7 @@ doc: >-
   conventional search of 000 and 004's references), pitch below the capture range, until the
   peg drops into the hole (left there for an insertion) or the spiral passes its radius.
 params:
-  force: "10 N"
+  push_force: "10 N"
   force_damping: "200 N s/m"
   pitch: "0.8 mm"        # below the capture range of a chamfered peg in a 0.3 mm clearance hole
   speed: "10 mm/s"
@@ -14,11 +14,11 @@ params:
 root:
   sequence:
     - skill: ForceApproach
-      with: {force: "${force}", force_damping: "${force_damping}"}
+      with: {push_force: "${push_force}", force_damping: "${force_damping}"}
       timeout: "3 s"
     - skill: SpiralSearch
       with:
-        force: "${force}"
+        push_force: "${push_force}"
         force_damping: "${force_damping}"
         pitch: "${pitch}"
         speed: "${speed}"

@@ -5,7 +5,7 @@ doc: >-
   within a circle around the perceived hole while the hybrid law keeps a constant contact force,
   until the peg drops into the hole (left there for an insertion) or the time bound passes.
 params:
-  force: "10 N"
+  push_force: "10 N"
   force_damping: "200 N s/m"
   diameter: "15 mm"      # 003: 1.5 cm
   speed: "20 mm/s"
@@ -15,11 +15,11 @@ params:
 root:
   sequence:
     - skill: ForceApproach
-      with: {force: "${force}", force_damping: "${force_damping}"}
+      with: {push_force: "${push_force}", force_damping: "${force_damping}"}
       timeout: "3 s"
     - skill: StochasticSearch
       with:
-        force: "${force}"
+        push_force: "${push_force}"
         force_damping: "${force_damping}"
         diameter: "${diameter}"
         speed: "${speed}"

@@ -5,7 +5,7 @@ doc: >-
   +-d_x in x and go to the lowest z, sweep +-d_y in y and go to the lowest z; succeeds when that
   lowest point is a penetration into the hole, leaving the peg there for an insertion.
 params:
-  force: "10 N"          # F_d of the hybrid law (003 eq. 19-22)
+  push_force: "10 N"          # F_d of the hybrid law (003 eq. 19-22)
   force_damping: "200 N s/m"
   d_x: "4 mm"
   d_y: "4 mm"
@@ -14,7 +14,7 @@ params:
 root:
   sequence:
     - skill: ForceApproach
-      with: {force: "${force}", force_damping: "${force_damping}"}
+      with: {push_force: "${push_force}", force_damping: "${force_damping}"}
       timeout: "3 s"
     - skill: SweepForLowest
       name: sweep_x
@@ -23,7 +23,7 @@ root:
         distance: "${d_x}"
         speed: "${speed}"
         drop: "${depth}"
-        force: "${force}"
+        push_force: "${push_force}"
         force_damping: "${force_damping}"
       timeout: "6 s"
     - skill: SweepForLowest
@@ -33,7 +33,7 @@ root:
         distance: "${d_y}"
         speed: "${speed}"
         drop: "${depth}"
-        force: "${force}"
+        push_force: "${push_force}"
         force_damping: "${force_damping}"
       timeout: "6 s"
     - condition: PenetrationFound

@@ -2,7 +2,7 @@ pegbt: 1
 name: stages
 doc: The four stages of paper 001 (Fig. 6, eq. 23-26), each skipped when the situation does not need it.
 params:
-  f_push: "10 N"
+  push_force: "10 N"
   contact_force: "3 N"
   caught_depth: "0.3 mm"
   past_depth: "1.5 mm"
@@ -11,10 +11,11 @@ params:
   align_time: "3 s"
   sweep: "40 deg"
   insert_time: "5 s"
+  depth: "26 mm"         # along the perceived axis: 1 mm past the keyhole cell's 25 mm success depth (bore 30 mm)
 root:
   sequence:
     - skill: Approaching
-      with: {f_push: "${f_push}", contact_force: "${contact_force}", rest_speed: "3 mm/s"}
+      with: {push_force: "${push_force}", contact_force: "${contact_force}", rest_speed: "3 mm/s"}
       timeout: "3 s"
     - fallback:
         - condition: DepthAtLeast
@@ -22,11 +23,11 @@ root:
           name: in_the_bore
         - skill: Searching
           with:
-            f_push: "${f_push}"
-            alpha: "3 N"
-            beta: "5 N"
-            v_spiral: "6 rad/s"
-            v_amplitude: "1.5 rad/s"
+            push_force: "${push_force}"
+            spiral_force_variation: "3 N"   # 001 eq. 22 alpha
+            spiral_force: "5 N"             # beta
+            spiral_rate: "6 rad/s"          # v_spiral
+            spiral_amplitude_rate: "1.5 rad/s"
             caught_depth: "${caught_depth}"
             past_depth: "${past_depth}"
             max_tilt: "${max_tilt}"
@@ -38,24 +39,25 @@ root:
           name: past_the_entrance
         - skill: Aligning
           with:
-            f_push: "${f_push}"
-            f_wiggle: "0.06 N m"
-            v_wiggle: "8 rad/s"
-            f_rub: "0.3 N m"
-            v_rub: "3 rad/s"
+            push_force: "${push_force}"
+            wiggle_torque: "0.06 N m"       # 001 eq. 21 f_wiggle
+            wiggle_rate: "8 rad/s"          # v_wiggle
+            rub_torque: "0.3 N m"           # 001 eq. 20 f_rub
+            rub_rate: "3 rad/s"             # v_rub
             past_depth: "${past_depth}"
             max_tilt: "${max_tilt}"
           timeout: "${align_time}"
         - skill: TurnToKey
           with:
-            f_push: "${f_push}"
+            push_force: "${push_force}"
             sweep: "${sweep}"
-            rate: "30 deg/s"
+            turn_rate: "30 deg/s"
             catch_torque: "0.12 N m"
             past_depth: "${past_depth}"
             max_tilt: "${max_tilt}"
           timeout: "6 s"
       name: align_unless_past_the_entrance
-    - skill: Inserting
-      with: {f_push: "${f_push}"}
+    - skill: Insert                     # 001 eq. 26, "inserting"
+      name: Inserting
+      with: {push_force: "${push_force}", depth: "${depth}"}
       timeout: "${insert_time}"

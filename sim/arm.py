@@ -1,0 +1,71 @@
+"""The `arm` capability of a MuJoCo episode: the CartesianArm protocol over the floating end
+effector (`sim.embodiment.ArmDriver`), with the wrist's range about the peg axis
+(`sim.wrist.WristLimit`). It reads the tcp and sets actuators, nothing else of the world."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from pegbt.core.pose import Pose
+from pegbt.sim.config import CellConfig
+from pegbt.sim.embodiment import ArmDriver
+from pegbt.sim.handles import Ids, site_pose
+from pegbt.sim.wrist import WristLimit
+
+Frame = str | Pose  # `world`, `tcp`, or a frame given by its world pose
+
+
+class SimArm:
+    """Commands go to `driver`; the wrist range counts from the tcp's orientation when the arm
+    is made, which is the episode's start."""
+
+    def __init__(
+        self, model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, driver: ArmDriver, config: CellConfig
+    ) -> None:
+        self._model, self._data, self._tcp, self._driver = model, data, ids.tcp, driver
+        self.control_period = config.control_period
+        self.wrist_range = config.embodiment.wrist_range
+        self._wrist = WristLimit(self.tcp_pose().quaternion, self.wrist_range)
+
+    def tcp_pose(self) -> Pose:
+        return site_pose(self._data, self._tcp)
+
+    def tcp_twist(self) -> np.ndarray:
+        vel = np.empty(6)
+        mujoco.mj_objectVelocity(self._model, self._data, mujoco.mjtObj.mjOBJ_SITE, self._tcp, vel, 0)
+        return np.concatenate([vel[3:], vel[:3]])
+
+    def _axes(self, frame: Frame) -> np.ndarray:
+        """The axes of `frame` as world columns."""
+        if isinstance(frame, Pose):
+            return frame.rotation
+        if frame == "world":
+            return np.eye(3)
+        if frame == "tcp":
+            return self._data.site_xmat[self._tcp].reshape(3, 3).copy()
+        raise ValueError(f"unknown frame {frame!r}: 'world', 'tcp' or a Pose")
+
+    def command_twist(self, twist: np.ndarray, frame: Frame = "world") -> None:
+        axes, tcp = self._axes(frame), self.tcp_pose()
+        twist = np.asarray(twist, float).copy()
+        twist[3:] = self._wrist.clip_angular(tcp.quaternion, twist[3:], axes)
+        self._driver.command_twist(twist, axes, tcp)
+
+    def command_wrench(
+        self,
+        wrench: np.ndarray,
+        target: Pose,
+        stiffness: np.ndarray,
+        damping: np.ndarray,
+        frame: Frame = "world",
+    ) -> None:
+        axes = self._axes(frame)
+        wrench = np.asarray(wrench, float).copy()
+        wrench[3:] = self._wrist.clip_angular(self.tcp_pose().quaternion, wrench[3:], axes)
+        self._driver.command_wrench(wrench, self._wrist.clip_target(target), stiffness, damping, axes)
+
+    def hold(self) -> None:
+        """Stop: track a zero twist in `world`, from where the servos' setpoint is after a twist
+        command, from the present pose after a wrench command."""
+        self.command_twist(np.zeros(6))

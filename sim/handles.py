@@ -1,0 +1,82 @@
+"""A compiled cell's ids: the indices into MjModel/MjData arrays that an episode's parts use,
+resolved once per cell from the builders' handles (the spec elements they created, whose `id`
+MuJoCo fills in at compile). Nothing in `sim` looks an element up by name; the copies of the
+model that episodes take share these ids. `site_pose` reads a site's frame by its id.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import mujoco
+import numpy as np
+
+from pegbt.core.pose import Pose
+
+if TYPE_CHECKING:
+    from pegbt.sim.world import CellHandles
+
+
+@dataclass(frozen=True, eq=False)
+class Ids:
+    tcp: int  # site: the `tcp` frame
+    wrist: int  # site: the force/torque sensor's frame
+    hole: int  # site: the target hole's `hole` frame
+    peg: int  # body
+    fixture: int  # body
+    peg_geoms: np.ndarray  # the peg's geoms
+    setpoint: int  # mocap index of the servos' setpoint
+    ee_qpos: int  # the end effector's three slides then its ball joint: 7 qpos from here
+    ee_dof: int  # and 6 dofs
+    servo: np.ndarray  # actuators, in `sim.embodiment.AXES` order
+    drive: np.ndarray
+    servo_act: np.ndarray  # the servos' activations
+    force: int  # sensordata address of the wrist force (3 values)
+    torque: int  # and torque
+
+
+def _id(element: mujoco.MjsElement) -> int:
+    if element.id < 0:
+        raise ValueError(f"{element.name!r} is not in the compiled model")
+    return element.id
+
+
+def _frozen(values: list[int]) -> np.ndarray:
+    array = np.array(values)
+    array.setflags(write=False)
+    return array
+
+
+def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
+    """The ids of `handles` in `model`, compiled from their spec just now."""
+    arm, peg = handles.arm, handles.arm.peg
+    slides, ball = [_id(j) for j in arm.slides], _id(arm.ball)
+    qpos = [int(model.jnt_qposadr[j]) for j in (*slides, ball)]
+    if qpos != [qpos[0], qpos[0] + 1, qpos[0] + 2, qpos[0] + 3]:
+        raise ValueError(f"the end effector's joints are not consecutive in qpos: {qpos}")
+    servo = [_id(a) for a in arm.servos]
+    peg_body = _id(peg.body)
+    return Ids(
+        tcp=_id(peg.tcp),
+        wrist=_id(peg.wrist),
+        hole=_id(handles.fixture.holes[0]),
+        peg=peg_body,
+        fixture=_id(handles.fixture.body),
+        peg_geoms=_frozen(list(np.flatnonzero(model.geom_bodyid == peg_body))),
+        setpoint=int(model.body_mocapid[_id(arm.setpoint)]),
+        ee_qpos=qpos[0],
+        ee_dof=int(model.jnt_dofadr[slides[0]]),
+        servo=_frozen(servo),
+        drive=_frozen([_id(a) for a in arm.drives]),
+        servo_act=_frozen([int(model.actuator_actadr[i]) for i in servo]),
+        force=int(model.sensor_adr[_id(arm.force)]),
+        torque=int(model.sensor_adr[_id(arm.torque)]),
+    )
+
+
+def site_pose(data: mujoco.MjData, site: int) -> Pose:
+    """The pose in `world` of the site with id `site`."""
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, data.site_xmat[site])
+    return Pose(data.site_xpos[site].copy(), quat)

@@ -1,0 +1,65 @@
+"""Stepping one episode's physics, one control period per call with `mj_step(model, data, nstep)`
+(docs/design.md, "The loop": no Python between two physics steps), and the fault monitor: a NaN
+state, a MuJoCo warning or a contact deeper than the cell's bound sets a reason that ends the
+episode instead of raising (docs/design.md, "Cells")."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from pegbt.sim.config import CellConfig
+
+WARNINGS = [w for w in mujoco.mjtWarning.__members__.values() if int(w) != int(mujoco.mjtWarning.mjNWARNING)]
+FAULTS = ("nan", "warning", "penetration")  # what `MujocoEpisode.inject_fault` can break
+
+
+class SimClock:
+    """An episode's clock: simulation time."""
+
+    def __init__(self, data: mujoco.MjData) -> None:
+        self._data = data
+
+    @property
+    def time(self) -> float:
+        return float(self._data.time)
+
+
+class Physics:
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: CellConfig) -> None:
+        self.model, self.data = model, data
+        self.nstep = max(1, round(config.control_period / config.physics.timestep))
+        self.penetration_limit = config.physics.penetration_limit
+        self.monitor_substeps = False  # step one physics step at a time to see transient depths
+        self.max_penetration = 0.0  # deepest contact seen, m
+        self.fault: str | None = None  # why the physics cannot go on: `physics: ...`
+
+    def step(self) -> None:
+        """Advance by one control period, then look for a fault."""
+        m, d = self.model, self.data
+        if self.monitor_substeps:
+            for _ in range(self.nstep):
+                mujoco.mj_step(m, d)
+                self.penetration()
+        else:
+            mujoco.mj_step(m, d, self.nstep)
+        self.fault = self._fault()
+
+    def penetration(self) -> float:
+        """The deepest contact now (m), kept in `max_penetration`."""
+        d = self.data
+        depth = float(-d.contact.dist[: d.ncon].min()) if d.ncon else 0.0
+        self.max_penetration = max(self.max_penetration, depth)
+        return depth
+
+    def _fault(self) -> str | None:
+        d = self.data
+        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+            return "physics: state is not finite (NaN or inf in qpos/qvel)"
+        for w in WARNINGS:
+            if d.warning[w].number:
+                return f"physics: MuJoCo warning {w.name.removeprefix('mjWARN_')} (info {d.warning[w].lastinfo})"
+        depth, limit = self.penetration(), self.penetration_limit
+        if depth > limit:
+            return f"physics: penetration {depth * 1e3:.3f} mm beyond the {limit * 1e3:.3f} mm bound"
+        return None

@@ -1,0 +1,83 @@
+"""`pegbt train contact-state`: generate windows on a cell, train 004's 1DCNN-GRU contact-state
+classifier (Table 1), write the model and its metrics.
+
+A paper's own command, so it reaches the CLI as a plug-in, not as code in `pegbt.trees.cli`:
+pyproject.toml names `add` under the entry point group `pegbt.commands` (the protocol is in the
+`pegbt.trees.cli` docstring). `add` imports only argparse helpers, since it runs on every start
+of `pegbt`, `--help` included; torch, rich and the cell load in the handler. Like a benchmark,
+the handler is an application: it opens a MuJoCo cell (`pegbt.sim`) for the data generator, which
+no leaf may do.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from pegbt.core.arguments import add_cell_params, assignments, positive_int
+
+PROTOCOL_CHOICES: dict[str, tuple[str, ...]] = {"tree": ("tree",), "fig3": ("fig3",), "both": ("tree", "fig3")}
+"""`--protocol`: the data protocols of `pegbt.skills.contact_state.data` each choice trains on."""
+
+
+def add(subparsers: Any) -> None:
+    """Add `train` with its model `contact-state` to the `pegbt` subparsers."""
+    train = subparsers.add_parser("train", help="train a learned model on data a cell generates")
+    models = train.add_subparsers(dest="model", required=True, metavar="MODEL")
+    contact = models.add_parser("contact-state", help="the 1DCNN-GRU contact-state classifier (004)")
+    contact.add_argument("--out", default="skills/models/contact_state_1dcnn_gru.pt", metavar="FILE")
+    contact.add_argument("--seed", type=int, default=0, metavar="S", help="fixes data, initialisation, order")
+    contact.add_argument("--cell", default="inclined_lock", help="the cell that generates the data")
+    contact.add_argument(
+        "--protocol",
+        choices=list(PROTOCOL_CHOICES),
+        default="both",
+        help="training data: as the tree drives the cell, as 004 Fig. 3 collects, or both (the shipped model)",
+    )
+    contact.add_argument(
+        "--episodes", type=positive_int, default=400, metavar="N", help="training episodes as the tree drives the cell"
+    )
+    contact.add_argument(
+        "--fig3-episodes", type=positive_int, default=720, metavar="N", help="training episodes as 004 Fig. 3 collects"
+    )
+    contact.add_argument(
+        "--test-episodes", type=positive_int, default=120, metavar="N", help="held-out episodes per protocol"
+    )
+    contact.add_argument("--epochs", type=positive_int, default=30, metavar="N")
+    add_cell_params(contact)
+    contact.set_defaults(func=train_contact_state_command)
+
+
+def train_contact_state_command(args: argparse.Namespace) -> int:
+    """Generate windows on the cell, train the 004 contact-state classifier, write it and its metrics."""
+    from rich.console import Console
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from pegbt.sim import load_cell
+    from pegbt.skills.contact_state.train import TrainSettings, total_episodes, train_contact_state
+
+    settings = TrainSettings(
+        seed=args.seed,
+        protocols=PROTOCOL_CHOICES[args.protocol],
+        train_episodes=args.episodes,
+        fig3_episodes=args.fig3_episodes,
+        test_episodes=args.test_episodes,
+        epochs=args.epochs,
+    )
+    cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())
+    with Progress(*columns, console=Console(stderr=True), transient=True) as bar:
+        tasks = {
+            "episode": bar.add_task("data from the cell", total=total_episodes(settings)),
+            "epoch": bar.add_task("training epochs", total=settings.epochs),
+        }
+        metrics = train_contact_state(cell, Path(args.out), settings, lambda what: bar.advance(tasks[what]))
+    held = ", ".join(
+        f"{protocol} {m['accuracy'] * 100:.2f} % of {m['windows']}" for protocol, m in metrics["held_out"].items()
+    )
+    print(
+        f"wrote {args.out}: {metrics['train_windows']} training windows; held-out accuracy {held} windows; "
+        f"{metrics['generate_s']} s generating, {metrics['train_s']} s training"
+    )
+    return 0
