@@ -14,9 +14,9 @@ import time
 from pathlib import Path
 
 from benchmarks._common import write_result
-from pegbt.skills.contact_state.command import PROTOCOL_CHOICES
 from pegbt.skills.contact_state.networks import ARCHITECTURES
-from pegbt.skills.contact_state.train import TrainSettings, dataset, evaluate, fit
+from pegbt.trees.learning.contact_state.command import PROTOCOL_CHOICES
+from pegbt.trees.learning.contact_state.train import TrainSettings, dataset, evaluate, fit
 
 
 def main() -> None:

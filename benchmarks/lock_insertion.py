@@ -2,7 +2,7 @@
 the four lock poses (alpha, beta) of Table 5 and on random inclinations up to 35 deg. Per case:
 success rate, mean time, time per state, peak force, and why each failure failed.
 
-    python -m benchmarks.lock_insertion [--episodes 100] [--workers 2] [--param NAME=VALUE] [--out FILE]
+    python -m benchmarks.lock_insertion [--episodes 100] [--seed 0] [--workers 2] [--param NAME=VALUE] [--out FILE]
 
 `--param` overrides a tree parameter, e.g. `--param model=my_model.pt` to measure your own
 classifier (the markdown table is then not written over).
@@ -51,9 +51,11 @@ def case_cell_params(case: str) -> dict[str, object]:
     }
 
 
-def run_case(case: str, episodes: int, workers: int, params: dict[str, Any] | None = None) -> dict[str, object]:
+def run_case(
+    case: str, episodes: int, workers: int, params: dict[str, Any] | None = None, seed: int = 0
+) -> dict[str, object]:
     request = RunRequest(TREE, params=params or {}, cell="inclined_lock", cell_params=case_cell_params(case))
-    batch = run_batch(request, range(episodes), workers=workers)
+    batch = run_batch(request, range(seed, seed + episodes), workers=workers)
     successes = [e for e in batch.episodes if e.success]
     per_state = {}
     for state in STATES:
@@ -87,20 +89,29 @@ def markdown(results: dict[str, dict[str, object]]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100, help="episodes per case (004: 100)")
+    parser.add_argument("--seed", type=int, default=0, help="episode i of each case has seed S+i")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--cases", default=",".join([*TABLE5, "random"]))
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="tree parameter")
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
     params = dict(parse_assignment(text, "--param") for text in args.param)
-    results = {case: run_case(case, args.episodes, args.workers, params) for case in args.cases.split(",")}
+    cases = args.cases.split(",")
+    results = {case: run_case(case, args.episodes, args.workers, params, args.seed) for case in cases}
     for case, r in results.items():
         print(case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
     path = write_result(
-        "lock_insertion", {"episodes_per_case": args.episodes, "params": params, "cases": results}, args.out
+        "lock_insertion",
+        {
+            "episodes_per_case": args.episodes,
+            "seeds": [args.seed, args.seed + args.episodes - 1],
+            "params": params,
+            "cases": results,
+        },
+        args.out,
     )
     print(f"wrote {path}")
-    if not params:
+    if not params and args.seed == 0:
         table = Path(__file__).resolve().parents[1] / "docs" / "lock_insertion_table5.md"
         table.write_text(markdown(results))
         print(f"wrote {table}")

@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
-from pegbt.core.fields import REQUIRED, Field, Section, apply_override, check_mapping
+from pegbt.core.fields import REQUIRED, WRENCH, Field, Section, apply_override, check_mapping
 from pegbt.core.yamlnodes import Node, load_file
 from pegbt.sim.config import (
     CellConfig,
@@ -128,7 +128,7 @@ SCHEMA: dict[str, Field | Section] = {
         {
             "force_torque": Section(
                 {
-                    "bias": Field(list, None, [0.0] * 6, (-100.0, 100.0), "zero offset F_0, T_0 (N, N m)", length=6),
+                    "bias": Field(list, WRENCH, [0.0] * 6, (-100.0, 100.0), "zero offset F_0, T_0 (N, N m)", length=6),
                     "force_noise": Field(float, "force", 0.06, (0.0, 100.0), "Gaussian std (ATI Mini45: ~0.06 N)"),
                     "torque_noise": Field(float, "torque", 0.0015, (0.0, 10.0), "Gaussian std (ATI Mini45: ~1.5 mN m)"),
                     "rate": Field(
@@ -170,6 +170,12 @@ SCHEMA: dict[str, Field | Section] = {
                         "systematic position error x, y, z in the world (a calibration offset), added to "
                         "every estimate after the random error",
                         length=3,
+                    ),
+                    "follows_mount": Field(
+                        bool,
+                        default=False,
+                        doc="on a compliant mount, the estimate moves with the part, its error fixed to it: the "
+                        "part is held by a second arm whose kinematics report it (001); else one snapshot",
                     ),
                 },
                 "vision estimate of the hole pose",
@@ -351,6 +357,7 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             workspace_half=tuple(per["workspace_half"]),
             angle_error=per["angle_error"],
             bias=tuple(per["bias"]),
+            follows_mount=per["follows_mount"],
         ),
         physics=PhysicsConfig(
             timestep=phys["timestep"],

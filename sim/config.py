@@ -84,6 +84,7 @@ class PerceptionConfig:
     workspace_half: tuple[float, float]  # 003: 0.5 x 0.2 m area
     angle_error: float  # std of orientation error, rad
     bias: tuple[float, float, float]  # systematic position error (calibration offset), m
+    follows_mount: bool  # the estimate moves with a compliant mount (a holding arm's kinematics)
 
 
 @dataclass(frozen=True)

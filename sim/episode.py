@@ -44,9 +44,9 @@ class MujocoEpisode:
         self._driver = ArmDriver(self.model, self.data, ids, config.embodiment)
         mujoco.mj_forward(self.model, self.data)
         hole = self.task.true_hole_pose()
-        held = config.fixture.mount == "compliant"  # by a second arm: the estimate follows it
+        follows = config.perception.follows_mount and config.fixture.mount == "compliant"
         perception = SimHoleEstimate(
-            perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if held else None
+            perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if follows else None
         )
         if config.random.start_from == "perceived":
             hole = perception.perceived_hole_pose()

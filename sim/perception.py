@@ -41,10 +41,10 @@ def perceive(config: PerceptionConfig, true_pose: Pose, rng: np.random.Generator
 
 class SimHoleEstimate:
     """The HoleEstimate capability of a MuJoCo episode: one estimate (`perceive`), taken when the
-    episode starts. On a rigid mount that estimate stands. A compliant mount is a second arm
-    holding the part (001, 004), whose own kinematics report where it has moved the part: there
-    the estimate follows the hole, its error staying fixed in the hole's frame, so a fixture
-    yielding under a push is not mistaken for the peg going deeper."""
+    episode starts, as a camera's snapshot is. With `follows_mount` on a compliant mount, the
+    part is held by a second arm whose own kinematics report where it has moved the part (001's
+    dual-arm cell): the estimate then follows the hole, its error fixed in the hole's frame, so
+    the fixture yielding under a push is not mistaken for the peg going deeper."""
 
     def __init__(self, estimate: Pose, true_hole: Callable[[], Pose] | None = None) -> None:
         self._estimate = estimate

@@ -11,7 +11,7 @@ time `pegbt` starts, `--help` included: it imports nothing heavy (torch, mujoco)
 its handler. A plug-in that fails to load is a warning, never the end of the CLI.
 
     [project.entry-points."pegbt.commands"]
-    train = "pegbt.skills.contact_state.command:add"     # `pegbt train contact-state`
+    train = "pegbt.trees.learning.contact_state.command:add"     # `pegbt train contact-state`
 """
 
 from __future__ import annotations

@@ -23,6 +23,9 @@ Hooks, in the order the runner calls them (every one a no-op here; override thos
   last; also for a RUNNING node its parent stopped without ticking it (then `reason` is "").
 - `tick_ended(now)`: once per tick, after every `node_ticked` and `status_changed` of it.
 - `advanced(run)`: after each control period of the world (`episode.advance()`).
+- `should_stop(run)`: right after `advanced`: a reason to end the episode now, or None. This is
+  truncation from outside the tree (Gymnasium's `truncated`): a data generator that has the
+  windows it came for, a benchmark's own bound. The tree is stopped as at the time limit.
 - `episode_ended(run, result)`: once, with the EpisodeResult the runner built.
 
 `run` is the Run: the episode (its capabilities and its task: observers may read ground truth,
@@ -85,11 +88,14 @@ class Observer:
     def advanced(self, run: Run) -> None:
         pass
 
+    def should_stop(self, run: Run) -> str | None:
+        return None
+
     def episode_ended(self, run: Run, result: EpisodeResult) -> None:
         pass
 
 
-def hooks(observers: Iterable[Observer], name: str) -> list[Callable[..., None]]:
+def hooks(observers: Iterable[Observer], name: str) -> list[Callable[..., Any]]:
     """The bound `name` hooks of the observers that override it: the no-ops are left out, so
     an observer costs nothing on the hooks it does not use."""
     default = getattr(Observer, name)

@@ -61,7 +61,7 @@ def run_episode(
     recorder = TraceRecorder() if trace else None
     everyone: list[Observer] = [stages, peak, *([recorder] if recorder else []), *observers]
     watcher = TickWatcher(ctx, everyone)
-    advanced = hooks(everyone, "advanced")
+    advanced, stoppers = hooks(everyone, "advanced"), hooks(everyone, "should_stop")
     stop_reason = error = ""
     try:
         for observer in everyone:
@@ -78,7 +78,9 @@ def run_episode(
             episode.advance()
             for hook in advanced:
                 hook(run)
-            stop_reason = task.should_terminate_episode() or ""
+            stop_reason = task.should_terminate_episode() or next(
+                (reason for reason in (stop(run) for stop in stoppers) if reason), ""
+            )
             if stop_reason:
                 break
             if clock.time >= episode.time_limit - 1e-9:

@@ -19,9 +19,8 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import pytest
-from py_trees.common import Status
 
-from pegbt.skills.base import Context, Skill
+from pegbt.skills.base import Context
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cell import Cell
 from pegbt.trees.cells import open_cell
@@ -30,6 +29,7 @@ from pegbt.trees.observers import Observer
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
 from pegbt.trees.spec import NodeSpec
+from pegbt.trees.standins import StandIn
 
 __all__ = [
     "StandIn",
@@ -39,64 +39,6 @@ __all__ = [
     "assert_visited",
     "pegbt_run",
 ]
-
-
-class _Scripted(Skill):
-    """A leaf that plays a script: one status per tick of an activation, the last one held."""
-
-    def __init__(self, spec: NodeSpec, ctx: Context, script: StandIn) -> None:
-        super().__init__(spec.name, {}, ctx, spec.path, spec.key_map)
-        self.script = script
-        self.tick_index = 0
-
-    def initialise(self) -> None:
-        self.tick_index = 0
-
-    def update(self) -> Status:
-        statuses = self.script.statuses
-        status = statuses[min(self.tick_index, len(statuses) - 1)]
-        self.tick_index += 1
-        if status == Status.RUNNING:
-            return status
-        for key, value in self.script.writes.items():
-            self.write(key, value)
-        return self.fail(self.script.reason) if status == Status.FAILURE else status
-
-
-class StandIn:
-    """A scripted replacement for a node: a status sequence, or RUNNING for `ticks` ticks and
-    then `result`; writes `writes` to the blackboard when it finishes."""
-
-    def __init__(
-        self,
-        statuses: Sequence[str] | None = None,
-        *,
-        ticks: int = 0,
-        result: str = "SUCCESS",
-        writes: Mapping[str, Any] | None = None,
-        reason: str = "scripted failure",
-    ) -> None:
-        names = list(statuses) if statuses is not None else ["RUNNING"] * ticks + [result]
-        if not names:
-            raise ValueError("a stand-in needs at least one status")
-        self.statuses = [Status[name.upper()] for name in names]
-        self.writes = dict(writes or {})
-        self.reason = reason
-
-    @classmethod
-    def succeed(cls, ticks: int = 0, writes: Mapping[str, Any] | None = None) -> StandIn:
-        return cls(ticks=ticks, result="SUCCESS", writes=writes)
-
-    @classmethod
-    def fail(cls, ticks: int = 0, reason: str = "scripted failure") -> StandIn:
-        return cls(ticks=ticks, result="FAILURE", reason=reason)
-
-    @classmethod
-    def running(cls) -> StandIn:
-        return cls(["RUNNING"])
-
-    def __call__(self, spec: NodeSpec, ctx: Context) -> Skill:
-        return _Scripted(spec, ctx, self)
 
 
 _cells: dict[str, Cell] = {}

@@ -22,6 +22,9 @@ peg:
   key_height: "4 mm"
   mass: "60 g"
   grasp: "50 mm"
+sensors:
+  perception:
+    follows_mount: true   # the hole is in the other arm's hand: its kinematics report where it moved
 random:
   peg_offset: ["0 mm", "3 mm"]
   peg_height: ["3 mm", "8 mm"]

@@ -30,6 +30,17 @@ def test_a_perception_error_beyond_the_search_radius_fails_with_a_reason(pegbt_r
     assert result.sim_time_s < 15.0  # the spiral's own bound, far inside the 30 s episode limit
 
 
+def test_a_perception_bias_fools_the_tree_but_not_the_task(pegbt_run) -> None:
+    """The leaves measure depth against the perceived hole, as a real cell must: seen 3 mm higher
+    than it is, the hole is 'inserted' 3 mm short. The tree says SUCCESS; the task, which reads
+    the true depth, does not, and the episode fails with its reason."""
+    result = pegbt_run(TREE, seed=0, cell_params={"sensors.perception.bias": [0, 0, "3 mm"]})
+    assert result.tree_status == "SUCCESS"
+    assert_status(result, "FAILURE")
+    assert result.reason.startswith("task: not inserted (true depth 36.")
+    assert result.reason.endswith("of 38 mm, axes 0.4 deg apart)")
+
+
 def test_the_force_guard_stops_the_tree(pegbt_run) -> None:
     result = pegbt_run(TREE, seed=0, params={"force_limit": "2 N"}, substitute={"*/ApproachHole": StandIn.succeed()})
     assert_status(result, "FAILURE")

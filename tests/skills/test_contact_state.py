@@ -1,15 +1,13 @@
-"""The contact-state classifier: Table 4 labels from geometry, Table 1's network, the input
-window, and the shipped model's accuracy on held-out windows the cell generates here."""
+"""The contact-state classifier: Table 4 labels from geometry, Table 1's network and Table 2's
+others, the input window (the learning pipeline is tested in tests/trees)."""
 
 from __future__ import annotations
 
-import json
 import math
 
 import numpy as np
 import pytest
 
-from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, resolve
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES, correction_rotation, label_from_geometry, turn_direction
 from pegbt.skills.contact_state.window import WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
@@ -51,48 +49,9 @@ def test_the_window_holds_moving_means_of_the_last_readings() -> None:
     assert window.array()[:, 0] == pytest.approx([2.0, 4.0, 6.0])
 
 
-@pytest.mark.parametrize("protocol", ["fig3", "tree"])
-def test_the_shipped_model_reaches_its_reported_accuracy_on_fresh_held_out_windows(protocol: str) -> None:
-    from pegbt.sim import load_cell
-    from pegbt.skills.contact_state.classifier import load
-    from pegbt.skills.contact_state.data import GeneratorSettings, generate
-    from pegbt.skills.contact_state.train import held_out_seeds
-
-    metrics = json.loads(resolve(DEFAULT_MODEL).with_suffix(".json").read_text())
-    reported = metrics["held_out"][protocol]["accuracy"]
-    # seeds beyond the benchmark's held-out range: never used in training or in the metrics;
-    # twelve episodes, under fig3 one per class of Fig. 3
-    seeds = held_out_seeds(12, offset=50_000)
-    x, y = generate(load_cell("inclined_lock"), seeds, GeneratorSettings(protocol=protocol))
-    assert len(y) > 100
-    if protocol == "fig3":
-        assert set(y.tolist()) == set(range(12))
-    accuracy = float((load(DEFAULT_MODEL).predict_batch(x) == y).mean())
-    assert accuracy >= reported - 0.1, f"{accuracy:.3f} on {len(y)} windows vs {reported:.3f} reported"
-
-
 @pytest.mark.parametrize("arch", ["1dcnn-gru", "gru", "lstm", "1dcnn", "1dcnn-lstm", "svm"])
 def test_every_table_2_method_maps_a_window_to_12_class_scores(arch: str) -> None:
     torch = pytest.importorskip("torch")
     from pegbt.skills.contact_state.networks import build
 
     assert build(arch)(torch.zeros(3, 25, 6)).shape == (3, 12)
-
-
-def test_pegbt_train_contact_state_is_reproducible_by_seed(tmp_path) -> None:
-    """Two runs with one seed write the same model; the metrics name both held-out protocols."""
-    pytest.importorskip("torch")
-    import torch
-
-    from pegbt.trees.cli import main
-
-    sizes = ["--episodes", "2", "--fig3-episodes", "3", "--test-episodes", "2", "--epochs", "2", "--seed", "7"]
-    for name in ("a.pt", "b.pt"):
-        assert main(["train", "contact-state", "--out", str(tmp_path / name), *sizes]) == 0
-    a, b = (torch.load(tmp_path / name, weights_only=True) for name in ("a.pt", "b.pt"))
-    assert a["state_dict"].keys() == b["state_dict"].keys()
-    assert all(torch.equal(a["state_dict"][k], b["state_dict"][k]) for k in a["state_dict"])
-    assert a["mean"] == b["mean"] and a["std"] == b["std"]
-    metrics = json.loads((tmp_path / "a.json").read_text())
-    assert set(metrics["held_out"]) == {"tree", "fig3"}
-    assert metrics["settings"]["seed"] == 7 and metrics["train_windows"] > 0

@@ -53,8 +53,8 @@ def test_help_lists_the_plugin_commands_and_imports_neither_torch_nor_mujoco() -
 
 
 def test_the_contact_state_command_comes_from_its_entry_point(capsys) -> None:
-    from pegbt.skills.contact_state.command import train_contact_state_command
     from pegbt.trees.cli import build_parser
+    from pegbt.trees.learning.contact_state.command import train_contact_state_command
 
     args = build_parser().parse_args(["train", "contact-state", "--epochs", "3", "--cell-param", "time_limit=5"])
     assert args.func is train_contact_state_command

@@ -14,8 +14,8 @@ from typing import Any
 
 import numpy as np
 
-from pegbt.skills.contact_state.data import PROTOCOLS, GeneratorSettings, generate
 from pegbt.skills.contact_state.labels import N_CLASSES
+from pegbt.trees.learning.contact_state.data import PROTOCOLS, GeneratorSettings, generate
 
 HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 1, 2, ...
 

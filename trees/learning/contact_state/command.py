@@ -18,7 +18,7 @@ from typing import Any
 from pegbt.core.arguments import add_cell_params, assignments, positive_int
 
 PROTOCOL_CHOICES: dict[str, tuple[str, ...]] = {"tree": ("tree",), "fig3": ("fig3",), "both": ("tree", "fig3")}
-"""`--protocol`: the data protocols of `pegbt.skills.contact_state.data` each choice trains on."""
+"""`--protocol`: the data protocols of `pegbt.trees.learning.contact_state.data` each choice trains on."""
 
 
 def add(subparsers: Any) -> None:
@@ -55,7 +55,7 @@ def train_contact_state_command(args: argparse.Namespace) -> int:
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from pegbt.sim import load_cell
-    from pegbt.skills.contact_state.train import TrainSettings, total_episodes, train_contact_state
+    from pegbt.trees.learning.contact_state.train import TrainSettings, total_episodes, train_contact_state
 
     settings = TrainSettings(
         seed=args.seed,

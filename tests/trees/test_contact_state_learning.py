@@ -1,0 +1,73 @@
+"""The contact-state learning pipeline: the data protocols run the lock tree itself with an
+oracle, the shipped model's accuracy on held-out windows the cell generates here, and
+`pegbt train contact-state` reproducible by seed."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, resolve
+
+
+@pytest.mark.parametrize("protocol", ["fig3", "tree"])
+def test_the_shipped_model_reaches_its_reported_accuracy_on_fresh_held_out_windows(protocol: str) -> None:
+    from pegbt.sim import load_cell
+    from pegbt.skills.contact_state.classifier import load
+    from pegbt.trees.learning.contact_state.data import GeneratorSettings, generate
+    from pegbt.trees.learning.contact_state.train import held_out_seeds
+
+    metrics = json.loads(resolve(DEFAULT_MODEL).with_suffix(".json").read_text())
+    reported = metrics["held_out"][protocol]["accuracy"]
+    # seeds beyond the benchmark's held-out range: never used in training or in the metrics;
+    # twelve episodes, under fig3 one per class of Fig. 3
+    seeds = held_out_seeds(12, offset=50_000)
+    x, y = generate(load_cell("inclined_lock"), seeds, GeneratorSettings(protocol=protocol))
+    assert len(y) > 100
+    if protocol == "fig3":
+        assert set(y.tolist()) == set(range(12))
+    accuracy = float((load(DEFAULT_MODEL).predict_batch(x) == y).mean())
+    assert accuracy >= reported - 0.1, f"{accuracy:.3f} on {len(y)} windows vs {reported:.3f} reported"
+
+
+def test_pegbt_train_contact_state_is_reproducible_by_seed(tmp_path) -> None:
+    """Two runs with one seed write the same model; the metrics name both held-out protocols."""
+    pytest.importorskip("torch")
+    import torch
+
+    from pegbt.trees.cli import main
+
+    sizes = ["--episodes", "2", "--fig3-episodes", "3", "--test-episodes", "2", "--epochs", "2", "--seed", "7"]
+    for name in ("a.pt", "b.pt"):
+        assert main(["train", "contact-state", "--out", str(tmp_path / name), *sizes]) == 0
+    a, b = (torch.load(tmp_path / name, weights_only=True) for name in ("a.pt", "b.pt"))
+    assert a["state_dict"].keys() == b["state_dict"].keys()
+    assert all(torch.equal(a["state_dict"][k], b["state_dict"][k]) for k in a["state_dict"])
+    assert a["mean"] == b["mean"] and a["std"] == b["std"]
+    metrics = json.loads((tmp_path / "a.json").read_text())
+    assert set(metrics["held_out"]) == {"tree", "fig3"}
+    assert metrics["settings"]["seed"] == 7 and metrics["train_windows"] > 0
+
+
+def test_the_tree_protocol_records_what_the_lock_trees_own_states_meet() -> None:
+    """The windows come from the tree itself: the oracle is asked only while the classified
+    states run, and the episode ends once Fit is done (C4), with the tree's own parameters."""
+    from pegbt.sim import load_cell
+    from pegbt.skills.contact_state.classifier import ROLE
+    from pegbt.trees.learning.contact_state.data import ContactStateOracle, GeneratorSettings, WindowRecorder
+    from pegbt.trees.loader import load_tree
+    from pegbt.trees.runner import run_episode
+
+    settings = GeneratorSettings()
+    tree = load_tree(settings.tree)
+    rng = np.random.default_rng([0, 4])
+    oracle, recorder = ContactStateOracle(rng, settings, None), WindowRecorder(rng, settings, None)
+    result = run_episode(tree, load_cell("inclined_lock"), 0, observers=(oracle, recorder), models={ROLE: oracle})
+    assert result.reason == "C4: Fit is done"
+    states = [p.rsplit("/", 1)[-1] for p in result.visited("*/S?_*")]
+    assert states[:4] == ["S1_Approach", "S2_Contact", "S3_Align", "S4_Fit"]
+    assert states[4:] in ([], ["S5_Insertion"])  # S5 may start in the tick Fit ends, then the episode does
+    assert len(recorder.windows) == len(recorder.labels) > 10
+    assert all(w.shape == (25, 6) for w in recorder.windows)
