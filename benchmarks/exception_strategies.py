@@ -47,7 +47,7 @@ def _episode(job: tuple[str, float, bool, str, int]) -> dict[str, Any]:
     from pegbt.trees.cells import open_cell
     from pegbt.trees.loader import load_tree
     from pegbt.trees.runner import run_episode
-    from pegbt.trees.testing import StandIn
+    from pegbt.trees.standins import StandIn
 
     cell_name, error_mm, exceptions, search, seed = job
     key = (cell_name, error_mm, search)
