@@ -1,6 +1,8 @@
-"""The world: MuJoCo assembly cells built with MjSpec, their sensors and the simulated robot.
+"""The world: MuJoCo assembly cells built with MjSpec; their episodes provide the capabilities
+skills ask for (an arm, a wrist sensor, perception) and own the task that judges them.
 
-`load_cell` imports mujoco; `sim.cellfile` and `sim.describe` do not.
+`load_cell` imports mujoco; `pegbt.sim.cellfile`, `pegbt.sim.describe` and `cell_capabilities`
+do not.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ if TYPE_CHECKING:
 
 def load_cell(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> MujocoCell:
     """A cell by name (`round_hole` is `sim/cells/round_hole.yaml`) or by path, with
-    `--cell-param` overrides (`{"fixture.tilt": "20 deg"}`). Raises `core.diagnostics.InputError`."""
+    `--cell-param` overrides (`{"fixture.tilt": "20 deg"}`). Raises `pegbt.core.diagnostics.InputError`."""
     from pegbt.sim.cell import MujocoCell
     from pegbt.sim.cellfile import load_cell_config
 

@@ -26,6 +26,8 @@ class SimClock:
 
 
 class Physics:
+    """Steps the episode and remembers the first fault; after one, the world stands still."""
+
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: CellConfig) -> None:
         self.model, self.data = model, data
         self.nstep = max(1, round(config.control_period / config.physics.timestep))

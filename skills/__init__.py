@@ -1,1 +1,2 @@
-"""Behaviour: BT leaves, the controllers they wrap, learned models, and the Robot protocol."""
+"""Behaviour: BT leaves by family, the controllers they wrap, learned models, the capability
+protocols a cell provides, and the registry tree files name leaves through."""

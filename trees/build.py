@@ -20,7 +20,7 @@ from pegbt.trees.decorators import Guard, SimTimeout
 from pegbt.trees.spec import NodeSpec
 
 StandInFactory = Callable[[NodeSpec, Context], Behaviour]
-"""Builds a replacement for a node matched by a substitution rule (see trees.testing)."""
+"""Builds a replacement for a node matched by a substitution rule (see pegbt.trees.standins)."""
 
 Substitutions = Sequence[tuple[str, StandInFactory]]
 

@@ -45,7 +45,7 @@ def test_orientation_is_regulated_on_every_axis() -> None:  # eq. 27, the identi
 
 
 def test_the_robot_command_realises_eq_27() -> None:
-    """K diag(Sigma k_p, k_r) in the hole frame, D likewise, w in the hole frame: the wrench a Robot
+    """K diag(Sigma k_p, k_r) in the hole frame, D likewise, w in the hole frame: the wrench an arm
     applies from the command equals eq. 27's task wrench."""
     w = np.array([0.5, -0.2, -10.0, 0.01, 0.02, 0.3])
     target = Pose(TILTED_HOLE.transform_point(np.array([0.0, 0.0, 0.01])), TILTED_HOLE.quaternion)
