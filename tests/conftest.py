@@ -45,6 +45,7 @@ class Probe(Skill):
 
     def terminate(self, new_status: Status) -> None:
         TERMINATED.append((self.path, new_status.name))
+        super().terminate(new_status)
 
 
 TEST_LEAVES: tuple[type[Skill], ...] = (Probe,)

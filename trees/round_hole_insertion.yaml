@@ -16,7 +16,7 @@ root:
       with: {speed: "10 mm/s", contact_force: "3 N", max_travel: "20 mm"}
       timeout: "3 s"
     - skill: SpiralSearch
-      with: {push_force: "${push}", pitch: "0.6 mm", speed: "5 mm/s", radius: "${search_radius}", drop: "1 mm"}
+      with: {push_force: "${push}", search_pitch: "0.6 mm", search_speed: "5 mm/s", search_radius: "${search_radius}", drop: "1 mm"}
     - skill: Insert
       with:
         push_force: "${push}"

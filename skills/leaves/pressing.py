@@ -238,11 +238,11 @@ class SweepForLowest(PressingSkill):
 
 @register
 class PenetrationFound(Condition):
-    """The verification verdict (003 section 4): the tip rests at least `depth` below the
+    """The verification verdict (003 section 4): the tip rests at least `drop` below the
     surface found by ForceApproach, i.e. the sweeps found a penetration into the hole."""
 
     params = {
-        "depth": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="below the surface that means a hole")
+        "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="below the surface that means a hole")
     }
     reads = ("contact_height",)
     needs = frozenset({"arm", "perception"})
@@ -251,9 +251,9 @@ class PenetrationFound(Condition):
     def check(self) -> bool | str:
         hole = self.perception.perceived_hole_pose()
         below = float(self.read("contact_height") - self.arm.tcp_pose().relative_to(hole).position[2])
-        depth = self.args["depth"]
-        return below >= depth or (
-            f"no penetration: the lowest point is {below * 1e3:.2f} mm below the surface (needs {depth * 1e3:g} mm)"
+        drop = self.args["drop"]
+        return below >= drop or (
+            f"no penetration: the lowest point is {below * 1e3:.2f} mm below the surface (needs {drop * 1e3:g} mm)"
         )
 
 
@@ -310,9 +310,9 @@ class SpiralSearch(PressingSkill):
     paper = "003 eq. 19-22 (law); 000 sec. 1 (search)"
     params = {
         **PressingSkill.params,
-        "pitch": Field(float, "length", default=0.0008, range=(1e-5, 0.05), doc="distance between turns"),
-        "speed": Field(float, "velocity", default=0.01, range=(1e-4, 0.2), doc="speed along the spiral"),
-        "radius": Field(float, "length", default=0.006, range=(1e-4, 0.1), doc="give up beyond this radius"),
+        "search_pitch": Field(float, "length", default=0.0008, range=(1e-5, 0.05), doc="distance between turns"),
+        "search_speed": Field(float, "velocity", default=0.01, range=(1e-4, 0.2), doc="speed along the spiral"),
+        "search_radius": Field(float, "length", default=0.006, range=(1e-4, 0.1), doc="give up beyond this radius"),
         "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="fall below the contact height"),
         "tracking_gain": Field(float, "frequency", default=10.0, range=(0.0, 1e3), doc="pull back onto the path"),
     }
@@ -321,7 +321,7 @@ class SpiralSearch(PressingSkill):
     def initialise(self) -> None:
         super().initialise()
         a = self.args
-        self.spiral = ArchimedeanSpiral(a["pitch"], a["speed"], a["radius"])
+        self.spiral = ArchimedeanSpiral(a["search_pitch"], a["search_speed"], a["search_radius"])
         self.surface = float(self.read("contact_height"))
         self.centre = self.contact.tip()[:2]
 
@@ -331,7 +331,7 @@ class SpiralSearch(PressingSkill):
             return Status.SUCCESS
         t = self.now - self.started
         if self.spiral.exhausted(t):
-            return self.fail(f"no hole within {self.args['radius'] * 1e3:g} mm of the perceived one")
+            return self.fail(f"no hole within {self.args['search_radius'] * 1e3:g} mm of the perceived one")
         # v_v of 003 eq. 19 in x, y: the path's own velocity plus a pull back onto it
         dt = self.arm.control_period
         ahead = self.centre + self.spiral.offset(t + dt)

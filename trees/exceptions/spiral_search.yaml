@@ -7,9 +7,9 @@ doc: >-
 params:
   push_force: "10 N"
   force_damping: "200 N s/m"
-  pitch: "0.8 mm"        # below the capture range of a chamfered peg in a 0.3 mm clearance hole
-  speed: "10 mm/s"
-  radius: "7.5 mm"
+  search_pitch: "0.8 mm"        # below the capture range of a chamfered peg in a 0.3 mm clearance hole
+  search_speed: "10 mm/s"
+  search_radius: "7.5 mm"
   drop: "1 mm"
 root:
   sequence:
@@ -20,7 +20,7 @@ root:
       with:
         push_force: "${push_force}"
         force_damping: "${force_damping}"
-        pitch: "${pitch}"
-        speed: "${speed}"
-        radius: "${radius}"
+        search_pitch: "${search_pitch}"
+        search_speed: "${search_speed}"
+        search_radius: "${search_radius}"
         drop: "${drop}"

@@ -10,7 +10,7 @@ params:
   d_x: "4 mm"
   d_y: "4 mm"
   speed: "5 mm/s"
-  depth: "1 mm"          # below the surface that counts as a penetration
+  drop: "1 mm"           # below the surface that counts as a penetration
 root:
   sequence:
     - skill: ForceApproach
@@ -22,7 +22,7 @@ root:
         axis: x
         distance: "${d_x}"
         speed: "${speed}"
-        drop: "${depth}"
+        drop: "${drop}"
         push_force: "${push_force}"
         force_damping: "${force_damping}"
       timeout: "6 s"
@@ -32,9 +32,9 @@ root:
         axis: y
         distance: "${d_y}"
         speed: "${speed}"
-        drop: "${depth}"
+        drop: "${drop}"
         push_force: "${push_force}"
         force_damping: "${force_damping}"
       timeout: "6 s"
     - condition: PenetrationFound
-      with: {depth: "${depth}"}
+      with: {drop: "${drop}"}
