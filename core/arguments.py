@@ -23,6 +23,18 @@ def positive_int(text: str) -> int:
     return value
 
 
+def seed(text: str) -> int:
+    """An episode seed, a whole number of at least 0 (`--seed`): numpy's generators take no
+    negative seeds, so one is refused here rather than failing every episode."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"a seed is at least 0, got {value}")
+    return value
+
+
 def rate(text: str) -> float:
     """A rate in [0, 1], written `0.95` or `95%` (`--require`)."""
     try:

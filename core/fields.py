@@ -3,15 +3,14 @@ mapping against them. Skill parameters and cell files both use this, so their er
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-import yaml
-
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
 from pegbt.core.units import DIMENSIONS, UnitError, parse_quantity
-from pegbt.core.yamlnodes import Node, from_plain
+from pegbt.core.yamlnodes import Node, from_plain, load_value
 
 
 class _Required:
@@ -63,10 +62,14 @@ class Field:
     def _number(self, value: Any, index: int = 0) -> float:
         dimension = self._dimension_of(index)
         if dimension is not None:
-            return parse_quantity(value, dimension)
-        if isinstance(value, bool) or not isinstance(value, int | float):
+            number = parse_quantity(value, dimension)
+        elif isinstance(value, bool) or not isinstance(value, int | float):
             raise UnitError(f"expected a number, got {value!r}")
-        return float(value)
+        else:
+            number = float(value)
+        if not math.isfinite(number):  # `.inf`, `.nan`, "1e999 s": no duration, timeout or gain is infinite
+            raise UnitError(f"expected a finite number, got {value!r}")
+        return number
 
     def _check_range(self, value: float) -> None:
         if self.range is not None and not (self.range[0] <= value <= self.range[1]):
@@ -222,10 +225,7 @@ def parse_assignment(text: str, option: str) -> tuple[str, Any]:
     name, sep, raw = text.partition("=")
     if not sep or not name.strip():
         raise InputError([Diagnostic(f"{option} {text}", 0, 0, "expected NAME=VALUE")])
-    try:
-        value = yaml.safe_load(raw) if raw.strip() else ""
-    except yaml.YAMLError:
-        value = raw
+    value = load_value(raw, f"{option} {text}") if raw.strip() else ""
     return name.strip(), value
 
 

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import math
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -9,6 +12,14 @@ from typing import Any
 import yaml
 
 from pegbt.core.diagnostics import Diagnostic, InputError
+
+# Input limits (README, "Validation"): a file is refused before it can cost much time or memory.
+MAX_FILE_BYTES = 1_000_000  # per file, checked with os.stat before it is read
+MAX_VALUES = 100_000  # YAML values per file, aliases counted as often as they are used
+MAX_ALIASES = 100  # alias uses (`*name`) per file: "billion laughs" stops here or at MAX_VALUES
+MAX_YAML_DEPTH = 200  # nested YAML collections; deeper would exhaust PyYAML's (recursive) composer
+NOT_FOUND = "file not found"
+_STANDARD_TAG = "tag:yaml.org,2002:"
 
 
 @dataclass(slots=True)
@@ -54,8 +65,71 @@ def from_plain(value: Any, where: Node) -> Node:
     return where.with_value(value)
 
 
+class _LimitsError(yaml.MarkedYAMLError):
+    """A file past one of the limits above, raised while composing, at the offending mark."""
+
+
+class _BoundedLoader(yaml.SafeLoader):
+    """SafeLoader composing at most MAX_VALUES values, MAX_ALIASES alias uses and MAX_YAML_DEPTH
+    levels, so that nested aliases or nesting cannot take unbounded time, memory or stack."""
+
+    def __init__(self, stream: str) -> None:
+        super().__init__(stream)
+        self.values = 0
+        self.aliases = 0
+        self.depth = 0
+        self.open_anchors: list[str] = []  # anchors of the collections being composed
+        self.sizes: dict[int, int] = {}  # id(yaml node) -> values in it, aliases expanded
+
+    def _refuse(self, mark: Any, problem: str) -> None:
+        raise _LimitsError(problem=problem, problem_mark=mark)
+
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            if event.anchor in self.open_anchors:
+                self._refuse(event.start_mark, f"alias '*{event.anchor}' is used inside its own anchor")
+            node = super().compose_node(parent, index)
+            self.aliases += 1
+            if self.aliases > MAX_ALIASES:
+                self._refuse(event.start_mark, f"more than {MAX_ALIASES} alias uses in one file")
+            self.values += self._size(node)
+            if self.values > MAX_VALUES:
+                self._refuse(event.start_mark, f"alias expands past {MAX_VALUES:,} values")
+            return node
+        self.values += 1
+        if self.values > MAX_VALUES:
+            self._refuse(event.start_mark, f"more than {MAX_VALUES:,} values in one file")
+        self.depth += 1
+        self.open_anchors.append(getattr(event, "anchor", None) or "")
+        try:
+            if self.depth > MAX_YAML_DEPTH:
+                self._refuse(event.start_mark, f"nested deeper than {MAX_YAML_DEPTH} levels")
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
+            self.open_anchors.pop()
+
+    def _size(self, node: yaml.Node) -> int:
+        """Values in `node` with every alias expanded, memoised: cheap even when the expansion is huge."""
+        known = self.sizes.get(id(node))
+        if known is not None:
+            return known
+        if isinstance(node, yaml.MappingNode):
+            size = 1 + sum(self._size(k) + self._size(v) for k, v in node.value)
+        elif isinstance(node, yaml.SequenceNode):
+            size = 1 + sum(self._size(item) for item in node.value)
+        else:
+            size = 1
+        self.sizes[id(node)] = size
+        return size
+
+
 def _convert(node: yaml.Node, path: str, loader: yaml.SafeLoader, errors: list[Diagnostic]) -> Node:
     line, col = node.start_mark.line + 1, node.start_mark.column + 1
+    if not node.tag.startswith(_STANDARD_TAG):  # `!foo` would otherwise be ignored without a word
+        errors.append(Diagnostic(path, line, col, f"unknown YAML tag '{node.tag}'"))
+        return Node(None, path, line, col)
     if isinstance(node, yaml.MappingNode):
         values: dict[str, Node] = {}
         keys: dict[str, Node] = {}
@@ -73,18 +147,28 @@ def _convert(node: yaml.Node, path: str, loader: yaml.SafeLoader, errors: list[D
         return Node(values, path, line, col, keys)
     if isinstance(node, yaml.SequenceNode):
         return Node([_convert(item, path, loader, errors) for item in node.value], path, line, col)
-    return Node(loader.construct_object(node, deep=True), path, line, col)
+    value = loader.construct_object(node, deep=True)
+    if isinstance(value, float) and not math.isfinite(value):
+        errors.append(Diagnostic(path, line, col, f"numbers must be finite, got {node.value}"))
+    return Node(value, path, line, col)
 
 
 def load_text(text: str, path: str) -> Node:
     """Parse one YAML document; `path` is how errors name the file."""
     errors: list[Diagnostic] = []
-    loader = yaml.SafeLoader(text)
+    loader: _BoundedLoader | None = None
     try:
+        loader = _BoundedLoader(text)
         root = loader.get_single_node()
         if root is None:
             raise InputError([Diagnostic(path, 1, 1, "the file is empty")])
         result = _convert(root, path, loader, errors)
+    except yaml.reader.ReaderError as exc:  # a NUL or control character; position counts characters
+        line = text.count("\n", 0, exc.position) + 1
+        col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
+        raise InputError(
+            [Diagnostic(path, line, col, f"YAML: {exc.reason} (character #x{exc.character:04x})")]
+        ) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
@@ -92,21 +176,71 @@ def load_text(text: str, path: str) -> Node:
         if exc.problem and exc.context and exc.context_mark and exc.context_mark is not mark:
             where = f"{exc.context_mark.line + 1}:{exc.context_mark.column + 1}"
             problem += f" ({exc.context} at {where})"
-        raise InputError([Diagnostic(path, line, col, f"YAML syntax error: {problem}")]) from None
+        kind = "YAML limit" if isinstance(exc, _LimitsError) else "YAML syntax error"
+        raise InputError([Diagnostic(path, line, col, f"{kind}: {problem}")]) from None
+    except yaml.YAMLError as exc:  # any other PyYAML error: still one line, never a traceback
+        raise InputError([Diagnostic(path, 1, 1, f"YAML error: {type(exc).__name__}")]) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     if errors:
         raise InputError(errors)
     return result
 
 
+def load_value(text: str, where: str) -> Any:
+    """A command-line value (`--param NAME=VALUE`) read as YAML within the same limits as a file,
+    so that a few bytes of nested aliases cannot expand without end; text that is not valid
+    YAML stays the text it is."""
+    loader: _BoundedLoader | None = None
+    try:
+        loader = _BoundedLoader(text)
+        return loader.get_single_data()
+    except _LimitsError as exc:
+        raise InputError([Diagnostic(where, 0, 0, f"YAML limit: {exc.problem}")]) from None
+    except yaml.YAMLError:
+        return text
+    finally:
+        if loader is not None:
+            loader.dispose()
+
+
+_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISSOCK, "a socket"))
+
+
+def unreadable(file: Path | str) -> str | None:
+    """Why `file` may not be read as an input file, or None. Checked with os.stat before any
+    open(), so that a FIFO or a device never blocks and a huge file is never read."""
+    try:
+        info = os.stat(file)
+    except FileNotFoundError:
+        return NOT_FOUND
+    except OSError as exc:
+        return f"cannot read file: {exc.strerror}"
+    if not stat.S_ISREG(info.st_mode):
+        kind = next((name for test, name in _KINDS if test(info.st_mode)), "a device or special file")
+        return f"not a regular file ({kind})"
+    if info.st_size > MAX_FILE_BYTES:
+        return f"file is {info.st_size:,} bytes, more than the limit of {MAX_FILE_BYTES:,}"
+    return None
+
+
 def load_file(file: Path | str, display_path: str | None = None) -> Node:
     """Read and parse a YAML file; errors name it `display_path` (default: as given)."""
     shown = display_path if display_path is not None else str(file)
+    problem = unreadable(file)
+    if problem is not None:
+        raise InputError([Diagnostic(shown, 1, 1, problem)])
     try:
-        text = Path(file).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError([Diagnostic(shown, 1, 1, "file not found")]) from None
+        # O_NONBLOCK and fstat: a file swapped for a FIFO after os.stat still cannot block
+        fd = os.open(file, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        with open(fd, "rb") as stream:
+            if not stat.S_ISREG(os.fstat(fd).st_mode):
+                raise InputError([Diagnostic(shown, 1, 1, "not a regular file")])
+            data = stream.read(MAX_FILE_BYTES + 1)  # bounded even if the file grew since os.stat
+        if len(data) > MAX_FILE_BYTES:
+            raise InputError([Diagnostic(shown, 1, 1, f"file is more than the limit of {MAX_FILE_BYTES:,} bytes")])
+        text = data.decode("utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise InputError([Diagnostic(shown, 1, 1, f"cannot read file: {exc}")]) from None
     return load_text(text, shown)

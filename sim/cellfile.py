@@ -4,6 +4,7 @@ files, and `--cell-param a.b=VALUE` overrides. Imports no mujoco: `pegbt validat
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -278,11 +279,50 @@ def _check_geometry(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> N
     for name, values in v.get("random", {}).items():
         if isinstance(values, list) and values[0] > values[1] and random is not None and name in random.value:
             diags.append(random.value[name].diag(f"{name}: low {values[0]:g} is above high {values[1]:g}"))
+    _check_fit(v, node, diags)
+
+
+def _written(node: Node, dotted: str) -> Node:
+    """The node of `a.b.c` where the file wrote it, else of its nearest written section: where a
+    diagnostic about that value points."""
+    for part in dotted.split("."):
+        child = node.value.get(part) if node.is_mapping else None
+        if child is None:
+            return node
+        node = child
+    return node
+
+
+def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
+    """Values each valid alone that cannot work together, reported at the value that breaks it:
+    the physics would step a different control period, or the parts could not be built."""
+
+    def refuse(dotted: str, message: str) -> None:
+        diags.append(_written(node, dotted).diag(message))
+
+    period, step = v["control_period"], v["physics"]["timestep"]
+    steps = period / step
+    if abs(steps - round(steps)) > 1e-6 * steps:  # sim.physics steps round(period / timestep) times a tick
+        where = "control_period" if "control_period" in node.value else "physics.timestep"
+        refuse(where, f"control_period {period * 1e3:g} ms is not a whole number of {step * 1e3:g} ms timesteps")
+    peg, hole = v["peg"], v["fixture"]["hole"]
+    if peg["chamfer"] >= peg["size"] / 2:
+        refuse("peg.chamfer", f"chamfer {peg['chamfer'] * 1e3:g} mm does not fit the {peg['size'] * 1e3:g} mm peg")
+    if peg["grasp"] > peg["length"]:
+        refuse("peg.grasp", f"grasp {peg['grasp'] * 1e3:g} mm is beyond the {peg['length'] * 1e3:g} mm peg")
+    if v["success"]["depth"] > hole["depth"]:
+        depth, bore = v["success"]["depth"] * 1e3, hole["depth"] * 1e3
+        refuse("success.depth", f"success depth {depth:g} mm is deeper than the {bore:g} mm hole")
+    if v["random"]["friction"][0] < 0:
+        refuse("random.friction", f"friction: {v['random']['friction'][0]:g} is negative")
+    for name in ("peg_tilt", "hole_tilt"):
+        if max(abs(t) for t in v["random"][name]) > math.pi:
+            refuse(f"random.{name}", f"{name}: a tilt lies within 180 deg")
 
 
 def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[HoleConfig, ...]:
     holes = [v["fixture"]["hole"]]
-    fixture = node.value["fixture"]
+    fixture, fixture_values = node.value["fixture"], v["fixture"]
     nodes = [fixture.value["hole"]]
     others = fixture.value.get("other_holes")
     if others is not None:
@@ -291,10 +331,16 @@ def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[Hole
         else:
             holes += [check_mapping(item, HOLE, diags, owner="fixture.other_holes") for item in others.value]
             nodes += others.value
+    half_x, half_y = fixture_values["size"][0] / 2, fixture_values["size"][1] / 2
+    plate = f"{fixture_values['size'][0] * 1e3:g} x {fixture_values['size'][1] * 1e3:g} mm"
     for hole, where in zip(holes, nodes, strict=True):
         if hole.get("chamfer", 0.0) >= hole.get("depth", 1.0):
             chamfer, depth = hole["chamfer"] * 1e3, hole["depth"] * 1e3
             diags.append(where.value["chamfer"].diag(f"chamfer {chamfer:g} mm does not fit the {depth:g} mm deep hole"))
+        if len(hole) == len(HOLE):  # the hole's edge, chamfer and key slot stay inside the plate
+            reach = hole["size"] / 2 + hole["chamfer"]
+            if abs(hole["x"]) + reach + hole["key_depth"] >= half_x or abs(hole["y"]) + reach >= half_y:
+                diags.append(_written(where, "size").diag(f"the hole does not fit inside the {plate} plate"))
     return tuple(HoleConfig(**h) for h in holes if len(h) == len(HOLE))
 
 

@@ -16,6 +16,7 @@ from collections.abc import Iterable, Iterator
 from importlib.metadata import entry_points
 from typing import TypeVar
 
+from pegbt.core.units import UnitError
 from pegbt.skills.base import Skill
 
 ENTRY_POINT_GROUP = "pegbt.skills"
@@ -61,10 +62,20 @@ class SkillRegistry:
         return registry
 
     def add(self, cls: type[Skill], name: str | None = None) -> type[Skill]:
+        """Add `cls` under `name` (default its class name). Raises ValueError for a name taken by
+        another class, or for a default that its own field refuses: a tree that leaves the
+        parameter out would otherwise tick with a value no tree file may write."""
         name = name or cls.__name__
         existing = self._skills.get(name)
         if existing is not None and existing is not cls:
             raise ValueError(f"skill name '{name}' is registered twice ({existing.__module__}, {cls.__module__})")
+        for param, spec in cls.params.items():
+            if spec.required or spec.default is None:  # None: an optional parameter left unset
+                continue
+            try:
+                spec.coerce(spec.default)
+            except UnitError as exc:
+                raise ValueError(f"skill '{name}': parameter '{param}': default {spec.default!r}: {exc}") from None
         self._skills[name] = cls
         return cls
 

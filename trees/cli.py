@@ -27,7 +27,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
-from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate
+from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
 
 if TYPE_CHECKING:
@@ -98,7 +98,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     cells: dict[str, tuple[str, frozenset[str]]] = {}
 
     def check(file: str) -> str:
-        tree = load_tree(file, params, registry=args.registry)
+        tree = load_tree(file, params, registry=args.registry, include_path=args.include_path or ())
         ref = args.cell or tree.cell
         if ref is None:
             return f"{tree.node_count} nodes"
@@ -138,13 +138,47 @@ def cmd_cell_show(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+MAX_PIXELS = 8192  # a render this wide already takes ~200 MB; beyond it the GL context fails
+
+
+def _pixels(text: str) -> int:
+    """An image side in pixels, 1 to MAX_PIXELS: `--width 100000` is a message, not a crash."""
+    value = positive_int(text)
+    if value > MAX_PIXELS:
+        raise argparse.ArgumentTypeError(f"at most {MAX_PIXELS} pixels, got {value}")
+    return value
+
+
+def _image_out(path: str) -> Path:
+    """Refuse an image path before the work: a place `_check_outputs` refuses, or an extension
+    matplotlib cannot write."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    _check_outputs({"--out": path}, [])
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    extension = Path(path).suffix.lower().lstrip(".")
+    if extension not in kinds:
+        message = f"--out: cannot write a '.{extension}' image; one of {', '.join('.' + k for k in sorted(kinds))}"
+        raise InputError([Diagnostic(path, 0, 0, message)])
+    return Path(path)
+
+
+def _saving(path: Path, save: Callable[[], Path]) -> Path:
+    """Run `save`, turning what the file system says into a message."""
+    try:
+        return save()
+    except OSError as exc:
+        raise InputError([Diagnostic(str(path), 0, 0, f"cannot write: {exc.strerror or exc}")]) from None
+
+
 def cmd_cell_render(args: argparse.Namespace) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")  # headless: no display on a cell computer or in CI
     from pegbt.sim import load_cell
     from pegbt.sim.render import render_cell
 
+    path = _image_out(args.out)
     cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
-    out = render_cell(cell, args.out, args.width, args.height, args.seed)
+    out = _saving(path, lambda: render_cell(cell, path, args.width, args.height, args.seed))
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -152,7 +186,8 @@ def cmd_cell_render(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     from pegbt.trees.report import plot_trace
 
-    out = plot_trace(args.trace, args.out, seed=args.seed, stages=args.stages)
+    path = _image_out(args.out)
+    out = _saving(path, lambda: plot_trace(args.trace, path, seed=args.seed, stages=args.stages))
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -161,7 +196,8 @@ def cmd_show(args: argparse.Namespace) -> int:
     from pegbt.trees.loader import load_tree
     from pegbt.trees.show import render_dot, render_text
 
-    tree = load_tree(args.tree, assignments(args.param, "--param"), registry=args.registry)
+    params = assignments(args.param, "--param")
+    tree = load_tree(args.tree, params, registry=args.registry, include_path=args.include_path or ())
     print(render_text(tree))
     if args.dot:
         _write(args.dot, render_dot(tree))
@@ -211,56 +247,182 @@ def cmd_schema(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+class _Stop:
+    """SIGINT, SIGTERM and SIGHUP as Ctrl-C: while the batch runs each raises KeyboardInterrupt
+    (the finished episodes are kept); afterwards it is only remembered, so that writing the
+    results is never cut short. `code` is the exit code: 128 + the signal's number."""
+
+    def __init__(self) -> None:
+        self.signum: int | None = None
+        self.raising = True
+        self._before: dict[int, Any] = {}
+
+    def _handle(self, signum: int, _frame: Any) -> None:
+        self.signum = self.signum or signum
+        if self.raising:
+            raise KeyboardInterrupt
+
+    def __enter__(self) -> _Stop:
+        from pegbt.trees.batch import STOP_SIGNALS
+
+        for signum in STOP_SIGNALS:
+            self._before[signum] = signal.signal(signum, self._handle)
+        return self
+
+    def __exit__(self, *_exc: object) -> None:
+        for signum, handler in self._before.items():
+            signal.signal(signum, handler)
+
+    @property
+    def code(self) -> int:
+        return 128 + (self.signum or signal.SIGINT)
+
+
+def _check_outputs(outputs: dict[str, str | None], inputs: Sequence[Path]) -> None:
+    """Refuse, before the first tick, every output path the run could not write or must not
+    overwrite: a directory, an unwritable folder, an input file, two outputs on one file. Finding
+    out after the batch threw its results away."""
+    problems: list[Diagnostic] = []
+    seen: dict[Path, str] = {}
+    protected = {path.resolve() for path in inputs}
+    for option, name in outputs.items():
+        if name is None:
+            continue
+        path = Path(name).resolve()
+        folder = next(p for p in (path.parent, *path.parent.parents) if p.exists())
+        if path.is_dir():
+            problems.append(Diagnostic(name, 0, 0, f"{option}: is a directory"))
+        elif path in protected:
+            problems.append(Diagnostic(name, 0, 0, f"{option}: is an input of the run; it would be overwritten"))
+        elif path in seen:
+            problems.append(Diagnostic(name, 0, 0, f"{option}: the same file as {seen[path]}"))
+        elif (
+            not folder.is_dir()
+            or not os.access(folder, os.W_OK | os.X_OK)
+            or (path.exists() and not os.access(path, os.W_OK))
+        ):
+            problems.append(Diagnostic(name, 0, 0, f"{option}: cannot write here ({folder} is not writable)"))
+        seen[path] = option
+    if problems:
+        raise InputError(problems)
+
+
+def _recorded_run(args: argparse.Namespace) -> tuple[Any, dict[str, Any], list[Any]]:
+    """The request, configuration and finished episodes of `--resume OUT` / `--replay OUT`.
+    Options given beside them that define the batch must agree with the file."""
+    from pegbt.trees.results_file import load_results, request_of
+
+    source = args.resume or args.replay
+    config, previous = load_results(source)
+    request = request_of(config, trace=bool(args.trace))
+    given = {
+        "TREE": (args.tree and str(Path(args.tree).resolve()), config["tree"]["path"]),
+        "--cell": (args.cell, config["request"].get("cell")),
+        "--param": (args.param and assignments(args.param, "--param"), config["request"].get("params")),
+        "--cell-param": (
+            args.cell_param and assignments(args.cell_param, "--cell-param"),
+            config["request"].get("cell_params"),
+        ),
+        "--episodes": (args.episodes, config["episodes"]),
+        "--seed": (args.seed or None, config["seed"]),  # the parser's default, 0, counts as not given
+    }
+    mismatched = [name for name, (mine, theirs) in given.items() if mine is not None and mine != theirs]
+    if args.resume and args.json not in (None, args.resume):
+        mismatched.append("--json (a resumed batch writes its own results file)")
+    if mismatched:
+        message = f"the configuration of the results differs in {', '.join(mismatched)}"
+        raise InputError([Diagnostic(source, 0, 0, message)])
+    return request, config, previous if args.resume else []
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from pegbt.trees.batch import RunRequest, run_batch
+    from pegbt.trees.batch import RunRequest, open_request, run_batch
+    from pegbt.trees.results_file import ResultsWriter, cell_file, partial_path, run_config
     from pegbt.trees.summary import summary
 
-    request = RunRequest(
-        tree_file=args.tree,
-        params=assignments(args.param, "--param"),
-        cell=args.cell,
-        cell_params=assignments(args.cell_param, "--cell-param"),
-        trace=bool(args.trace),
-    )
-    seeds = list(range(args.seed, args.seed + args.episodes))
+    if args.resume and args.replay:
+        raise InputError([Diagnostic(args.resume, 0, 0, "--resume and --replay: one or the other")])
+    if args.resume or args.replay:
+        request, recorded, previous = _recorded_run(args)
+        first, count = recorded["seed"], recorded["episodes"]
+    elif args.tree is None:
+        raise InputError([Diagnostic("pegbt run", 0, 0, "a TREE, or --resume OUT or --replay OUT")])
+    else:
+        request = RunRequest(
+            tree_file=args.tree,
+            params=assignments(args.param, "--param"),
+            cell=args.cell,
+            cell_params=assignments(args.cell_param, "--cell-param"),
+            trace=bool(args.trace),
+            include_path=tuple(args.include_path or ()),
+        )
+        previous, first, count = [], args.seed if args.seed is not None else 0, args.episodes or 1
+    json_out = args.resume or args.json
+    if json_out and not args.resume and partial_path(json_out).exists():  # never overwrite finished episodes
+        message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
+        raise InputError([Diagnostic(str(partial_path(json_out)), 0, 0, message)])
+    tree, _ = open_request(request, args.registry)
+    cell_ref = request.cell or tree.cell
+    cell_path = cell_file(cell_ref)
+    inputs = [
+        Path(request.tree_file),
+        *([cell_path] if cell_path else []),
+        *([Path(args.replay)] if args.replay else []),
+    ]
+    outputs = {
+        "--json": json_out,
+        "--trace": args.trace,
+        "--json's partial file": json_out and str(partial_path(json_out)),
+    }
+    _check_outputs(outputs, inputs)
+    config = run_config(request, cell_ref, first, count, args.workers, sys.argv)
+    finished = {e.seed for e in previous}
+    seeds = (s for s in range(first, first + count) if s not in finished)  # lazy: --episodes 10**9 is fine
     console = Console(stderr=True)
-    successes = 0
-    trace = _open_trace(args.trace, request, args.registry) if args.trace else None
-    with Progress(
-        TextColumn("[bold]episodes"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("{task.fields[ok]} ok"),
-        TimeElapsedColumn(),
-        console=console,
-        transient=True,
-        disable=args.quiet,
-    ) as progress:
-        task = progress.add_task("run", total=len(seeds), ok=0)
+    successes = sum(e.success for e in previous)
+    with _Stop() as stop:
+        writer = ResultsWriter(json_out, config, previous) if json_out else None
+        trace = _open_trace(args.trace, request, args.registry) if args.trace else None
+        with Progress(
+            TextColumn("[bold]episodes"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[ok]} ok"),
+            TimeElapsedColumn(),
+            console=console,
+            transient=True,
+            disable=args.quiet,
+        ) as progress:
+            task = progress.add_task("run", total=count, completed=len(previous), ok=successes)
 
-        def advance(result: Any) -> None:
-            nonlocal successes
-            successes += result.success
-            progress.update(task, advance=1, ok=successes)
-            if trace is not None:  # streamed: a long batch never holds every sample in memory
-                trace.writelines(json.dumps(record) + "\n" for record in result.trace)
-                trace.flush()
-                result.trace = []
+            def advance(result: Any) -> None:
+                nonlocal successes
+                successes += result.success
+                progress.update(task, advance=1, ok=successes)
+                if writer is not None:
+                    writer.add(result)
+                if trace is not None:  # streamed: a long batch never holds every sample in memory
+                    trace.writelines(json.dumps(record) + "\n" for record in result.trace)
+                    trace.flush()
+                    result.trace = []
 
-        try:
-            batch = run_batch(request, seeds, args.workers, advance, args.registry)
-        finally:
-            if trace is not None:
-                trace.close()
-    Console().print(summary(batch))
-    if args.json:
-        _write(args.json, json.dumps(batch.to_json(), indent=2) + "\n")
+            try:
+                batch = run_batch(request, seeds, args.workers, advance, args.registry)
+            finally:
+                stop.raising = False  # a second signal now waits for the results to be written
+                if trace is not None:
+                    trace.close()
+        batch.episodes = sorted([*previous, *batch.episodes], key=lambda e: e.seed)
+        batch.config = config
+        if writer is not None:
+            writer.finish(batch)
+        Console().print(summary(batch))
     if batch.interrupted:
         console.print(f"interrupted: kept the {len(batch.episodes)} finished episodes")
-        return 130
+        return stop.code
     if args.require is not None and batch.success_rate < args.require:
         console.print(f"success rate {batch.success_rate:.1%} is below the required {args.require:.1%}")
         return EXIT_BELOW_REQUIRED
@@ -276,6 +438,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     def params(sub: argparse.ArgumentParser) -> None:
         sub.add_argument("--param", action="append", metavar="NAME=VALUE", help="override a tree param")
+        sub.add_argument(
+            "--include-path",
+            action="append",
+            metavar="DIR",
+            help="a further folder `include:` may read from (besides the tree's own and pegbt:)",
+        )
 
     validate = commands.add_parser("validate", help="check tree files; every problem as file:line:col")
     validate.add_argument("trees", nargs="+", metavar="TREE")
@@ -316,17 +484,17 @@ def build_parser() -> argparse.ArgumentParser:
     cell_render = cell_commands.add_parser("render", help="render the cell offscreen to a PNG")
     cell_render.add_argument("cell", metavar="CELL")
     cell_render.add_argument("--out", required=True, metavar="FILE.png")
-    cell_render.add_argument("--width", type=positive_int, default=640)
-    cell_render.add_argument("--height", type=positive_int, default=480)
-    cell_render.add_argument("--seed", type=int, default=0, help="the episode whose start is shown")
+    cell_render.add_argument("--width", type=_pixels, default=640, help=f"pixels, at most {MAX_PIXELS}")
+    cell_render.add_argument("--height", type=_pixels, default=480, help=f"pixels, at most {MAX_PIXELS}")
+    cell_render.add_argument("--seed", type=seed, default=0, help="the episode whose start is shown")
     add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 
     run = commands.add_parser("run", help="tick a tree on a cell for some episodes")
-    run.add_argument("tree", metavar="TREE")
+    run.add_argument("tree", metavar="TREE", nargs="?", help="the tree (optional with --resume/--replay)")
     run.add_argument("--cell", help="'clock', a cell name (round_hole) or a cell file; default: the tree's cell")
-    run.add_argument("--episodes", type=positive_int, default=1, metavar="N")
-    run.add_argument("--seed", type=int, default=0, metavar="S", help="episode i uses seed S+i")
+    run.add_argument("--episodes", type=positive_int, metavar="N", help="how many episodes (default 1)")
+    run.add_argument("--seed", type=seed, default=0, metavar="S", help="episode i uses seed S+i")
     params(run)
     add_cell_params(run)
     run.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
@@ -334,12 +502,14 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--require", type=rate, metavar="RATE", help="exit 1 below this success rate")
     run.add_argument("--workers", type=positive_int, default=1, metavar="K", help="run episodes in K processes")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
+    run.add_argument("--resume", metavar="OUT", help="continue the batch of this --json results file")
+    run.add_argument("--replay", metavar="OUT", help="run the batch of this --json results file again")
     run.set_defaults(func=cmd_run)
 
     report = commands.add_parser("report", help="plot a trace: force, torque, depth against time, stages shaded")
     report.add_argument("trace", metavar="TRACE")
-    report.add_argument("--out", required=True, metavar="FILE.png")
-    report.add_argument("--seed", type=int, help="which episode of the trace (default: the first)")
+    report.add_argument("--out", required=True, metavar="FILE.png", help="the image; its extension gives the format")
+    report.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
     report.add_argument("--stages", default=None, metavar="GLOB", help="nodes to shade (default: the root's children)")
     report.set_defaults(func=cmd_report)
     _add_plugin_commands(commands)

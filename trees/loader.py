@@ -7,19 +7,27 @@ from __future__ import annotations
 
 import os
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
 from pegbt.core.fields import Field, check_mapping
 from pegbt.core.units import UnitError
-from pegbt.core.yamlnodes import Node, from_plain, load_file
+from pegbt.core.yamlnodes import NOT_FOUND, Node, from_plain, load_file, unreadable
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.spec import COMPOSITES, DECORATOR_ORDER, KINDS, MODIFIERS, Modifier, NodeSpec, TreeSpec
 
 FORMAT_VERSION = 1
+# Limits (README, "Validation"), checked as the tree is read, before anything heavier
+MAX_NODES = 10_000  # nodes per tree, includes and guards counted
+MAX_DEPTH = 64  # levels of nodes from the root, across includes
+MAX_BLACKBOARD_KEYS = 1_000  # initial blackboard entries per file
+MAX_TREE_BYTES = 10_000_000  # bytes read for one tree, a file included n times counted n times
+SHIPPED = "pegbt:"  # `include: pegbt:exceptions/verification.yaml` names a tree shipped in pegbt.trees
+SHIPPED_DIR = Path(__file__).parent
 HEADER_KEYS = ("pegbt", "name", "doc", "cell", "params", "blackboard", "root")
+_PATH_MARKS = "/#@"  # characters node paths give a meaning to
 _WHOLE_REF = re.compile(r"^\$\{([A-Za-z_][A-Za-z0-9_]*)\}$")
 _REF = re.compile(r"\$\{([^}]*)\}")
 _MODIFIER_FIELDS: dict[str, Field] = {
@@ -35,15 +43,19 @@ def load_tree(
     params: Mapping[str, Any] | None = None,
     blackboard: Mapping[str, Any] | None = None,
     registry: SkillRegistry | None = None,
+    include_path: Sequence[str | Path] = (),
 ) -> TreeSpec:
     """Load and validate `file`. `params` override the tree's params (values as a user would
     write them in YAML); `blackboard` names keys the caller initialises; `registry` holds the
     names `skill:` and `condition:` may use (default `SkillRegistry.default()`: this project's
-    leaves and the `pegbt.skills` entry points). Raises InputError."""
-    loader = _Loader(registry if registry is not None else SkillRegistry.default())
+    leaves and the `pegbt.skills` entry points). Includes resolve only inside the tree's own
+    folder, the shipped trees (`pegbt:...`) and the `include_path` folders, so that a tree
+    cannot read (and echo in diagnostics) any other file. Raises InputError."""
+    folders = (Path(file).resolve().parent, *(Path(d).resolve() for d in include_path))
+    loader = _Loader(registry if registry is not None else SkillRegistry.default(), folders)
     override_site = Node(None, "--param", 0, 0)
     overrides = {name: from_plain(value, Node(None, f"--param {name}", 0, 0)) for name, value in (params or {}).items()}
-    tree = loader.load_file(Path(file), str(file), overrides, override_site, ())
+    tree = loader.load_file(Path(file), str(file), overrides, override_site, (), 0)
     if tree is not None:
         _assign_paths(tree.root, "", {})
         loader.check_blackboard(tree, set(blackboard or {}))
@@ -53,10 +65,13 @@ def load_tree(
 
 
 class _Loader:
-    def __init__(self, registry: SkillRegistry) -> None:
+    def __init__(self, registry: SkillRegistry, folders: tuple[Path, ...]) -> None:
         self.diagnostics: list[Diagnostic] = []
         self.registry = registry
         self.included_blackboard: dict[str, Any] = {}
+        self.folders = folders  # the tree's folder, then the --include-path ones
+        self.nodes = 0  # nodes read so far, against MAX_NODES
+        self.bytes = 0  # bytes of the included files read so far, against MAX_TREE_BYTES
 
     def error(self, node: Node, message: str) -> None:
         self.diagnostics.append(node.diag(message))
@@ -73,7 +88,7 @@ class _Loader:
     # -- files -----------------------------------------------------------------------------
 
     def load_file(
-        self, file: Path, shown: str, overrides: dict[str, Node], site: Node, stack: tuple[Path, ...]
+        self, file: Path, shown: str, overrides: dict[str, Node], site: Node, stack: tuple[Path, ...], depth: int
     ) -> TreeSpec | None:
         try:
             doc = load_file(file, shown)
@@ -90,17 +105,22 @@ class _Loader:
         for key in ("pegbt", "name", "root"):
             if key not in header:
                 self.error(doc, f"missing required key '{key}'")
-        if "pegbt" in header and header["pegbt"].value != FORMAT_VERSION:
+        version = header["pegbt"].value if "pegbt" in header else FORMAT_VERSION
+        if type(version) is not int or version != FORMAT_VERSION:  # not True, not 1.0
             self.error(header["pegbt"], f"unsupported format version {header['pegbt'].value!r} (this pegbt reads 1)")
         name = self.string(header.get("name"), "name") or file.stem
         doc_text = self.string(header.get("doc"), "doc") or ""
         cell = self.string(header.get("cell"), "cell")
         params = self.params(header.get("params"), overrides, name, site)
-        initial = self.mapping(header.get("blackboard"), "blackboard")
+        board = header.get("blackboard")
+        if board is not None and board.is_mapping and len(board.value) > MAX_BLACKBOARD_KEYS:
+            self.error(board, f"more than {MAX_BLACKBOARD_KEYS:,} blackboard keys ({len(board.value):,})")
+            return None
+        initial = self.mapping(board, "blackboard")
         if "root" not in header:
             return None
         root_node = self.substitute(header["root"], params)
-        root = self.node(root_node, file, shown, (*stack, file.resolve()))
+        root = self.node(root_node, file, shown, (*stack, file.resolve()), depth)
         if root is None:
             return None
         if not root.explicit_name:
@@ -179,7 +199,17 @@ class _Loader:
 
     # -- nodes -----------------------------------------------------------------------------
 
-    def node(self, node: Node, file: Path, shown: str, stack: tuple[Path, ...]) -> NodeSpec | None:
+    def node(self, node: Node, file: Path, shown: str, stack: tuple[Path, ...], depth: int) -> NodeSpec | None:
+        """The spec of `node`, `depth` levels below the root (includes continue the count)."""
+        if self.nodes > MAX_NODES:
+            return None  # reported once, at the node that passed the limit
+        self.nodes += 1
+        if self.nodes > MAX_NODES:
+            self.error(node, f"the tree has more than {MAX_NODES:,} nodes")
+            return None
+        if depth >= MAX_DEPTH:
+            self.error(node, f"nodes nested deeper than {MAX_DEPTH} levels")
+            return None
         if not node.is_mapping:
             self.error(node, f"expected a node (a mapping with one of {', '.join(KINDS)}), got {node.value!r}")
             return None
@@ -202,17 +232,19 @@ class _Loader:
             self.error(node.keys["policy"], "'policy' applies to parallel nodes only")
 
         if kind in COMPOSITES:
-            spec = self.composite(node, kind, file, shown, stack)
+            spec = self.composite(node, kind, file, shown, stack, depth)
         elif kind == "include":
-            spec = self.include(node, file, shown, stack)
+            spec = self.include(node, file, shown, stack, depth)
         else:
             spec = self.leaf(node, kind)
         if spec is None:
             return None
-        self.modifiers(node, spec, file, shown, stack)
+        self.modifiers(node, spec, file, shown, stack, depth)
         return spec
 
-    def composite(self, node: Node, kind: str, file: Path, shown: str, stack: tuple[Path, ...]) -> NodeSpec | None:
+    def composite(
+        self, node: Node, kind: str, file: Path, shown: str, stack: tuple[Path, ...], depth: int
+    ) -> NodeSpec | None:
         body = node.value[kind]
         spec = NodeSpec(kind, kind, shown, node.line, node.col)
         if not body.is_sequence:
@@ -221,7 +253,7 @@ class _Loader:
         if not body.value:
             self.error(body, f"empty {kind}: it needs at least one child")
         for child in body.value:
-            child_spec = self.node(child, file, shown, stack)
+            child_spec = self.node(child, file, shown, stack, depth + 1)
             if child_spec is not None:
                 spec.children.append(child_spec)
         if kind == "parallel":
@@ -259,19 +291,53 @@ class _Loader:
             spec.leaf = None  # not checkable further: its blackboard keys may depend on parameters
         return spec
 
-    def include(self, node: Node, file: Path, shown: str, stack: tuple[Path, ...]) -> NodeSpec | None:
+    def resolve_include(self, target: str, file: Path, shown: str) -> tuple[Path, str, bool]:
+        """The file an `include:` names, how errors show it, and whether it may be read: only
+        inside the tree's folder, an --include-path folder or the shipped trees, symlinks
+        followed first, so that no other file of the machine is read or echoed. A relative
+        name is looked up beside the including file, then in each --include-path folder."""
+        if target.startswith(SHIPPED):
+            relative = target.removeprefix(SHIPPED)
+            path = (SHIPPED_DIR / relative).resolve()
+            return path, os.path.normpath(SHIPPED + relative), path.is_relative_to(SHIPPED_DIR.resolve())
+        path = (file.parent / target).resolve()
+        shown_target = os.path.normpath(os.path.join(os.path.dirname(shown), target))
+        if not path.exists():
+            found = [p for p in ((folder / target).resolve() for folder in self.folders[1:]) if p.exists()]
+            if found:
+                path, shown_target = found[0], str(found[0])
+        inside = any(path.is_relative_to(folder) for folder in (*self.folders, SHIPPED_DIR.resolve()))
+        return path, shown_target, inside
+
+    def include(self, node: Node, file: Path, shown: str, stack: tuple[Path, ...], depth: int) -> NodeSpec | None:
         target = node.value["include"]
         if not isinstance(target.value, str):
             self.error(target, f"'include' takes a file path, got {target.value!r}")
             return None
-        path = (file.parent / target.value).resolve()
-        shown_target = os.path.normpath(os.path.join(os.path.dirname(shown), target.value))
+        path, shown_target, inside = self.resolve_include(target.value, file, shown)
+        if not inside:
+            self.error(
+                target,
+                f"include '{target.value}' is outside the folders a tree may include from "
+                "(its own folder, pegbt: shipped trees, --include-path)",
+            )
+            return None
         if path in stack:
             names = " -> ".join(p.name for p in (*stack[stack.index(path) :], path))
             self.error(target, f"include cycle: {names}")
             return None
-        if not path.is_file():
+        problem = unreadable(path)
+        if problem == NOT_FOUND:
             self.error(target, f"include file not found: {shown_target}")
+            return None
+        if problem is not None:
+            self.error(target, f"include {shown_target}: {problem}")
+            return None
+        if self.bytes > MAX_TREE_BYTES:
+            return None  # reported once, at the include that passed the limit
+        self.bytes += path.stat().st_size  # many includes of one big file must not add up unbounded
+        if self.bytes > MAX_TREE_BYTES:
+            self.error(target, f"the includes of this tree read more than {MAX_TREE_BYTES:,} bytes")
             return None
         args = node.value.get("with")
         overrides: dict[str, Node] = {}
@@ -281,7 +347,7 @@ class _Loader:
                 overrides, site = dict(args.value), args
             else:
                 self.error(args, f"'with' must be a mapping of params, got {args.value!r}")
-        tree = self.load_file(path, shown_target, overrides, site, stack)
+        tree = self.load_file(path, shown_target, overrides, site, stack, depth)
         if tree is None:
             return None
         root = tree.root
@@ -289,14 +355,18 @@ class _Loader:
         self.included_blackboard.update(tree.blackboard)
         return root
 
-    def modifiers(self, node: Node, spec: NodeSpec, file: Path, shown: str, stack: tuple[Path, ...]) -> None:
+    def modifiers(
+        self, node: Node, spec: NodeSpec, file: Path, shown: str, stack: tuple[Path, ...], depth: int
+    ) -> None:
         keys = node.value
         if "name" in keys:
             name = keys["name"].value
-            if isinstance(name, str) and name and "/" not in name:
+            # '/' parts paths, '#' marks a same-named sibling (`Wait#2`), '@' a guard (`x@guard`):
+            # a name holding one could give two nodes one path
+            if isinstance(name, str) and name and not set(name) & set(_PATH_MARKS):
                 spec.name, spec.explicit_name = name, True
             else:
-                self.error(keys["name"], f"'name' must be a non-empty string without '/', got {name!r}")
+                self.error(keys["name"], f"'name' must be a non-empty string without '/', '#' or '@', got {name!r}")
         if "remap" in keys:
             remap = keys["remap"]
             if remap.is_mapping and all(isinstance(v.value, str) for v in remap.value.values()):
@@ -307,7 +377,7 @@ class _Loader:
             if kind not in keys:
                 continue
             if kind == "guard":
-                guard = self.node(keys[kind], file, shown, stack)
+                guard = self.node(keys[kind], file, shown, stack, depth + 1)
                 if guard is not None and guard.kind != "condition":
                     self.error(keys[kind], "a guard is a condition node (condition: NAME)")
                 elif guard is not None:

@@ -5,6 +5,7 @@ the stages shaded are the root's children unless a glob names other nodes."""
 from __future__ import annotations
 
 import json
+import sys
 from dataclasses import dataclass
 from fnmatch import fnmatchcase
 from pathlib import Path
@@ -21,18 +22,52 @@ class Span:
     status: str
 
 
+def _record_problem(record: Any) -> str:
+    """What makes a trace record unplottable ('' when nothing): checked here so that a trace
+    from elsewhere is a message, not a TypeError deep in numpy or matplotlib."""
+    if not isinstance(record, dict):
+        return "a record is a JSON object"
+    kind = record.get("type")
+    if kind not in ("status", "sample"):
+        return ""
+    if not isinstance(record.get("t"), int | float) or isinstance(record.get("t"), bool):
+        return "'t' is a number (seconds)"
+    if kind == "status":
+        if not all(isinstance(record.get(key), str) for key in ("path", "new")):
+            return "'path' and 'new' of a status record are strings"
+        return ""
+    wrench = record.get("wrench")
+    if not isinstance(wrench, list) or len(wrench) != 6 or not all(isinstance(v, int | float) for v in wrench):
+        return "'wrench' of a sample is a list of 6 numbers"
+    if not isinstance(record.get("depth"), int | float):
+        return "'depth' of a sample is a number"
+    return ""
+
+
 def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """Status records and samples of one episode (the first in the file unless `seed`)."""
+    """Status records and samples of one episode (the first in the file unless `seed`). A last
+    line cut off mid-write (the run was killed) is dropped with a warning: the complete episodes
+    before it still plot."""
     statuses, samples = [], []
     try:
-        lines = Path(trace).read_text(encoding="utf-8").splitlines()
+        text = Path(trace).read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError([Diagnostic(str(trace), 0, 0, f"cannot read the trace: {exc.strerror}")]) from None
+    except UnicodeDecodeError as exc:
+        message = f"not a trace (JSON Lines): binary content at byte {exc.start}"
+        raise InputError([Diagnostic(str(trace), 0, 0, message)]) from None
+    lines = text.splitlines()
     for number, line in enumerate(lines, 1):
         try:
             record = json.loads(line)
         except json.JSONDecodeError as exc:
+            if number == len(lines) and not text.endswith("\n"):
+                print(f"warning: {trace}:{number}: the last line is cut off; left out", file=sys.stderr)
+                break
             raise InputError([Diagnostic(str(trace), number, exc.colno, f"not a trace record: {exc.msg}")]) from None
+        problem = _record_problem(record)
+        if problem:
+            raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
         if record.get("type") not in ("status", "sample"):
             continue  # the run header
         if seed is None:

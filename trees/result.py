@@ -6,6 +6,13 @@ import fnmatch
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+TIME_DECIMALS = 6  # a microsecond: finer than any control period, coarse enough to hide float noise
+
+
+def _time(value: float | None) -> float | None:
+    """A time as stored: 1.504, not 1.5040000000000002 (sums of control periods)."""
+    return None if value is None else round(value, TIME_DECIMALS)
+
 
 @dataclass
 class Stage:
@@ -54,10 +61,25 @@ class EpisodeResult:
     def to_json(self) -> dict[str, Any]:
         data = asdict(self)
         del data["trace"]
+        data["sim_time_s"], data["wall_time_s"] = _time(self.sim_time_s), _time(self.wall_time_s)
         data["stages"] = [
-            {"path": s.path, "status": s.status, "start_s": s.start_s, "end_s": s.end_s} for s in self.stages
+            {"path": s.path, "status": s.status, "start_s": _time(s.start_s), "end_s": _time(s.end_s)}
+            for s in self.stages
         ]
         return data
+
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> EpisodeResult:
+        """An episode read back from a results file (`pegbt run --resume`); raises KeyError or
+        TypeError on a record that is not one."""
+        fields = {k: data[k] for k in ("seed", "status", "reason", "sim_time_s", "wall_time_s")}
+        episode = cls(**fields, tree_status=data.get("tree_status", "INVALID"))
+        episode.stages = [Stage(**s) for s in data.get("stages", [])]
+        episode.fallbacks_entered = list(data.get("fallbacks_entered", []))
+        episode.peak_force_n = data.get("peak_force_n")
+        if not isinstance(episode.seed, int):
+            raise TypeError("seed is not an integer")
+        return episode
 
 
 @dataclass
@@ -66,6 +88,7 @@ class BatchResult:
     cell: str
     episodes: list[EpisodeResult]
     interrupted: bool = False
+    config: dict[str, Any] = field(default_factory=dict)  # how to run it again (`trees/provenance.py`)
 
     @property
     def success_rate(self) -> float:
@@ -81,6 +104,7 @@ class BatchResult:
             "cell": self.cell,
             "episodes": [e.to_json() for e in self.episodes],
             "success_rate": self.success_rate,
-            "mean_sim_time_s": self.mean_sim_time_s,
+            "mean_sim_time_s": _time(self.mean_sim_time_s),
             "interrupted": self.interrupted,
+            "config": self.config,
         }

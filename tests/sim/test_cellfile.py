@@ -4,11 +4,13 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
 from pegbt.core.diagnostics import InputError
 from pegbt.sim.cellfile import cell_names, load_cell_config
+from pegbt.trees.cli import main
 
 SHIPPED = {"round_hole", "large_hole", "large_hole_small", "keyhole", "inclined_lock", "cranfield"}
 
@@ -99,3 +101,45 @@ def test_describe_names_dimensions_without_mujoco():
     assert "clearance   0.5 mm on the diameter" in out
     assert "key slot 6.5 mm wide" in out
     assert out.strip().endswith("False")
+
+
+ROUND_HOLE = (Path(__file__).resolve().parents[2] / "sim" / "cells" / "round_hole.yaml").read_text()
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "expected"),
+    [
+        (
+            "pegcell: 1\n",
+            'pegcell: 1\ncontrol_period: "9 ms"\nphysics: {timestep: "2 ms"}\n',
+            "2:17: control_period 9 ms is not a whole number of 2 ms timesteps",
+        ),
+        ('chamfer: "0.5 mm"', 'chamfer: "13 mm"', "13:12: chamfer 13 mm does not fit the 25 mm peg"),
+        (
+            'size: ["80 mm", "80 mm"]',
+            'size: ["20 mm", "80 mm"]',
+            "6:30: the hole does not fit inside the 20 x 80 mm plate",
+        ),
+        ('depth: "38 mm"', 'depth: "41 mm"', "23:10: success depth 41 mm is deeper than the 40 mm hole"),
+        ("friction: [0.25, 0.35]", "friction: [-0.1, 0.35]", "21:13: friction: -0.1 is negative"),
+        ('grasp: "60 mm"', 'grasp: "75 mm"', "15:10: grasp 75 mm is beyond the 70 mm peg"),
+        (
+            'peg_tilt: ["20 deg", "50 deg"]',
+            'peg_tilt: ["20 deg", "190 deg"]',
+            "19:13: peg_tilt: a tilt lies within 180 deg",
+        ),
+    ],
+    ids=["timestep", "peg chamfer", "hole wider than plate", "success depth", "friction", "grasp", "tilt"],
+)
+def test_geometry_that_cannot_work_is_refused_at_its_value(tmp_path, capsys, old, new, expected) -> None:
+    assert old in ROUND_HOLE
+    path = tmp_path / "cell.yaml"
+    path.write_text(ROUND_HOLE.replace(old, new, 1))
+    assert main(["cell", "validate", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    assert err.strip() == f"{path}:{expected}"
+
+
+def test_every_shipped_cell_validates(capsys) -> None:
+    assert main(["cell", "validate", *cell_names()]) == 0
