@@ -4,6 +4,8 @@
 from __future__ import annotations
 
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -135,10 +137,12 @@ def test_geometry_that_cannot_work_is_refused_at_its_value(tmp_path, capsys, old
     assert old in ROUND_HOLE
     path = tmp_path / "cell.yaml"
     path.write_text(ROUND_HOLE.replace(old, new, 1))
-    assert main(["cell", "validate", str(path)]) == 2
-    err = capsys.readouterr().err
-    assert "Traceback" not in err
-    assert err.strip() == f"{path}:{expected}"
+    done = subprocess.run(  # as a user runs it, in a process of its own
+        [sys.executable, "-m", "pegbt.trees.cli", "cell", "validate", str(path)], capture_output=True, text=True
+    )
+    assert done.returncode == 2
+    assert "Traceback" not in done.stderr
+    assert done.stderr.strip() == f"{path}:{expected}"
 
 
 def test_every_shipped_cell_validates(capsys) -> None:

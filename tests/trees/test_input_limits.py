@@ -23,10 +23,18 @@ ROOT = Path(__file__).resolve().parents[2]
 HEADER = "pegbt: 1\nname: t\n"
 
 
-def _refused(capsys: pytest.CaptureFixture[str], args: list[str]) -> str:
-    """The one diagnostic line of a command that must fail with exit code 2."""
-    assert main(args) == 2
-    err = capsys.readouterr().err
+def _refused(capsys: pytest.CaptureFixture[str], args: list[str], in_process: bool = False) -> str:
+    """The one diagnostic line of a command that must fail with exit code 2, run as a user runs
+    it: `pegbt` in a process of its own (`in_process` for a test that patches a limit)."""
+    if in_process:
+        assert main(args) == 2
+        err = capsys.readouterr().err
+    else:
+        done = subprocess.run(
+            [sys.executable, "-m", "pegbt.trees.cli", *args], cwd=ROOT, capture_output=True, text=True, timeout=60
+        )
+        assert done.returncode == 2, done.stderr
+        err = done.stderr
     assert "Traceback" not in err
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
@@ -176,7 +184,7 @@ def test_many_includes_of_one_file_add_up_to_a_limit(tmp_path, capsys, monkeypat
     monkeypatch.setattr(loader_module, "MAX_TREE_BYTES", 1000)
     (tmp_path / "part.yaml").write_text("pegbt: 1\nname: part\ndoc: " + "x" * 300 + "\nroot: {skill: Succeed}\n")
     tree = _tree(tmp_path, HEADER + "root:\n  sequence:\n" + "    - include: part.yaml\n" * 5)
-    line = _refused(capsys, ["validate", tree])
+    line = _refused(capsys, ["validate", tree], in_process=True)  # the limit is patched low
     assert line == f"{tree}:7:16: the includes of this tree read more than 1,000 bytes"
 
 
