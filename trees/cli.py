@@ -324,7 +324,7 @@ def _recorded_run(args: argparse.Namespace) -> tuple[Any, dict[str, Any], list[A
             config["request"].get("cell_params"),
         ),
         "--episodes": (args.episodes, config["episodes"]),
-        "--seed": (args.seed or None, config["seed"]),  # the parser's default, 0, counts as not given
+        "--seed": (args.seed, config["seed"]),
     }
     mismatched = [name for name, (mine, theirs) in given.items() if mine is not None and mine != theirs]
     if args.resume and args.json not in (None, args.resume):
@@ -494,7 +494,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("tree", metavar="TREE", nargs="?", help="the tree (optional with --resume/--replay)")
     run.add_argument("--cell", help="'clock', a cell name (round_hole) or a cell file; default: the tree's cell")
     run.add_argument("--episodes", type=positive_int, metavar="N", help="how many episodes (default 1)")
-    run.add_argument("--seed", type=seed, default=0, metavar="S", help="episode i uses seed S+i")
+    run.add_argument("--seed", type=seed, metavar="S", help="episode i uses seed S+i (default 0)")
     params(run)
     add_cell_params(run)
     run.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
