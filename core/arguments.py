@@ -12,27 +12,26 @@ from typing import Any
 from pegbt.core.fields import parse_assignment
 
 
-def positive_int(text: str) -> int:
-    """A whole number of at least 1 (`--episodes`, `--workers`, `--epochs`)."""
+def _whole(text: str, minimum: int, name: str) -> int:
+    """A whole number of at least `minimum`; `name` says what it is in the refusal."""
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"expected at least 1, got {value}")
+    if value < minimum:
+        raise argparse.ArgumentTypeError(f"{name} at least {minimum}, got {value}")
     return value
+
+
+def positive_int(text: str) -> int:
+    """A whole number of at least 1 (`--episodes`, `--workers`, `--epochs`)."""
+    return _whole(text, 1, "expected")
 
 
 def seed(text: str) -> int:
     """An episode seed, a whole number of at least 0 (`--seed`): numpy's generators take no
     negative seeds, so one is refused here rather than failing every episode."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"a seed is at least 0, got {value}")
-    return value
+    return _whole(text, 0, "a seed is")
 
 
 def rate(text: str) -> float:
