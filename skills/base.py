@@ -19,6 +19,21 @@ from pegbt.skills.capabilities import CartesianArm, Clock, Frame, HoleEstimate, 
 _MISSING: Any = object()
 
 
+@dataclass(frozen=True)
+class KeyMap:
+    """How one leaf's declared blackboard keys name entries of the episode's blackboard: the
+    composed `remap` of its ancestors, and for every other key the prefix of the blackboard
+    scope the leaf sits in ("" at the top; an included tree has its own, see docs/design.md,
+    "Blackboard scopes")."""
+
+    renamed: Mapping[str, str] = field(default_factory=dict)
+    scope: str = ""
+
+    def name(self, key: str) -> str:
+        renamed = self.renamed.get(key)
+        return renamed if renamed is not None else self.scope + key
+
+
 @dataclass
 class Context:
     """What every node of one episode shares: the cell's clock, the capabilities the cell
@@ -82,7 +97,7 @@ class Skill(py_trees.behaviour.Behaviour):
     blackboard keys they read and write, and implement py_trees' initialise/update/terminate.
 
     A leaf never blocks or steps physics: it reads sensors and sends one command per tick.
-    Blackboard keys go through the node's `remap` (declared name -> name on the blackboard)."""
+    Blackboard keys go through the node's KeyMap (declared name -> name on the blackboard)."""
 
     kind: ClassVar[Literal["skill", "condition"]] = "skill"
     params: ClassVar[Mapping[str, Field]] = {}
@@ -92,12 +107,14 @@ class Skill(py_trees.behaviour.Behaviour):
     needs: ClassVar[frozenset[str]] = frozenset()  # capabilities (pegbt.skills.capabilities.CAPABILITIES)
     paper: ClassVar[str] = ""  # where the leaf comes from, shown by `pegbt skills` ("004 Fig. 4, S3")
 
-    def __init__(self, name: str, params: Mapping[str, Any], ctx: Context, path: str, remap: Mapping[str, str]) -> None:
+    def __init__(
+        self, name: str, params: Mapping[str, Any], ctx: Context, path: str, keys: KeyMap | Mapping[str, str]
+    ) -> None:
         super().__init__(name)
         self.args = dict(params)
         self.ctx = ctx
         self.path = path
-        self.remap = dict(remap)
+        self.key_map = keys if isinstance(keys, KeyMap) else KeyMap(dict(keys))
         self.reason = ""
         self._arm_view: _CommandingArm | None = None
         self.reset()
@@ -153,7 +170,7 @@ class Skill(py_trees.behaviour.Behaviour):
         return self.ctx.clock.time
 
     def read(self, key: str, default: Any = _MISSING) -> Any:
-        name = self.remap.get(key, key)
+        name = self.key_map.name(key)
         if name in self.ctx.blackboard:
             return self.ctx.blackboard[name]
         if default is not _MISSING:
@@ -163,7 +180,7 @@ class Skill(py_trees.behaviour.Behaviour):
         raise KeyError(name)
 
     def write(self, key: str, value: Any) -> None:
-        self.ctx.blackboard[self.remap.get(key, key)] = value
+        self.ctx.blackboard[self.key_map.name(key)] = value
 
     def fail(self, reason: str) -> Status:
         """Return FAILURE from update() with a reason the runner reports."""
