@@ -3,13 +3,14 @@ mapping against them. Skill parameters and cell files both use this, so their er
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
-from pegbt.core.units import DIMENSIONS, UnitError, parse_quantity
+from pegbt.core.units import DIMENSIONS, UnitError, bare_number_hint, format_quantity, parse_quantity
 from pegbt.core.yamlnodes import Node, from_plain, load_value
 
 
@@ -71,10 +72,64 @@ class Field:
             raise UnitError(f"expected a finite number, got {value!r}")
         return number
 
-    def _check_range(self, value: float) -> None:
-        if self.range is not None and not (self.range[0] <= value <= self.range[1]):
-            lo, hi = self.range
-            raise UnitError(f"{value:g} is out of range [{lo:g}, {hi:g}] (SI units)")
+    def _check_range(self, value: float, written: Any, index: int = 0) -> None:
+        """Refuse a value outside the range, echoing it as the file wrote it and the range in
+        the display units of its dimension: `-25.3 mm is out of range [1 mm, 1 m]`. A bare
+        number of a dimension whose SI unit is seldom meant (a length, an angle) says how it
+        was read, since that is the likely mistake."""
+        if self.range is None or self.range[0] <= value <= self.range[1]:
+            return
+        shown = written.strip() if isinstance(written, str) else f"{written:g}"
+        hint = bare_number_hint(written, self._dimension_of(index))
+        raise UnitError(f"{shown} is out of range {self.describe_range(index)}" + (f"; {hint}" if hint else ""))
+
+    def describe_range(self, index: int = 0) -> str:
+        """The range in the display units of (component `index` of) the field: `[1 mm, 1 m]`,
+        `at least 1 ms` where it is open above; '' without one."""
+        if self.range is None:
+            return ""
+        dimension = self._dimension_of(index)
+        low, high = self.range
+        lo, hi = format_quantity(low, dimension, beside=high), format_quantity(high, dimension, beside=low)
+        if math.isinf(self.range[1]):
+            return f"(at least {lo})"
+        if math.isinf(self.range[0]):
+            return f"(at most {hi})"
+        return f"[{lo}, {hi}]"
+
+    def describe_ranges(self) -> str:
+        """The range for every distinct dimension of the field (a wrench's in N, then N m)."""
+        if self.range is None:
+            return ""
+        first: dict[str | None, int] = {}
+        for index, dimension in enumerate(self._dimensions()):
+            first.setdefault(dimension, index)
+        return ", ".join(self.describe_range(index) for index in first.values())
+
+    def display(self, value: Any) -> str:
+        """A value of this field (SI) as a tree file would write it: `0.3 mm`, `[500 N/m, ...]`."""
+        if value is REQUIRED:
+            return "required"
+        if isinstance(value, bool):
+            return "true" if value else "false"
+        if value is None:
+            return "none"
+        if isinstance(value, int | float) and self.type in (float, int):
+            return format_quantity(value, self._dimension_of(0)) if self.type is float else str(value)
+        if isinstance(value, list | tuple) and self.type is list:
+            numbers = all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+            if numbers:
+                # a zero is shown in the unit of the largest component of its dimension: [0 mm, 3 mm]
+                largest: dict[str | None, float] = {}
+                for i, v in enumerate(value):
+                    dimension = self._dimension_of(i)
+                    largest[dimension] = max(largest.get(dimension, 0.0), abs(v))
+                shown = (
+                    format_quantity(v, self._dimension_of(i), largest[self._dimension_of(i)])
+                    for i, v in enumerate(value)
+                )
+                return "[" + ", ".join(shown) + "]"
+        return value if isinstance(value, str) else json.dumps(value)
 
     def coerce(self, value: Any) -> Any:
         """The SI value of `value`; raises UnitError (with a user-facing message) if it is wrong."""
@@ -82,12 +137,12 @@ class Field:
             return value
         if self.type is float:
             number = self._number(value)
-            self._check_range(number)
+            self._check_range(number, value)
             return number
         if self.type is int:
             if isinstance(value, bool) or not isinstance(value, int):
                 raise UnitError(f"expected an integer, got {value!r}")
-            self._check_range(value)
+            self._check_range(value, value)
             return value
         if self.type is bool:
             if not isinstance(value, bool):
@@ -111,8 +166,11 @@ class Field:
                     numbers.append(self._number(item, index))
                 except UnitError as exc:
                     raise UnitError(f"component {index + 1}: {exc}") from None
-            for number in numbers:
-                self._check_range(number)
+            for index, (number, item) in enumerate(zip(numbers, value, strict=True)):
+                try:
+                    self._check_range(number, item, index)
+                except UnitError as exc:
+                    raise UnitError(f"component {index + 1}: {exc}") from None
             return numbers
         raise TypeError(f"unsupported field type {self.type!r}")
 

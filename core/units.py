@@ -1,4 +1,6 @@
-"""Quantities written as strings with units ("0.3 mm", "25 deg", "2 N m", "250 ms"), to SI.
+"""Quantities written as strings with units ("0.3 mm", "25 deg", "2 N m", "250 ms"), to SI,
+and back again for people (`format_quantity`: listings and messages read as tree files are
+written, `0.3 mm`, not `0.0003`).
 
 A dimension is an exponent vector over (m, kg, s, rad). The angle is kept as its own base so
 that "25 deg" cannot be passed where a length is wanted. A bare number is SI.
@@ -8,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+from dataclasses import dataclass
 
 from pegbt.core.diagnostics import did_you_mean
 
@@ -81,10 +84,51 @@ _NUMBER = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s
 _FACTOR = re.compile(r"^([^\s^]+?)(?:\^([-+]?\d+))?$")
 
 
+@dataclass(frozen=True)
+class Display:
+    """How a dimension is shown. `units`, small to large: a value is shown in the largest of them
+    it is at least 1 of (0.0003 m -> 0.3 mm, 1 m -> 1 m, 0.25 s -> 250 ms). `si` names the unit
+    a bare number is read in. `meant`, where set, is the unit a person usually means by a bare
+    number there (0.3 for a clearance is 0.3 m, 25 for a tilt 25 rad), with its name in words:
+    messages about a bare number of that dimension say how it was read."""
+
+    units: tuple[str, ...]
+    si: str
+    meant: tuple[str, str] | None = None
+
+
+DISPLAY: dict[str, Display] = {
+    "dimensionless": Display(("",), ""),
+    "length": Display(("mm", "m"), "m", ("mm", "millimetres")),
+    "mass": Display(("g", "kg"), "kg"),
+    "time": Display(("ms", "s"), "s"),
+    "angle": Display(("deg",), "rad", ("deg", "degrees")),
+    "force": Display(("N",), "N"),
+    "torque": Display(("N m",), "N m"),
+    "velocity": Display(("mm/s", "m/s"), "m/s", ("mm/s", "millimetres per second")),
+    "acceleration": Display(("m/s^2",), "m/s^2"),
+    "angular_velocity": Display(("deg/s",), "rad/s", ("deg/s", "degrees per second")),
+    "frequency": Display(("Hz", "kHz"), "Hz"),
+    "stiffness": Display(("N/m",), "N/m"),
+    "damping": Display(("N s/m",), "N s/m"),
+    "rotational_stiffness": Display(("N m/rad",), "N m/rad"),
+    "rotational_damping": Display(("N m s/rad",), "N m s/rad"),
+    "inertia": Display(("kg m^2",), "kg m^2"),
+}
+
+
+def describe_dimension(dimension: str) -> str:
+    """The dimension in words with its article: `a length`, `an angle`, `dimensionless`."""
+    if dimension == "dimensionless":
+        return "dimensionless"
+    words = dimension.replace("_", " ")
+    return f"{'an' if words[0] in 'aeiou' else 'a'} {words}"
+
+
 def _describe(exponents: Exponents) -> str:
     for name, (dims, _) in DIMENSIONS.items():
         if dims == exponents:
-            return f"a {name.replace('_', ' ')}" if name != "dimensionless" else "dimensionless"
+            return describe_dimension(name)
     return "of another dimension"
 
 
@@ -125,3 +169,35 @@ def parse_quantity(value: object, dimension: str) -> float:
     if dims != expected:
         raise UnitError(f"'{value}' is {_describe(dims)}, expected {_describe(expected)} like '{example}'")
     return number * scale
+
+
+def _number(value: float) -> str:
+    return f"{value:g}"
+
+
+def format_quantity(value: float, dimension: str | None, beside: float = 1.0) -> str:
+    """`value` (SI) as a person writes it, in the display unit of its dimension (`DISPLAY`):
+    `0.3 mm`, `25 deg`, `250 ms`. It parses back with `parse_quantity` to `value` up to the 6
+    significant digits shown. Without a dimension, the bare number. A zero has no size to
+    choose a unit by: it takes the unit `beside` (the other bound of a range, another component)
+    is shown in, `[0 mm, 3 mm]`, and the SI one, `0 s`, alone."""
+    if dimension is None or dimension == "dimensionless" or not math.isfinite(value):
+        return _number(value)
+    units = DISPLAY[dimension].units
+    scales = [_parse_unit(unit, unit)[0] for unit in units]
+    size = abs(value) or (abs(beside) if math.isfinite(beside) else 1.0)
+    chosen = next((i for i in reversed(range(len(units))) if size >= scales[i] * (1 - 1e-12)), 0)
+    return f"{_number(value / scales[chosen])} {units[chosen]}"
+
+
+def bare_number_hint(value: object, dimension: str | None) -> str:
+    """For a bare number where its dimension's SI unit is seldom what is meant, how it was read:
+    `0.3 is read as 0.3 m; write "0.3 mm" if you meant millimetres`; else an empty string."""
+    if dimension is None or isinstance(value, bool) or not isinstance(value, int | float):
+        return ""
+    display = DISPLAY[dimension]
+    if display.meant is None:
+        return ""
+    unit, words = display.meant
+    number = _number(value)
+    return f'{number} is read as {number} {display.si}; write "{number} {unit}" if you meant {words}'

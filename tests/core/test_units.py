@@ -2,7 +2,7 @@ import math
 
 import pytest
 
-from pegbt.core.units import UnitError, parse_quantity
+from pegbt.core.units import DIMENSIONS, DISPLAY, UnitError, format_quantity, parse_quantity
 
 
 @pytest.mark.parametrize(
@@ -41,6 +41,8 @@ def test_quantities_convert_to_si(text: object, dimension: str, si: float) -> No
         ("fast", "velocity", "'fast' is not a number with a unit"),
         (True, "time", "expected a time"),
         ([1, 2], "time", "expected a time"),
+        ("3 mm", "angle", "'3 mm' is a length, expected an angle like '25 deg'"),
+        ("3 mm", "angular_velocity", "expected an angular velocity"),
     ],
 )
 def test_bad_quantities_say_why(text: object, dimension: str, gist: str) -> None:
@@ -52,3 +54,33 @@ def test_bad_quantities_say_why(text: object, dimension: str, gist: str) -> None
 def test_an_angle_is_not_dimensionless() -> None:
     with pytest.raises(UnitError):
         parse_quantity("25 deg", "dimensionless")
+
+
+@pytest.mark.parametrize(
+    ("si", "dimension", "shown"),
+    [
+        (0.0003, "length", "0.3 mm"),
+        (0.0253, "length", "25.3 mm"),
+        (1.0, "length", "1 m"),
+        (0.999, "length", "999 mm"),
+        (-0.0253, "length", "-25.3 mm"),
+        (0.0, "length", "0 m"),  # alone, a zero is shown in SI
+        (math.radians(25), "angle", "25 deg"),
+        (0.25, "time", "250 ms"),
+        (60.0, "time", "60 s"),
+        (0.09, "mass", "90 g"),
+        (0.005, "velocity", "5 mm/s"),
+        (2.0, "torque", "2 N m"),
+        (0.5, "dimensionless", "0.5"),
+        (0.5, None, "0.5"),
+    ],
+)
+def test_quantities_are_shown_in_the_units_people_write(si: float, dimension: str | None, shown: str) -> None:
+    assert format_quantity(si, dimension) == shown
+
+
+def test_every_dimension_has_a_display_unit_that_parses_back() -> None:
+    assert set(DISPLAY) == set(DIMENSIONS)
+    for dimension in DIMENSIONS:
+        for value in (1.234e-4, 0.02, 3.5, 1234.5):
+            assert parse_quantity(format_quantity(value, dimension), dimension) == pytest.approx(value, rel=1e-5)

@@ -46,7 +46,7 @@ def test_check_mapping_reports_every_problem_where_it_is() -> None:
     check_mapping(node, SCHEMA, diagnostics, owner="Insert")
     text = sorted(str(d) for d in diagnostics)
     assert text == [
-        "c.yaml:1:8: Insert: depth: 2 is out of range [0, 0.1] (SI units)",
+        "c.yaml:1:8: Insert: depth: 2 m is out of range [0 mm, 100 mm]",
         "c.yaml:2:1: Insert: unknown parameter 'mod' (did you mean 'mode'?)",
         "c.yaml:3:8: Insert: count: expected an integer, got 1.5",
         "c.yaml:4:15: Insert.mount: kind: 'bolted' is not one of rigid, compliant",
@@ -79,3 +79,54 @@ def test_a_six_vector_takes_a_unit_per_component() -> None:
         wrench.coerce(["0 N", "0 N", "10 N", "1 N", "0 N m", "0 N m"])
     with pytest.raises(ValueError, match="per-component dimensions"):
         Field(list, WRENCH, length=3)
+
+
+def test_range_errors_echo_the_value_as_written_and_the_range_in_display_units() -> None:
+    clearance = Field(float, "length", range=(1e-3, 1.0))
+    with pytest.raises(ValueError) as caught:
+        clearance.coerce("-25.3 mm")
+    assert str(caught.value) == "-25.3 mm is out of range [1 mm, 1 m]"
+    tilt = Field(float, "angle", range=(0.0, 0.5))
+    with pytest.raises(ValueError) as caught:
+        tilt.coerce("40 deg")
+    assert str(caught.value) == "40 deg is out of range [0 deg, 28.6479 deg]"
+    timeout = Field(float, "time", range=(1e-3, float("inf")))
+    with pytest.raises(ValueError, match=r"^-1 s is out of range \(at least 1 ms\)$"):
+        timeout.coerce("-1 s")
+    retries = Field(int, range=(1, 10))
+    with pytest.raises(ValueError, match=r"^0 is out of range \[1, 10\]$"):
+        retries.coerce(0)
+
+
+def test_a_bare_number_out_of_range_says_how_it_was_read() -> None:
+    clearance = Field(float, "length", range=(0.0, 0.01))
+    with pytest.raises(ValueError) as caught:
+        clearance.coerce(0.3)
+    assert str(caught.value) == (
+        '0.3 is out of range [0 mm, 10 mm]; 0.3 is read as 0.3 m; write "0.3 mm" if you meant millimetres'
+    )
+    with pytest.raises(ValueError, match=r'25 is read as 25 rad; write "25 deg" if you meant degrees'):
+        Field(float, "angle", range=(0.0, 1.0)).coerce(25)
+    with pytest.raises(ValueError) as caught:  # a force's SI unit is what people write: no hint
+        Field(float, "force", range=(0.0, 100.0)).coerce(200)
+    assert str(caught.value) == "200 is out of range [0 N, 100 N]"
+    assert clearance.coerce(0.003) == pytest.approx(0.003)  # in range: SI, as documented, no complaint
+
+
+def test_each_component_of_a_vector_is_checked_in_its_own_unit() -> None:
+    from pegbt.core.fields import WRENCH
+
+    wrench = Field(list, WRENCH, default=[0.0] * 6, range=(-50.0, 50.0), length=6)
+    with pytest.raises(ValueError) as caught:
+        wrench.coerce(["0 N", "0 N", "10 N", "0 N m", "60 N m", "0 N m"])
+    assert str(caught.value) == "component 5: 60 N m is out of range [-50 N m, 50 N m]"
+    assert wrench.describe_ranges() == "[-50 N, 50 N], [-50 N m, 50 N m]"
+
+
+def test_values_are_displayed_in_the_units_a_tree_file_uses() -> None:
+    assert Field(float, "length", default=0.0003).display(0.0003) == "0.3 mm"
+    assert Field(float, "time").display(0.25) == "250 ms"
+    assert Field(list, "stiffness", length=2).display([500.0, 2e4]) == "[500 N/m, 20000 N/m]"
+    assert Field(str, default="push").display("push") == "push"
+    assert Field(bool).display(False) == "false"
+    assert Field(float, "length").display(Field(float, "length").default) == "required"

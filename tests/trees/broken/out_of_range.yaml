@@ -1,4 +1,4 @@
-# expect: 6:20: duration: -1 is out of range
+# expect: 6:20: Wait: duration: -1 s is out of range (at least 0 s)
 pegbt: 1
 name: range
 root:
