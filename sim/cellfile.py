@@ -424,9 +424,10 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
     )
 
 
-def load_cell_config(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> CellConfig:
-    """Load and check a cell file; raises `InputError` with every problem found. `overrides`
-    map dotted paths (`fixture.tilt`) to values as written on the command line (`"20 deg"`)."""
+def _checked(
+    ref: str | Path, overrides: Mapping[str, Any] | None
+) -> tuple[Path, dict[str, Any], tuple[HoleConfig, ...]]:
+    """The file, its checked values (SI, nested as SCHEMA) and its holes; every problem raised."""
     path = resolve(ref)
     root = load_file(path)
     if not root.is_mapping:
@@ -440,4 +441,17 @@ def load_cell_config(ref: str | Path, overrides: Mapping[str, Any] | None = None
     holes = _holes(values, root, diags) if not diags else ()
     if diags:
         raise InputError(diags)
+    return path, values, holes
+
+
+def load_cell_values(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
+    """Every parameter's value (SI, nested as SCHEMA) after the file and `overrides`: what
+    `pegbt cell params CELL` shows. Raises `InputError` as `load_cell_config` does."""
+    return _checked(ref, overrides)[1]
+
+
+def load_cell_config(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> CellConfig:
+    """Load and check a cell file; raises `InputError` with every problem found. `overrides`
+    map dotted paths (`fixture.tilt`) to values as written on the command line (`"20 deg"`)."""
+    path, values, holes = _checked(ref, overrides)
     return _config(values, holes, str(path))
