@@ -175,17 +175,20 @@ def _number(value: float) -> str:
     return f"{value:g}"
 
 
-def format_quantity(value: float, dimension: str | None, beside: float = 1.0) -> str:
+def format_quantity(value: float, dimension: str | None, beside: float = 0.0) -> str:
     """`value` (SI) as a person writes it, in the display unit of its dimension (`DISPLAY`):
     `0.3 mm`, `25 deg`, `250 ms`. It parses back with `parse_quantity` to `value` up to the 6
     significant digits shown. Without a dimension, the bare number. A zero has no size to
     choose a unit by: it takes the unit `beside` (the other bound of a range, another component)
-    is shown in, `[0 mm, 3 mm]`, and the SI one, `0 s`, alone."""
+    is shown in, `[0 mm, 3 mm]`, else the unit a person means (`0 mm`, `0 deg`) or SI (`0 s`)."""
     if dimension is None or dimension == "dimensionless" or not math.isfinite(value):
         return _number(value)
-    units = DISPLAY[dimension].units
+    display = DISPLAY[dimension]
+    size = abs(value) or (abs(beside) if math.isfinite(beside) else 0.0)
+    if size == 0.0:
+        return f"0 {display.meant[0] if display.meant else display.si}"
+    units = display.units
     scales = [_parse_unit(unit, unit)[0] for unit in units]
-    size = abs(value) or (abs(beside) if math.isfinite(beside) else 1.0)
     chosen = next((i for i in reversed(range(len(units))) if size >= scales[i] * (1 - 1e-12)), 0)
     return f"{_number(value / scales[chosen])} {units[chosen]}"
 

@@ -64,7 +64,8 @@ def test_an_angle_is_not_dimensionless() -> None:
         (1.0, "length", "1 m"),
         (0.999, "length", "999 mm"),
         (-0.0253, "length", "-25.3 mm"),
-        (0.0, "length", "0 m"),  # alone, a zero is shown in SI
+        (0.0, "length", "0 mm"),  # alone, a zero is shown in the unit people mean
+        (0.0, "time", "0 s"),
         (math.radians(25), "angle", "25 deg"),
         (0.25, "time", "250 ms"),
         (60.0, "time", "60 s"),
