@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
+from pegbt.core.scalar_positions import position
 from pegbt.core.units import DIMENSIONS, UnitError, bare_number_hint, format_quantity, parse_quantity
 from pegbt.core.yamlnodes import Node, from_plain, load_value
 
@@ -20,6 +21,16 @@ class _Required:
 
 
 REQUIRED: Any = _Required()
+
+
+class TextError(UnitError):
+    """A string value that is wrong at its character `offset` (a script's syntax error):
+    reported at that character's line and column in the file (core.scalar_positions)."""
+
+    def __init__(self, message: str, offset: int) -> None:
+        super().__init__(message)
+        self.offset = offset
+
 
 _TYPE_NAMES = {float: "number", int: "integer", bool: "true/false", str: "string", list: "list"}
 
@@ -42,6 +53,9 @@ class Field:
     doc: str = ""
     choices: tuple[str, ...] | None = None
     length: int | None = None  # for vectors
+    # what the leaf gets from the checked value (a parsed script), run at load time; raises
+    # UnitError, or TextError to point at a character of a string
+    parse: Callable[[Any], Any] | None = None
 
     def __post_init__(self) -> None:
         for dimension in self._dimensions():
@@ -132,7 +146,12 @@ class Field:
         return value if isinstance(value, str) else json.dumps(value)
 
     def coerce(self, value: Any) -> Any:
-        """The SI value of `value`; raises UnitError (with a user-facing message) if it is wrong."""
+        """The SI value of `value`, then `parse`d if the field has a parser; raises UnitError
+        (with a user-facing message) if it is wrong."""
+        checked = self._checked(value)
+        return self.parse(checked) if self.parse is not None else checked
+
+    def _checked(self, value: Any) -> Any:
         if self.type is object:
             return value
         if self.type is float:
@@ -260,6 +279,9 @@ def check_mapping(
         else:
             try:
                 result[name] = spec.coerce(value.plain())
+            except TextError as exc:
+                line, col = position(value, exc.offset)
+                diagnostics.append(Diagnostic(value.path, line, col, f"{prefix}{name}: {exc}"))
             except UnitError as exc:
                 diagnostics.append(value.diag(f"{prefix}{name}: {exc}"))
     for name, spec in schema.items():

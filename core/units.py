@@ -150,6 +150,13 @@ def _parse_unit(unit: str, value: str) -> tuple[float, Exponents]:
     return scale, (dims[0], dims[1], dims[2], dims[3])
 
 
+def parse_unit(unit: str, written: str = "") -> tuple[float, Exponents]:
+    """The SI scale and the dimension of `unit` ("mm", "N m", "mm/s", "m/s^2"), for quantities
+    whose dimension is not declared (a script's `travel += 0.5 mm`); `written`, the text it was
+    read from, for messages. Raises UnitError for an unknown unit."""
+    return _parse_unit(unit, written or unit)
+
+
 def parse_quantity(value: object, dimension: str) -> float:
     """SI value of `value` (a number, SI, or a string "number unit") of the given dimension."""
     expected, example = DIMENSIONS[dimension]

@@ -32,6 +32,9 @@ class Node:
     line: int
     col: int
     keys: dict[str, Node] = field(default_factory=dict)
+    # a scalar as the file wrote it, quotes or block header included, so that a position inside
+    # a string value can be found (core.scalar_positions); None for collections and other values
+    source: str | None = None
 
     def diag(self, message: str) -> Diagnostic:
         return Diagnostic(self.path, self.line, self.col, message)
@@ -150,7 +153,9 @@ def _convert(node: yaml.Node, path: str, loader: yaml.SafeLoader, errors: list[D
     value = loader.construct_object(node, deep=True)
     if isinstance(value, float) and not math.isfinite(value):
         errors.append(Diagnostic(path, line, col, f"numbers must be finite, got {node.value}"))
-    return Node(value, path, line, col)
+    buffer = node.start_mark.buffer  # the whole text: load_text reads from a string
+    source = buffer[node.start_mark.pointer : node.end_mark.pointer] if buffer is not None else None
+    return Node(value, path, line, col, source=source)
 
 
 def load_text(text: str, path: str) -> Node:
