@@ -13,6 +13,7 @@ root:
           timeout: "1 s"
         - include: parts/recover.yaml
           with: {pause: "0.2 s"}
+          remap: {done: done}   # the included tree has its own blackboard: `done` crosses back
       name: wait_or_recover
     - condition: CheckBlackboard
       with: {key: done, equals: true}

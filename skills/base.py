@@ -177,7 +177,7 @@ class Skill(py_trees.behaviour.Behaviour):
             return default
         if key in self.defaults:
             return self.defaults[key]
-        raise KeyError(name)
+        raise KeyError(key if name == self.key_map.scope + key else name)  # a scope's prefix says nothing
 
     def write(self, key: str, value: Any) -> None:
         self.ctx.blackboard[self.key_map.name(key)] = value

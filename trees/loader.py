@@ -8,6 +8,7 @@ from __future__ import annotations
 import os
 import re
 from collections.abc import Mapping, Sequence
+from collections.abc import Set as AbstractSet
 from pathlib import Path
 from typing import Any
 
@@ -15,8 +16,20 @@ from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
 from pegbt.core.fields import Field, check_mapping
 from pegbt.core.units import UnitError
 from pegbt.core.yamlnodes import NOT_FOUND, Node, from_plain, load_file, unreadable
+from pegbt.skills.base import KeyMap
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.spec import COMPOSITES, DECORATOR_ORDER, KINDS, MODIFIERS, Modifier, NodeSpec, TreeSpec
+from pegbt.trees.spec import (
+    BRANCHES,
+    COMPOSITES,
+    CONDITION_MODIFIERS,
+    DECORATOR_ORDER,
+    FOREVER,
+    KINDS,
+    MODIFIERS,
+    Modifier,
+    NodeSpec,
+    TreeSpec,
+)
 
 FORMAT_VERSION = 1
 # Limits (README, "Validation"), checked as the tree is read, before anything heavier
@@ -30,12 +43,31 @@ HEADER_KEYS = ("pegbt", "name", "doc", "cell", "params", "blackboard", "root")
 _PATH_MARKS = "/#@"  # characters node paths give a meaning to
 _WHOLE_REF = re.compile(r"^\$\{([A-Za-z_][A-Za-z0-9_]*)\}$")
 _REF = re.compile(r"\$\{([^}]*)\}")
+_COUNT_RANGE = (-1_000_000, 1_000_000)
 _MODIFIER_FIELDS: dict[str, Field] = {
     "timeout": Field(float, "time", range=(1e-9, float("inf"))),
-    "retry": Field(int, range=(1, 1_000_000)),
-    "repeat": Field(int, range=(1, 1_000_000)),
+    "delay": Field(float, "time", range=(0.0, float("inf"))),
+    "retry": Field(int, range=(FOREVER, 1_000_000)),
+    "repeat": Field(int, range=(FOREVER, 1_000_000)),
     "invert": Field(bool),
+    "run_once": Field(bool),
+    "keep_running_until_failure": Field(bool),
+    "force": Field(str, choices=("success", "failure")),
 }
+_NODE_FIELDS: dict[str, Field] = {  # modifiers that set a field of the node itself
+    "share_blackboard": Field(bool),
+    "success_count": Field(int, range=_COUNT_RANGE),
+    "failure_count": Field(int, range=_COUNT_RANGE),
+}
+# modifiers that apply to one kind of node only
+_ONLY_ON = {
+    "policy": ("parallel",),
+    "success_count": ("parallel",),
+    "failure_count": ("parallel",),
+    "share_blackboard": ("include",),
+}
+_POLICIES = {"all": (-1, 1), "one": (1, 1)}  # policy -> (success_count, failure_count)
+_BRANCH_NAMES = {"if_then_else": "then, else", "while_do_else": "do, else"}
 
 
 def load_tree(
@@ -57,8 +89,9 @@ def load_tree(
     overrides = {name: from_plain(value, Node(None, f"--param {name}", 0, 0)) for name, value in (params or {}).items()}
     tree = loader.load_file(Path(file), str(file), overrides, override_site, (), 0)
     if tree is not None:
-        _assign_paths(tree.root, "", {})
-        loader.check_blackboard(tree, set(blackboard or {}))
+        _assign_paths(tree.root, "", KeyMap())
+        tree.blackboard = initial_blackboard(tree)
+        loader.diagnostics.extend(blackboard_problems(tree, set(blackboard or {})))
     if loader.diagnostics or tree is None:
         raise InputError(loader.reported())
     return tree
@@ -68,7 +101,6 @@ class _Loader:
     def __init__(self, registry: SkillRegistry, folders: tuple[Path, ...]) -> None:
         self.diagnostics: list[Diagnostic] = []
         self.registry = registry
-        self.included_blackboard: dict[str, Any] = {}
         self.folders = folders  # the tree's folder, then the --include-path ones
         self.nodes = 0  # nodes read so far, against MAX_NODES
         self.bytes = 0  # bytes of the included files read so far, against MAX_TREE_BYTES
@@ -228,8 +260,9 @@ class _Loader:
         kind = kinds[0]
         if "with" in keys and kind in COMPOSITES:
             self.error(node.keys["with"], f"'with' sets parameters of skill, condition and include nodes, not {kind}")
-        if "policy" in keys and kind != "parallel":
-            self.error(node.keys["policy"], "'policy' applies to parallel nodes only")
+        for modifier, kinds_allowed in _ONLY_ON.items():
+            if modifier in keys and kind not in kinds_allowed:
+                self.error(node.keys[modifier], f"'{modifier}' applies to {' and '.join(kinds_allowed)} nodes only")
 
         if kind in COMPOSITES:
             spec = self.composite(node, kind, file, shown, stack, depth)
@@ -247,25 +280,87 @@ class _Loader:
     ) -> NodeSpec | None:
         body = node.value[kind]
         spec = NodeSpec(kind, kind, shown, node.line, node.col)
+        if kind == "switch":
+            self.switch(body, spec, file, shown, stack, depth)
+            return spec
         if not body.is_sequence:
             self.error(body, f"'{kind}' takes a list of child nodes, got {body.value!r}")
             return spec
         if not body.value:
             self.error(body, f"empty {kind}: it needs at least one child")
+        if kind in BRANCHES and body.value and len(body.value) not in (2, 3):
+            self.error(
+                body, f"'{kind}' takes 2 or 3 children (condition, {_BRANCH_NAMES[kind]}), got {len(body.value)}"
+            )
         for child in body.value:
             child_spec = self.node(child, file, shown, stack, depth + 1)
             if child_spec is not None:
                 spec.children.append(child_spec)
         if kind == "parallel":
-            policy = node.value.get("policy")
-            spec.policy = "all"
-            if policy is not None:
-                if policy.value in ("all", "one"):
-                    spec.policy = policy.value
-                else:
-                    hint = did_you_mean(str(policy.value), ("all", "one"))
-                    self.error(policy, f"parallel policy must be 'all' or 'one', got {policy.value!r}{hint}")
+            self.parallel_counts(node, spec)
         return spec
+
+    def switch(self, body: Node, spec: NodeSpec, file: Path, shown: str, stack: tuple[Path, ...], depth: int) -> None:
+        """`switch: {key: K, cases: {value: node, ...}, default: node}`: the cases become the
+        children in order, the default (optional) the last child."""
+        if not body.is_mapping:
+            self.error(body, f"'switch' takes a mapping with key, cases and default, got {body.value!r}")
+            return
+        for key in body.value:
+            if key not in ("key", "cases", "default"):
+                self.error(
+                    body.keys[key], f"unknown switch key '{key}'{did_you_mean(key, ('key', 'cases', 'default'))}"
+                )
+        key = body.value.get("key")
+        if key is None or not isinstance(key.value, str) or not key.value:
+            self.error(key or body, "a switch needs 'key': the blackboard key its cases are compared with")
+        else:
+            spec.switch_key = key.value
+        cases = body.value.get("cases")
+        if cases is None or not cases.is_mapping or not cases.value:
+            self.error(cases or body, "a switch needs 'cases': a mapping of values to nodes")
+            return
+        for value, case in cases.value.items():
+            child = self.node(case, file, shown, stack, depth + 1)
+            if child is not None:
+                spec.cases.append(str(value))
+                spec.children.append(child)
+        default = body.value.get("default")
+        if default is not None:
+            child = self.node(default, file, shown, stack, depth + 1)
+            if child is not None:
+                spec.children.append(child)
+
+    def parallel_counts(self, node: Node, spec: NodeSpec) -> None:
+        """`policy: all | one` is shorthand for the counts; `success_count`/`failure_count`
+        override it (BT.CPP's ParallelNode thresholds)."""
+        policy = node.value.get("policy")
+        if policy is not None:
+            if policy.value in _POLICIES:
+                spec.success_count, spec.failure_count = _POLICIES[policy.value]
+            else:
+                hint = did_you_mean(str(policy.value), tuple(_POLICIES))
+                self.error(policy, f"parallel policy must be 'all' or 'one', got {policy.value!r}{hint}")
+        children = len(spec.children)
+        for name in ("success_count", "failure_count"):
+            count = self.node_field(node, name)
+            if count is None:
+                continue
+            if count == 0 or abs(count) > children + (1 if count < 0 else 0):
+                self.error(node.value[name], f"{name} {count} does not fit a parallel of {children} children")
+            else:
+                setattr(spec, name, count)
+
+    def node_field(self, node: Node, name: str) -> Any:
+        """The checked value of modifier `name` on `node`, None when absent or wrong (reported)."""
+        if name not in node.value:
+            return None
+        field = _MODIFIER_FIELDS.get(name) or _NODE_FIELDS[name]
+        try:
+            return field.coerce(node.value[name].value)
+        except UnitError as exc:
+            self.error(node.value[name], f"{name}: {exc}")
+            return None
 
     def leaf(self, node: Node, kind: str) -> NodeSpec | None:
         name_node = node.value[kind]
@@ -351,8 +446,11 @@ class _Loader:
         if tree is None:
             return None
         root = tree.root
+        if root.include is not None:
+            self.error(target, f"the root of {shown_target} is itself an include: include {root.include} directly")
+            return None
         root.include = shown_target
-        self.included_blackboard.update(tree.blackboard)
+        root.include_blackboard = tree.blackboard
         return root
 
     def modifiers(
@@ -370,68 +468,118 @@ class _Loader:
         if "remap" in keys:
             remap = keys["remap"]
             if remap.is_mapping and all(isinstance(v.value, str) for v in remap.value.values()):
-                spec.remap = {**spec.remap, **{k: v.value for k, v in remap.value.items()}}
+                renaming = {k: v.value for k, v in remap.value.items()}
+                # an include's remap is its scope's boundary, above the included root's own remap
+                if "include" in keys:
+                    spec.include_remap = renaming
+                else:
+                    spec.remap = renaming
             else:
                 self.error(remap, "'remap' must map blackboard key names to new names")
+        if "include" in keys and self.node_field(node, "share_blackboard"):
+            spec.share_blackboard = True
         for kind in DECORATOR_ORDER:
             if kind not in keys:
                 continue
-            if kind == "guard":
-                guard = self.node(keys[kind], file, shown, stack, depth + 1)
-                if guard is not None and guard.kind != "condition":
-                    self.error(keys[kind], "a guard is a condition node (condition: NAME)")
-                elif guard is not None:
-                    spec.modifiers.append(Modifier("guard", guard))
+            if kind in CONDITION_MODIFIERS:
+                condition = self.node(keys[kind], file, shown, stack, depth + 1)
+                if condition is not None and condition.kind != "condition":
+                    self.error(keys[kind], f"a {kind} is a condition node (condition: NAME)")
+                elif condition is not None:
+                    spec.modifiers.append(Modifier(kind, condition, outside_scope="include" in keys))
                 continue
-            try:
-                value = _MODIFIER_FIELDS[kind].coerce(keys[kind].value)
-            except UnitError as exc:
-                self.error(keys[kind], f"{kind}: {exc}")
-                continue
-            if kind != "invert" or value:
+            value = self.node_field(node, kind)
+            if kind in ("retry", "repeat") and value == 0:
+                self.error(keys[kind], f"{kind}: 0 is not a count: write 1 or more, or -1 for forever")
+            elif value is not None and value is not False:
                 spec.modifiers.append(Modifier(kind, value))
 
-    # -- blackboard ------------------------------------------------------------------------
 
-    def check_blackboard(self, tree: TreeSpec, initialised: set[str]) -> None:
-        leaves = [n for n in tree.root.walk() if n.leaf is not None]
-        known = initialised | set(tree.blackboard) | set(self.included_blackboard)
-        tree.blackboard = {**self.included_blackboard, **tree.blackboard}
-        for leaf in leaves:
-            assert leaf.leaf is not None
-            known |= {leaf.key_map.get(k, k) for k in leaf.leaf.keys_written(leaf.params)}
-        for leaf in leaves:
-            assert leaf.leaf is not None
-            for key in sorted(leaf.leaf.keys_read(leaf.params) - set(leaf.leaf.defaults)):
-                name = leaf.key_map.get(key, key)
-                if name not in known:
-                    renamed = f" (remapped from '{key}')" if name != key else ""
-                    self.diagnostics.append(
-                        Diagnostic(
-                            leaf.file,
-                            leaf.line,
-                            leaf.col,
-                            f"{leaf.name} reads blackboard key '{name}'{renamed}, but nothing writes or initialises it",
-                        )
-                    )
+def _within(outer: KeyMap, remap: Mapping[str, str]) -> KeyMap:
+    """`remap` applied first, then everything `outer` does: a remap in one scope."""
+    if not remap:
+        return outer
+    return KeyMap({**outer.renamed, **{k: outer.name(v) for k, v in remap.items()}}, outer.scope)
 
 
-def _assign_paths(spec: NodeSpec, parent: str, key_map: dict[str, str]) -> None:
-    """Give every node a unique path and every leaf the composed renaming of its ancestors."""
+def _key_map(spec: NodeSpec, outer: KeyMap) -> KeyMap:
+    """The KeyMap of `spec` below a parent with `outer`. The root of an included tree opens a
+    scope of its own (keys named `<include path>/<key>`) that only its include's remap crosses,
+    unless the include shares the blackboard (docs/design.md, "Blackboard scopes")."""
+    if spec.include is not None:
+        if spec.share_blackboard:
+            outer = _within(outer, spec.include_remap)
+        else:
+            outer = KeyMap({k: outer.name(v) for k, v in spec.include_remap.items()}, spec.path + "/")
+    return _within(outer, spec.remap)
+
+
+def _assign_paths(spec: NodeSpec, parent: str, outer: KeyMap) -> None:
+    """Give every node a unique path and a KeyMap: its ancestors' renamings and its scope."""
     spec.path = f"{parent}/{spec.name}"
-    # a node's own remap applies first, its ancestors' after it
-    composed = {k: key_map.get(v, v) for k, v in spec.remap.items()}
-    for k, v in key_map.items():
-        composed.setdefault(k, v)
-    spec.key_map = composed
-    for modifier in spec.modifiers:
-        if modifier.kind == "guard":
-            guard: NodeSpec = modifier.value
-            guard.path, guard.key_map = f"{spec.path}@guard", composed
+    spec.key_map = _key_map(spec, outer)
     seen: dict[str, int] = {}
+    for modifier in spec.modifiers:
+        if modifier.kind in CONDITION_MODIFIERS:
+            condition: NodeSpec = modifier.value
+            count = seen[modifier.kind] = seen.get(modifier.kind, 0) + 1
+            condition.path = f"{spec.path}@{modifier.kind}" + (f"#{count}" if count > 1 else "")
+            # a condition the including file wrote on the include reads the including scope
+            condition.key_map = outer if modifier.outside_scope else spec.key_map
+    seen = {}
     for child in spec.children:
         count = seen.get(child.name, 0) + 1
         seen[child.name] = count
         if count > 1:
             child.name = f"{child.name}#{count}"
-        _assign_paths(child, spec.path, composed)
+        _assign_paths(child, spec.path, spec.key_map)
+
+
+def initial_blackboard(tree: TreeSpec) -> dict[str, Any]:
+    """The tree's initial blackboard: its file's values, then each included file's in its
+    scope, an including file's value winning over an included one's."""
+    board = dict(tree.blackboard)
+    for node in tree.root.walk():
+        for key, value in node.include_blackboard.items():
+            board.setdefault(node.key_map.name(key), value)
+    return board
+
+
+def _shown(key: str, name: str) -> str:
+    if name == key:
+        return f"'{key}'"
+    if name.endswith("/" + key):
+        return f"'{key}' (in the blackboard scope of {name[: -len(key) - 1]})"
+    return f"'{name}' (remapped from '{key}')"
+
+
+def blackboard_problems(
+    tree: TreeSpec, initialised: AbstractSet[str], written_by: Mapping[str, AbstractSet[str]] | None = None
+) -> list[Diagnostic]:
+    """Every leaf (and switch) that reads a blackboard key nothing writes or initialises.
+    `written_by` (node path -> declared keys it writes) stands in for the nodes of those
+    paths and everything below them, as a test substitution does."""
+    replaced = dict(written_by or {})
+
+    def stood_in(node: NodeSpec) -> bool:
+        return any(node.path == p or node.path.startswith((p + "/", p + "@")) for p in replaced)
+
+    nodes = [n for n in tree.root.walk() if not stood_in(n)]
+    known = set(initialised) | set(tree.blackboard)
+    for node in tree.root.walk():
+        if node.path in replaced:
+            known |= {node.key_map.name(k) for k in replaced[node.path]}
+    for node in nodes:
+        if node.leaf is not None:
+            known |= {node.key_map.name(k) for k in node.leaf.keys_written(node.params)}
+    problems = []
+    for node in nodes:
+        reads = set(node.leaf.keys_read(node.params) - set(node.leaf.defaults)) if node.leaf is not None else set()
+        if node.kind == "switch" and node.switch_key:
+            reads.add(node.switch_key)
+        for key in sorted(reads):
+            name = node.key_map.name(key)
+            if name not in known:
+                message = f"{node.name} reads blackboard key {_shown(key, name)}, but nothing writes or initialises it"
+                problems.append(Diagnostic(node.file, node.line, node.col, message))
+    return problems

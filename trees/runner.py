@@ -18,6 +18,7 @@ from pegbt.skills.base import Context
 from pegbt.trees.build import Substitutions, build
 from pegbt.trees.cell import Cell
 from pegbt.trees.cells import check_cell
+from pegbt.trees.composites import skipped
 from pegbt.trees.observers import Observer, PeakForce, Run, StageRecorder, TickWatcher, TraceRecorder, hooks
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.spec import NodeSpec, TreeSpec
@@ -25,6 +26,7 @@ from pegbt.trees.spec import NodeSpec, TreeSpec
 __all__ = ["check_cell", "run_episode"]
 
 _DONE = (Status.SUCCESS, Status.FAILURE)
+_INVALID = Status.INVALID
 logger = logging.getLogger("pegbt")
 
 
@@ -70,10 +72,10 @@ def run_episode(
             now = clock.time
             for node in root.tick():
                 path = node.pegbt_path  # type: ignore[attr-defined]
-                if path is not None:
+                if path is not None and node.status is not _INVALID:  # a skipped node did not start
                     watcher.visit(node, path, now)
             watcher.end_tick(now)
-            if root.status in _DONE:
+            if root.status in _DONE or skipped(root):
                 break
             episode.advance()
             for hook in advanced:
@@ -91,8 +93,8 @@ def run_episode(
         logger.warning("episode %d ended by an exception\n%s", seed, traceback.format_exc())
     finally:  # also on Ctrl-C, which propagates once every running leaf has terminated
         end_time = clock.time
-        tree_status = root.status.name if root.status in _DONE else "RUNNING"
-        if root.status not in _DONE:  # RUNNING, or INVALID when a tick broke off half-way
+        tree_status = root.status.name if root.status in _DONE else "SKIPPED" if skipped(root) else "RUNNING"
+        if tree_status == "RUNNING":  # RUNNING, or INVALID when a tick broke off half-way
             try:
                 root.stop(Status.INVALID)
             except Exception as exc:  # noqa: BLE001 - a leaf's terminate() must not end the batch
@@ -103,7 +105,9 @@ def run_episode(
     # the first thing that ended the episode is its reason: a terminate() that raises while the
     # time limit stops the tree still fails the episode, as the time limit
     status, reason = "FAILURE", stop_reason or error
-    if not error:
+    if tree_status == "SKIPPED" and not error:  # BT.CPP: a tree whose root was skipped did nothing
+        status, reason = "SKIPPED", "the root was skipped"
+    elif not error:
         try:
             verdict = task.judge(tree_status)
         except Exception as exc:  # noqa: BLE001 - as any other error of the episode

@@ -7,28 +7,73 @@ from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
-from pegbt.skills.base import Skill
+from pegbt.skills.base import KeyMap, Skill
 
-COMPOSITES = ("sequence", "fallback", "reactive_sequence", "reactive_fallback", "parallel")
+LISTS = ("sequence", "fallback", "reactive_sequence", "reactive_fallback", "parallel")  # children: a list
+BRANCHES = ("if_then_else", "while_do_else")  # children: [condition, then/do, else (optional)]
+COMPOSITES = (*LISTS, *BRANCHES, "switch")  # switch: {key, cases: {value: node}, default: node}
 LEAVES = ("skill", "condition")
 KINDS = (*COMPOSITES, *LEAVES, "include")
-MODIFIERS = ("name", "with", "timeout", "retry", "repeat", "invert", "guard", "remap", "policy")
 # Decorators wrap a node from the inside out in this order: each retry attempt has its own
-# timeout, a guard stops the attempt it guards, `invert` sees the final outcome.
-DECORATOR_ORDER = ("guard", "timeout", "retry", "repeat", "invert")
+# timeout, a guard stops the attempt it guards, `invert` sees the final outcome, and the
+# preconditions are checked, in BehaviorTree.CPP's order (failure_if, success_if, skip_if),
+# before anything of the node starts.
+DECORATOR_ORDER = (
+    "guard",
+    "timeout",
+    "retry",
+    "repeat",
+    "keep_running_until_failure",
+    "invert",
+    "force",
+    "delay",
+    "run_once",
+    "skip_if",
+    "success_if",
+    "failure_if",
+)
+CONDITION_MODIFIERS = ("guard", "skip_if", "success_if", "failure_if")  # their value is a condition node
+MODIFIERS = (
+    "name",
+    "with",
+    "remap",
+    "share_blackboard",  # include only
+    "policy",  # parallel only, as are the two counts
+    "success_count",
+    "failure_count",
+    *DECORATOR_ORDER,
+)
+FOREVER = -1  # `retry: -1`, `repeat: -1`
 
-ModifierKind = Literal["guard", "timeout", "retry", "repeat", "invert"]
+ModifierKind = Literal[
+    "guard",
+    "timeout",
+    "retry",
+    "repeat",
+    "keep_running_until_failure",
+    "invert",
+    "force",
+    "delay",
+    "run_once",
+    "skip_if",
+    "success_if",
+    "failure_if",
+]
 
 
 @dataclass
 class Modifier:
     kind: ModifierKind
-    value: Any  # timeout: s; retry/repeat: count; invert: True; guard: a NodeSpec
+    # timeout, delay: s; retry, repeat: count or FOREVER; force: "success" | "failure";
+    # invert, run_once, keep_running_until_failure: True; guard and the preconditions: a NodeSpec
+    value: Any
+    # written on an include by the including file: a condition then reads the including scope
+    outside_scope: bool = False
 
 
 @dataclass
 class NodeSpec:
-    kind: str  # one of COMPOSITES or LEAVES
+    kind: str  # one of COMPOSITES or LEAVES (an include becomes its tree's root)
     name: str
     file: str  # where the node was written, as errors name that file
     line: int
@@ -38,18 +83,28 @@ class NodeSpec:
     leaf: type[Skill] | None = None
     params: dict[str, Any] = field(default_factory=dict)  # SI values
     written: dict[str, Any] = field(default_factory=dict)  # parameters as the file wrote them
-    policy: str | None = None  # parallel: "all" | "one"
+    # parallel: SUCCESS once this many children succeeded, FAILURE once this many failed
+    # (negative: counted from the number of children, -1 = all, as BehaviorTree.CPP)
+    success_count: int = -1
+    failure_count: int = 1
+    switch_key: str = ""  # switch: the blackboard key compared with the cases
+    cases: list[str] = field(default_factory=list)  # switch: the values of children[:len(cases)]; a default follows
     modifiers: list[Modifier] = field(default_factory=list)  # innermost first
-    remap: dict[str, str] = field(default_factory=dict)  # this node's own renaming
-    key_map: dict[str, str] = field(default_factory=dict)  # leaves: the renaming of all ancestors
-    include: str | None = None  # set on the root node of an included file
+    remap: dict[str, str] = field(default_factory=dict)  # this node's own renaming, in its own scope
+    key_map: KeyMap = field(default_factory=KeyMap)  # leaves: how their keys name blackboard entries
+    include: str | None = None  # set on the root node of an included file (the file, as shown)
+    # the include's own `remap` ({key_in_subtree: key_in_parent}) and `share_blackboard`: the
+    # boundary of the included tree's blackboard scope, above the included root's own remap
+    include_remap: dict[str, str] = field(default_factory=dict)
+    share_blackboard: bool = False
+    include_blackboard: dict[str, Any] = field(default_factory=dict)  # the included file's initial values
     explicit_name: bool = False
 
     def walk(self) -> Iterator[NodeSpec]:
-        """This node, its guards and all descendants, depth first."""
+        """This node, its guards and preconditions, and all descendants, depth first."""
         yield self
         for modifier in self.modifiers:
-            if modifier.kind == "guard":
+            if modifier.kind in CONDITION_MODIFIERS:
                 yield from modifier.value.walk()
         for child in self.children:
             yield from child.walk()

@@ -98,10 +98,11 @@ def test_retry_counts_attempts_and_repeat_counts_successes(run, tree_file) -> No
     retried = run(tree_file("skill: Probe\nwith: {ticks: 1, result: FAILURE}\nretry: 3"))
     assert_status(retried, "FAILURE")
     assert [s.status for s in retried.stages if s.path == "/t"] == ["FAILURE"]
-    assert retried.sim_time_s == pytest.approx(5 * 0.008)  # three attempts of two ticks each
+    # three attempts of two ticks each, the next one starting in the tick the last one failed (BT.CPP)
+    assert retried.sim_time_s == pytest.approx(3 * 0.008)
     repeated = run(tree_file("skill: Probe\nwith: {ticks: 2}\nrepeat: 3", name="rep"))
     assert_status(repeated, "SUCCESS")
-    assert repeated.sim_time_s == pytest.approx(8 * 0.008)  # three runs of three ticks each
+    assert repeated.sim_time_s == pytest.approx(6 * 0.008)  # three runs of three ticks, overlapping by one
 
 
 def test_invert_and_parallel_policies(run, tree_file) -> None:

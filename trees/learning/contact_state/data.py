@@ -36,7 +36,6 @@ from typing import Any
 import numpy as np
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
-from py_trees.decorators import Decorator
 
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.skills.contact_state.classifier import ROLE
@@ -44,6 +43,7 @@ from pegbt.skills.contact_state.labels import N_CLASSES, correction_rotation, la
 from pegbt.skills.leaves.admittance import AdmittanceState, Align, Fit
 from pegbt.skills.leaves.servo import ApproachHole
 from pegbt.trees.cell import Cell, Episode
+from pegbt.trees.decorators import Decorator
 from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer, Run
 from pegbt.trees.runner import run_episode

@@ -1,0 +1,332 @@
+"""Composites with BehaviorTree.CPP 4's semantics, on py_trees' Behaviour so that leaves, the
+runner and observers see ordinary py_trees nodes (docs/design.md, "Tree semantics").
+
+A tick is a generator, as in py_trees: it yields every node it ticked, children before their
+parent. A node a precondition skipped (BT.CPP's SKIPPED) has status INVALID and `pegbt_skipped`
+True; sequences, fallbacks and parallels step over it, and a composite whose children were all
+skipped is skipped itself. Finished children are stopped with INVALID when their composite
+starts again, as py_trees does, so a leaf's `terminate()` sees the same calls as before.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from collections.abc import Sequence as Seq
+from typing import Any
+
+import py_trees
+from py_trees.behaviour import Behaviour
+from py_trees.common import Status
+
+from pegbt.skills.base import KeyMap
+
+_RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
+
+
+def skipped(node: Behaviour) -> bool:
+    """The node's last tick skipped it (a `skip_if` that held, a `run_once` that has run)."""
+    return node.status is _INVALID and getattr(node, "pegbt_skipped", False)
+
+
+class Composite(py_trees.composites.Composite):
+    """Shared stop/reset handling of the composites below."""
+
+    pegbt_skipped = False
+
+    def __init__(self, name: str, children: Seq[Behaviour]) -> None:
+        super().__init__(name, children)
+
+    def stop(self, new_status: Status) -> None:
+        if new_status is _INVALID:  # halted from above: every child that ran stops too
+            for child in self.children:
+                if child.status is not _INVALID:
+                    child.stop(_INVALID)
+        self.terminate(new_status)
+        self.status = new_status
+
+    def reset_children(self, children: Seq[Behaviour] | None = None) -> None:
+        """Stop (with INVALID) every child of `children` (default all) that is not INVALID."""
+        for child in self.children if children is None else children:
+            if child.status is not _INVALID:
+                child.stop(_INVALID)
+
+    def halt(self, children: Seq[Behaviour]) -> None:
+        """Stop the RUNNING ones of `children` (BT.CPP's haltChild)."""
+        for child in children:
+            if child.status is _RUNNING:
+                child.stop(_INVALID)
+
+    def finish(self, status: Status) -> Iterator[Behaviour]:
+        self.pegbt_skipped = False
+        self.stop(status)
+        yield self
+
+    def skip(self) -> Iterator[Behaviour]:
+        self.stop(_INVALID)
+        self.pegbt_skipped = True
+        yield self
+
+    def run(self) -> Iterator[Behaviour]:
+        self.pegbt_skipped = False
+        self.status = _RUNNING
+        yield self
+
+
+class Sequence(Composite):
+    """BT.CPP Sequence (with memory: a RUNNING child is resumed, earlier children are not ticked
+    again) or, `reactive`, ReactiveSequence (every tick from the first child; a child that runs
+    or fails halts the children after it)."""
+
+    def __init__(self, name: str, children: Seq[Behaviour], reactive: bool) -> None:
+        super().__init__(name, children)
+        self.reactive = reactive
+        self.index = 0
+        self.skipped_count = 0  # children skipped in this activation, before `index`
+
+    def tick(self) -> Iterator[Behaviour]:
+        children = self.children
+        if self.status is not _RUNNING:
+            self.reset_children()
+            self.index = self.skipped_count = 0
+        start = 0 if self.reactive else self.index
+        skips = 0 if self.reactive else self.skipped_count
+        for index in range(start, len(children)):
+            child = children[index]
+            yield from child.tick()
+            status = child.status
+            if status is _SUCCESS:
+                continue
+            if status is _INVALID:
+                skips += 1
+                continue
+            if self.reactive:
+                self.reset_children(children[index + 1 :])
+            if status is _RUNNING:
+                self.index, self.skipped_count = index, skips
+                yield from self.run()
+            else:
+                yield from self.finish(_FAILURE)
+            return
+        yield from self.skip() if skips == len(children) else self.finish(_SUCCESS)
+
+
+class Fallback(Composite):
+    """BT.CPP Fallback (with memory) or, `reactive`, ReactiveFallback: the first child that does
+    not fail decides; a child that runs or succeeds after another had, halts those after it."""
+
+    def __init__(self, name: str, children: Seq[Behaviour], reactive: bool) -> None:
+        super().__init__(name, children)
+        self.reactive = reactive
+        self.index = 0
+        self.skipped_count = 0
+
+    def tick(self) -> Iterator[Behaviour]:
+        children = self.children
+        if self.status is not _RUNNING:
+            self.index = self.skipped_count = 0
+        previous = self.index
+        if self.reactive:
+            start, skips = 0, 0
+        else:
+            start, skips = self.index, self.skipped_count
+            self.reset_children(children[:start])
+        for index in range(start, len(children)):
+            child = children[index]
+            yield from child.tick()
+            status = child.status
+            if status is _FAILURE:
+                continue
+            if status is _INVALID:
+                skips += 1
+                continue
+            if index != previous:  # a higher-priority child took over: lower ones stop
+                self.reset_children(children[index + 1 :])
+            self.index, self.skipped_count = index, skips
+            yield from self.run() if status is _RUNNING else self.finish(_SUCCESS)
+            return
+        yield from self.skip() if skips == len(children) else self.finish(_FAILURE)
+
+
+def threshold(count: int, children: int) -> int:
+    """A parallel's success or failure count: negative counts from the number of children (-1:
+    all of them), as BT.CPP's ParallelNode."""
+    return max(children + count + 1, 0) if count < 0 else count
+
+
+class Parallel(Composite):
+    """BT.CPP ParallelNode: ticks its unfinished children in order and decides after each one:
+    SUCCESS once `success_count` have succeeded, FAILURE once `failure_count` have failed or
+    success can no longer be reached; the others are halted then."""
+
+    def __init__(self, name: str, children: Seq[Behaviour], success_count: int, failure_count: int) -> None:
+        super().__init__(name, children)
+        self.success_count = success_count
+        self.success_needed = threshold(success_count, len(children))
+        self.failure_allowed = threshold(failure_count, len(children))
+        self.successes = self.failures = 0
+        self.finished: set[int] = set()
+
+    def tick(self) -> Iterator[Behaviour]:
+        children = self.children
+        if self.status is not _RUNNING:
+            self.reset_children()
+            self.successes = self.failures = 0
+            self.finished = set()
+        skips = 0
+        for index, child in enumerate(children):
+            if index in self.finished:
+                continue
+            yield from child.tick()
+            status = child.status
+            if status is _SUCCESS:
+                self.finished.add(index)
+                self.successes += 1
+            elif status is _FAILURE:
+                self.finished.add(index)
+                self.failures += 1
+            elif status is _INVALID:
+                skips += 1
+            if skips == len(children):
+                break
+            # with "all" (a negative count) the skipped children count as succeeded, as in BT.CPP
+            counted = self.successes + (skips if self.success_count < 0 else 0)
+            if counted >= self.success_needed:
+                self.halt(children)
+                yield from self.finish(_SUCCESS)
+                return
+            if len(children) - self.failures < self.success_needed or self.failures >= self.failure_allowed:
+                self.halt(children)
+                yield from self.finish(_FAILURE)
+                return
+        yield from self.skip() if skips == len(children) else self.run()
+
+
+class IfThenElse(Composite):
+    """BT.CPP IfThenElse: the first child is ticked until it finishes (once per activation),
+    then the second (SUCCESS) or the third (FAILURE; without one, FAILURE) decides."""
+
+    def __init__(self, name: str, children: Seq[Behaviour]) -> None:
+        super().__init__(name, children)
+        self.branch = 0
+
+    def tick(self) -> Iterator[Behaviour]:
+        children = self.children
+        if self.status is not _RUNNING:
+            self.reset_children()
+            self.branch = 0
+        if self.branch == 0:
+            condition = children[0]
+            yield from condition.tick()
+            if condition.status is _RUNNING:
+                yield from self.run()
+                return
+            if skipped(condition):
+                yield from self.skip()
+                return
+            if condition.status is _FAILURE and len(children) < 3:
+                yield from self.finish(_FAILURE)
+                return
+            self.branch = 1 if condition.status is _SUCCESS else 2
+        yield from _branch(self, children[self.branch])
+
+
+class WhileDoElse(Composite):
+    """BT.CPP WhileDoElse: the first child every tick; while it succeeds the second runs, while
+    it fails the third (without one, FAILURE), each halting the other."""
+
+    def tick(self) -> Iterator[Behaviour]:
+        children = self.children
+        if self.status is not _RUNNING:
+            self.reset_children()
+        condition = children[0]
+        yield from condition.tick()
+        if condition.status is _RUNNING:
+            yield from self.run()
+            return
+        if skipped(condition):
+            yield from self.skip()
+            return
+        if condition.status is _FAILURE and len(children) < 3:
+            self.halt(children)
+            yield from self.finish(_FAILURE)
+            return
+        chosen, other = (1, 2) if condition.status is _SUCCESS else (2, 1)
+        self.halt(children[other : other + 1])
+        yield from _branch(self, children[chosen])
+
+
+class Switch(Composite):
+    """BT.CPP SwitchN: every tick, the child whose case equals the blackboard value of `key`
+    (compared as BT.CPP does: as numbers when both read as numbers, else as text), else the
+    default child (the last one, when there is one more child than cases); a change of case
+    halts the child that was running. No match and no default: FAILURE."""
+
+    def __init__(
+        self,
+        name: str,
+        children: Seq[Behaviour],
+        key: str,
+        cases: Seq[str],
+        key_map: KeyMap,
+        blackboard: Mapping[str, Any],
+        report_failure: Any,
+        path: str,
+    ) -> None:
+        super().__init__(name, children)
+        self.key, self.cases, self.key_map, self.blackboard = key, list(cases), key_map, blackboard
+        self.report_failure, self.path = report_failure, path
+        self.running: Behaviour | None = None
+
+    def chosen(self) -> Behaviour | None:
+        name = self.key_map.name(self.key)
+        if name in self.blackboard:
+            value = self.blackboard[name]
+            for case, child in zip(self.cases, self.children, strict=False):
+                if case_matches(value, case):
+                    return child
+        return self.children[-1] if len(self.children) > len(self.cases) else None
+
+    def tick(self) -> Iterator[Behaviour]:
+        if self.status is not _RUNNING:
+            self.reset_children()
+            self.running = None
+        child = self.chosen()
+        if self.running is not None and self.running is not child:
+            self.running.stop(_INVALID)
+        self.running = None
+        if child is None:
+            value = self.blackboard.get(self.key_map.name(self.key), "<not set>")
+            self.report_failure(self.path, f"no case of switch '{self.key}' matches {value!r} and there is no default")
+            yield from self.finish(_FAILURE)
+            return
+        yield from child.tick()
+        if child.status is _RUNNING:
+            self.running = child
+        yield from _outcome(self, child)
+
+
+def case_matches(value: Any, case: str) -> bool:
+    """BT.CPP's CheckStringEquality: equal as numbers when both read as numbers, else as text
+    (booleans as `true`/`false`)."""
+    text = ("true" if value else "false") if isinstance(value, bool) else str(value)
+    if text == case:
+        return True
+    try:
+        return float(text) == float(case)
+    except ValueError:
+        return False
+
+
+def _branch(parent: Composite, child: Behaviour) -> Iterator[Behaviour]:
+    yield from child.tick()
+    yield from _outcome(parent, child)
+
+
+def _outcome(parent: Composite, child: Behaviour) -> Iterator[Behaviour]:
+    """The parent ends as its one chosen child did."""
+    if child.status is _RUNNING:
+        yield from parent.run()
+    elif skipped(child):
+        yield from parent.skip()
+    else:
+        yield from parent.finish(child.status)
