@@ -16,7 +16,7 @@ import numbers
 import operator
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from pegbt.core.units import UnitError, parse_unit
@@ -317,7 +317,7 @@ class _Parser:
             if self.token.kind != "end" and not self.accept(";"):
                 raise self.error(f"expected ';' between statements, got {_shown(self.token)}")
         if not statements:
-            raise self.error("the script is empty")
+            raise ScriptSyntaxError("the script is empty", 0)
         return statements
 
     def statement(self) -> Statement:
@@ -416,11 +416,12 @@ class _Parser:
             return Name(token.text, token.start, token.end)
         if self.accept("("):
             inner = self.expression()
-            if not self.accept(")"):
+            close = self.accept(")")
+            if close is None:
                 raise self.error(
                     f"expected ')' to close the '(' at character {token.start + 1}, got {_shown(self.token)}"
                 )
-            return inner
+            return replace(inner, start=token.start, end=close.end)  # messages quote the parentheses
         raise self.error(f"expected a value, got {_shown(token)}")
 
 
