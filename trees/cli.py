@@ -117,17 +117,10 @@ def cmd_cell_validate(args: argparse.Namespace) -> int:
 
 
 def cmd_cell_params(args: argparse.Namespace) -> int:
-    from pegbt.core.fields import flatten
-    from pegbt.sim.cellfile import SCHEMA
+    """Every cell parameter path with its default, or one cell's values (no mujoco)."""
+    from pegbt.trees.cell_params import cell_parameters
 
-    rows = [
-        (path, field.describe_type(), "required" if field.required else repr(field.default), field.doc)
-        for path, field in flatten(SCHEMA)
-    ]
-    widths = [max(len(row[i]) for row in rows) for i in range(3)]
-    print("cell-file parameters, for --cell-param PATH=VALUE (defaults in SI units)")
-    for row in rows:
-        print("  ".join(cell.ljust(width) for cell, width in zip(row, widths, strict=False)) + "  " + row[3])
+    print(cell_parameters(args.cell, assignments(args.cell_param, "--cell-param")))
     return EXIT_OK
 
 
@@ -194,45 +187,28 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def cmd_show(args: argparse.Namespace) -> int:
     from pegbt.trees.loader import load_tree
-    from pegbt.trees.show import render_dot, render_text
+    from pegbt.trees.show import render_dot, render_paths, render_text
 
     params = assignments(args.param, "--param")
     tree = load_tree(args.tree, params, registry=args.registry, include_path=args.include_path or ())
-    print(render_text(tree))
+    print(render_paths(tree) if args.paths else render_text(tree))
     if args.dot:
         _write(args.dot, render_dot(tree))
     return EXIT_OK
 
 
 def cmd_skills(args: argparse.Namespace) -> int:
-    """Every leaf of the registry: its family (the module under pegbt.skills.leaves), the paper
-    it comes from, the capabilities it needs in words, its blackboard keys and parameters."""
-    from rich.console import Console
-    from rich.table import Table
-
+    """Every leaf of the registry, or the leaves named in full (trees/skill_info.py)."""
     from pegbt.skills.registry import SkillRegistry
-    from pegbt.trees.cells import capability_words, join_words
+    from pegbt.trees.console import console
+    from pegbt.trees.skill_info import chosen, details, listing
 
     registry = args.registry if args.registry is not None else SkillRegistry.default()
-    console = Console()
-    for name, cls in sorted(registry.items()):
-        family = cls.__module__.removeprefix("pegbt.skills.leaves.")
-        table = Table(title=f"{cls.kind} {name} ({family}): {cls.summary()}", title_justify="left", expand=False)
-        for column in ("parameter", "type", "default", "range", "doc"):
-            table.add_column(column)
-        for param, field in cls.params.items():
-            default = "required" if field.required else repr(field.default)
-            span = f"[{field.range[0]:g}, {field.range[1]:g}]" if field.range else ""
-            table.add_row(param, field.describe_type(), default, span, field.doc)
-        console.print(table)
-        facts = {
-            "family": family,
-            "paper": cls.paper,
-            "needs": join_words(capability_words(cls.needs)) if cls.needs else "",
-            "reads": ", ".join(cls.reads),
-            "writes": ", ".join(cls.writes),
-        }
-        console.print("  " + "; ".join(f"{k}: {v}" for k, v in facts.items() if v), markup=False, highlight=False)
+    out = console()
+    if not args.names:
+        out.print(listing(registry), markup=False, highlight=False)
+    for name, cls in chosen(registry, args.names):
+        out.print(details(name, cls), markup=False, highlight=False)
     return EXIT_OK
 
 
@@ -336,10 +312,9 @@ def _recorded_run(args: argparse.Namespace) -> tuple[Any, dict[str, Any], list[A
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from rich.console import Console
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
     from pegbt.trees.batch import RunRequest, open_request, run_batch
+    from pegbt.trees.console import console as output
+    from pegbt.trees.console import episode_progress
     from pegbt.trees.results_file import ResultsWriter, cell_file, partial_path, run_config
     from pegbt.trees.summary import summary
 
@@ -381,21 +356,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     config = run_config(request, cell_ref, first, count, args.workers, sys.argv)
     finished = {e.seed for e in previous}
     seeds = (s for s in range(first, first + count) if s not in finished)  # lazy: --episodes 10**9 is fine
-    console = Console(stderr=True)
+    console = output(stderr=True)
     successes = sum(e.success for e in previous)
     with _Stop() as stop:
         writer = ResultsWriter(json_out, config, previous) if json_out else None
         trace = _open_trace(args.trace, request, args.registry) if args.trace else None
-        with Progress(
-            TextColumn("[bold]episodes"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[ok]} ok"),
-            TimeElapsedColumn(),
-            console=console,
-            transient=True,
-            disable=args.quiet,
-        ) as progress:
+        with episode_progress(console, disable=args.quiet) as progress:
             task = progress.add_task("run", total=count, completed=len(previous), ok=successes)
 
             def advance(result: Any) -> None:
@@ -419,7 +385,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         batch.config = config
         if writer is not None:
             writer.finish(batch)
-        Console().print(summary(batch))
+        output().print(summary(batch))
     if batch.interrupted:
         console.print(f"interrupted: kept the {len(batch.episodes)} finished episodes")
         return stop.code
@@ -458,10 +424,15 @@ def build_parser() -> argparse.ArgumentParser:
     show = commands.add_parser("show", help="print a tree with each node's parameters")
     show.add_argument("tree", metavar="TREE")
     show.add_argument("--dot", metavar="FILE", help="also write Graphviz dot")
+    show.add_argument(
+        "--paths", action="store_true", help="print every node's path instead, as results and test globs name them"
+    )
     params(show)
     show.set_defaults(func=cmd_show)
 
-    commands.add_parser("skills", help="list every registered skill and condition").set_defaults(func=cmd_skills)
+    skills = commands.add_parser("skills", help="list every registered skill and condition, or show those named")
+    skills.add_argument("names", nargs="*", metavar="NAME", help="a skill or condition to show in full")
+    skills.set_defaults(func=cmd_skills)
 
     schema = commands.add_parser("schema", help="write the JSON Schema of tree files")
     schema.add_argument("--out", metavar="FILE", help="write here instead of stdout")
@@ -474,9 +445,12 @@ def build_parser() -> argparse.ArgumentParser:
     cell_validate.add_argument("cells", nargs="+", metavar="CELL")
     add_cell_params(cell_validate)
     cell_validate.set_defaults(func=cmd_cell_validate)
-    cell_commands.add_parser("params", help="every cell parameter path, for --cell-param").set_defaults(
-        func=cmd_cell_params
+    cell_params = cell_commands.add_parser(
+        "params", help="every cell parameter path, for --cell-param; with CELL, that cell's values"
     )
+    cell_params.add_argument("cell", metavar="CELL", nargs="?", help="'clock', a cell name (round_hole) or file")
+    add_cell_params(cell_params)
+    cell_params.set_defaults(func=cmd_cell_params)
     cell_show = cell_commands.add_parser("show", help="fixture, dimensions, clearance, embodiment, sensors, ranges")
     cell_show.add_argument("cell", metavar="CELL", help="a cell name (round_hole) or file")
     add_cell_params(cell_show)

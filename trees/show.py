@@ -1,4 +1,4 @@
-"""A tree for people: unicode text with each node's parameters, or Graphviz dot."""
+"""A tree for people: unicode text with each node's parameters, its node paths, or Graphviz dot."""
 
 from __future__ import annotations
 
@@ -51,6 +51,13 @@ def render_text(tree: TreeSpec) -> str:
 
     walk(tree.root, "", True)
     return "\n".join(lines)
+
+
+def render_paths(tree: TreeSpec) -> str:
+    """Every node's path, one a line, depth first, a node's guard and preconditions
+    (`<path>@guard`, `<path>@skip_if`) right after it: the names results, traces and test
+    substitutions use, ready to copy into a glob."""
+    return "\n".join(node.path for node in tree.root.walk())
 
 
 def render_dot(tree: TreeSpec) -> str:

@@ -258,3 +258,185 @@ def test_the_schema_accepts_the_shipped_trees_and_rejects_typos(tmp_path) -> Non
         assert not errors, f"{tree}: {errors[0].message}"
     typo = yaml.safe_load((ROOT / "tests/trees/broken/unknown_param.yaml").read_text())
     assert list(validator.iter_errors(typo))
+
+
+PEGBT = [sys.executable, "-m", "pegbt.trees.cli"]
+
+
+def _pegbt(*args: str) -> subprocess.CompletedProcess[str]:
+    """`pegbt` as a user runs it, its stdout a pipe (not a terminal), as in a CI log."""
+    return subprocess.run([*PEGBT, *args], capture_output=True, text=True, timeout=120)
+
+
+def test_show_paths_lists_every_node_as_results_and_globs_name_it(tree_file, capsys) -> None:
+    assert main(["show", LOGIC, "--paths"]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "/logic_demo",
+        "/logic_demo/Wait",
+        "/logic_demo/wait_or_recover",
+        "/logic_demo/wait_or_recover/Wait",
+        "/logic_demo/wait_or_recover/recover",
+        "/logic_demo/wait_or_recover/recover/Wait",
+        "/logic_demo/wait_or_recover/recover/SetBlackboard",
+        "/logic_demo/CheckBlackboard",
+    ]
+    guarded = tree_file(
+        "sequence:\n  - skill: Wait\n    with: {duration: 1}\n"
+        "    guard: {condition: CheckBlackboard, with: {key: go, equals: true}}\n"
+        "  - skill: Wait\n    with: {duration: 1}",
+        header="blackboard: {go: true}\n",
+        name="guarded",
+    )
+    assert main(["show", guarded, "--paths"]) == 0
+    assert capsys.readouterr().out.splitlines() == [
+        "/guarded",
+        "/guarded/Wait",
+        "/guarded/Wait@guard",
+        "/guarded/Wait#2",
+    ]
+
+
+def test_the_first_path_component_is_the_root_nodes_name_which_defaults_to_the_tree_name(tree_file, capsys) -> None:
+    named = tree_file("sequence:\n  - skill: Succeed\nname: main", name="my_tree")
+    assert main(["show", named, "--paths"]) == 0
+    assert capsys.readouterr().out.split() == ["/main", "/main/Succeed"]
+    results = Path(named).with_suffix(".json")
+    assert main(["run", named, "--quiet", "--json", str(results)]) == 0  # results use the same paths
+    assert [s["path"] for s in json.loads(results.read_text())["episodes"][0]["stages"]] == ["/main", "/main/Succeed"]
+    capsys.readouterr()
+    unnamed = tree_file("sequence:\n  - skill: Succeed", name="my_tree")
+    assert main(["show", unnamed, "--paths"]) == 0
+    assert capsys.readouterr().out.split() == ["/my_tree", "/my_tree/Succeed"]
+
+
+def test_skills_name_shows_one_leaf_in_full_in_declared_units(capsys) -> None:
+    assert main(["skills", "Insert"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("skill Insert (perturbation)\n")
+    assert "skill Wait" not in out  # only the leaf asked for
+    # the whole docstring, its lines as written
+    assert "001 eq. 26: push along the perceived hole axis, compliant sideways and in tilt so that the\n" in out
+    assert "paper: 001 sec. IV.C-D, eq. 16-28" in out
+    assert "needs: a Cartesian arm, a wrist force/torque sensor and a hole estimate (perception)" in out
+    rows = {line.split()[1]: line for line in out.splitlines() if line.startswith("│ ")}
+    assert "3 deg" in rows["max_tilt"] and "[0 deg, 28.6479 deg]" in rows["max_tilt"]
+    assert "required" in rows["depth"] and "[0 mm, 500 mm]" in rows["depth"]
+    assert "[500 N/m, 500 N/m, 0 N/m, 2 N m/rad, 2 N m/rad, 2 N m/rad]" in rows["stiffness"]
+    assert main(["skills", "Touch"]) == 0
+    assert "writes: contact_height" in capsys.readouterr().out
+
+
+def test_skills_name_not_registered_is_exit_2_with_a_did_you_mean(capsys) -> None:
+    assert main(["skills", "Wait", "Wiat"]) == 2
+    captured = capsys.readouterr()
+    assert captured.err == "pegbt skills Wiat: no skill or condition named 'Wiat' (did you mean 'Wait'?)\n"
+    assert captured.out == ""  # nothing shown before the problem is known
+
+
+def test_the_skills_listing_shows_whole_summaries_and_values_in_declared_units() -> None:
+    done = _pegbt("skills")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    heading = next(line for line in lines if line.startswith("condition NoPersistentWrenchError"))
+    assert heading.endswith("has held for `persistence` without a break.")  # one line, the whole sentence
+    assert "skill Insert (perturbation): 001 eq. 26: push along the perceived hole axis" in done.stdout
+    tolerance = next(line for line in lines if line.startswith("│ tolerance ") and "C1:" in line)
+    assert "0.3 mm" in tolerance and "[0.001 mm, 50 mm]" in tolerance and "0.0003" not in tolerance
+
+
+def test_cell_params_lists_every_path_with_defaults_in_cell_file_units(capsys) -> None:
+    assert main(["cell", "params"]) == 0
+    rows = {line.split()[0]: line for line in capsys.readouterr().out.splitlines()[2:]}
+    assert "8 ms" in rows["control_period"] and "[1 ms, 100 ms]" in rows["control_period"]
+    assert "number (length)" in rows["fixture.hole.size"] and "required" in rows["fixture.hole.size"]
+    assert "[80 mm, 80 mm]" in rows["fixture.size"]
+
+
+def test_cell_params_of_one_cell_shows_its_effective_values(capsys) -> None:
+    args = ["cell", "params", "round_hole", "--cell-param", "fixture.tilt=20 deg", "--cell-param", "time_limit=5"]
+    assert main(args) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0].startswith("cell round_hole (") and lines[0].endswith(
+        "round_hole.yaml): the values its episodes use"
+    )
+    values = {path: " ".join(line.split()[1:]) for path, line in ((ln.split()[0], ln) for ln in lines[2:])}
+    assert values["fixture.hole.size"].startswith("25.3 mm cell file")  # from the file
+    assert values["fixture.tilt"].startswith("20 deg --cell-param")
+    assert values["time_limit"].startswith("5 s --cell-param")
+    assert values["control_period"].startswith("8 ms default")
+    assert main(["cell", "params", "clock", "--cell-param", "time_limit=5"]) == 0
+    assert "time_limit      5 s    --cell-param" in capsys.readouterr().out
+    assert main(["cell", "params", "round_hole", "--cell-param", "time_limit=-5 s"]) == 2
+    assert "time_limit: -5 s is out of range [10 ms, 3600 s]" in capsys.readouterr().err
+
+
+class Tilts(Skill):
+    """Test leaf: fails with a measured tilt that differs from episode to episode."""
+
+    def update(self) -> Status:
+        return self.fail(f"tilt {50.5 + 10.25 * (self.ctx.seed % 3):.1f} deg beyond 40 deg")
+
+
+def test_run_tables_group_failures_with_measured_values_elided(registry, tree_file, capsys) -> None:
+    path = tree_file("sequence:\n  - skill: Succeed\n  - skill: Tilts\n    name: S3_Align", name="lock")
+    assert main(["run", path, "--episodes", "4", "--quiet"], registry=registry.with_skills(Tilts)) == 0
+    out = capsys.readouterr().out
+    assert "mean sim time [s]" in out and "mean time [s]" in out  # units in the labels and headers
+    failures = out[out.index("\nfailures (") :].splitlines()
+    rows = [line for line in failures if "/lock/S3_Align" in line]
+    assert len(rows) == 1, failures  # 50.5, 60.8, 71.0, 50.5 deg: one group of four
+    assert "tilt <x> deg beyond <x> deg" in rows[0] and rows[0].split("│")[-2].strip() == "4"
+
+
+def test_failure_groups_keep_numbers_where_they_do_not_differ() -> None:
+    from pegbt.trees.failures import FailureGroup, group_failures
+
+    groups = group_failures(
+        [
+            "/lock/S3_Align: tilt 63.2 deg beyond 40 deg",
+            "/lock/S3_Align: tilt 71.0 deg beyond 40 deg",
+            "/lock/S3_Align: timeout after 4 s",
+            "/lock/Wait#2: timeout after 4 s",
+            "task: not inserted (true depth 21.30 mm of 22 mm, axes 1.2 deg apart)",
+            "task: not inserted (true depth 20.10 mm of 22 mm, axes 0.8 deg apart)",
+            "time limit 60 s reached",
+        ]
+    )
+    assert groups == [
+        FailureGroup("/lock/S3_Align", "tilt <x> deg beyond <x> deg", 2),
+        FailureGroup("", "task: not inserted (true depth <x> mm of <x> mm, axes <x> deg apart)", 2),
+        FailureGroup("/lock/S3_Align", "timeout after 4 s", 1),  # node names with digits stay whole
+        FailureGroup("/lock/Wait#2", "timeout after 4 s", 1),
+        FailureGroup("", "time limit 60 s reached", 1),
+    ]
+
+
+def test_run_tables_do_not_wrap_long_paths_or_titles_in_a_log(tmp_path) -> None:
+    name = "a_tree_with_a_name_long_enough_to_pass_eighty_columns_on_its_own_in_a_ci_log"
+    deep = "sequence:\n  - sequence:\n      - skill: Fail\n        with: {reason: gave up}\n        name: " + "x" * 60
+    tree = tmp_path / f"{name}.yaml"
+    indented = "\n".join("  " + line for line in deep.splitlines())
+    tree.write_text(f"pegbt: 1\nname: {name}\nroot:\n{indented}\n  name: {name}\n")
+    done = _pegbt("run", str(tree), "--quiet")
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert any(line.startswith(f"{tree} on clock") for line in lines)  # the title, whole
+    leaf = f"/{name}/sequence/{'x' * 60}"
+    assert any(leaf in line and "FAILURE 1" in line for line in lines)  # the stage's row, whole
+    assert any(leaf in line and "gave up" in line for line in lines)  # the failure's row
+
+
+def test_the_progress_bar_shows_the_time_left() -> None:
+    import io
+
+    from rich.console import Console
+
+    from pegbt.trees.console import episode_progress
+
+    screen = Console(file=io.StringIO(), force_terminal=True, width=120)
+    with episode_progress(screen) as progress:
+        task = progress.add_task("run", total=10, ok=0)
+        progress.update(task, advance=4, ok=3)
+        progress.refresh()
+    drawn = screen.file.getvalue()
+    assert "4/10" in drawn and "3 ok" in drawn and "eta" in drawn
