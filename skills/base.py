@@ -106,6 +106,8 @@ class Skill(py_trees.behaviour.Behaviour):
     defaults: ClassVar[Mapping[str, Any]] = {}  # read keys with a default need no writer
     needs: ClassVar[frozenset[str]] = frozenset()  # capabilities (pegbt.skills.capabilities.CAPABILITIES)
     paper: ClassVar[str] = ""  # where the leaf comes from, shown by `pegbt skills` ("004 Fig. 4, S3")
+    # never RUNNING: decides in the tick it starts (the validator's reactive-composite check)
+    finishes_at_once: ClassVar[bool] = False
 
     def __init__(
         self, name: str, params: Mapping[str, Any], ctx: Context, path: str, keys: KeyMap | Mapping[str, str]
@@ -193,6 +195,7 @@ class Condition(Skill):
     """A leaf that only checks: SUCCESS when it holds, FAILURE otherwise, never RUNNING."""
 
     kind = "condition"
+    finishes_at_once = True
 
     def check(self) -> bool | str:
         """True when the condition holds; False or a reason string when it does not."""

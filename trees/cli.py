@@ -99,6 +99,8 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
     def check(file: str) -> str:
         tree = load_tree(file, params, registry=args.registry, include_path=args.include_path or ())
+        for warning in tree.warnings:  # worth a look, never a reason to refuse the tree
+            print(warning, file=sys.stderr)
         ref = args.cell or tree.cell
         if ref is None:
             return f"{tree.node_count} nodes"

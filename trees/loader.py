@@ -83,15 +83,19 @@ def load_tree(
     leaves and the `pegbt.skills` entry points). Includes resolve only inside the tree's own
     folder, the shipped trees (`pegbt:...`) and the `include_path` folders, so that a tree
     cannot read (and echo in diagnostics) any other file. Raises InputError."""
+    shown = str(file)  # as the user wrote it, in every diagnostic
+    if shown.startswith(SHIPPED):  # `pegbt:lock_insertion.yaml`: a tree shipped in pegbt.trees
+        file = SHIPPED_DIR / shown.removeprefix(SHIPPED)
     folders = (Path(file).resolve().parent, *(Path(d).resolve() for d in include_path))
     loader = _Loader(registry if registry is not None else SkillRegistry.default(), folders)
     override_site = Node(None, "--param", 0, 0)
     overrides = {name: from_plain(value, Node(None, f"--param {name}", 0, 0)) for name, value in (params or {}).items()}
-    tree = loader.load_file(Path(file), str(file), overrides, override_site, (), 0)
+    tree = loader.load_file(Path(file), shown, overrides, override_site, (), 0)
     if tree is not None:
         _assign_paths(tree.root, "", KeyMap())
         tree.blackboard = initial_blackboard(tree)
         loader.diagnostics.extend(blackboard_problems(tree, set(blackboard or {})))
+        tree.warnings = reactive_warnings(tree)
     if loader.diagnostics or tree is None:
         raise InputError(loader.reported())
     return tree
@@ -159,7 +163,9 @@ class _Loader:
             root.name = name
         if cell is not None and (cell.endswith((".yaml", ".yml")) or "/" in cell):
             # a cell file is relative to the tree file; a bare name (`clock`, `round_hole`) stays a name
-            cell = os.path.normpath(os.path.join(os.path.dirname(shown), cell))
+            # (a shipped tree's, beside the file itself: `pegbt:` names no folder)
+            folder = str(file.parent) if shown.startswith(SHIPPED) else os.path.dirname(shown)
+            cell = os.path.normpath(os.path.join(folder, cell))
         return TreeSpec(name, doc_text, shown, root, {k: v.plain() for k, v in params.items()}, initial, cell)
 
     def string(self, node: Node | None, key: str) -> str | None:
@@ -543,6 +549,22 @@ def initial_blackboard(tree: TreeSpec) -> dict[str, Any]:
         for key, value in node.include_blackboard.items():
             board.setdefault(node.key_map.name(key), value)
     return board
+
+
+def reactive_warnings(tree: TreeSpec) -> list[Diagnostic]:
+    """A reactive sequence or fallback with more than one child that can stay RUNNING, which
+    BehaviorTree.CPP refuses: each tick, one of them halts the other."""
+    warnings = []
+    for node in tree.root.walk():
+        if node.kind in ("reactive_sequence", "reactive_fallback"):
+            running = [child.path for child in node.children if child.can_stay_running()]
+            if len(running) > 1:
+                message = (
+                    f"warning: {node.kind} {node.path} has {len(running)} children that can stay RUNNING "
+                    f"({', '.join(running)}); BehaviorTree.CPP refuses this, one halts the other"
+                )
+                warnings.append(Diagnostic(node.file, node.line, node.col, message))
+    return warnings
 
 
 def _shown(key: str, name: str) -> str:

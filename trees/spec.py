@@ -7,6 +7,7 @@ from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
+from pegbt.core.diagnostics import Diagnostic
 from pegbt.skills.base import KeyMap, Skill
 
 LISTS = ("sequence", "fallback", "reactive_sequence", "reactive_fallback", "parallel")  # children: a list
@@ -112,6 +113,17 @@ class NodeSpec:
     def modifier(self, kind: str) -> Any:
         return next((m.value for m in self.modifiers if m.kind == kind), None)
 
+    def can_stay_running(self) -> bool:
+        """Whether a tick may leave this node RUNNING: a leaf that can (see Skill.finishes_at_once),
+        a composite with such a child, or a modifier that waits or loops across ticks."""
+        if any(m.kind in ("delay", "keep_running_until_failure") for m in self.modifiers):
+            return True
+        if any(m.kind in ("retry", "repeat") and m.value == FOREVER for m in self.modifiers):
+            return True
+        if self.leaf is not None:
+            return not self.leaf.finishes_at_once
+        return any(child.can_stay_running() for child in self.children)
+
 
 @dataclass
 class TreeSpec:
@@ -122,6 +134,7 @@ class TreeSpec:
     params: dict[str, Any]  # the tree's params after overrides, as written
     blackboard: dict[str, Any]  # initial values, from this file and its includes
     cell: str | None = None  # default cell file, relative to the working directory
+    warnings: list[Diagnostic] = field(default_factory=list)  # `pegbt validate` shows them; nothing fails
 
     @property
     def node_count(self) -> int:

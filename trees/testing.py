@@ -8,27 +8,38 @@
 
 Substitution replaces every node whose path matches a glob by a scripted stand-in (like
 BehaviorTree.CPP's substitution rules); the node's own modifiers (timeout, retry, guard, ...)
-stay around the stand-in. A test's own leaves go into a registry of its own, never into a
-global table: `pegbt_run(tree, registry=SkillRegistry.default().with_skills(MyLeaf))`.
+stay around the stand-in. A glob that matches no node is an error (`pegbt show --paths` lists
+them), and the blackboard check runs again on the substituted tree: a stand-in writes only its
+`writes`. A test's own leaves go into a registry of its own, never into a global table:
+`pegbt_run(tree, registry=SkillRegistry.default().with_skills(MyLeaf))`.
+
+Relative tree and cell file paths given to the `pegbt_run` fixture resolve against the test
+file's folder (`pegbt:NAME` names a shipped tree); `params` and `cell_params` values are read as
+`--param` and `--cell-param` read theirs (a string is YAML: `"3"` is 3, `"0.3 mm"` a quantity).
 """
 
 from __future__ import annotations
 
 import fnmatch
+import functools
 from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 import pytest
 
+from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.yamlnodes import load_value
 from pegbt.skills.base import Context
 from pegbt.skills.registry import SkillRegistry
+from pegbt.trees.build import Substitutions
 from pegbt.trees.cell import Cell
 from pegbt.trees.cells import open_cell
-from pegbt.trees.loader import load_tree
+from pegbt.trees.loader import SHIPPED, blackboard_problems, load_tree
 from pegbt.trees.observers import Observer
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
-from pegbt.trees.spec import NodeSpec
+from pegbt.trees.spec import NodeSpec, TreeSpec
 from pegbt.trees.standins import StandIn
 
 __all__ = [
@@ -45,10 +56,11 @@ _cells: dict[str, Cell] = {}
 
 
 def run_tree(
-    tree: str,
+    tree: str | Path,
     cell: str | None = None,
     seed: int = 0,
     *,
+    folder: Path | None = None,
     params: Mapping[str, Any] | None = None,
     cell_params: Mapping[str, Any] | None = None,
     substitute: Mapping[str, Callable[[NodeSpec, Context], Any]] | None = None,
@@ -60,19 +72,69 @@ def run_tree(
 ) -> EpisodeResult:
     """Load `tree` with `registry` (default: `SkillRegistry.default()`), run one episode on
     `cell` (default: the tree's own, else `clock`) and seed, with `observers` attached and
-    `models` given to the leaves (see `pegbt.trees.runner.run_episode`)."""
-    spec = load_tree(tree, params, blackboard, registry)
-    reference = cell or spec.cell or "clock"
-    key = repr((reference, sorted((cell_params or {}).items())))
+    `models` given to the leaves (see `pegbt.trees.runner.run_episode`). Relative file paths
+    resolve against `folder` (default: the working directory). Raises InputError for a bad tree
+    or cell, a substitution glob that matches no node, or a blackboard key that nothing writes
+    once the stand-ins are in."""
+    spec = load_tree(_resolve(tree, folder), _as_options(params, "--param"), blackboard, registry)
+    substitutions = tuple((substitute or {}).items())
+    _check_substitutions(spec, substitutions, set(blackboard or {}))
+    cell_values = _as_options(cell_params, "--cell-param")
+    reference = _resolve(cell, folder) if cell is not None and _is_file(cell) else cell or spec.cell or "clock"
+    key = repr((str(reference), sorted(cell_values.items())))
     if key not in _cells:  # building a MuJoCo cell once per test session keeps the suite quick
-        _cells[key] = open_cell(reference, cell_params)
-    return run_episode(spec, _cells[key], seed, tuple((substitute or {}).items()), trace, blackboard, observers, models)
+        _cells[key] = open_cell(str(reference), cell_values)
+    return run_episode(spec, _cells[key], seed, substitutions, trace, blackboard, observers, models)
+
+
+def _is_file(reference: str) -> bool:
+    return reference.endswith((".yaml", ".yml")) or "/" in reference
+
+
+def _resolve(path: str | Path, folder: Path | None) -> str:
+    text = str(path)
+    if folder is None or text.startswith(SHIPPED) or Path(text).is_absolute():
+        return text
+    return str(folder / text)
+
+
+def _as_options(values: Mapping[str, Any] | None, option: str) -> dict[str, Any]:
+    """Values as the command line reads them: a string is YAML."""
+    return {
+        name: load_value(value, f"{option} {name}") if isinstance(value, str) else value
+        for name, value in (values or {}).items()
+    }
+
+
+def _check_substitutions(tree: TreeSpec, substitutions: Substitutions, initialised: set[str]) -> None:
+    paths = [node.path for node in tree.root.walk()]
+    unmatched = [pattern for pattern, _ in substitutions if not any(fnmatch.fnmatchcase(p, pattern) for p in paths)]
+    if unmatched:
+        raise InputError(
+            [
+                Diagnostic(tree.file, 0, 0, f"substitute {pattern!r} matches no node (`pegbt show --paths` lists them)")
+                for pattern in unmatched
+            ]
+        )
+    # the outermost matched nodes are stood in for; nothing below them is built
+    stood_in: dict[str, set[str]] = {}
+    for path in paths:
+        if any(path.startswith((done + "/", done + "@")) for done in stood_in):
+            continue
+        for pattern, factory in substitutions:
+            if fnmatch.fnmatchcase(path, pattern):
+                stood_in[path] = set(getattr(factory, "writes", {}))
+                break
+    problems = blackboard_problems(tree, initialised, stood_in)
+    if problems:
+        raise InputError(problems)
 
 
 @pytest.fixture
-def pegbt_run() -> Callable[..., EpisodeResult]:
-    """Run a tree on a cell and seed and return the EpisodeResult (see `run_tree`)."""
-    return run_tree
+def pegbt_run(request: pytest.FixtureRequest) -> Callable[..., EpisodeResult]:
+    """Run a tree on a cell and seed and return the EpisodeResult (see `run_tree`); relative
+    paths resolve against the test file's folder."""
+    return functools.partial(run_tree, folder=Path(request.path).parent)
 
 
 def _story(result: EpisodeResult) -> str:

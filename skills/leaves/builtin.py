@@ -30,6 +30,8 @@ class Wait(Skill):
 class Succeed(Skill):
     """SUCCESS at once."""
 
+    finishes_at_once = True
+
     def update(self) -> Status:
         return Status.SUCCESS
 
@@ -37,6 +39,8 @@ class Succeed(Skill):
 @register
 class Fail(Skill):
     """FAILURE at once, with an optional reason."""
+
+    finishes_at_once = True
 
     params = {"reason": Field(str, default="Fail leaf reached", doc="reason reported for the failure")}
 
@@ -47,6 +51,8 @@ class Fail(Skill):
 @register
 class SetBlackboard(Skill):
     """Write `value` under `key` on the blackboard, then SUCCESS."""
+
+    finishes_at_once = True
 
     params = {
         "key": Field(str, doc="blackboard key to write"),

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 
+from pegbt.core.diagnostics import InputError
 from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 LOGIC = str(Path(__file__).resolve().parents[2] / "examples" / "logic.yaml")
@@ -37,7 +38,8 @@ def test_a_stand_in_replaces_a_whole_subtree_and_writes_the_blackboard(pegbt_run
     result = pegbt_run(LOGIC, substitute={"*/recover": StandIn.succeed(writes={"done": True})})
     assert_status(result, "SUCCESS")
     assert_never_reached(result, "*/recover/*")
-    failed = pegbt_run(LOGIC, substitute={"*/recover": StandIn.fail(reason="no way back")})
+    # a stand-in that writes nothing leaves `done` to the caller to initialise
+    failed = pegbt_run(LOGIC, substitute={"*/recover": StandIn.fail(reason="no way back")}, blackboard={"done": False})
     assert_status(failed, "FAILURE")
     assert failed.reason == "/logic_demo/wait_or_recover/recover: no way back"
 
@@ -71,3 +73,20 @@ def test_pegbt_run_takes_a_registry_and_observers(pegbt_run, registry, tree_file
     result = pegbt_run(tree_file("skill: Probe\nwith: {ticks: 2}"), registry=registry, observers=[ticks])
     assert_status(result, "SUCCESS")
     assert ticks.count == 3
+
+
+def test_a_substitution_glob_that_matches_no_node_is_an_error(pegbt_run) -> None:
+    with pytest.raises(InputError, match=r"substitute '\*/recovr' matches no node \(`pegbt show --paths` lists them\)"):
+        pegbt_run(LOGIC, substitute={"*/recovr": StandIn.succeed()})
+
+
+def test_the_blackboard_check_runs_again_with_the_stand_ins_in(pegbt_run) -> None:
+    with pytest.raises(InputError, match=r"logic.yaml:18:7: CheckBlackboard reads blackboard key 'done', but nothing"):
+        pegbt_run(LOGIC, substitute={"*/recover": StandIn.succeed()})
+
+
+def test_paths_resolve_against_the_test_file_and_values_read_as_on_the_command_line(pegbt_run) -> None:
+    result = pegbt_run("../../examples/logic.yaml", cell_params={"time_limit": "0.5"}, params={"pause": "0.1 s"})
+    assert result.reason == "time limit 0.5 s reached"  # "0.5" is read as YAML, a number of seconds
+    shipped = pegbt_run("pegbt:exceptions/verification.yaml", cell="clock", substitute={"*/*": StandIn.succeed()})
+    assert_status(shipped, "SUCCESS")

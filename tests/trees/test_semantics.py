@@ -425,3 +425,22 @@ def test_a_guard_written_on_an_include_reads_the_including_scope(run, tmp_path) 
         "  guard: {condition: CheckBlackboard, with: {key: go, equals: true}}\n",
     )
     assert_status(run(tree), "SUCCESS")
+
+
+def test_validate_warns_on_a_reactive_node_with_two_children_that_can_run(tree_file, capsys) -> None:
+    from pegbt.trees.cli import main
+
+    two = tree_file(
+        "reactive_sequence:\n  - skill: Wait\n    with: {duration: 1 s}\n  - skill: Wait\n    with: {duration: 2 s}\n"
+    )
+    assert main(["validate", two]) == 0  # a warning, not an error
+    err = capsys.readouterr().err
+    assert "t.yaml:4:3: warning: reactive_sequence /t has 2 children that can stay RUNNING (/t/Wait, /t/Wait#2)" in err
+    one = tree_file(
+        "reactive_fallback:\n  - condition: CheckBlackboard\n    with: {key: f, equals: 1}\n"
+        "  - skill: Succeed\n  - skill: Wait\n    with: {duration: 1 s}\n",
+        header="blackboard: {f: 0}\n",
+        name="one",
+    )
+    assert main(["validate", one]) == 0
+    assert "warning" not in capsys.readouterr().err
