@@ -196,25 +196,32 @@ def _unit_end(code: str, start: int) -> int:
     it is no unit and an assignment follows it (`x := 1 y := 2` lacks a `;`). Later words join
     it only when they are units: after a blank (`2 N m`) or after `/` with no blank around it
     (`5 mm/s`), so that `10 mm / t` divides by the key `t`."""
-    first = _UNIT_WORD.match(code, start)
+    first = _unit_word(code, start)
     if first is None:
         return start
     end = first.end()
-    name = _NAME.match(code, start)
-    if name is not None and name.end() > end:
-        return start  # `3 m_x`: a name, not a unit, and the parser says what is wrong
     if not _is_unit(first.group()) and code.startswith(_ASSIGNMENTS, _skip(_SPACE, code, end)):
         return start
     while True:
-        if code.startswith("/", end) and (word := _UNIT_WORD.match(code, end + 1)) and _is_unit(word.group()):
+        if code.startswith("/", end) and (word := _unit_word(code, end + 1)) and _is_unit(word.group()):
             end = word.end()
             continue
         blank_end = _skip(_BLANK, code, end)
-        word = _UNIT_WORD.match(code, blank_end) if blank_end > end else None
-        if word is not None and _is_unit(word.group()) and not _NAME.match(code, word.end()):
+        word = _unit_word(code, blank_end) if blank_end > end else None
+        if word is not None and _is_unit(word.group()):
             end = word.end()
             continue
         return end
+
+
+def _unit_word(code: str, start: int) -> re.Match[str] | None:
+    """A unit word at `start` (`mm`, `m^2`), unless it begins a longer name (`m_x`), which is
+    left for the parser to say what is wrong."""
+    word = _UNIT_WORD.match(code, start)
+    name = _NAME.match(code, start)
+    if word is None or (name is not None and name.end() > word.end()):
+        return None
+    return word
 
 
 def _number(code: str, start: int) -> Token:
@@ -279,7 +286,6 @@ class _Parser:
     conditional `?:`, `||`, `&&`, comparisons (chained), `+ -`, `* /`, unary `- !`, atoms."""
 
     def __init__(self, code: str) -> None:
-        self.code = code
         self.tokens = tokenize(code)
         self.index = 0
         self.nesting = 0
