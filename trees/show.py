@@ -18,8 +18,8 @@ def _label(node: NodeSpec) -> str:
         parts.append(f"{node.kind} {node.leaf.__name__}")
     elif node.leaf is None or node.kind != "skill":
         parts.append(node.kind)
-    if node.policy:
-        parts.append(f"policy={node.policy}")
+    if node.kind == "parallel":
+        parts.append(f"success_count={node.success_count} failure_count={node.failure_count}")
     if node.include:
         parts.append(f"<- {node.include}")
     parts.extend(f"{k}={_written(v)}" for k, v in node.written.items())
