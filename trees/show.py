@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from pegbt.trees.spec import NodeSpec, TreeSpec
+from pegbt.trees.spec import CONDITION_MODIFIERS, NodeSpec, TreeSpec
 
 
 def _written(value: Any) -> str:
@@ -24,16 +24,21 @@ def _label(node: NodeSpec) -> str:
         parts.append(f"<- {node.include}")
     parts.extend(f"{k}={_written(v)}" for k, v in node.written.items())
     for modifier in node.modifiers:
-        if modifier.kind == "guard":
-            parts.append(f"[guard {modifier.value.name}{_args(modifier.value)}]")
-        elif modifier.kind == "timeout":
-            parts.append(f"[timeout {modifier.value:g} s]")
-        elif modifier.kind == "invert":
-            parts.append("[invert]")
+        if modifier.kind in CONDITION_MODIFIERS:
+            parts.append(f"[{modifier.kind} {modifier.value.name}{_args(modifier.value)}]")
+        elif modifier.kind in ("timeout", "delay"):
+            parts.append(f"[{modifier.kind} {modifier.value:g} s]")
+        elif modifier.value is True:
+            parts.append(f"[{modifier.kind}]")
         else:
             parts.append(f"[{modifier.kind} {modifier.value}]")
-    if node.remap:
-        parts.append("[remap " + ", ".join(f"{k}->{v}" for k, v in node.remap.items()) + "]")
+    for label, remap in (("include remap", node.include_remap), ("remap", node.remap)):
+        if remap:
+            parts.append(f"[{label} " + ", ".join(f"{k}->{v}" for k, v in remap.items()) + "]")
+    if node.share_blackboard:
+        parts.append("[share_blackboard]")
+    if node.kind == "switch":
+        parts.append(f"key={node.switch_key} cases={', '.join(node.cases)}")
     return "  ".join(parts)
 
 
