@@ -56,6 +56,16 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None) -> Text
     return trace
 
 
+def _episode_record(result: Any) -> dict[str, Any]:
+    """The trace's last record of an episode: how it ended, the task's verdict included, which
+    the status records alone do not hold (a time limit, a success the task did not confirm)."""
+    written = result.to_json()
+    return {
+        "type": "episode",
+        **{key: written[key] for key in ("seed", "status", "reason", "tree_status", "sim_time_s")},
+    }
+
+
 def _write(path: str, text: str) -> None:
     try:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -196,25 +206,6 @@ def cmd_show(args: argparse.Namespace) -> int:
     print(render_paths(tree) if args.paths else render_text(tree))
     if args.dot:
         _write(args.dot, render_dot(tree))
-    return EXIT_OK
-
-
-def cmd_export(args: argparse.Namespace) -> int:
-    """The tree as BehaviorTree.CPP 4 XML in -o, and the Groot2 project (.btproj) beside it."""
-    from pegbt.skills.registry import SkillRegistry
-    from pegbt.trees.export_btcpp import write_btcpp
-    from pegbt.trees.loader import load_tree
-
-    registry = args.registry if args.registry is not None else SkillRegistry.default()
-    params = assignments(args.param, "--param")
-    tree = load_tree(args.tree, params, registry=registry, include_path=args.include_path or ())
-    out = Path(args.out)
-    _check_outputs({"-o": args.out, "the .btproj beside it": str(out.with_suffix(".btproj"))}, [Path(args.tree)])
-    try:
-        for path in write_btcpp(tree, out, registry.items()):
-            print(f"wrote {path}")
-    except OSError as exc:
-        raise InputError([Diagnostic(args.out, 0, 0, f"cannot write: {exc.strerror or exc}")]) from None
     return EXIT_OK
 
 
@@ -393,6 +384,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                     writer.add(result)
                 if trace is not None:  # streamed: a long batch never holds every sample in memory
                     trace.writelines(json.dumps(record) + "\n" for record in result.trace)
+                    trace.write(json.dumps(_episode_record(result)) + "\n")
                     trace.flush()
                     result.trace = []
 
@@ -450,15 +442,6 @@ def build_parser() -> argparse.ArgumentParser:
     )
     params(show)
     show.set_defaults(func=cmd_show)
-
-    export = commands.add_parser("export", help="write the tree as BehaviorTree.CPP 4 XML and a Groot2 project")
-    export.add_argument("tree", metavar="TREE")
-    export.add_argument("--format", choices=("btcpp",), default="btcpp", help="the format (default btcpp)")
-    export.add_argument(
-        "-o", "--out", required=True, metavar="OUT.xml", help="the XML; OUT.btproj is written beside it"
-    )
-    params(export)
-    export.set_defaults(func=cmd_export)
 
     skills = commands.add_parser("skills", help="list every registered skill and condition, or show those named")
     skills.add_argument("names", nargs="*", metavar="NAME", help="a skill or condition to show in full")

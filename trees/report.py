@@ -1,12 +1,15 @@
 """`pegbt report TRACE --out FILE.png`: force, torque and insertion depth against time with the
-stages of a run shaded (the plots of 004 Fig. 9-11, 001's likewise). Works on any tree's trace:
-the stages shaded are the root's children unless a glob names other nodes."""
+stages of a run shaded (the plots of 004 Fig. 9-11, 001's likewise), and beside them the tip's
+path in the x-y plane, where the searches of 003 and 001 show their spirals and sweeps. Works on
+any tree's trace: the stages shaded are the root's children unless a glob names other nodes.
+The title says which episode it is and how it ended (tree, cell, seed, status, reason)."""
 
 from __future__ import annotations
 
 import json
 import sys
-from dataclasses import dataclass
+import textwrap
+from dataclasses import dataclass, field
 from fnmatch import fnmatchcase
 from pathlib import Path
 from typing import Any
@@ -28,6 +31,9 @@ def _record_problem(record: Any) -> str:
     if not isinstance(record, dict):
         return "a record is a JSON object"
     kind = record.get("type")
+    if kind == "episode":
+        ok = all(isinstance(record.get(key), str) for key in ("status", "reason"))
+        return "" if ok else "'status' and 'reason' of an episode record are strings"
     if kind not in ("status", "sample"):
         return ""
     if not isinstance(record.get("t"), int | float) or isinstance(record.get("t"), bool):
@@ -41,14 +47,41 @@ def _record_problem(record: Any) -> str:
         return "'wrench' of a sample is a list of 6 numbers"
     if not isinstance(record.get("depth"), int | float):
         return "'depth' of a sample is a number"
+    tcp = record.get("tcp")
+    if tcp is not None and not (
+        isinstance(tcp, list) and len(tcp) == 3 and all(isinstance(v, int | float) for v in tcp)
+    ):
+        return "'tcp' of a sample is a list of 3 numbers (a position)"
     return ""
 
 
-def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """Status records and samples of one episode (the first in the file unless `seed`). A last
-    line cut off mid-write (the run was killed) is dropped with a warning: the complete episodes
-    before it still plot."""
-    statuses, samples = [], []
+@dataclass
+class TraceEpisode:
+    """What a trace holds of one episode: the run's header (`tree`, `cell`), its status records
+    and samples, and the `episode` record `pegbt run` writes as it ends (status, reason; None in
+    a trace without one)."""
+
+    seed: int | None
+    header: dict[str, Any] = field(default_factory=dict)
+    statuses: list[dict[str, Any]] = field(default_factory=list)
+    samples: list[dict[str, Any]] = field(default_factory=list)
+    verdict: dict[str, Any] | None = None
+
+    def outcome(self) -> tuple[str, str]:
+        """(status, reason): the episode record's, else the root's last status and the last
+        reason a node gave (the tree's word; the task's verdict needs the episode record)."""
+        if self.verdict is not None:
+            return self.verdict["status"], self.verdict["reason"]
+        root_depth = min((_depth(r["path"]) for r in self.statuses), default=0)
+        ends = [r for r in self.statuses if _depth(r["path"]) == root_depth and r["new"] != "RUNNING"]
+        reasons = [r.get("reason") for r in self.statuses if r.get("reason")]
+        return (f"tree {ends[-1]['new']}" if ends else "unfinished"), (reasons[-1] if reasons else "")
+
+
+def read_episode(trace: str | Path, seed: int | None = None) -> TraceEpisode:
+    """One episode of a trace (the first in the file unless `seed`). A last line cut off
+    mid-write (the run was killed) is dropped with a warning: the complete episodes before it
+    still plot."""
     try:
         text = Path(trace).read_text(encoding="utf-8")
     except OSError as exc:
@@ -56,6 +89,7 @@ def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[st
     except UnicodeDecodeError as exc:
         message = f"not a trace (JSON Lines): binary content at byte {exc.start}"
         raise InputError([Diagnostic(str(trace), 0, 0, message)]) from None
+    episode = TraceEpisode(seed)
     lines = text.splitlines()
     for number, line in enumerate(lines, 1):
         try:
@@ -68,14 +102,27 @@ def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[st
         problem = _record_problem(record)
         if problem:
             raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
-        if record.get("type") not in ("status", "sample"):
-            continue  # the run header
-        if seed is None:
-            seed = record.get("seed")
-        if record.get("seed") != seed:
+        kind = record.get("type")
+        if kind == "run":
+            episode.header = record
             continue
-        (statuses if record.get("type") == "status" else samples).append(record)
-    return statuses, samples
+        if kind not in ("status", "sample", "episode"):
+            continue
+        if episode.seed is None:
+            episode.seed = record.get("seed")
+        if record.get("seed") != episode.seed:
+            continue
+        if kind == "episode":
+            episode.verdict = record
+        else:
+            (episode.statuses if kind == "status" else episode.samples).append(record)
+    return episode
+
+
+def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Status records and samples of one episode (see `read_episode`)."""
+    episode = read_episode(trace, seed)
+    return episode.statuses, episode.samples
 
 
 def _depth(path: str) -> int:
@@ -106,26 +153,71 @@ def stage_spans(statuses: list[dict[str, Any]], glob: str | None = None) -> list
     return sorted(spans, key=lambda s: s.start)
 
 
+def _check_glob(episode: TraceEpisode, glob: str, trace: str | Path) -> None:
+    """A `--stages` glob that names no node of the episode is a mistake (a path from another
+    tree, a missing `*/`), not an empty plot: say so, with some of the paths there are."""
+    paths = list(dict.fromkeys(r["path"] for r in episode.statuses if "@" not in r["path"]))
+    if any(fnmatchcase(path, glob) for path in paths):
+        return
+    shown = ", ".join(paths[:6]) + (", ..." if len(paths) > 6 else "")
+    message = (
+        f"--stages '{glob}' matches no node of episode seed {episode.seed}; its nodes: {shown} "
+        "(`pegbt show TREE --paths` lists every path)"
+    )
+    raise InputError([Diagnostic(str(trace), 0, 0, message)])
+
+
+def _title(episode: TraceEpisode, trace: str | Path) -> str:
+    status, reason = episode.outcome()
+    tree = episode.header.get("tree") or Path(trace).name
+    cell = episode.header.get("cell", "?")
+    line = f"{Path(str(tree)).name} on {cell}, seed {episode.seed}: {status}"
+    return "\n".join([line, *textwrap.wrap(reason, 110)])
+
+
 def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stages: str | None = None) -> Path:
+    """Write the report of one episode of `trace` to `out` (its extension gives the format)."""
+    import matplotlib.pyplot as plt
+
+    fig = report_figure(trace, seed, stages)
+    out = Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    return out
+
+
+def report_figure(trace: str | Path, seed: int | None = None, stages: str | None = None) -> Any:
+    """The report's matplotlib figure: three time panels (force, torque, depth), the stages
+    shaded, and the tip's x-y path when the samples have tcp positions."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
 
-    statuses, samples = read_trace(trace, seed)
+    episode = read_episode(trace, seed)
+    samples = episode.samples
     if not samples:
         raise InputError(
             [Diagnostic(str(trace), 0, 0, "no sensor samples for this episode (a trace of a cell with sensors)")]
         )
+    if stages is not None:
+        _check_glob(episode, stages, trace)
     t = np.array([s["t"] for s in samples])
     wrench = np.array([s["wrench"] for s in samples])
     depth = np.array([s["depth"] for s in samples]) * 1e3
-    spans = stage_spans(statuses, stages)
+    spans = stage_spans(episode.statuses, stages)
     names = list(dict.fromkeys(s.path.rsplit("/", 1)[-1] for s in spans))
     colours = {n: plt.cm.tab10(i % 10) for i, n in enumerate(names)}
+    # a stage shorter than this is drawn as a line: a span of no width would not show at all
+    thin = 2e-3 * max(float(t[-1] - t[0]), 1e-9)
+    tcp = np.array([s["tcp"] for s in samples]) * 1e3 if all("tcp" in s for s in samples) else None
 
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 7))
+    fig = plt.figure(figsize=(13 if tcp is not None else 9, 7.4))
+    grid = fig.add_gridspec(3, 2 if tcp is not None else 1, width_ratios=[2.2, 1] if tcp is not None else None)
+    axes = [fig.add_subplot(grid[0, 0])]
+    axes += [fig.add_subplot(grid[i, 0], sharex=axes[0]) for i in (1, 2)]
     rows = [
         (wrench[:, :3], ["$F_x$", "$F_y$", "$F_z$"], "force (N)"),
         (wrench[:, 3:], ["$T_x$", "$T_y$", "$T_z$"], "torque (N m)"),
@@ -133,13 +225,18 @@ def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stag
     ]
     for ax, (values, labels, ylabel) in zip(axes, rows, strict=True):
         for span in spans:
-            name = span.path.rsplit("/", 1)[-1]
-            ax.axvspan(span.start, span.end, color=colours[name], alpha=0.15, lw=0)
+            colour = colours[span.path.rsplit("/", 1)[-1]]
+            if span.end - span.start < thin:
+                ax.axvline(span.start, color=colour, lw=1.2, alpha=0.8)
+            else:
+                ax.axvspan(span.start, span.end, color=colour, alpha=0.15, lw=0)
         for k, label in enumerate(labels):
             ax.plot(t, values[:, k], lw=0.9, label=label)
         ax.set_ylabel(ylabel)
         ax.legend(loc="upper left", fontsize=8, ncol=3)
         ax.grid(alpha=0.3)
+    for ax in axes[:2]:
+        ax.tick_params(labelbottom=False)
     for span in spans:
         name = span.path.rsplit("/", 1)[-1]
         axes[0].text(
@@ -154,11 +251,26 @@ def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stag
             color=colours[name],
         )
     axes[-1].set_xlabel("simulation time (s)")
-    episode = samples[0].get("seed")
-    fig.suptitle(f"{Path(trace).name}, episode seed {episode}", y=0.995, fontsize=10)
+    if tcp is not None:
+        _tip_path(fig.add_subplot(grid[:, 1]), t, tcp, spans, colours)
+    fig.suptitle(_title(episode, trace), y=0.995, fontsize=10)
     fig.tight_layout()
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    return fig
+
+
+def _tip_path(ax: Any, t: Any, tcp: Any, spans: list[Span], colours: dict[str, Any]) -> None:
+    """The tip's x-y path (world, mm), in each stage's colour: a search's spiral or sweeps."""
+    ax.plot(tcp[:, 0], tcp[:, 1], color="0.75", lw=0.8, zorder=1)
+    for span in spans:
+        inside = (t >= span.start) & (t <= span.end)
+        if inside.any():
+            colour = colours[span.path.rsplit("/", 1)[-1]]
+            ax.plot(tcp[inside, 0], tcp[inside, 1], color=colour, lw=1.1, zorder=2)
+    ax.plot(*tcp[0, :2], "o", color="black", ms=5, label="start", zorder=3)
+    ax.plot(*tcp[-1, :2], "x", color="black", ms=7, label="end", zorder=3)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("tip x (mm, world)")
+    ax.set_ylabel("tip y (mm, world)")
+    ax.set_title("tip path, x-y", fontsize=9)
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import json
 from pathlib import Path
 
 import matplotlib.image
@@ -36,3 +37,79 @@ def test_traces_it_cannot_plot_are_input_errors(tmp_path, capsys) -> None:
     assert main(["run", str(ROOT / "examples" / "logic.yaml"), "--quiet", "--trace", str(logic)]) == 0
     assert main(["report", str(logic), "--out", str(tmp_path / "x.png")]) == 2
     assert "no sensor samples" in capsys.readouterr().err
+
+
+def _write_trace(path: Path, with_episode_record: bool = True) -> Path:
+    """A small trace of a search: /t/Touch lasts no time at all, /t/Search spirals for 1 s."""
+    records: list[dict] = [{"type": "run", "tree": "trees/t.yaml", "cell": "round_hole"}]
+
+    def status(t: float, node: str, old: str, new: str, reason: str = "") -> None:
+        records.append({"type": "status", "seed": 4, "t": t, "path": node, "old": old, "new": new, "reason": reason})
+
+    status(0.0, "/t", "INVALID", "RUNNING")
+    status(0.0, "/t/Touch", "INVALID", "RUNNING")
+    status(0.0, "/t/Touch", "RUNNING", "SUCCESS")
+    status(0.0, "/t/Search", "INVALID", "RUNNING")
+    for k in range(126):
+        t = k * 0.008
+        angle, radius = 12 * t, 0.002 * t
+        tcp = [0.5 + radius * np.cos(angle), radius * np.sin(angle), 0.1]
+        records.append({"type": "sample", "seed": 4, "t": t, "wrench": [0, 0, 5, 0, 0, 0], "tcp": tcp, "depth": 0.0})
+    status(1.0, "/t/Search", "RUNNING", "FAILURE", "no hole within 2 mm of the perceived one")
+    status(1.0, "/t", "RUNNING", "FAILURE", "no hole within 2 mm of the perceived one")
+    if with_episode_record:
+        reason = "/t/Search: no hole within 2 mm of the perceived one"
+        records.append({"type": "episode", "seed": 4, "status": "FAILURE", "reason": reason, "tree_status": "FAILURE"})
+    path.write_text("".join(json.dumps(r) + "\n" for r in records))
+    return path
+
+
+def test_the_report_names_the_episode_and_shows_zero_length_stages_and_the_tip_path(tmp_path) -> None:
+    from matplotlib.colors import to_rgba
+
+    from pegbt.trees.report import report_figure
+
+    fig = report_figure(_write_trace(tmp_path / "t.jsonl"))
+    assert fig._suptitle.get_text() == (
+        "t.yaml on round_hole, seed 4: FAILURE\n/t/Search: no hole within 2 mm of the perceived one"
+    )
+    force, _, _, path = fig.axes
+    touch = [line for line in force.get_lines() if list(line.get_xdata()) == [0.0, 0.0]]
+    assert len(touch) == 1  # the zero-length stage is a line at its time, in its own colour
+    label = next(text for text in force.texts if text.get_text() == "Touch")
+    assert to_rgba(touch[0].get_color()) == to_rgba(label.get_color())
+    assert path.get_xlabel() == "tip x (mm, world)"
+    xs = np.concatenate([line.get_xdata() for line in path.get_lines()])
+    assert np.ptp(xs) > 2.5  # the spiral, in mm: 2 mm out and back across
+    # a trace written without episode records: the tree's own word
+    fig = report_figure(_write_trace(tmp_path / "old.jsonl", with_episode_record=False))
+    assert fig._suptitle.get_text().startswith("t.yaml on round_hole, seed 4: tree FAILURE\nno hole within 2 mm")
+
+
+def test_a_stages_glob_that_matches_nothing_is_exit_2(tmp_path, capsys) -> None:
+    trace = _write_trace(tmp_path / "t.jsonl")
+    assert main(["report", str(trace), "--out", str(tmp_path / "x.png"), "--stages", "*/S[0-9]_*"]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"{trace}: --stages '*/S[0-9]_*' matches no node of episode seed 4; its nodes: /t, ")
+    assert not (tmp_path / "x.png").exists()
+    assert main(["report", str(trace), "--out", str(tmp_path / "x.png"), "--stages", "*/Sea*"]) == 0
+
+
+def test_pegbt_run_ends_each_episode_of_a_trace_with_its_verdict(tmp_path) -> None:
+    trace = tmp_path / "run.jsonl"
+    logic = str(ROOT / "examples" / "logic.yaml")
+    assert (
+        main(["run", logic, "--episodes", "2", "--quiet", "--trace", str(trace), "--cell-param", "time_limit=1"]) == 0
+    )
+    ends = [r for r in map(json.loads, trace.read_text().splitlines()) if r["type"] == "episode"]
+    assert ends == [
+        {
+            "type": "episode",
+            "seed": s,
+            "status": "FAILURE",
+            "reason": "time limit 1 s reached",
+            "tree_status": "RUNNING",
+            "sim_time_s": 1.0,
+        }
+        for s in (0, 1)
+    ]
