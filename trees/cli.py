@@ -209,6 +209,25 @@ def cmd_show(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_export(args: argparse.Namespace) -> int:
+    """The tree as BehaviorTree.CPP 4 XML in -o, and the Groot2 project (.btproj) beside it."""
+    from pegbt.skills.registry import SkillRegistry
+    from pegbt.trees.export_btcpp import write_btcpp
+    from pegbt.trees.loader import load_tree
+
+    registry = args.registry if args.registry is not None else SkillRegistry.default()
+    params = assignments(args.param, "--param")
+    tree = load_tree(args.tree, params, registry=registry, include_path=args.include_path or ())
+    out = Path(args.out)
+    _check_outputs({"-o": args.out, "the .btproj beside it": str(out.with_suffix(".btproj"))}, [Path(args.tree)])
+    try:
+        for path in write_btcpp(tree, out, registry.items()):
+            print(f"wrote {path}")
+    except OSError as exc:
+        raise InputError([Diagnostic(args.out, 0, 0, f"cannot write: {exc.strerror or exc}")]) from None
+    return EXIT_OK
+
+
 def cmd_skills(args: argparse.Namespace) -> int:
     """Every leaf of the registry, or the leaves named in full (trees/skill_info.py)."""
     from pegbt.skills.registry import SkillRegistry
@@ -442,6 +461,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     params(show)
     show.set_defaults(func=cmd_show)
+
+    export = commands.add_parser("export", help="write the tree as BehaviorTree.CPP 4 XML and a Groot2 project")
+    export.add_argument("tree", metavar="TREE")
+    export.add_argument("--format", choices=("btcpp",), default="btcpp", help="the format (default btcpp)")
+    export.add_argument(
+        "-o", "--out", required=True, metavar="OUT.xml", help="the XML; OUT.btproj is written beside it"
+    )
+    params(export)
+    export.set_defaults(func=cmd_export)
 
     skills = commands.add_parser("skills", help="list every registered skill and condition, or show those named")
     skills.add_argument("names", nargs="*", metavar="NAME", help="a skill or condition to show in full")
