@@ -591,9 +591,11 @@ def blackboard_problems(
     for node in tree.root.walk():
         if node.path in replaced:
             known |= {node.key_map.name(k) for k in replaced[node.path]}
+    writers: dict[str, set[str]] = {}  # entry -> paths of the leaves that write it
     for node in nodes:
         if node.leaf is not None:
-            known |= {node.key_map.name(k) for k in node.leaf.keys_written(node.params)}
+            for key in node.leaf.keys_written(node.params):
+                writers.setdefault(node.key_map.name(key), set()).add(node.path)
     problems = []
     for node in nodes:
         reads = set(node.leaf.keys_read(node.params) - set(node.leaf.defaults)) if node.leaf is not None else set()
@@ -601,7 +603,8 @@ def blackboard_problems(
             reads.add(node.switch_key)
         for key in sorted(reads):
             name = node.key_map.name(key)
-            if name not in known:
+            # a leaf that reads what only it writes (`attempts += 1`) reads nothing the first time
+            if name not in known and not writers.get(name, set()) - {node.path}:
                 message = f"{node.name} reads blackboard key {_shown(key, name)}, but nothing writes or initialises it"
                 problems.append(Diagnostic(node.file, node.line, node.col, message))
     return problems

@@ -56,6 +56,8 @@ class Script(_ScriptLeaf):
     """Run statements on the blackboard (`attempts += 1; done = attempts >= 3`), then SUCCESS;
     FAILURE with the reason on a type error or a key that is not set (BehaviorTree.CPP's Script)."""
 
+    finishes_at_once = True
+
     params = {
         "code": Field(
             str,

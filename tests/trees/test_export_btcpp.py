@@ -377,7 +377,7 @@ def test_every_kind_and_modifier_round_trips(tmp_path: Path) -> None:
         """
         pegbt: 1
         name: kinds
-        blackboard: {mode: a, attempts: 0, travel: 0.0}
+        blackboard: {mode: a, attempts: 0, travel: 0.0, distance: 0.0}
         root:
           sequence:
             - reactive_sequence:

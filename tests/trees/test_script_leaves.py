@@ -145,14 +145,10 @@ def test_equals_changes_a_key_and_colon_equals_creates_one(run, tree_file) -> No
     result, blackboard = run(path)
     assert_status(result, "SUCCESS")
     assert blackboard == {"done": True, "ready": True}
-    # as in BT.CPP, `=` on a key that is not there fails: a misspelt key is not created
-    result, blackboard = run(tree_file('skill: Script\nwith: {code: "dnoe = true"}', name="typo"))
-    assert_status(result, "FAILURE")
-    assert result.reason == (
-        "/typo: script: blackboard key 'dnoe' is not set ('=' assigns a key that exists, ':=' creates one) "
-        "in `dnoe = true`"
-    )
-    assert blackboard == {}
+    # as in BT.CPP, `=` on a key that is not there fails: a misspelt key is not created, and the
+    # validator sees it before anything ticks (`=` reads the key it needs to exist)
+    with pytest.raises(InputError, match="typo reads blackboard key 'dnoe', but nothing writes or initialises it"):
+        run(tree_file('skill: Script\nwith: {code: "dnoe = true"}', name="typo"))
 
 
 @pytest.mark.parametrize("command", ["validate", "run"])
