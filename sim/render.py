@@ -1,18 +1,39 @@
-"""`pegbt cell render`: an offscreen picture of a cell's first episode (use MUJOCO_GL=egl)."""
+"""`pegbt cell render`: an offscreen picture of a cell at the start of an episode (use
+MUJOCO_GL=egl), annotated so that it reads on its own: the true hole and the hole perception
+reports (what the skills see) as outlines with a legend, a scale bar and the world axes at the
+hole, and a caption naming the cell and the seed. The picture keeps the pixel size asked for."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
-import matplotlib.image
 import mujoco
 import numpy as np
+from matplotlib import patheffects
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
+from pegbt.core.pose import Pose
 from pegbt.sim.cell import MujocoCell
+from pegbt.sim.episode import MujocoEpisode
+
+Projection = Callable[[np.ndarray], np.ndarray]  # world points (n, 3) -> pixels (n, 2), y down
+OUTLINED = [patheffects.withStroke(linewidth=2.0, foreground="black")]  # white on black: reads on any background
+TRUE, PERCEIVED = "#1a9850", "#d73027"  # green, red: the legend's two holes
 
 
-def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height: int = 480, seed: int = 0) -> Path:
-    episode = cell.episode(seed)
+def _flat(vector: np.ndarray) -> np.ndarray:
+    """`vector` in the table plane (z dropped), of unit length."""
+    flat = np.array([vector[0], vector[1], 0.0])
+    return flat / np.linalg.norm(flat)
+
+
+def _scene(
+    cell: MujocoCell, episode: MujocoEpisode, width: int, height: int
+) -> tuple[np.ndarray, Projection, np.ndarray, np.ndarray]:
+    """The rendered pixels, the camera's projection of world points onto them, and the
+    directions in the table plane that point right in the picture and towards the camera."""
     model, data = episode.model, episode.data  # the episode's own copy, its fixture where it drew it
     hole = episode.task.true_hole_pose()
     camera = mujoco.MjvCamera()
@@ -24,8 +45,101 @@ def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height
     with mujoco.Renderer(model, height, width) as renderer:
         renderer.update_scene(data, camera)
         pixels = renderer.render()
+        # the scene keeps a camera per eye, ipd apart; a mono picture is taken from between them
+        eyes = renderer.scene.camera
+        position = (np.array(eyes[0].pos) + np.array(eyes[1].pos)) / 2.0
+        forward, up = np.array(eyes[0].forward, dtype=float), np.array(eyes[0].up, dtype=float)
+    right = np.cross(forward, up)
+    # a free camera's vertical field of view is the model's fovy; the width follows the aspect
+    half_height = np.tan(np.radians(model.vis.global_.fovy) / 2.0)
+    half_width = half_height * width / height
+
+    def project(points: np.ndarray) -> np.ndarray:
+        relative = np.atleast_2d(points) - position
+        depth = relative @ forward
+        x = (relative @ right) / (depth * half_width)
+        y = (relative @ up) / (depth * half_height)
+        return np.column_stack([(x + 1.0) * width / 2.0, (1.0 - y) * height / 2.0])
+
+    return pixels, project, _flat(right), _flat(-forward)
+
+
+def _outline(pose: Pose, radius: float, points: int = 64) -> np.ndarray:
+    """A circle of `radius` about the pose's z axis at its origin (a hole's entry), in world."""
+    angles = np.linspace(0.0, 2.0 * np.pi, points)
+    circle = np.column_stack([radius * np.cos(angles), radius * np.sin(angles), np.zeros(points)])
+    return circle @ pose.rotation.T + pose.position
+
+
+def _scale_length(plate: float) -> float:
+    """A round scale-bar length, about a quarter of the plate: 5, 10, 20 or 50 mm."""
+    return next((length for length in (0.005, 0.01, 0.02, 0.05) if length >= plate / 4), 0.1)
+
+
+def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height: int = 480, seed: int = 0) -> Path:
+    episode = cell.episode(seed)
+    try:
+        pixels, project, right, front = _scene(cell, episode, width, height)
+        true_hole = episode.task.true_hole_pose()
+        perceived = episode.capabilities["perception"].perceived_hole_pose()
+    finally:
+        episode.close()
+    fixture, target = cell.config.fixture, cell.config.target_hole
+    dpi = 100.0
+    fig = Figure(figsize=(width / dpi, height / dpi), dpi=dpi)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+    ax.imshow(pixels, interpolation="nearest")
+    ax.set_xlim(0, width)
+    ax.set_ylim(height, 0)
+    ax.set_axis_off()
+    size = max(4.0, height / 45.0)  # text in points, in proportion to the picture
+
+    error = float(np.linalg.norm(perceived.position[:2] - true_hole.position[:2]))
+    for pose, colour, style, label in (
+        (true_hole, TRUE, "-", "true hole"),
+        (perceived, PERCEIVED, "--", f"perceived hole ({error * 1e3:.1f} mm off)"),
+    ):
+        outline = project(_outline(pose, target.size / 2.0))
+        ax.plot(outline[:, 0], outline[:, 1], style, color=colour, lw=max(0.6, height / 400), label=label)
+        centre = project(pose.position)[0]
+        ax.plot(*centre, "+", color=colour, ms=size * 1.5, mew=max(0.6, height / 400))
+    ax.legend(loc="upper right", fontsize=size, framealpha=0.8)
+
+    # the scale bar in front of the hole, level in the picture; the world axes to its left
+    length = _scale_length(max(fixture.size_x, fixture.size_y))
+    reach = 0.3 * min(fixture.size_x, fixture.size_y)
+    middle = true_hole.position + reach * front
+    bar = project(np.array([middle - length / 2 * right, middle + length / 2 * right]))
+    ax.plot(bar[:, 0], bar[:, 1], color="white", lw=max(1.0, height / 200), path_effects=OUTLINED)
+    ax.annotate(
+        f"{length * 1e3:g} mm",
+        bar.mean(axis=0),
+        xytext=(0, -size),
+        textcoords="offset points",
+        ha="center",
+        va="top",
+        fontsize=size,
+        color="white",
+        path_effects=OUTLINED,
+    )
+    axes_origin = middle - (length / 2 + reach) * right
+    start = project(axes_origin)[0]
+    for index, (axis, colour) in enumerate(zip("xyz", ("#e41a1c", "#4daf4a", "#377eb8"), strict=True)):
+        tip = project(axes_origin + length / 2 * np.eye(3)[index])[0]
+        ax.annotate("", tip, start, arrowprops={"arrowstyle": "->", "color": colour, "lw": max(0.8, height / 300)})
+        ax.annotate(axis, tip, fontsize=size, color=colour, ha="center", va="center", path_effects=OUTLINED)
+    caption = f"cell {cell.name}, episode seed {seed}, at its start; world axes and scale bar on the plate"
+    ax.text(
+        0.01,
+        0.01,
+        caption,
+        transform=ax.transAxes,
+        fontsize=size,
+        va="bottom",
+        bbox={"facecolor": "white", "alpha": 0.75, "lw": 0},
+    )
     out = Path(out_path)
     out.parent.mkdir(parents=True, exist_ok=True)
-    matplotlib.image.imsave(out, pixels)
-    episode.close()
+    fig.savefig(out, dpi=dpi)
     return out

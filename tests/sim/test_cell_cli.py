@@ -36,3 +36,21 @@ def test_cell_render_writes_a_picture(tmp_path) -> None:
     pixels = matplotlib.image.imread(out)
     assert pixels.shape[:2] == (72, 96)
     assert np.ptp(pixels[..., :3]) > 0.2  # a scene, not a blank frame
+
+
+def test_cell_render_marks_the_true_and_perceived_holes_and_captions_the_cell(tmp_path) -> None:
+    from matplotlib.colors import to_rgb
+
+    from pegbt.sim.render import PERCEIVED, TRUE
+
+    out = tmp_path / "cell.png"
+    assert main(["cell", "render", "round_hole", "--out", str(out)]) == 0
+    pixels = matplotlib.image.imread(out)[..., :3]
+    assert pixels.shape[:2] == (480, 640)
+
+    def near(colour: str) -> int:
+        return int((np.abs(pixels - np.array(to_rgb(colour))).max(axis=2) < 0.1).sum())
+
+    assert near(TRUE) > 30 and near(PERCEIVED) > 30  # both outlines, and their legend entries
+    caption = pixels[-15:, :300]  # the caption's light box along the bottom edge
+    assert caption.mean() > 0.5  # black background there without it
