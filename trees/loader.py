@@ -95,7 +95,7 @@ def load_tree(
         _assign_paths(tree.root, "", KeyMap())
         tree.blackboard = initial_blackboard(tree)
         loader.diagnostics.extend(blackboard_problems(tree, set(blackboard or {})))
-        tree.warnings = reactive_warnings(tree)
+        tree.warnings = reactive_warnings(tree) + scope_warnings(tree)
     if loader.diagnostics or tree is None:
         raise InputError(loader.reported())
     return tree
@@ -562,6 +562,31 @@ def reactive_warnings(tree: TreeSpec) -> list[Diagnostic]:
                 message = (
                     f"warning: {node.kind} {node.path} has {len(running)} children that can stay RUNNING "
                     f"({', '.join(running)}); BehaviorTree.CPP refuses this, one halts the other"
+                )
+                warnings.append(Diagnostic(node.file, node.line, node.col, message))
+    return warnings
+
+
+def scope_warnings(tree: TreeSpec) -> list[Diagnostic]:
+    """A leaf that reads a key with its default while only leaves in another blackboard scope
+    write a key of that name: most likely a tree written for one shared blackboard, whose
+    include needs a `remap` for the key to cross."""
+    written: dict[str, set[str]] = {}  # declared key -> the entries leaves write it as
+    for node in tree.root.walk():
+        if node.leaf is not None:
+            for key in node.leaf.keys_written(node.params):
+                written.setdefault(key, set()).add(node.key_map.name(key))
+    warnings = []
+    for node in tree.root.walk():
+        if node.leaf is None:
+            continue
+        for key in sorted(node.leaf.keys_read(node.params) & set(node.leaf.defaults)):
+            entries = written.get(key, set())
+            if entries and node.key_map.name(key) not in entries:
+                others = ", ".join(sorted(entries))
+                message = (
+                    f"warning: {node.name} reads '{key}' with its default, but only other blackboard scopes "
+                    f"write it ({others}); a `remap: {{{key}: {key}}}` on their include lets it cross"
                 )
                 warnings.append(Diagnostic(node.file, node.line, node.col, message))
     return warnings

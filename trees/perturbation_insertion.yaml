@@ -13,6 +13,7 @@ root:
           with: {max_axial_error: "${rub_range}"}
         - include: perturbation/stages.yaml
           with: {push_force: "${push_force}"}
+          remap: {slot_offset: slot_offset}  # the slot TurnToKey finds: Reorient and the checks read it
       name: as_is
     - sequence:
         - skill: Reorient
@@ -20,6 +21,7 @@ root:
           timeout: "3 s"
         - include: perturbation/stages.yaml
           with: {push_force: "${push_force}"}
+          remap: {slot_offset: slot_offset}
       name: reorientation
     - sequence:  # where the stages' own recovery ends: the hole beyond the spiral's reach (003)
         - condition: AxialErrorBelow  # a key the wrist could not turn needs no search
@@ -28,6 +30,7 @@ root:
           with: {push_force: "${push_force}"}
         - include: perturbation/stages.yaml
           with: {push_force: "${push_force}"}
+          remap: {slot_offset: slot_offset}
       name: exception_strategies
   guard:
     condition: ForceBelow

@@ -444,3 +444,20 @@ def test_validate_warns_on_a_reactive_node_with_two_children_that_can_run(tree_f
     )
     assert main(["validate", one]) == 0
     assert "warning" not in capsys.readouterr().err
+
+
+def test_validate_warns_when_a_default_read_misses_a_key_another_scope_writes(tmp_path, capsys) -> None:
+    from pegbt.trees.cli import main
+
+    _write(tmp_path, "turn.yaml", "pegbt: 1\nname: turn\nroot:\n  skill: TurnToKey\n")
+    tree = _write(
+        tmp_path,
+        "main.yaml",
+        "pegbt: 1\nname: main\nroot:\n  sequence:\n    - include: turn.yaml\n"
+        "    - condition: AxialErrorBelow\n      with: {max_axial_error: 15 deg}\n",
+    )
+    assert main(["validate", tree]) == 0
+    assert (
+        "main.yaml:6:7: warning: AxialErrorBelow reads 'slot_offset' with its default, but only other blackboard "
+        "scopes write it (/main/turn/slot_offset); a `remap: {slot_offset: slot_offset}` on their include"
+    ) in capsys.readouterr().err
