@@ -99,7 +99,7 @@ class Field:
 
     def describe_range(self, index: int = 0) -> str:
         """The range in the display units of (component `index` of) the field: `[1 mm, 1 m]`,
-        `at least 1 ms` where it is open above; '' without one."""
+        `(at least 1 ms)` where it is open above; '' without one."""
         if self.range is None:
             return ""
         dimension = self._dimension_of(index)

@@ -203,6 +203,11 @@ def format_quantity(value: float, dimension: str | None, beside: float = 0.0) ->
 def bare_number_hint(value: object, dimension: str | None) -> str:
     """For a bare number where its dimension's SI unit is seldom what is meant, how it was read:
     `0.3 is read as 0.3 m; write "0.3 mm" if you meant millimetres`; else an empty string."""
+    if isinstance(value, str):  # "0.3", a number in quotes, is as bare as 0.3
+        match = _NUMBER.match(value)
+        if not match or match.group(2):
+            return ""
+        value = float(match.group(1))
     if dimension is None or isinstance(value, bool) or not isinstance(value, int | float):
         return ""
     display = DISPLAY[dimension]

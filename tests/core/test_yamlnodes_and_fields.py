@@ -107,6 +107,8 @@ def test_a_bare_number_out_of_range_says_how_it_was_read() -> None:
     )
     with pytest.raises(ValueError, match=r'25 is read as 25 rad; write "25 deg" if you meant degrees'):
         Field(float, "angle", range=(0.0, 1.0)).coerce(25)
+    with pytest.raises(ValueError, match=r"^0.3 is out of range \[0 mm, 10 mm\]; 0.3 is read as 0.3 m;"):
+        clearance.coerce("0.3")  # a number in quotes is as bare
     with pytest.raises(ValueError) as caught:  # a force's SI unit is what people write: no hint
         Field(float, "force", range=(0.0, 100.0)).coerce(200)
     assert str(caught.value) == "200 is out of range [0 N, 100 N]"
