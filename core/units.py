@@ -32,6 +32,7 @@ _UNITS: dict[str, tuple[float, Exponents]] = {
     "s": (1.0, (0, 0, 1, 0)),
     "ms": (1e-3, (0, 0, 1, 0)),
     "us": (1e-6, (0, 0, 1, 0)),
+    "ns": (1e-9, (0, 0, 1, 0)),
     "min": (60.0, (0, 0, 1, 0)),
     "rad": (1.0, (0, 0, 0, 1)),
     "mrad": (1e-3, (0, 0, 0, 1)),
@@ -101,7 +102,7 @@ DISPLAY: dict[str, Display] = {
     "dimensionless": Display(("",), ""),
     "length": Display(("mm", "m"), "m", ("mm", "millimetres")),
     "mass": Display(("g", "kg"), "kg"),
-    "time": Display(("ms", "s"), "s"),
+    "time": Display(("ns", "us", "ms", "s"), "s"),  # down to ns: a bound like "above 1 ns" reads as one
     "angle": Display(("deg",), "rad", ("deg", "degrees")),
     "force": Display(("N",), "N"),
     "torque": Display(("N m",), "N m"),

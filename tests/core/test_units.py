@@ -69,6 +69,8 @@ def test_an_angle_is_not_dimensionless() -> None:
         (math.radians(25), "angle", "25 deg"),
         (0.25, "time", "250 ms"),
         (60.0, "time", "60 s"),
+        (1e-9, "time", "1 ns"),
+        (2e-4, "time", "200 us"),
         (0.09, "mass", "90 g"),
         (0.005, "velocity", "5 mm/s"),
         (2.0, "torque", "2 N m"),
