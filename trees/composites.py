@@ -10,7 +10,7 @@ starts again, as py_trees does, so a leaf's `terminate()` sees the same calls as
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from collections.abc import Sequence as Seq
 from typing import Any
 
@@ -28,10 +28,33 @@ def skipped(node: Behaviour) -> bool:
     return node.status is _INVALID and getattr(node, "pegbt_skipped", False)
 
 
-class Composite(py_trees.composites.Composite):
-    """Shared stop/reset handling of the composites below."""
+class Outcomes:
+    """How pegbt's composites and decorators end a tick: take a status, or be skipped."""
 
     pegbt_skipped = False
+    status: Status
+    stop: Callable[[Status], None]  # the node's own
+
+    def finish(self, status: Status) -> Iterator[Behaviour]:
+        """Take `status` (RUNNING, SUCCESS or FAILURE; a final one stops the node) and yield."""
+        self.pegbt_skipped = False
+        if status is _RUNNING:
+            self.status = status
+        else:
+            self.stop(status)
+        yield self  # type: ignore[misc]
+
+    def skip(self) -> Iterator[Behaviour]:
+        self.stop(_INVALID)
+        self.pegbt_skipped = True
+        yield self  # type: ignore[misc]
+
+    def run(self) -> Iterator[Behaviour]:
+        yield from self.finish(_RUNNING)
+
+
+class Composite(Outcomes, py_trees.composites.Composite):
+    """Shared stop/reset handling of the composites below."""
 
     def __init__(self, name: str, children: Seq[Behaviour]) -> None:
         super().__init__(name, children)
@@ -55,21 +78,6 @@ class Composite(py_trees.composites.Composite):
         for child in children:
             if child.status is _RUNNING:
                 child.stop(_INVALID)
-
-    def finish(self, status: Status) -> Iterator[Behaviour]:
-        self.pegbt_skipped = False
-        self.stop(status)
-        yield self
-
-    def skip(self) -> Iterator[Behaviour]:
-        self.stop(_INVALID)
-        self.pegbt_skipped = True
-        yield self
-
-    def run(self) -> Iterator[Behaviour]:
-        self.pegbt_skipped = False
-        self.status = _RUNNING
-        yield self
 
 
 class Sequence(Composite):
@@ -201,7 +209,28 @@ class Parallel(Composite):
         yield from self.skip() if skips == len(children) else self.run()
 
 
-class IfThenElse(Composite):
+class _Branching(Composite):
+    """A composite whose first child, a condition, chooses which other child runs."""
+
+    def branch_for(self) -> Iterator[Behaviour]:
+        """Tick the condition; the index of the child it chooses (1 then/do, 2 else) is left in
+        `self.branch`, or 0 when the tick ended here (the condition runs, was skipped, or
+        failed with no else)."""
+        self.branch = 0
+        condition = self.children[0]
+        yield from condition.tick()
+        if condition.status is _RUNNING:
+            yield from self.run()
+        elif skipped(condition):
+            yield from self.skip()
+        elif condition.status is _FAILURE and len(self.children) < 3:
+            self.halt(self.children)
+            yield from self.finish(_FAILURE)
+        else:
+            self.branch = 1 if condition.status is _SUCCESS else 2
+
+
+class IfThenElse(_Branching):
     """BT.CPP IfThenElse: the first child is ticked until it finishes (once per activation),
     then the second (SUCCESS) or the third (FAILURE; without one, FAILURE) decides."""
 
@@ -210,49 +239,33 @@ class IfThenElse(Composite):
         self.branch = 0
 
     def tick(self) -> Iterator[Behaviour]:
-        children = self.children
         if self.status is not _RUNNING:
             self.reset_children()
             self.branch = 0
         if self.branch == 0:
-            condition = children[0]
-            yield from condition.tick()
-            if condition.status is _RUNNING:
-                yield from self.run()
+            yield from self.branch_for()
+            if self.branch == 0:
                 return
-            if skipped(condition):
-                yield from self.skip()
-                return
-            if condition.status is _FAILURE and len(children) < 3:
-                yield from self.finish(_FAILURE)
-                return
-            self.branch = 1 if condition.status is _SUCCESS else 2
-        yield from _branch(self, children[self.branch])
+        yield from _branch(self, self.children[self.branch])
 
 
-class WhileDoElse(Composite):
+class WhileDoElse(_Branching):
     """BT.CPP WhileDoElse: the first child every tick; while it succeeds the second runs, while
     it fails the third (without one, FAILURE), each halting the other."""
 
+    def __init__(self, name: str, children: Seq[Behaviour]) -> None:
+        super().__init__(name, children)
+        self.branch = 0
+
     def tick(self) -> Iterator[Behaviour]:
-        children = self.children
         if self.status is not _RUNNING:
             self.reset_children()
-        condition = children[0]
-        yield from condition.tick()
-        if condition.status is _RUNNING:
-            yield from self.run()
+        yield from self.branch_for()
+        if self.branch == 0:
             return
-        if skipped(condition):
-            yield from self.skip()
-            return
-        if condition.status is _FAILURE and len(children) < 3:
-            self.halt(children)
-            yield from self.finish(_FAILURE)
-            return
-        chosen, other = (1, 2) if condition.status is _SUCCESS else (2, 1)
-        self.halt(children[other : other + 1])
-        yield from _branch(self, children[chosen])
+        other = 3 - self.branch
+        self.halt(self.children[other : other + 1])
+        yield from _branch(self, self.children[self.branch])
 
 
 class Switch(Composite):

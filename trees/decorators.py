@@ -10,18 +10,16 @@ from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
 from pegbt.skills.base import Context, Skill
-from pegbt.trees.composites import skipped
+from pegbt.trees.composites import Outcomes, skipped
 from pegbt.trees.spec import FOREVER
 
 _RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 _EPSILON = 5e-10  # half a nanosecond absorbs the rounding of sums of control periods
 
 
-class Decorator(Behaviour):
+class Decorator(Outcomes, Behaviour):
     """One child; stopping the decorator stops the child if it is running (or, when halted from
     above, if it ran at all)."""
-
-    pegbt_skipped = False
 
     def __init__(self, name: str, child: Behaviour) -> None:
         super().__init__(name)
@@ -36,27 +34,13 @@ class Decorator(Behaviour):
         self.terminate(new_status)
         self.status = new_status
 
-    def end(self, status: Status) -> Iterator[Behaviour]:
-        """Take `status` (RUNNING, SUCCESS, FAILURE) and yield."""
-        self.pegbt_skipped = False
-        if status is _RUNNING:
-            self.status = status
-        else:
-            self.stop(status)
-        yield self
-
-    def skip(self) -> Iterator[Behaviour]:
-        self.stop(_INVALID)
-        self.pegbt_skipped = True
-        yield self
-
     def tick(self) -> Iterator[Behaviour]:
         """Tick the child and take `outcome()` of its status."""
         if self.status is not _RUNNING:
             self.initialise()
         child = self.decorated
         yield from child.tick()
-        yield from self.skip() if skipped(child) else self.end(self.outcome(child.status))
+        yield from self.skip() if skipped(child) else self.finish(self.outcome(child.status))
 
     def outcome(self, status: Status) -> Status:
         return status
@@ -123,10 +107,10 @@ class Delay(Decorator):
         if self.status is not _RUNNING:
             self.started = self.ctx.clock.time
         if child.status is not _RUNNING and self.ctx.clock.time - self.started < self.duration - _EPSILON:
-            yield from self.end(_RUNNING)
+            yield from self.finish(_RUNNING)
             return
         yield from child.tick()
-        yield from self.skip() if skipped(child) else self.end(child.status)
+        yield from self.skip() if skipped(child) else self.finish(child.status)
 
 
 class RunOnce(Decorator):
@@ -169,14 +153,14 @@ class Loop(Decorator):
                 yield from self.skip()
                 return
             if status is not self.again:
-                yield from self.end(status)
+                yield from self.finish(status)
                 return
             self.cycles += 1
             if self.count != FOREVER and self.cycles >= self.count:
-                yield from self.end(status)
+                yield from self.finish(status)
                 return
             if self.count == FOREVER and not resumed:
-                yield from self.end(_RUNNING)
+                yield from self.finish(_RUNNING)
                 return
             resumed = False
 
@@ -199,7 +183,7 @@ class Guard(Decorator):
             self.ctx.report_failure(
                 self.path, f"guard '{self.condition.name}' turned false" + (f": {why}" if why else "")
             )
-            yield from self.end(_FAILURE)
+            yield from self.finish(_FAILURE)
             return
         yield from super().tick()
 
@@ -230,6 +214,6 @@ class Precondition(Decorator):
                     return
                 if self.kind == "failure_if":
                     self.ctx.report_failure(self.path, f"failure_if '{self.condition.name}' held")
-                yield from self.end(_SUCCESS if self.kind == "success_if" else _FAILURE)
+                yield from self.finish(_SUCCESS if self.kind == "success_if" else _FAILURE)
                 return
         yield from super().tick()

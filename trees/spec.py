@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from collections.abc import Set as AbstractSet
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic
 from pegbt.skills.base import KeyMap, Skill
@@ -46,25 +46,10 @@ MODIFIERS = (
 )
 FOREVER = -1  # `retry: -1`, `repeat: -1`
 
-ModifierKind = Literal[
-    "guard",
-    "timeout",
-    "retry",
-    "repeat",
-    "keep_running_until_failure",
-    "invert",
-    "force",
-    "delay",
-    "run_once",
-    "skip_if",
-    "success_if",
-    "failure_if",
-]
-
 
 @dataclass
 class Modifier:
-    kind: ModifierKind
+    kind: str  # one of DECORATOR_ORDER
     # timeout, delay: s; retry, repeat: count or FOREVER; force: "success" | "failure";
     # invert, run_once, keep_running_until_failure: True; guard and the preconditions: a NodeSpec
     value: Any
