@@ -283,6 +283,7 @@ def test_show_paths_lists_every_node_as_results_and_globs_name_it(tree_file, cap
     guarded = tree_file(
         "sequence:\n  - skill: Wait\n    with: {duration: 1}\n"
         "    guard: {condition: CheckBlackboard, with: {key: go, equals: true}}\n"
+        "    skip_if: {condition: CheckBlackboard, with: {key: go, equals: false}}\n"
         "  - skill: Wait\n    with: {duration: 1}",
         header="blackboard: {go: true}\n",
         name="guarded",
@@ -292,6 +293,7 @@ def test_show_paths_lists_every_node_as_results_and_globs_name_it(tree_file, cap
         "/guarded",
         "/guarded/Wait",
         "/guarded/Wait@guard",
+        "/guarded/Wait@skip_if",
         "/guarded/Wait#2",
     ]
 
