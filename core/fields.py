@@ -130,20 +130,22 @@ class Field:
             return "none"
         if isinstance(value, int | float) and self.type in (float, int):
             return format_quantity(value, self._dimension_of(0)) if self.type is float else str(value)
-        if isinstance(value, list | tuple) and self.type is list:
-            numbers = all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
-            if numbers:
-                # a zero is shown in the unit of the largest component of its dimension: [0 mm, 3 mm]
-                largest: dict[str | None, float] = {}
-                for i, v in enumerate(value):
-                    dimension = self._dimension_of(i)
-                    largest[dimension] = max(largest.get(dimension, 0.0), abs(v))
-                shown = (
-                    format_quantity(v, self._dimension_of(i), largest[self._dimension_of(i)])
-                    for i, v in enumerate(value)
-                )
-                return "[" + ", ".join(shown) + "]"
+        components = self._components(value)
+        if components is not None:
+            return "[" + ", ".join(components) + "]"
         return value if isinstance(value, str) else json.dumps(value)
+
+    def _components(self, value: Any) -> list[str] | None:
+        """Each number of a vector value in its component's display unit; None if not one. A
+        zero takes the unit of the largest component of its dimension: [0 mm, 3 mm]."""
+        if self.type is not list or not isinstance(value, list | tuple):
+            return None
+        if not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            return None
+        largest: dict[str | None, float] = {}
+        for i, v in enumerate(value):
+            largest[self._dimension_of(i)] = max(largest.get(self._dimension_of(i), 0.0), abs(v))
+        return [format_quantity(v, self._dimension_of(i), largest[self._dimension_of(i)]) for i, v in enumerate(value)]
 
     def coerce(self, value: Any) -> Any:
         """The SI value of `value`, then `parse`d if the field has a parser; raises UnitError
@@ -225,7 +227,13 @@ class Field:
         if self.doc:
             schema["description"] = self.doc
         if not self.required and self.default is not None:
+            # an editor offers the default as a tree file would write it: "0.3 mm", not 0.0003
             schema["default"] = self.default
+            if any(d not in (None, "dimensionless") for d in self._dimensions()):
+                if self.type is float:
+                    schema["default"] = self.display(self.default)
+                elif (components := self._components(self.default)) is not None:
+                    schema["default"] = components
         return schema
 
 

@@ -132,3 +132,10 @@ def test_values_are_displayed_in_the_units_a_tree_file_uses() -> None:
     assert Field(str, default="push").display("push") == "push"
     assert Field(bool).display(False) == "false"
     assert Field(float, "length").display(Field(float, "length").default) == "required"
+
+
+def test_the_json_schema_offers_defaults_as_a_tree_file_writes_them() -> None:
+    assert Field(float, "length", default=0.0003).json_schema()["default"] == "0.3 mm"
+    assert Field(list, "length", default=[0.0, 0.003], length=2).json_schema()["default"] == ["0 mm", "3 mm"]
+    assert Field(float, default=0.5).json_schema()["default"] == 0.5  # no unit to write
+    assert Field(int, default=3).json_schema()["default"] == 3
