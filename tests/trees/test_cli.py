@@ -442,3 +442,17 @@ def test_the_progress_bar_shows_the_time_left() -> None:
         progress.refresh()
     drawn = screen.file.getvalue()
     assert "4/10" in drawn and "3 ok" in drawn and "eta" in drawn
+
+
+def test_a_summary_is_the_whole_first_sentence_past_citations() -> None:
+    from pegbt.trees.skill_info import summary_of
+
+    class Cited(Skill):
+        """Turn the peg as 001 sec. IV.C and 004 eq. 9 say, i.e. Fig. 4's way, over
+        several lines. A second sentence.
+
+        A second paragraph."""
+
+    assert (
+        summary_of(Cited) == "Turn the peg as 001 sec. IV.C and 004 eq. 9 say, i.e. Fig. 4's way, over several lines."
+    )
