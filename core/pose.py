@@ -1,15 +1,29 @@
-"""Rigid poses and quaternion algebra (w-x-y-z, Hamilton convention), numpy only."""
+"""Rigid poses and quaternion algebra (w-x-y-z, Hamilton convention), numpy only.
+
+These run many times per control period on 3- and 4-vectors, so they unpack to Python floats
+(`tolist`) instead of indexing numpy arrays element by element: the same IEEE operations in
+the same order, bit for bit the results the numpy expressions gave, at a fraction of the cost
+(issue 11). Norms are `core.vectors.norm`, numpy's own; sin, cos and arctan2 stay numpy's."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
+from pegbt.core.vectors import cross3, norm
+
+_IDENTITY = (1.0, 0.0, 0.0, 0.0)
+
+
+def _floats(q: np.ndarray) -> list[float]:
+    return q.tolist() if type(q) is np.ndarray else np.asarray(q, float).tolist()
+
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
+    aw, ax, ay, az = _floats(a)
+    bw, bx, by, bz = _floats(b)
     return np.array(
         [
             aw * bw - ax * bx - ay * by - az * bz,
@@ -21,11 +35,13 @@ def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def quat_conj(q: np.ndarray) -> np.ndarray:
-    return np.array([q[0], -q[1], -q[2], -q[3]])
+    w, x, y, z = _floats(q)
+    return np.array([w, -x, -y, -z])
 
 
 def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = q / np.linalg.norm(q)
+    q = np.asarray(q, float)
+    w, x, y, z = (q / norm(q)).tolist()
     return np.array(
         [
             [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
@@ -37,22 +53,26 @@ def quat_to_matrix(q: np.ndarray) -> np.ndarray:
 
 def quat_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
     axis = np.asarray(axis, dtype=float)
-    norm = np.linalg.norm(axis)
-    if norm == 0.0 or angle == 0.0:
-        return np.array([1.0, 0.0, 0.0, 0.0])
+    length = norm(axis)
+    if length == 0.0 or angle == 0.0:
+        return np.array(_IDENTITY)
     half = 0.5 * angle
-    return np.concatenate([[np.cos(half)], np.sin(half) * axis / norm])
+    sin = float(np.sin(half))
+    return np.array([float(np.cos(half)), *(sin * a / length for a in axis.tolist())])
 
 
 def quat_to_rotvec(q: np.ndarray) -> np.ndarray:
     """Rotation vector (axis * angle, rad) of a unit quaternion, shortest way round."""
-    q = q / np.linalg.norm(q)
+    q = np.asarray(q, float)
+    q = q / norm(q)
     if q[0] < 0:
         q = -q
-    s = np.linalg.norm(q[1:])
+    s = norm(q[1:])
+    w, x, y, z = q.tolist()
     if s < 1e-12:
-        return 2.0 * q[1:]
-    return 2.0 * np.arctan2(s, q[0]) * q[1:] / s
+        return np.array([2.0 * x, 2.0 * y, 2.0 * z])
+    turn = 2.0 * float(np.arctan2(s, w))
+    return np.array([turn * x / s, turn * y / s, turn * z / s])
 
 
 def orientation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
@@ -62,20 +82,21 @@ def orientation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
 
 
 def rotvec_to_quat(v: np.ndarray) -> np.ndarray:
-    angle = float(np.linalg.norm(v))
-    return quat_from_axis_angle(v, angle) if angle > 0 else np.array([1.0, 0.0, 0.0, 0.0])
+    angle = norm(np.asarray(v, float))
+    return quat_from_axis_angle(v, angle) if angle > 0 else np.array(_IDENTITY)
 
 
 def quat_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The shortest rotation taking direction `a` onto direction `b`."""
-    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
-    axis = np.cross(a, b)
-    sin, cos = np.linalg.norm(axis), float(a @ b)
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    a, b = a / norm(a), b / norm(b)
+    axis = cross3(a, b)
+    sin, cos = norm(axis), float(a @ b)
     if sin < 1e-12:
         if cos > 0:
-            return np.array([1.0, 0.0, 0.0, 0.0])
+            return np.array(_IDENTITY)
         other = np.eye(3)[np.argmin(np.abs(a))]  # half a turn about any axis normal to a
-        return quat_from_axis_angle(np.cross(a, other), np.pi)
+        return quat_from_axis_angle(cross3(a, other), np.pi)
     return quat_from_axis_angle(axis, float(np.arctan2(sin, cos)))
 
 
@@ -87,18 +108,24 @@ def quat_from_tilt(tilt: float, azimuth: float) -> np.ndarray:
 
 @dataclass(frozen=True)
 class Pose:
-    """A frame's pose: position (m) and unit quaternion (w, x, y, z) in its parent frame."""
+    """A frame's pose: position (m) and unit quaternion (w, x, y, z) in its parent frame.
+
+    A value: its rotation matrix is computed once, on first use, and handed out read-only (a
+    perceived hole pose is asked for its axes every tick), so neither array may be changed in
+    place once the pose is made."""
 
     position: np.ndarray
     quaternion: np.ndarray
 
     @staticmethod
     def identity() -> Pose:
-        return Pose(np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+        return Pose(np.zeros(3), np.array(_IDENTITY))
 
-    @property
+    @cached_property
     def rotation(self) -> np.ndarray:
-        return quat_to_matrix(self.quaternion)
+        matrix = quat_to_matrix(self.quaternion)
+        matrix.setflags(write=False)
+        return matrix
 
     @property
     def z_axis(self) -> np.ndarray:

@@ -27,7 +27,8 @@ from typing import TYPE_CHECKING
 import mujoco
 import numpy as np
 
-from pegbt.core.pose import Pose, quat_mul, quat_to_matrix, rotvec_to_quat
+from pegbt.core.pose import Pose, quat_mul, rotvec_to_quat
+from pegbt.core.vectors import norm
 from pegbt.sim.config import EmbodimentConfig, PegConfig
 from pegbt.sim.fixtures import PegHandles, add_peg
 
@@ -35,6 +36,8 @@ if TYPE_CHECKING:
     from pegbt.sim.handles import Ids
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
+_UNIT_GAIN = np.ones(6)  # the drives' gain in wrench mode: the command is the wrench itself
+_UNIT_GAIN.setflags(write=False)
 
 
 @dataclass(frozen=True)
@@ -117,6 +120,7 @@ class ArmDriver:
         self.servo_d = np.array([lin_d] * 3 + [rot_d] * 3)
         self.axes = np.eye(3)  # the frame the current command names, as world columns
         self.twist_mode = True
+        self._gear = np.zeros((6, 6))  # one set of gears: linear axes, then angular, as columns of `axes`
 
     def setpoint(self) -> Pose:
         return Pose(self.data.mocap_pos[self.mocap].copy(), self.data.mocap_quat[self.mocap].copy())
@@ -125,14 +129,12 @@ class ArmDriver:
         """Put the setpoint at `pose` and the gears along `axes` seen from the setpoint."""
         self.data.mocap_pos[self.mocap] = pose.position
         self.data.mocap_quat[self.mocap] = pose.quaternion
-        local = quat_to_matrix(pose.quaternion).T @ axes
-        gear = self.model.actuator_gear
-        for k in range(3):
-            for ids in (self.servo, self.drive):
-                gear[ids[k], :3] = local[:, k]
-                gear[ids[k], 3:] = 0.0
-                gear[ids[k + 3], :3] = 0.0
-                gear[ids[k + 3], 3:] = local[:, k]
+        local = pose.rotation.T @ axes
+        gear = self._gear  # servo and drive k act along axis k: linear for k < 3, angular after
+        gear[:3, :3] = local.T
+        gear[3:, 3:] = local.T
+        self.model.actuator_gear[self.servo] = gear
+        self.model.actuator_gear[self.drive] = gear
         self.axes = axes
 
     def _set_gains(self, kp: np.ndarray, kv: np.ndarray, drive_gain: np.ndarray) -> None:
@@ -152,7 +154,7 @@ class ArmDriver:
         position = old.position + self.axes @ act[:3]
         quat = quat_mul(rotvec_to_quat(self.axes @ act[3:]), old.quaternion)
         self.data.mocap_pos[self.mocap] = position
-        self.data.mocap_quat[self.mocap] = quat / np.linalg.norm(quat)
+        self.data.mocap_quat[self.mocap] = quat / norm(quat)
         self.data.act[self.servo_act] = 0.0
 
     def servo_to(self, pose: Pose) -> None:
@@ -184,7 +186,7 @@ class ArmDriver:
         """Cartesian impedance: wrench + K (target - tcp) - D twist, K and D diagonal in `axes`."""
         self.data.act[self.servo_act] = 0.0
         self._place(target, axes)
-        self._set_gains(np.asarray(stiffness, float), np.asarray(damping, float), np.ones(6))
+        self._set_gains(np.asarray(stiffness, float), np.asarray(damping, float), _UNIT_GAIN)
         self.data.ctrl[self.servo] = 0.0
         self.data.ctrl[self.drive] = wrench
         self.twist_mode = False

@@ -5,6 +5,8 @@ episode instead of raising (docs/design.md, "Cells")."""
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -50,17 +52,25 @@ class Physics:
     def penetration(self) -> float:
         """The deepest contact now (m), kept in `max_penetration`."""
         d = self.data
-        depth = float(-d.contact.dist[: d.ncon].min()) if d.ncon else 0.0
-        self.max_penetration = max(self.max_penetration, depth)
+        ncon = d.ncon
+        depth = -float(d.contact.dist[:ncon].min()) if ncon else 0.0
+        if depth > self.max_penetration:
+            self.max_penetration = depth
         return depth
 
     def _fault(self) -> str | None:
         d = self.data
-        if not (np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()):
+        # Checked after every control period, so cheaply: a NaN or inf anywhere makes the sums
+        # non-finite; only then (or when finite values overflowed the sum) look element-wise.
+        if not math.isfinite(float(d.qpos.sum()) + float(d.qvel.sum())) and not (
+            np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()
+        ):
             return "physics: state is not finite (NaN or inf in qpos/qvel)"
-        for w in WARNINGS:
-            if d.warning[w].number:
-                return f"physics: MuJoCo warning {w.name.removeprefix('mjWARN_')} (info {d.warning[w].lastinfo})"
+        warnings = d.warning
+        if warnings.number.any():
+            for w in WARNINGS:
+                if warnings[w].number:
+                    return f"physics: MuJoCo warning {w.name.removeprefix('mjWARN_')} (info {warnings[w].lastinfo})"
         depth, limit = self.penetration(), self.penetration_limit
         if depth > limit:
             return f"physics: penetration {depth * 1e3:.3f} mm beyond the {limit * 1e3:.3f} mm bound"

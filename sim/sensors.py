@@ -4,9 +4,12 @@ and filter; `SimWristSensor` is the `wrist` capability."""
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
+from pegbt.core.vectors import cross3
 from pegbt.sim.config import CellConfig, ForceSensorConfig
 from pegbt.sim.handles import Ids
 
@@ -31,7 +34,7 @@ def contact_wrench(
     weight = sensor_rot.T @ (payload_mass * gravity)
     lever = sensor_rot.T @ (payload_com - sensor_pos)
     force = -sensor_force - weight
-    torque = -sensor_torque - np.cross(lever, weight)
+    torque = -sensor_torque - cross3(lever, weight)
     return force, torque
 
 
@@ -41,7 +44,7 @@ def to_tcp(
     """Re-express a wrench given in the sensor frame about the sensor origin in the tcp frame
     about the tcp origin."""
     f = sensor_rot_in_tcp @ force
-    t = sensor_rot_in_tcp @ torque + np.cross(sensor_in_tcp, f)
+    t = sensor_rot_in_tcp @ torque + cross3(sensor_in_tcp, f)
     return np.concatenate([f, t])
 
 
@@ -69,7 +72,8 @@ class WrenchFilter:
         if self.kind == "moving_mean":
             self.window[self.count % len(self.window)] = wrench
             self.count += 1
-            return self.window[: min(self.count, len(self.window))].mean(axis=0)
+            held = min(self.count, len(self.window))
+            return self.window[:held].sum(axis=0) / held  # np.mean's arithmetic, without its overhead
         if self.kind == "kalman":
             if self.count == 0:
                 self.kf.x = wrench.copy()
@@ -95,11 +99,15 @@ class ForceSensor:
         self.next_sample = 0.0
         self.value = np.zeros(6)
 
+    def due(self, time: float) -> bool:
+        """A sample is due at `time`."""
+        return time + 1e-12 >= self.next_sample
+
     def update(self, time: float, true_wrench_sensor: np.ndarray) -> bool:
         """Take a sample if one is due at `time`; returns whether the reading changed."""
-        if time + 1e-12 < self.next_sample:
+        if not self.due(time):
             return False
-        self.next_sample = (np.floor(time / self.period + 1e-9) + 1) * self.period
+        self.next_sample = (math.floor(time / self.period + 1e-9) + 1) * self.period
         noisy = true_wrench_sensor + self.bias + self.std * self.rng.standard_normal(6)
         self.value = self.filter(noisy)
         return True
@@ -115,6 +123,7 @@ class SimWristSensor:
         self._model, self._data, self._ids = model, data, ids
         self._sensor = ForceSensor(config.force_sensor, rng)
         self._flange = np.array([0.0, 0.0, config.peg.grasp_length])  # the wrist site in tcp
+        self._flange_rot = np.eye(3)  # and its axes, those of tcp
         self._payload_mass = float(model.body_mass[ids.peg])
         self._reading = np.zeros(6)
         self._tare = np.zeros(6)
@@ -123,6 +132,9 @@ class SimWristSensor:
     def update(self) -> None:
         """Sample if a sample is due at the data's time; the episode calls it after each period."""
         d, ids = self._data, self._ids
+        time = float(d.time)
+        if not self._sensor.due(time):  # the sensor's rate may be below the control rate
+            return
         force, torque = contact_wrench(
             d.sensordata[ids.force : ids.force + 3],
             d.sensordata[ids.torque : ids.torque + 3],
@@ -132,9 +144,9 @@ class SimWristSensor:
             d.xipos[ids.peg],
             self._model.opt.gravity,
         )
-        if self._sensor.update(float(d.time), np.concatenate([force, torque])):
+        if self._sensor.update(time, np.concatenate([force, torque])):
             v = self._sensor.value
-            self._reading = to_tcp(v[:3], v[3:], self._flange, np.eye(3))
+            self._reading = to_tcp(v[:3], v[3:], self._flange, self._flange_rot)
 
     def wrench(self) -> np.ndarray:
         return self._reading - self._tare

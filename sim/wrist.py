@@ -15,8 +15,12 @@ def turn_about_axis(start: np.ndarray, quat: np.ndarray) -> float:
     """The twist (rad, in (-pi, pi]) about the start's own z axis that takes `start` to `quat`:
     the twist part of a swing-twist split of start^-1 quat. Counted modulo a full turn, so a
     range of 180 deg or more never clips."""
-    rel = quat_mul(quat_conj(start), quat)
-    angle = 2.0 * math.atan2(rel[3], rel[0])
+    aw, ax, ay, az = quat_conj(start).tolist()
+    bw, bx, by, bz = quat.tolist() if type(quat) is np.ndarray else np.asarray(quat, float).tolist()
+    # the w and z components of quat_mul(start^-1, quat), term for term
+    w = aw * bw - ax * bx - ay * by - az * bz
+    z = aw * bz + ax * by - ay * bx + az * bw
+    angle = 2.0 * math.atan2(z, w)
     return math.remainder(angle, 2.0 * math.pi)
 
 

@@ -4,7 +4,7 @@ reasons. Leaves reach the cell only through the capabilities they declare (`need
 from __future__ import annotations
 
 from collections import deque
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal
 
@@ -17,6 +17,8 @@ from pegbt.core.pose import Pose
 from pegbt.skills.capabilities import CartesianArm, Clock, Frame, HoleEstimate, WristSensor
 
 _MISSING: Any = object()
+_STATUSES = tuple(Status)  # py_trees' tick checks membership in list(Status), built every tick
+_RUNNING = Status.RUNNING
 
 
 @dataclass(frozen=True)
@@ -120,6 +122,28 @@ class Skill(py_trees.behaviour.Behaviour):
         self.reason = ""
         self._arm_view: _CommandingArm | None = None
         self.reset()
+
+    def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
+        """py_trees' `Behaviour.tick`, step for step (initialise unless RUNNING, update, stop
+        unless RUNNING, then the new status), without the debug f-string it formats and the
+        list of statuses it builds on every tick of every leaf (issue 11)."""
+        if self.status is not _RUNNING:
+            self.initialise()
+        new_status = self.update()  # self.status still the old one: terminate() may look at it
+        if new_status not in _STATUSES:
+            self.logger.error(f"A behaviour returned an invalid status, setting to INVALID [{new_status}][{self.name}]")
+            new_status = Status.INVALID
+        if new_status is not _RUNNING:
+            self.stop(new_status)
+        self.status = new_status
+        yield self
+
+    def stop(self, new_status: Status) -> None:
+        """py_trees' `Behaviour.stop` (terminate, then the status, then a fresh iterator) without
+        its eagerly formatted debug message."""
+        self.terminate(new_status)
+        self.status = new_status
+        self.iterator = self.tick()
 
     @classmethod
     def summary(cls) -> str:

@@ -1,9 +1,11 @@
 """The classifier's input: the last 25 wrist readings (0.2 s at 125 Hz, 004 Table 1), each the
-mean of the last few raw readings (004 sec. 3.3 filters the F/T data by a moving mean)."""
+mean of the last few raw readings (004 sec. 3.3 filters the F/T data by a moving mean).
+
+Both histories are fixed arrays kept oldest first, shifted by one row per reading: the mean is
+np.mean's arithmetic (the rows summed in the same order, then divided by their count), at a
+fraction of the cost of building a list of readings into an array every tick (issue 11)."""
 
 from __future__ import annotations
-
-from collections import deque
 
 import numpy as np
 
@@ -11,21 +13,33 @@ import numpy as np
 class WrenchWindow:
     def __init__(self, length: int = 25, mean_of: int = 5) -> None:
         self.length = length
-        self._raw: deque[np.ndarray] = deque(maxlen=mean_of)
-        self._filtered: deque[np.ndarray] = deque(maxlen=length)
+        self._raw = np.zeros((mean_of, 6))
+        self._filtered = np.zeros((length, 6))
+        self._raw_count = 0
+        self._count = 0
+
+    @staticmethod
+    def _append(history: np.ndarray, count: int, row: np.ndarray) -> int:
+        """Put `row` after the `count` rows held (dropping the oldest when full); the new count."""
+        if count == len(history):
+            history[:-1] = history[1:]
+            count -= 1
+        history[count] = row
+        return count + 1
 
     def push(self, wrench: np.ndarray) -> None:
-        self._raw.append(np.asarray(wrench, float).copy())
-        self._filtered.append(np.mean(self._raw, axis=0))
+        self._raw_count = self._append(self._raw, self._raw_count, np.asarray(wrench, float))
+        mean = self._raw[: self._raw_count].sum(axis=0) / self._raw_count  # np.mean's sum, then divide
+        self._count = self._append(self._filtered, self._count, mean)
 
     @property
     def full(self) -> bool:
-        return len(self._filtered) == self.length
+        return self._count == self.length
 
     def array(self) -> np.ndarray:
         """(length, 6), oldest first."""
-        return np.array(self._filtered)
+        return self._filtered[: self._count].copy()
 
     def clear(self) -> None:
-        self._raw.clear()
-        self._filtered.clear()
+        self._raw_count = 0
+        self._count = 0

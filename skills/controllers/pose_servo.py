@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from pegbt.core.pose import Pose, orientation_error
-from pegbt.core.vectors import clip_norm
+from pegbt.core.vectors import clip_norm, norm
 
 
 @dataclass(frozen=True)
@@ -31,4 +31,4 @@ class PoseServo:
     def errors(current: Pose, target: Pose) -> tuple[float, float]:
         """Position error (m) and orientation error (rad)."""
         rotation = orientation_error(target.quaternion, current.quaternion)
-        return float(np.linalg.norm(target.position - current.position)), float(np.linalg.norm(rotation))
+        return norm(target.position - current.position), norm(rotation)

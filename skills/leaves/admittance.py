@@ -17,7 +17,7 @@ import numpy as np
 from py_trees.common import Status
 
 from pegbt.core.fields import DAMPING, INERTIA, WRENCH, Field
-from pegbt.core.vectors import clip_norm, rotate6
+from pegbt.core.vectors import clip_norm, norm, rotate6
 from pegbt.skills.base import Skill
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import WrenchWindow
@@ -58,7 +58,7 @@ def sliding(velocity: np.ndarray, axis: np.ndarray, slide_speed: float) -> bool:
     and faster than along the peg axis. Sliding down a plate inclined by less than 45 deg to the
     peg moves the tip more across than along its axis; dropping into the bore the other way."""
     along = float(velocity @ axis)
-    sideways = float(np.linalg.norm(velocity - along * axis))
+    sideways = norm(velocity - along * axis)
     return sideways > slide_speed and sideways > abs(along)
 
 

@@ -10,6 +10,7 @@ import math
 import numpy as np
 
 from pegbt.core.fields import WRENCH, Field
+from pegbt.core.vectors import norm
 from pegbt.skills.base import Condition
 from pegbt.skills.geometry import inserted, insertion_depth, tilt
 from pegbt.skills.registry import register
@@ -57,7 +58,7 @@ class ForceBelow(Condition):
     needs = frozenset({"wrist"})
 
     def check(self) -> bool | str:
-        force = float(np.linalg.norm(self.wrist.wrench()[:3]))
+        force = norm(self.wrist.wrench()[:3])
         limit = self.args["max_force"]
         return force < limit or f"wrist force {force:.1f} N above the {limit:g} N limit"
 
@@ -86,7 +87,7 @@ class NoPersistentWrenchError(Condition):
     def check(self) -> bool | str:
         a = self.args
         error = self.wrist.wrench() - np.asarray(a["expected"], float)
-        force_error, torque_error = float(np.linalg.norm(error[:3])), float(np.linalg.norm(error[3:]))
+        force_error, torque_error = norm(error[:3]), norm(error[3:])
         erring = force_error > a["force_tolerance"] or torque_error > a["torque_tolerance"]
         lasted = self.erring.update(erring, self.now)
         if not erring or lasted < a["persistence"]:

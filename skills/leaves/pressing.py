@@ -20,7 +20,7 @@ from py_trees.common import Status
 
 from pegbt.core.fields import DAMPING, STIFFNESS, Field
 from pegbt.core.pose import Pose
-from pegbt.core.vectors import clip_norm, rotate6
+from pegbt.core.vectors import clip_norm, norm, rotate6
 from pegbt.skills.base import Condition, Skill
 from pegbt.skills.capabilities import CartesianArm, WristSensor
 from pegbt.skills.controllers.force_velocity import HybridForceVelocity
@@ -220,13 +220,13 @@ class SweepForLowest(PressingSkill):
             self.lowest = (float(tip[2]), tip[:2].copy())
         if self.surface - tip[2] >= a["drop"]:
             return self._done()
-        if self.waypoints and np.linalg.norm(self.waypoints[0] - tip[:2]) <= a["tolerance"]:
+        if self.waypoints and norm(self.waypoints[0] - tip[:2]) <= a["tolerance"]:
             self.waypoints.pop(0)
         if self.waypoints:
             goal = self.waypoints[0]
         else:  # both sides swept: back to the lowest point
             goal = self.lowest[1]
-            if np.linalg.norm(goal - tip[:2]) <= a["tolerance"]:
+            if norm(goal - tip[:2]) <= a["tolerance"]:
                 return self._done()
         self.move(_towards(tip[:2], goal, a["speed"]), self.surface - tip[2])
         return Status.RUNNING
@@ -295,9 +295,9 @@ class StochasticSearch(PressingSkill):
             return Status.SUCCESS
         if self.now - self.started >= a["max_time"]:
             return self.fail(f"no hole within the {a['diameter'] * 1e3:g} mm search circle after {a['max_time']:g} s")
-        if np.linalg.norm(self.goal - tip[:2]) <= 2e-4 or self.now > self.deadline:  # reached, or held up
+        if norm(self.goal - tip[:2]) <= 2e-4 or self.now > self.deadline:  # reached, or held up
             self.goal = self.increment()
-            self.deadline = self.now + 1.5 * float(np.linalg.norm(self.goal - tip[:2])) / a["speed"] + 0.5
+            self.deadline = self.now + 1.5 * norm(self.goal - tip[:2]) / a["speed"] + 0.5
         self.move(_towards(tip[:2], self.goal, a["speed"]), sunk)
         return Status.RUNNING
 

@@ -55,3 +55,43 @@ def test_every_table_2_method_maps_a_window_to_12_class_scores(arch: str) -> Non
     from pegbt.skills.contact_state.networks import build
 
     assert build(arch)(torch.zeros(3, 25, 6)).shape == (3, 12)
+
+
+def test_the_window_is_the_moving_mean_numpy_gives_bit_for_bit() -> None:
+    from collections import deque
+
+    rng = np.random.default_rng(0)
+    raw: deque[np.ndarray] = deque(maxlen=5)
+    filtered: deque[np.ndarray] = deque(maxlen=25)
+    window = WrenchWindow()
+    for k in range(200):
+        wrench = rng.standard_normal(6) * 10.0 ** rng.uniform(-3, 3)
+        raw.append(wrench)
+        filtered.append(np.mean(raw, axis=0))
+        window.push(wrench)
+        assert window.full == (len(filtered) == 25)
+        assert np.array_equal(window.array(), np.array(filtered))
+        if k == 100:
+            raw.clear(), filtered.clear(), window.clear()
+
+
+def test_the_numpy_forward_pass_gives_torchs_logits_and_classes() -> None:
+    """The shipped 1DCNN-GRU through numpy (what the lock tree runs every tick) against the same
+    weights in torch: logits within float32 rounding, the same class for every window."""
+    torch = pytest.importorskip("torch")
+    from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, load, resolve
+    from pegbt.skills.contact_state.networks import build
+
+    classifier = load(DEFAULT_MODEL)
+    artefact = torch.load(resolve(DEFAULT_MODEL), weights_only=True)
+    net = build(artefact["arch"])
+    net.load_state_dict(artefact["state_dict"])
+    net.eval()
+    rng = np.random.default_rng(1)
+    windows = (rng.standard_normal((2000, 25, 6)) * 2 * classifier.std + classifier.mean).astype(np.float32)
+    with torch.no_grad():
+        expected = net(torch.from_numpy((windows - classifier.mean) / classifier.std)).numpy()
+    logits = classifier.logits(windows)
+    assert np.abs(logits - expected).max() < 1e-4
+    assert np.array_equal(logits.argmax(1), expected.argmax(1))
+    assert [classifier.predict(w) for w in windows[:50]] == list(expected.argmax(1)[:50])
