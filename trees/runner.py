@@ -23,7 +23,7 @@ from pegbt.trees.observers import Observer, PeakForce, Run, StageRecorder, TickW
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.spec import NodeSpec, TreeSpec
 
-__all__ = ["check_cell", "run_episode"]
+__all__ = ["EpisodeLoop", "check_cell", "run_episode"]
 
 _DONE = (Status.SUCCESS, Status.FAILURE)
 _INVALID = Status.INVALID
@@ -46,96 +46,178 @@ def run_episode(
     `models` go to the leaves as `Context.models` (role -> model, in place of the ones they
     would load). Raises InputError, before anything ticks, when the cell lacks a capability a
     leaf needs."""
-    check_cell(tree, cell, substitutions)
-    wall_start = time.perf_counter()
+    loop = EpisodeLoop(tree, cell, seed, substitutions, trace, blackboard, observers, models)
     try:
-        episode = cell.episode(seed)
-    except Exception as exc:  # noqa: BLE001 - a cell that cannot start this seed fails this episode only
-        logger.warning("episode %d could not start\n%s", seed, traceback.format_exc())
-        return EpisodeResult(seed, "FAILURE", f"error: the episode did not start: {exc}", 0.0, 0.0)
-    clock, task = episode.clock, episode.task
-    ctx = Context(
-        clock, episode.capabilities, {**tree.blackboard, **(blackboard or {})}, seed, models=dict(models or {})
-    )
-    root = build(tree.root, ctx, substitutions)
-    run = Run(tree, cell, seed, episode, ctx, root)
-    stages, peak = StageRecorder(), PeakForce()
-    recorder = TraceRecorder() if trace else None
-    everyone: list[Observer] = [stages, peak, *([recorder] if recorder else []), *observers]
-    watcher = TickWatcher(ctx, everyone)
-    advanced, stoppers = hooks(everyone, "advanced"), hooks(everyone, "should_stop")
-    stop_reason = error = ""
-    try:
-        for observer in everyone:
-            observer.episode_started(run)
-        while True:
-            now = clock.time
+        while loop.tick() and loop.advance():
+            pass
+    finally:  # also on Ctrl-C, which propagates once every running leaf has terminated
+        loop.stop()
+    return loop.result()
+
+
+class EpisodeLoop:
+    """One episode as steps, for a caller that acts between them (`run_episode` drives it to
+    the end; an environment steps it once per control period): `tick()` ticks the tree,
+    `advance()` moves the world one control period; each returns False once the episode is
+    over. `stop()` then stops the root and closes the episode, and `result()` asks the task.
+    An exception inside a step ends the episode with its reason, as in `run_episode`."""
+
+    def __init__(
+        self,
+        tree: TreeSpec,
+        cell: Cell,
+        seed: int,
+        substitutions: Substitutions = (),
+        trace: bool = False,
+        blackboard: Mapping[str, Any] | None = None,
+        observers: Sequence[Observer] = (),
+        models: Mapping[str, Any] | None = None,
+    ) -> None:
+        check_cell(tree, cell, substitutions)
+        self.seed = seed
+        self.wall_start = time.perf_counter()
+        self.stop_reason = self.error = ""
+        self.over = False
+        self.stopped = False
+        self.early: EpisodeResult | None = None  # an episode that never started
+        try:
+            self.episode = cell.episode(seed)
+        except Exception as exc:  # noqa: BLE001 - a cell that cannot start this seed fails this episode only
+            logger.warning("episode %d could not start\n%s", seed, traceback.format_exc())
+            self.early = EpisodeResult(seed, "FAILURE", f"error: the episode did not start: {exc}", 0.0, 0.0)
+            self.over = self.stopped = True
+            return
+        self.clock, self.task = self.episode.clock, self.episode.task
+        self.ctx = Context(
+            self.clock,
+            self.episode.capabilities,
+            {**tree.blackboard, **(blackboard or {})},
+            seed,
+            models=dict(models or {}),
+        )
+        self.root = build(tree.root, self.ctx, substitutions)
+        self.run = Run(tree, cell, seed, self.episode, self.ctx, self.root)
+        self.stages, self.peak = StageRecorder(), PeakForce()
+        self.recorder = TraceRecorder() if trace else None
+        self.observers: list[Observer] = [
+            self.stages,
+            self.peak,
+            *([self.recorder] if self.recorder else []),
+            *observers,
+        ]
+        self.watcher = TickWatcher(self.ctx, self.observers)
+        self.advanced, self.stoppers = hooks(self.observers, "advanced"), hooks(self.observers, "should_stop")
+        self.end_time = 0.0
+        self.tree_status = "RUNNING"
+        try:
+            for observer in self.observers:
+                observer.episode_started(self.run)
+        except Exception as exc:  # noqa: BLE001 - as any other error of the episode
+            self._broke(exc)
+
+    def _broke(self, exc: Exception) -> None:
+        self.error = _error_reason(exc, "error")
+        logger.warning("episode %d ended by an exception\n%s", self.seed, traceback.format_exc())
+        self.over = True
+
+    def tick(self) -> bool:
+        """Tick the tree once, at the current time. False when the episode is over (the root
+        finished or was skipped, or something raised)."""
+        if self.over:
+            return False
+        root, watcher = self.root, self.watcher
+        try:
+            now = self.clock.time
             for node in root.tick():
                 path = node.pegbt_path  # type: ignore[attr-defined]
                 if path is not None and node.status is not _INVALID:  # a skipped node did not start
                     watcher.visit(node, path, now)
             watcher.end_tick(now)
             if root.status in _DONE or skipped(root):
-                break
-            episode.advance()
-            for hook in advanced:
-                hook(run)
-            stop_reason = task.should_terminate_episode() or next(
-                (reason for reason in (stop(run) for stop in stoppers) if reason), ""
-            )
-            if stop_reason:
-                break
-            if clock.time >= episode.time_limit - 1e-9:
-                stop_reason = f"time limit {episode.time_limit:g} s reached"
-                break
-    except Exception as exc:  # noqa: BLE001 - a broken episode must not end the batch
-        error = _error_reason(exc, "error")
-        logger.warning("episode %d ended by an exception\n%s", seed, traceback.format_exc())
-    finally:  # also on Ctrl-C, which propagates once every running leaf has terminated
-        end_time = clock.time
-        tree_status = root.status.name if root.status in _DONE else "SKIPPED" if skipped(root) else "RUNNING"
-        if tree_status == "RUNNING":  # RUNNING, or INVALID when a tick broke off half-way
-            try:
-                root.stop(Status.INVALID)
-            except Exception as exc:  # noqa: BLE001 - a leaf's terminate() must not end the batch
-                error = error or _error_reason(exc, "error while stopping")
-                logger.warning("episode %d: stopping raised\n%s", seed, traceback.format_exc())
-            watcher.end_tick(end_time)
-        episode.close()
-    # the first thing that ended the episode is its reason: a terminate() that raises while the
-    # time limit stops the tree still fails the episode, as the time limit
-    status, reason = "FAILURE", stop_reason or error
-    if tree_status == "SKIPPED" and not error:  # BT.CPP: a tree whose root was skipped did nothing
-        status, reason = "SKIPPED", "the root was skipped"
-    elif not error:
+                self.over = True
+        except Exception as exc:  # noqa: BLE001 - a broken episode must not end the batch
+            self._broke(exc)
+        return not self.over
+
+    def advance(self) -> bool:
+        """Move the world one control period and ask whether the episode ends: the task, the
+        observers (truncation from outside the tree), the time limit. False when it is over."""
+        if self.over:
+            return False
         try:
-            verdict = task.judge(tree_status)
-        except Exception as exc:  # noqa: BLE001 - as any other error of the episode
-            verdict, reason = None, _error_reason(exc, "error in the task's judge")
-            logger.warning("episode %d: the judge raised\n%s", seed, traceback.format_exc())
-        if verdict is not None and verdict.success:
-            status = "SUCCESS"
-        elif verdict is not None:
-            reason = stop_reason or _failure_reason(ctx, tree_status, verdict.reason)
-    result = EpisodeResult(
-        seed=seed,
-        status=status,
-        reason=reason,
-        sim_time_s=end_time,
-        wall_time_s=time.perf_counter() - wall_start,
-        tree_status=tree_status,
-        stages=stages.stages,
-        fallbacks_entered=stages.fallbacks,
-        peak_force_n=peak.peak,
-        trace=recorder.records if recorder is not None else [],
-    )
-    try:
-        for observer in everyone:
-            observer.episode_ended(run, result)
-    except Exception as exc:  # noqa: BLE001 - an observer's bug fails this episode, not the batch
-        result.status, result.reason = "FAILURE", _error_reason(exc, "error")
-        logger.warning("episode %d: an observer raised\n%s", seed, traceback.format_exc())
-    return result
+            self.episode.advance()
+            for hook in self.advanced:
+                hook(self.run)
+            self.stop_reason = self.task.should_terminate_episode() or next(
+                (reason for reason in (stop(self.run) for stop in self.stoppers) if reason), ""
+            )
+            if not self.stop_reason and self.clock.time >= self.episode.time_limit - 1e-9:
+                self.stop_reason = f"time limit {self.episode.time_limit:g} s reached"
+            self.over = bool(self.stop_reason)
+        except Exception as exc:  # noqa: BLE001 - a broken episode must not end the batch
+            self._broke(exc)
+        return not self.over
+
+    def stop(self) -> None:
+        """End the episode: stop a root still running so every running leaf terminates, and
+        close the episode. Safe to call more than once."""
+        if self.stopped:
+            return
+        self.stopped = self.over = True
+        root = self.root
+        try:
+            self.end_time = self.clock.time
+            done = root.status in _DONE
+            self.tree_status = root.status.name if done else "SKIPPED" if skipped(root) else "RUNNING"
+            if self.tree_status == "RUNNING":  # RUNNING, or INVALID when a tick broke off half-way
+                try:
+                    root.stop(Status.INVALID)
+                except Exception as exc:  # noqa: BLE001 - a leaf's terminate() must not end the batch
+                    self.error = self.error or _error_reason(exc, "error while stopping")
+                    logger.warning("episode %d: stopping raised\n%s", self.seed, traceback.format_exc())
+                self.watcher.end_tick(self.end_time)
+        finally:
+            self.episode.close()
+
+    def result(self) -> EpisodeResult:
+        """What came of the stopped episode: the task's verdict, the stages, the peak force and
+        the trace. The first thing that ended the episode is its reason: a terminate() that
+        raises while the time limit stops the tree still fails the episode, as the time limit."""
+        if self.early is not None:
+            return self.early
+        self.stop()
+        status, reason = "FAILURE", self.stop_reason or self.error
+        if self.tree_status == "SKIPPED" and not self.error:  # BT.CPP: a tree whose root was skipped did nothing
+            status, reason = "SKIPPED", "the root was skipped"
+        elif not self.error:
+            try:
+                verdict = self.task.judge(self.tree_status)
+            except Exception as exc:  # noqa: BLE001 - as any other error of the episode
+                verdict, reason = None, _error_reason(exc, "error in the task's judge")
+                logger.warning("episode %d: the judge raised\n%s", self.seed, traceback.format_exc())
+            if verdict is not None and verdict.success:
+                status = "SUCCESS"
+            elif verdict is not None:
+                reason = self.stop_reason or _failure_reason(self.ctx, self.tree_status, verdict.reason)
+        result = EpisodeResult(
+            seed=self.seed,
+            status=status,
+            reason=reason,
+            sim_time_s=self.end_time,
+            wall_time_s=time.perf_counter() - self.wall_start,
+            tree_status=self.tree_status,
+            stages=self.stages.stages,
+            fallbacks_entered=self.stages.fallbacks,
+            peak_force_n=self.peak.peak,
+            trace=self.recorder.records if self.recorder is not None else [],
+        )
+        try:
+            for observer in self.observers:
+                observer.episode_ended(self.run, result)
+        except Exception as exc:  # noqa: BLE001 - an observer's bug fails this episode, not the batch
+            result.status, result.reason = "FAILURE", _error_reason(exc, "error")
+            logger.warning("episode %d: an observer raised\n%s", self.seed, traceback.format_exc())
+        return result
 
 
 def _failure_reason(ctx: Context, tree_status: str, verdict_reason: str) -> str:
