@@ -8,7 +8,6 @@ the same order, bit for bit the results the numpy expressions gave, at a fractio
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
 
 import numpy as np
 
@@ -110,9 +109,11 @@ def quat_from_tilt(tilt: float, azimuth: float) -> np.ndarray:
 class Pose:
     """A frame's pose: position (m) and unit quaternion (w, x, y, z) in its parent frame.
 
-    A value: its rotation matrix is computed once, on first use, and handed out read-only (a
-    perceived hole pose is asked for its axes every tick), so neither array may be changed in
-    place once the pose is made."""
+    A value: its rotation matrix and its inverse are computed once, on first use (a perceived
+    hole pose is asked for its axes and poses are expressed in it every tick), and the matrix
+    is handed out read-only, so neither array may be changed in place once the pose is made.
+    The cache is a plain attribute, not `functools.cached_property`, whose lock costs as much
+    as the matrix."""
 
     position: np.ndarray
     quaternion: np.ndarray
@@ -121,10 +122,13 @@ class Pose:
     def identity() -> Pose:
         return Pose(np.zeros(3), np.array(_IDENTITY))
 
-    @cached_property
+    @property
     def rotation(self) -> np.ndarray:
-        matrix = quat_to_matrix(self.quaternion)
-        matrix.setflags(write=False)
+        matrix = self.__dict__.get("_rotation")
+        if matrix is None:
+            matrix = quat_to_matrix(self.quaternion)
+            matrix.setflags(write=False)
+            object.__setattr__(self, "_rotation", matrix)
         return matrix
 
     @property
@@ -139,8 +143,11 @@ class Pose:
         )
 
     def inverse(self) -> Pose:
-        rot_t = self.rotation.T
-        return Pose(-rot_t @ self.position, quat_conj(self.quaternion))
+        inverse = self.__dict__.get("_inverse")
+        if inverse is None:
+            inverse = Pose(-self.rotation.T @ self.position, quat_conj(self.quaternion))
+            object.__setattr__(self, "_inverse", inverse)
+        return inverse
 
     def transform_point(self, point: np.ndarray) -> np.ndarray:
         return self.position + self.rotation @ point

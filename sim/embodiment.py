@@ -118,8 +118,11 @@ class ArmDriver:
         lin_d, rot_d = arm.servo_damping
         self.servo_k = np.array([lin_k] * 3 + [rot_k] * 3)
         self.servo_d = np.array([lin_d] * 3 + [rot_d] * 3)
+        for gains in (self.servo_k, self.servo_d):
+            gains.setflags(write=False)
         self.axes = np.eye(3)  # the frame the current command names, as world columns
         self.twist_mode = True
+        self._servo_gains_set = False  # the model holds the servo gains: a twist needs not set them again
         self._gear = np.zeros((6, 6))  # one set of gears: linear axes, then angular, as columns of `axes`
 
     def setpoint(self) -> Pose:
@@ -137,7 +140,15 @@ class ArmDriver:
         self.model.actuator_gear[self.drive] = gear
         self.axes = axes
 
+    def _set_servo_gains(self) -> None:
+        """The gains of twist mode and of the start servo, set only when a wrench command has
+        changed them (four indexed writes into the model, every tick of a twist otherwise)."""
+        if not self._servo_gains_set:
+            self._set_gains(self.servo_k, self.servo_d, self.servo_d)
+            self._servo_gains_set = True
+
     def _set_gains(self, kp: np.ndarray, kv: np.ndarray, drive_gain: np.ndarray) -> None:
+        self._servo_gains_set = False
         m = self.model
         m.actuator_gainprm[self.servo, 0] = kp
         m.actuator_biasprm[self.servo, 1] = -kp
@@ -161,7 +172,7 @@ class ArmDriver:
         """Servo to a fixed pose (the start of an episode)."""
         self.data.act[self.servo_act] = 0.0
         self._place(pose, np.eye(3))
-        self._set_gains(self.servo_k, self.servo_d, self.servo_d)
+        self._set_servo_gains()
         self.data.ctrl[self.servo] = 0.0
         self.data.ctrl[self.drive] = 0.0
         self.twist_mode = True
@@ -175,7 +186,7 @@ class ArmDriver:
         else:
             start = tcp
         self._place(start, axes)
-        self._set_gains(self.servo_k, self.servo_d, self.servo_d)
+        self._set_servo_gains()
         self.data.ctrl[self.servo] = twist
         self.data.ctrl[self.drive] = twist
         self.twist_mode = True

@@ -44,6 +44,7 @@ import numpy as np
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from pegbt.core.vectors import norm
 from pegbt.skills.base import Context
 from pegbt.trees.result import EpisodeResult, Stage
 
@@ -225,7 +226,7 @@ class PeakForce(Observer):
 
     def advanced(self, run: Run) -> None:
         if self._wrist is not None:
-            force = float(np.linalg.norm(np.asarray(self._wrist.wrench())[:3]))
+            force = norm(np.asarray(self._wrist.wrench())[:3])
             self.peak = force if self.peak is None else max(self.peak, force)
 
 
