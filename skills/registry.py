@@ -22,7 +22,16 @@ from pegbt.skills.base import Skill
 ENTRY_POINT_GROUP = "pegbt.skills"
 LEAF_MODULES = tuple(
     f"pegbt.skills.leaves.{family}"
-    for family in ("builtin", "script", "conditions", "servo", "admittance", "perturbation", "pressing")
+    for family in (
+        "builtin",
+        "script",
+        "conditions",
+        "servo",
+        "admittance",
+        "perturbation",
+        "pressing",
+        "demonstration",
+    )
 )
 
 S = TypeVar("S", bound=type[Skill])

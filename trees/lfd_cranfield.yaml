@@ -1,0 +1,58 @@
+pegbt: 1
+name: lfd_cranfield
+doc: >-
+  Learning from a demonstration on a Cranfield plate (003): replay the demonstrated insertion as
+  DMPs at the perceived part pose, with force/torque feedback and phase stopping; on a persistent
+  wrench error (the phase stopped, the peg on the plate beside the hole), the exception
+  strategies of 003 (verification, then a search), then insert.
+cell: ../sim/cells/cranfield.yaml
+params:
+  demo: cranfield_round_demo.npz       # a path, or a file in skills/models (square: cranfield_square_demo.npz)
+  force_compliance: [2.0e-4, 2.0e-4, 2.0e-4]   # K_s1 (003 eq. 8), m/N
+  torque_compliance: [0.02, 0.02, 0.02]        # K_s2 (003 eq. 9), rad/(N m)
+  stopping_gain: 0.5                   # alpha_e (003 eq. 15), 1/N; 0: no phase stopping
+  ilc: false
+  max_error: "8 N"                     # the combined error (eq. 16) that stops replay for the exceptions
+  force_limit: "50 N"
+  push: "10 N"
+  search: stochastic_search            # or spiral_search: the file under exceptions/
+  sweep: "4 mm"
+  depth: "26 mm"                       # along the perceived axis: 1 mm past the 25 mm success depth
+  insert_stiffness: ["200 N/m", "200 N/m", 0, "2 N m/rad", "2 N m/rad", "2 N m/rad"]
+  insert_damping: ["400 N s/m", "400 N s/m", "400 N s/m", "0.1 N m s/rad", "0.1 N m s/rad", "0.1 N m s/rad"]
+root:
+  fallback:
+    - sequence:
+        - skill: PlayDemonstration
+          name: replay
+          with:
+            demo: "${demo}"
+            force_compliance: "${force_compliance}"
+            torque_compliance: "${torque_compliance}"
+            stopping_gain: "${stopping_gain}"
+            ilc: "${ilc}"
+            max_error: "${max_error}"
+          timeout: "30 s"
+        - condition: Inserted
+          with: {depth: "${depth}"}
+      name: demonstrated
+    - sequence:
+        - fallback:
+            - include: exceptions/verification.yaml
+              with: {push_force: "${push}", d_x: "${sweep}", d_y: "${sweep}"}
+            - include: "exceptions/${search}.yaml"
+              with: {push_force: "${push}"}
+          name: exception_strategies
+        - skill: Insert
+          name: insert
+          with:
+            push_force: "${push}"
+            depth: "${depth}"
+            stiffness: "${insert_stiffness}"
+            damping: "${insert_damping}"
+          timeout: "5 s"
+      name: recover
+  guard:
+    condition: ForceBelow
+    with: {max_force: "${force_limit}"}
+  name: lfd
