@@ -73,7 +73,8 @@ class _Stage(Observer):
 
 
 class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
-    """A cell (`round_hole`, a cell file) with `tree` (a tree file, `pegbt:NAME`) as the base
+    """A cell (`round_hole`, a cell file, or an opened MujocoCell, which environments may share:
+    each episode copies its model) with `tree` (a tree file, `pegbt:NAME`) as the base
     policy, or none. `action`: "twist" (default) or "wrench", in `world`, bounded by
     `action_high` (SI, symmetric; default ACTION_HIGH). `params`, `cell_params`: the tree's
     params and the cell's overrides, as `--param` and `--cell-param`. `max_force` (N): the force
@@ -85,7 +86,7 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
 
     def __init__(
         self,
-        cell: str | None = None,
+        cell: str | MujocoCell | None = None,
         tree: str | None = None,
         *,
         action: ActionKind = "twist",
@@ -107,7 +108,10 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode {render_mode!r}: None or 'rgb_array'")
         self.tree = load_tree(tree, params) if tree is not None else load_tree(POLICY_TREE, {"max_force": max_force})
-        opened = open_cell(cell or self.tree.cell or "round_hole", cell_params)  # policy.yaml names none
+        if isinstance(cell, MujocoCell) and cell_params:
+            raise ValueError("cell_params need a cell name or file, not an opened cell")
+        reference = cell or self.tree.cell or "round_hole"  # policy.yaml names no cell
+        opened = cell if isinstance(cell, MujocoCell) else open_cell(reference, cell_params)
         if not isinstance(opened, MujocoCell) or not opened.capabilities >= NEEDS:
             raise ValueError(f"cell '{opened.name}' is not a MuJoCo cell with an arm, a wrist sensor and perception")
         self.cell = opened

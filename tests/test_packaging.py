@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-LAYERS = ("core", "skills", "sim", "trees")
+LAYERS = ("core", "gym", "skills", "sim", "trees")
 SOURCES = [p for folder in (*LAYERS, "pegbt", "tests", "benchmarks") for p in (ROOT / folder).rglob("*.py")]
 
 
@@ -50,7 +50,7 @@ def test_wheel_installs_only_the_namespace(wheel: Path) -> None:
     names = zipfile.ZipFile(wheel).namelist()
     tops = {n.split("/")[0] for n in names if not n.split("/")[0].endswith(".dist-info")}
     assert tops == {"pegbt"}
-    for data in ("pegbt/trees/lock_insertion.yaml", "pegbt/sim/cells/round_hole.yaml"):
+    for data in ("pegbt/trees/lock_insertion.yaml", "pegbt/sim/cells/round_hole.yaml", "pegbt/gym/policy.yaml"):
         assert data in names
     assert "pegbt/skills/models/contact_state_1dcnn_gru.pt" in names
 
@@ -68,7 +68,7 @@ def test_wheel_imports_and_runs_from_a_fresh_venv(wheel: Path, tmp_path: Path) -
     (site / "deps.pth").write_text(sysconfig.get_path("purelib") + "\n")
     python = env / "bin" / "python"
     script = (
-        "import pegbt, pegbt.skills, pegbt.sim, pegbt.trees;"
+        "import pegbt, pegbt.skills, pegbt.sim, pegbt.trees, pegbt.gym;"
         "from pegbt.skills.registry import SkillRegistry;"
         "from pegbt.trees.loader import load_tree;"
         "import importlib.resources as r;"
