@@ -91,9 +91,10 @@ def test_a_vectorised_rollout_is_the_single_rollouts() -> None:
             np.testing.assert_array_equal(seen[step + 1][index], obs["observation"])
 
 
-def test_zero_residual_runs_the_tree_as_pegbt_run() -> None:
+@pytest.mark.parametrize("kind", ["twist", "wrench"])
+def test_zero_residual_runs_the_tree_as_pegbt_run(kind: str) -> None:
     expected = run_tree(TREE, "round_hole", 0)
-    env = CellEnv("round_hole", TREE)
+    env = CellEnv("round_hole", TREE, action=kind)
     env.reset(seed=0)
     stages, terminated, truncated = [], False, False
     while not (terminated or truncated):
