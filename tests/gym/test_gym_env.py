@@ -135,7 +135,8 @@ def test_without_a_tree_the_action_is_the_command(kind: str, action: float, rise
     assert moved[2] == pytest.approx(rise, rel=0.02) and np.abs(moved[:2]).max() < 1e-6
 
 
-def test_episodes_end_on_the_force_guard_a_physics_fault_and_the_time_limit() -> None:
+def test_episodes_end_on_the_force_guard_a_physics_fault_and_the_time_limit(tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs the injected fault's warnings to MUJOCO_LOG.TXT in the cwd
     env = CellEnv()
     env.reset(seed=2)
     for _ in range(100):  # down onto the plate at 50 mm/s
