@@ -24,12 +24,28 @@ class SimArm:
         self, model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, driver: ArmDriver, config: CellConfig
     ) -> None:
         self._model, self._data, self._tcp, self._driver = model, data, ids.tcp, driver
+        self._pose: Pose | None = None  # the tcp pose at `_pose_time`: leaves ask for it several times a tick
+        self._pose_time = 0.0
         self.control_period = config.control_period
         self.wrist_range = config.embodiment.wrist_range
         self._wrist = WristLimit(self.tcp_pose().quaternion, self.wrist_range)
 
     def tcp_pose(self) -> Pose:
-        return site_pose(self._data, self._tcp)
+        """The tcp's pose, read once per physics state: the world moves only when the episode
+        steps (which advances the time) or teleports the peg (`forget_pose`). Its arrays are
+        read-only, since every caller of this state shares them; the pose also keeps its
+        rotation matrix and inverse for them (issue 11)."""
+        time = self._data.time
+        if self._pose is None or time != self._pose_time:
+            pose = site_pose(self._data, self._tcp)
+            pose.position.setflags(write=False)
+            pose.quaternion.setflags(write=False)
+            self._pose, self._pose_time = pose, time
+        return self._pose
+
+    def forget_pose(self) -> None:
+        """The peg was moved without a step (a teleport): read the tcp afresh."""
+        self._pose = None
 
     def tcp_twist(self) -> np.ndarray:
         vel = np.empty(6)

@@ -155,18 +155,21 @@ class ArmDriver:
         m.actuator_biasprm[self.servo, 2] = -kv
         m.actuator_gainprm[self.drive, 0] = drive_gain
 
-    def fold_setpoint(self) -> None:
+    def fold_setpoint(self) -> Pose:
         """Move the setpoint to where the integrated twist has taken it and clear the
-        integrators: what the servos tracked at the end of the period is the new setpoint."""
+        integrators: what the servos tracked at the end of the period is the new setpoint,
+        which is returned."""
         act = self.data.act[self.servo_act]
         if not act.any():
-            return
+            return self.setpoint()
         old = self.setpoint()
         position = old.position + self.axes @ act[:3]
         quat = quat_mul(rotvec_to_quat(self.axes @ act[3:]), old.quaternion)
+        quat = quat / norm(quat)
         self.data.mocap_pos[self.mocap] = position
-        self.data.mocap_quat[self.mocap] = quat / norm(quat)
+        self.data.mocap_quat[self.mocap] = quat
         self.data.act[self.servo_act] = 0.0
+        return Pose(position, quat)
 
     def servo_to(self, pose: Pose) -> None:
         """Servo to a fixed pose (the start of an episode)."""
@@ -180,11 +183,7 @@ class ArmDriver:
     def command_twist(self, twist: np.ndarray, axes: np.ndarray, tcp: Pose) -> None:
         """speedL: the setpoint moves at `twist` (components along `axes`); the stiff servo
         tracks it with velocity feed-forward. Leaving wrench mode starts from the current pose."""
-        if self.twist_mode:
-            self.fold_setpoint()
-            start = self.setpoint()
-        else:
-            start = tcp
+        start = self.fold_setpoint() if self.twist_mode else tcp
         self._place(start, axes)
         self._set_servo_gains()
         self.data.ctrl[self.servo] = twist

@@ -39,6 +39,7 @@ class MujocoEpisode:
         self.physics = Physics(self.model, self.data, config)
         self.task = InsertionTask(self.model, self.data, ids, self.physics, config)
         rng = streams(seed)
+        self._arm: SimArm | None = None
 
         randomise_world(self.model, ids, config, rng["hole"], rng["friction"])
         self._driver = ArmDriver(self.model, self.data, ids, config.embodiment)
@@ -52,8 +53,8 @@ class MujocoEpisode:
             hole = perception.perceived_hole_pose()
         self.set_tcp_pose(start_pose(config, hole, rng["peg"]))
         self._wrist = SimWristSensor(self.model, self.data, ids, config, rng["sensor"])
-        arm = SimArm(self.model, self.data, ids, self._driver, config)
-        self.capabilities = {"arm": arm, "wrist": self._wrist, "perception": perception}
+        self._arm = SimArm(self.model, self.data, ids, self._driver, config)
+        self.capabilities = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
 
     def advance(self) -> None:
         """Apply the latest command for one control period, unless a fault has stopped the
@@ -77,6 +78,8 @@ class MujocoEpisode:
         d.qvel[v : v + 6] = 0.0
         self._driver.servo_to(pose)
         mujoco.mj_forward(self.model, d)
+        if self._arm is not None:  # none yet while the episode is being made
+            self._arm.forget_pose()
 
     def inject_fault(self, kind: str) -> None:
         """Break the physics for fault-handling tests: a NaN velocity, a NaN control (MuJoCo
