@@ -32,6 +32,7 @@ class Physics:
 
     def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: CellConfig) -> None:
         self.model, self.data = model, data
+        self._qpos, self._qvel, self._warnings = data.qpos, data.qvel, data.warning  # views, never reallocated
         self.nstep = max(1, round(config.control_period / config.physics.timestep))
         self.penetration_limit = config.physics.penetration_limit
         self.monitor_substeps = False  # step one physics step at a time to see transient depths
@@ -59,14 +60,13 @@ class Physics:
         return depth
 
     def _fault(self) -> str | None:
-        d = self.data
+        qpos, qvel, warnings = self._qpos, self._qvel, self._warnings
         # Checked after every control period, so cheaply: a NaN or inf anywhere makes the sums
         # non-finite; only then (or when finite values overflowed the sum) look element-wise.
-        if not math.isfinite(float(d.qpos.sum()) + float(d.qvel.sum())) and not (
-            np.isfinite(d.qpos).all() and np.isfinite(d.qvel).all()
+        if not math.isfinite(float(qpos.sum()) + float(qvel.sum())) and not (
+            np.isfinite(qpos).all() and np.isfinite(qvel).all()
         ):
             return "physics: state is not finite (NaN or inf in qpos/qvel)"
-        warnings = d.warning
         if warnings.number.any():
             for w in WARNINGS:
                 if warnings[w].number:

@@ -125,24 +125,31 @@ class SimWristSensor:
         self._flange = np.array([0.0, 0.0, config.peg.grasp_length])  # the wrist site in tcp
         self._flange_rot = np.eye(3)  # and its axes, those of tcp
         self._payload_mass = float(model.body_mass[ids.peg])
+        # views into the data and model, which MuJoCo never reallocates: read every period
+        # without building them again (issue 11)
+        self._force = data.sensordata[ids.force : ids.force + 3]
+        self._torque = data.sensordata[ids.torque : ids.torque + 3]
+        self._wrist_rot = data.site_xmat[ids.wrist].reshape(3, 3)
+        self._wrist_pos = data.site_xpos[ids.wrist]
+        self._payload_com = data.xipos[ids.peg]
+        self._gravity = model.opt.gravity
         self._reading = np.zeros(6)
         self._tare = np.zeros(6)
         self.update()
 
     def update(self) -> None:
         """Sample if a sample is due at the data's time; the episode calls it after each period."""
-        d, ids = self._data, self._ids
-        time = float(d.time)
+        time = float(self._data.time)
         if not self._sensor.due(time):  # the sensor's rate may be below the control rate
             return
         force, torque = contact_wrench(
-            d.sensordata[ids.force : ids.force + 3],
-            d.sensordata[ids.torque : ids.torque + 3],
-            d.site_xmat[ids.wrist].reshape(3, 3),
-            d.site_xpos[ids.wrist],
+            self._force,
+            self._torque,
+            self._wrist_rot,
+            self._wrist_pos,
             self._payload_mass,
-            d.xipos[ids.peg],
-            self._model.opt.gravity,
+            self._payload_com,
+            self._gravity,
         )
         if self._sensor.update(time, np.concatenate([force, torque])):
             v = self._sensor.value
