@@ -8,6 +8,11 @@ closed_loop_rtf: simulated seconds per wall second with one arm command every co
     python -m benchmarks.sim_speed [--out FILE] [--seconds 5]
 
 Target (issue 3): closed-loop real-time factor >= 12 on round_hole.
+
+Whole episodes of the shipped trees, with mj_step timed inside them, are measured by
+`benchmarks.throughput` (issue 11). This benchmark stays for what that one does not give: every
+cell, including those no shipped tree runs on, and the physics alone on a peg at rest in its
+hole, the upper bound of a cell's speed.
 """
 
 from __future__ import annotations

@@ -54,7 +54,9 @@ def _pool2(x: np.ndarray) -> np.ndarray:
 
 
 def _sigmoid(x: np.ndarray) -> np.ndarray:
-    return 1.0 / (1.0 + np.exp(-x))
+    """1 / (1 + e^-x) as (1 + tanh(x / 2)) / 2: the same function, without exp overflowing
+    (and warning) for a large negative gate input."""
+    return 0.5 + 0.5 * np.tanh(0.5 * x)
 
 
 class GruForward:
