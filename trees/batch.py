@@ -1,8 +1,15 @@
-"""Run episodes for a range of seeds, serially or in worker processes, with identical results.
+"""Run episodes for a range of seeds, serially, in worker processes or on a Ray cluster, with
+identical results.
 
-A worker process gets the request (plain data) and the skill registry, which pickles as the
-names and classes it holds: classes travel by reference, so a worker imports their modules
-again. Without a registry, each process builds `SkillRegistry.default()`."""
+The batch loop (`_stream`) is one for every backend: it draws the episodes lazily, keeps at most
+2 per slot in flight, yields results as they finish, runs an episode lost with its worker again
+up to the backend's `retries`, and stops every worker at once when left early. A backend only
+submits, waits and hands back (`Backend`); this module's is the local process pool,
+`trees/ray_backend.py` has Ray's.
+
+A worker gets the job (plain data) and the skill registry, which pickles as the names and
+classes it holds: classes travel by reference, so a worker imports their modules again. Without
+a registry, each process builds `SkillRegistry.default()`."""
 
 from __future__ import annotations
 
@@ -14,11 +21,12 @@ import os
 import signal
 import threading
 import time
-from collections.abc import Callable, Iterable, Iterator
+from collections import OrderedDict, deque
+from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from dataclasses import asdict, dataclass, field
-from typing import Any
+from dataclasses import asdict, dataclass, field, replace
+from typing import Any, Protocol
 
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cell import Cell
@@ -29,6 +37,7 @@ from pegbt.trees.runner import run_episode
 from pegbt.trees.spec import TreeSpec
 
 STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
+OPENED_PER_PROCESS = 8  # trees and cells a process keeps open: a sweep's combinations come one after another
 
 
 @dataclass(frozen=True)
@@ -46,7 +55,27 @@ class RunRequest:
         return json.dumps(asdict(self), sort_keys=True, default=str)
 
 
-_opened: dict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell]] = {}
+@dataclass(frozen=True)
+class Job:
+    """One episode: its request (a sweep's combination already in `cell_params`), its seed, and
+    the combination as the command line wrote it (empty outside a sweep)."""
+
+    request: RunRequest
+    seed: int
+    point: Mapping[str, Any] = field(default_factory=dict)
+
+
+def grid_points(grid: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
+    """Every combination of a sweep's grid (`{path: [values]}`), the last path varying fastest."""
+    return [dict(zip(grid, values, strict=True)) for values in itertools.product(*grid.values())] if grid else []
+
+
+def point_key(point: Mapping[str, Any]) -> str:
+    """A sweep combination as text: with the seed, what makes an episode of a sweep unique."""
+    return json.dumps(dict(point), sort_keys=True, default=str)
+
+
+_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell]] = OrderedDict()
 
 
 def _registry_key(registry: SkillRegistry | None) -> tuple[tuple[str, str, str], ...] | None:
@@ -57,17 +86,99 @@ def _registry_key(registry: SkillRegistry | None) -> tuple[tuple[str, str, str],
 
 
 def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> tuple[TreeSpec, Cell]:
-    """The validated tree and the cell of a request, loaded once per process and registry."""
+    """The validated tree and the cell of a request, loaded once per process and registry; the
+    least recently used is closed past OPENED_PER_PROCESS, so a sweep over many cells keeps a
+    worker's memory bounded."""
     key = (request.key(), _registry_key(registry))
-    if key not in _opened:
+    if key in _opened:
+        _opened.move_to_end(key)
+    else:
         tree = load_tree(request.tree_file, request.params, registry=registry, include_path=request.include_path)
         _opened[key] = (tree, open_cell(request.cell or tree.cell, request.cell_params))
+        while len(_opened) > OPENED_PER_PROCESS:
+            _opened.popitem(last=False)
     return _opened[key]
 
 
-def _run_one(request: RunRequest, seed: int, registry: SkillRegistry | None = None) -> EpisodeResult:
-    tree, cell = open_request(request, registry)
-    return run_episode(tree, cell, seed, trace=request.trace)
+def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
+    """One episode, in whichever process runs it; its result carries the sweep's combination."""
+    tree, cell = open_request(job.request, registry)
+    result = run_episode(tree, cell, job.seed, trace=job.request.trace)
+    result.grid = dict(job.point)
+    return result
+
+
+def failed(job: Job, reason: str) -> EpisodeResult:
+    """The result of an episode whose worker gave none back."""
+    return EpisodeResult(job.seed, "FAILURE", reason, 0.0, 0.0, grid=dict(job.point))
+
+
+class WorkerLost(Exception):
+    """The worker of an episode (its process, or its node) went away before handing back a
+    result: the episode may run again."""
+
+
+class Backend(Protocol):
+    """Where episodes run. `retries`: how many more times an episode lost with its worker runs."""
+
+    retries: int
+
+    def slots(self) -> int:
+        """How many episodes run at once."""
+
+    def submit(self, job: Job) -> Hashable:
+        """Start `job`; the handle is what `wait` and `result` take."""
+
+    def wait(self, handles: Collection[Hashable]) -> Collection[Hashable]:
+        """Those of `handles` that finished: at least one, or none after a short while (so that
+        a signal handler gets to run)."""
+
+    def result(self, handle: Hashable) -> EpisodeResult:
+        """The result of a finished handle; raises WorkerLost when its worker went away."""
+
+    def kill(self, handles: Collection[Hashable]) -> None:
+        """Stop every running episode at once (Ctrl-C, a signal, the caller giving up)."""
+
+    def close(self) -> None:
+        """The batch is done: let the workers go."""
+
+
+def _stream(backend: Backend, jobs: Iterable[Job]) -> Iterator[EpisodeResult]:
+    """Results as they finish, with at most 2 x `slots` episodes in flight: the jobs are drawn
+    lazily, so a billion episodes cost no more memory than ten. An episode lost with its worker
+    runs again (before new ones) up to `backend.retries` times, then fails; a lost attempt gives
+    no result, so no episode is ever counted twice."""
+    pending: dict[Hashable, tuple[Job, int]] = {}
+    again: deque[tuple[Job, int]] = deque()
+    todo = iter(jobs)
+    bound = 2 * backend.slots()
+    try:
+        while True:
+            while len(pending) < bound:
+                if not again:
+                    new = next(todo, None)
+                    if new is None:
+                        break
+                    again.append((new, 0))
+                job, lost = again.popleft()
+                pending[backend.submit(job)] = (job, lost)
+            if not pending:
+                break
+            for handle in backend.wait(list(pending)):
+                job, lost = pending.pop(handle)
+                try:
+                    outcome = backend.result(handle)
+                except WorkerLost as exc:
+                    if lost < backend.retries:
+                        again.append((job, lost + 1))
+                        continue
+                    attempts = f" ({lost + 1} attempts)" if lost else ""
+                    outcome = failed(job, f"error: {exc}{attempts}")
+                yield outcome
+    except BaseException:  # Ctrl-C, a signal, or the caller giving up: no worker goes on
+        backend.kill(list(pending))
+        raise
+    backend.close()
 
 
 def _watch_parent(parent: int) -> None:
@@ -87,17 +198,6 @@ def _worker_init(parent: int) -> None:
     threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
 
 
-def _kill_workers(pool: ProcessPoolExecutor) -> None:
-    """Kill the pool's processes at once: waiting for their running episodes made Ctrl-C take as
-    long as an episode. SIGKILL, because the workers ignore SIGTERM (see `_worker_init`); then
-    the executor notices them gone and is joined, which frees its queues. `_processes` is
-    private, but the only handle on them before Python 3.14's `ProcessPoolExecutor.kill_workers`."""
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
-        with contextlib.suppress(Exception):
-            process.kill()
-    pool.shutdown(wait=True, cancel_futures=True)
-
-
 @contextlib.contextmanager
 def _no_sigpipe() -> Iterator[None]:
     """SIGPIPE ignored while a pool runs: the CLI restores its default action (`| head` ends
@@ -113,52 +213,78 @@ def _no_sigpipe() -> Iterator[None]:
         signal.signal(signal.SIGPIPE, before)
 
 
-def _outcome(future: Future[EpisodeResult], seed: int) -> EpisodeResult:
-    """A worker's result, or a failed episode when the worker itself broke (killed, out of memory)."""
-    try:
-        return future.result()
-    except Exception as exc:  # noqa: BLE001 - the batch keeps every other episode
-        return EpisodeResult(
-            seed, "FAILURE", f"error: the worker process failed: {type(exc).__name__}: {exc}", 0.0, 0.0
-        )
+class ProcessPool:
+    """`workers` local processes. A worker that dies (an OOM kill) breaks the pool: the episodes
+    in flight fail, and a fresh pool runs the rest. They are not run again (`retries` 0): on one
+    machine, what killed a worker would most likely kill the retry as well."""
 
+    retries = 0
 
-def _in_pool(
-    request: RunRequest, seeds: Iterable[int], workers: int, registry: SkillRegistry | None
-) -> Iterator[EpisodeResult]:
-    """Results as they finish, with at most 2 x `workers` episodes submitted at a time: the seeds
-    are drawn lazily, so a billion episodes cost no more memory than ten. A worker that dies (an
-    OOM kill) breaks the pool: the episodes in flight fail and a fresh pool runs the rest."""
-    context = multiprocessing.get_context("spawn")
+    def __init__(self, workers: int, registry: SkillRegistry | None) -> None:
+        self.workers, self.registry = workers, registry
+        self.context = multiprocessing.get_context("spawn")
+        self.pool = self._new_pool()
 
-    def new_pool() -> ProcessPoolExecutor:
+    def _new_pool(self) -> ProcessPoolExecutor:
         return ProcessPoolExecutor(
-            max_workers=workers, mp_context=context, initializer=_worker_init, initargs=(os.getpid(),)
+            max_workers=self.workers, mp_context=self.context, initializer=_worker_init, initargs=(os.getpid(),)
         )
 
-    pool = new_pool()
-    pending: dict[Future[EpisodeResult], int] = {}
-    todo = iter(seeds)
-    with _no_sigpipe():
+    def slots(self) -> int:
+        return self.workers
+
+    def submit(self, job: Job) -> Future[EpisodeResult]:
         try:
-            while True:
-                for seed in itertools.islice(todo, 2 * workers - len(pending)):
-                    try:
-                        future = pool.submit(_run_one, request, seed, registry)
-                    except BrokenProcessPool:
-                        pool.shutdown(wait=True)
-                        pool = new_pool()
-                        future = pool.submit(_run_one, request, seed, registry)
-                    pending[future] = seed
-                if not pending:
-                    break
-                finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for future in finished:
-                    yield _outcome(future, pending.pop(future))
-        except BaseException:  # Ctrl-C, a signal, or the caller giving up: no worker goes on
-            _kill_workers(pool)
-            raise
-        pool.shutdown(wait=True)
+            return self.pool.submit(run_job, job, self.registry)
+        except BrokenProcessPool:
+            self.pool.shutdown(wait=True)
+            self.pool = self._new_pool()
+            return self.pool.submit(run_job, job, self.registry)
+
+    def wait(self, handles: Collection[Any]) -> Collection[Any]:
+        return wait(handles, return_when=FIRST_COMPLETED).done
+
+    def result(self, handle: Any) -> EpisodeResult:
+        try:
+            return handle.result()
+        except Exception as exc:  # noqa: BLE001 - a broken worker (killed, out of memory): the batch goes on
+            raise WorkerLost(f"the worker process failed: {type(exc).__name__}: {exc}") from None
+
+    def kill(self, handles: Collection[Any]) -> None:
+        """Kill the pool's processes at once: waiting for their running episodes made Ctrl-C
+        take as long as an episode. SIGKILL, because the workers ignore SIGTERM (see
+        `_worker_init`); then the executor notices them gone and is joined, which frees its
+        queues. `_processes` is private, but the only handle on them before Python 3.14's
+        `ProcessPoolExecutor.kill_workers`."""
+        for process in list((getattr(self.pool, "_processes", None) or {}).values()):
+            with contextlib.suppress(Exception):
+                process.kill()
+        self.pool.shutdown(wait=True, cancel_futures=True)
+
+    def close(self) -> None:
+        self.pool.shutdown(wait=True)
+
+
+def open_backend(name: str, workers: int | None, registry: SkillRegistry | None, address: str | None) -> Backend:
+    """The backend `--backend` names: the local pool of `workers` processes, or Ray (a local
+    instance of `workers` CPUs, or the cluster at `address`), imported only when asked for."""
+    if name == "ray":
+        from pegbt.trees.ray_backend import RayBackend
+
+        return RayBackend(registry, address, workers)
+    return ProcessPool(workers or 1, registry)
+
+
+def sweep_jobs(
+    request: RunRequest, seeds: Iterable[int], points: Sequence[Mapping[str, Any]], skip: Container[tuple[str, int]]
+) -> Iterator[Job]:
+    """Every (combination, seed) not in `skip`, lazily: a batch without a grid is one
+    combination, the empty one. The combinations come one after another, every seed of each (so
+    a worker opens each cell once, and an interrupted sweep holds whole combinations)."""
+    for point in points or ({},):
+        combined = replace(request, cell_params=request.cell_params | dict(point)) if point else request
+        key = point_key(point)
+        yield from (Job(combined, seed, point) for seed in seeds if (key, seed) not in skip)
 
 
 def run_batch(
@@ -167,20 +293,27 @@ def run_batch(
     workers: int = 1,
     on_result: Callable[[EpisodeResult], None] | None = None,
     registry: SkillRegistry | None = None,
+    *,
+    points: Sequence[Mapping[str, Any]] = (),
+    skip: Container[tuple[str, int]] = (),
+    backend: str = "local",
+    address: str | None = None,
 ) -> BatchResult:
-    """Episodes for `seeds` (any iterable, drawn lazily), sorted by seed. Ctrl-C keeps the
-    episodes already finished. The tree, the cell and the cell's capabilities are checked here,
-    before any worker starts, so bad input is an InputError rather than a batch of failed
-    episodes."""
+    """Episodes for `seeds` (drawn lazily; a sweep iterates them once per combination, so give
+    a range), for each sweep combination in `points` if any, but those in `skip`; sorted by
+    combination, then seed. Ctrl-C keeps the episodes already finished. The tree, the cell and
+    the cell's capabilities are checked here, before any worker starts, so bad input is an
+    InputError rather than a batch of failed episodes."""
     tree, cell = open_request(request, registry)
     check_cell(tree, cell)
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
-    done: list[EpisodeResult] = []
+    jobs = sweep_jobs(request, seeds, points, skip)
     results: Iterator[EpisodeResult] = (
-        (_run_one(request, seed, registry) for seed in seeds)
-        if workers <= 1
-        else _in_pool(request, seeds, workers, registry)
+        (run_job(job, registry) for job in jobs)
+        if backend == "local" and workers <= 1
+        else _in_backend(open_backend(backend, workers, registry, address), jobs)
     )
+    done: list[EpisodeResult] = []
     try:
         for result in results:
             done.append(result)
@@ -191,6 +324,17 @@ def run_batch(
     finally:
         close = getattr(results, "close", None)
         if close is not None:
-            close()  # the pool's generator kills its workers when left early
-    batch.episodes = sorted(done, key=lambda e: e.seed)
+            close()  # the backend's generator kills its workers when left early
+    batch.episodes = sorted(done, key=episode_order(points))
     return batch
+
+
+def episode_order(points: Sequence[Mapping[str, Any]]) -> Callable[[EpisodeResult], tuple[int, int]]:
+    """The sort key of a batch's episodes: the combination's place in the grid, then the seed."""
+    place = {point_key(point): index for index, point in enumerate(points)}
+    return lambda episode: (place.get(point_key(episode.grid), 0), episode.seed)
+
+
+def _in_backend(backend: Backend, jobs: Iterable[Job]) -> Iterator[EpisodeResult]:
+    with _no_sigpipe():
+        yield from _stream(backend, jobs)

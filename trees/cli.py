@@ -29,12 +29,15 @@ from typing import TYPE_CHECKING, Any, TextIO
 
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.fields import parse_assignment
 
 if TYPE_CHECKING:
     from pegbt.skills.registry import SkillRegistry
 
 EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
 COMMANDS_GROUP = "pegbt.commands"
+BACKENDS = ("local", "ray")  # pegbt.trees.batch.open_backend; named here so that --help imports nothing
+REPORT_PAGES = (".html", ".md")  # `pegbt report RESULTS --out` a batch report; any other extension plots a trace
 
 
 class _Parser(argparse.ArgumentParser):
@@ -42,8 +45,9 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
-def _open_trace(path: str, request: Any, registry: SkillRegistry | None) -> TextIO:
-    """The trace file, opened before the batch starts, with its header record."""
+def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: dict[str, list[Any]]) -> TextIO:
+    """The trace file, opened before the batch starts, with its header record (a sweep's grid:
+    its records name their combination by its place in it, `point`)."""
     from pegbt.trees.batch import open_request
 
     _, cell = open_request(request, registry)
@@ -52,7 +56,8 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None) -> Text
         trace = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed once the batch ends
     except OSError as exc:
         raise InputError([Diagnostic(path, 0, 0, f"cannot write: {exc.strerror}")]) from None
-    trace.write(json.dumps({"type": "run", "tree": request.tree_file, "cell": cell.name}) + "\n")
+    header = {"type": "run", "tree": request.tree_file, "cell": cell.name, **({"grid": grid} if grid else {})}
+    trace.write(json.dumps(header) + "\n")
     return trace
 
 
@@ -189,8 +194,20 @@ def cmd_cell_render(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
+    """A batch report (`--out` .html or .md) of a results file, or the plot of one traced
+    episode; a results file given for a plot is told where its report goes."""
+    from pegbt.trees.batch_report import is_results_file, write_report
     from pegbt.trees.report import plot_trace
 
+    if Path(args.out).suffix.lower() in REPORT_PAGES:
+        _check_outputs({"--out": args.out}, [Path(args.trace)])
+        path = Path(args.out)
+        out = _saving(path, lambda: write_report(args.trace, path, trace=args.with_trace))
+        print(f"wrote {out}")
+        return EXIT_OK
+    if is_results_file(args.trace):
+        message = f"a results file: its report is --out FILE{' or FILE'.join(REPORT_PAGES)}"
+        raise InputError([Diagnostic(args.trace, 0, 0, message)])
     path = _image_out(args.out)
     out = _saving(path, lambda: plot_trace(args.trace, path, seed=args.seed, stages=args.stages))
     print(f"wrote {out}")
@@ -332,6 +349,7 @@ def _recorded_run(args: argparse.Namespace) -> tuple[Any, dict[str, Any], list[A
         ),
         "--episodes": (args.episodes, config["episodes"]),
         "--seed": (args.seed, config["seed"]),
+        "--grid": (getattr(args, "grid", None) and _grid(args.grid), config.get("grid")),
     }
     mismatched = [name for name, (mine, theirs) in given.items() if mine is not None and mine != theirs]
     if args.resume and args.json not in (None, args.resume):
@@ -342,8 +360,59 @@ def _recorded_run(args: argparse.Namespace) -> tuple[Any, dict[str, Any], list[A
     return request, config, previous if args.resume else []
 
 
+def _grid(texts: Sequence[str] | None) -> dict[str, list[Any]]:
+    """`--grid PATH=[v1, v2]` options as `{path: [values]}`, in the order given; the values are
+    read as YAML, as `--cell-param` reads one."""
+    grid: dict[str, list[Any]] = {}
+    for text in texts or ():
+        path, values = parse_assignment(text, "--grid")
+        where = f"--grid {text}"
+        if not isinstance(values, list) or not values:
+            raise InputError([Diagnostic(where, 0, 0, "expected PATH=[value, ...], a YAML list of values")])
+        if path in grid:
+            raise InputError([Diagnostic(where, 0, 0, f"'{path}' is swept by an earlier --grid")])
+        grid[path] = values
+    return grid
+
+
+def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: dict[str, Any]) -> None:
+    """Refuse, before anything runs, a swept path that is no cell parameter (with a
+    did-you-mean), one also given as --cell-param, and every combination the cell refuses (a
+    value out of range, a chamfer past the peg's radius), the cell's messages naming --grid."""
+    from pegbt.core.diagnostics import did_you_mean
+    from pegbt.core.fields import flatten
+    from pegbt.trees.cells import cell_capabilities
+
+    if cell_ref is None or cell_ref == "clock":
+        from pegbt.trees.clock import CLOCK_FIELDS as schema
+    else:
+        from pegbt.sim.cellfile import SCHEMA as schema  # the schema only: no mujoco
+    paths = [path for path, _ in flatten(schema)]
+    problems = []
+    for path in grid:
+        if path not in paths:
+            hint = did_you_mean(path, paths) or "; `pegbt cell params` lists them"
+            problems.append(Diagnostic(f"--grid {path}", 0, 0, f"no cell parameter '{path}'{hint}"))
+        elif path in cell_params:
+            problems.append(Diagnostic(f"--grid {path}", 0, 0, "also given as --cell-param: one or the other"))
+    if problems:
+        raise InputError(problems)
+    from pegbt.trees.batch import grid_points
+
+    for point in grid_points(grid):
+        try:
+            cell_capabilities(cell_ref, cell_params | point)
+        except InputError as exc:
+            named = {f"--cell-param {path}": f"--grid {path}={point[path]}" for path in point}
+            raise InputError(
+                [Diagnostic(named.get(d.path, d.path), d.line, d.col, d.message) for d in exc.diagnostics]
+            ) from None
+
+
 def cmd_run(args: argparse.Namespace) -> int:
-    from pegbt.trees.batch import RunRequest, open_request, run_batch
+    """`pegbt run` and `pegbt sweep` (a run over a grid of cell parameters): one batch, on
+    either backend, streamed into one results file."""
+    from pegbt.trees.batch import RunRequest, episode_order, grid_points, open_request, point_key, run_batch
     from pegbt.trees.console import console as output
     from pegbt.trees.console import episode_progress
     from pegbt.trees.results_file import ResultsWriter, cell_file, partial_path, run_config
@@ -351,11 +420,15 @@ def cmd_run(args: argparse.Namespace) -> int:
 
     if args.resume and args.replay:
         raise InputError([Diagnostic(args.resume, 0, 0, "--resume and --replay: one or the other")])
+    if args.address and args.backend != "ray":
+        raise InputError([Diagnostic("--address", 0, 0, "only with --backend ray")])
+    if args.address and args.workers:
+        raise InputError([Diagnostic("--workers", 0, 0, "with --address the cluster's CPUs run the episodes")])
     if args.resume or args.replay:
         request, recorded, previous = _recorded_run(args)
-        first, count = recorded["seed"], recorded["episodes"]
+        first, count, grid = recorded["seed"], recorded["episodes"], recorded.get("grid") or {}
     elif args.tree is None:
-        raise InputError([Diagnostic("pegbt run", 0, 0, "a TREE, or --resume OUT or --replay OUT")])
+        raise InputError([Diagnostic(f"pegbt {args.command}", 0, 0, "a TREE, or --resume OUT or --replay OUT")])
     else:
         request = RunRequest(
             tree_file=args.tree,
@@ -366,12 +439,17 @@ def cmd_run(args: argparse.Namespace) -> int:
             include_path=tuple(args.include_path or ()),
         )
         previous, first, count = [], args.seed if args.seed is not None else 0, args.episodes or 1
+        grid = _grid(getattr(args, "grid", None))
+        if args.command == "sweep" and not grid:
+            raise InputError([Diagnostic("--grid", 0, 0, "a sweep needs at least one --grid PATH=[values]")])
     json_out = args.resume or args.json
     if json_out and not args.resume and partial_path(json_out).exists():  # never overwrite finished episodes
         message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
         raise InputError([Diagnostic(str(partial_path(json_out)), 0, 0, message)])
     tree, _ = open_request(request, args.registry)
     cell_ref = request.cell or tree.cell
+    if grid:
+        _check_grid(grid, cell_ref, request.cell_params)
     cell_path = cell_file(cell_ref)
     inputs = [
         Path(request.tree_file),
@@ -384,16 +462,20 @@ def cmd_run(args: argparse.Namespace) -> int:
         "--json's partial file": json_out and str(partial_path(json_out)),
     }
     _check_outputs(outputs, inputs)
-    config = run_config(request, cell_ref, first, count, args.workers, sys.argv)
-    finished = {e.seed for e in previous}
-    seeds = (s for s in range(first, first + count) if s not in finished)  # lazy: --episodes 10**9 is fine
+    points = grid_points(grid)
+    backend = {"name": args.backend, **({"address": args.address} if args.address else {})}
+    config = run_config(
+        request, cell_ref, first, count, args.workers or 1, sys.argv, grid=grid, backend=backend, trace=args.trace
+    )
+    place = {point_key(point): index for index, point in enumerate(points)}
+    finished = {(point_key(e.grid), e.seed) for e in previous}
     console = output(stderr=True)
     successes = sum(e.success for e in previous)
     with _Stop() as stop:
         writer = ResultsWriter(json_out, config, previous) if json_out else None
-        trace = _open_trace(args.trace, request, args.registry) if args.trace else None
+        trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
         with episode_progress(console, disable=args.quiet) as progress:
-            task = progress.add_task("run", total=count, completed=len(previous), ok=successes)
+            task = progress.add_task("run", total=count * max(1, len(points)), completed=len(previous), ok=successes)
 
             def advance(result: Any) -> None:
                 nonlocal successes
@@ -402,18 +484,30 @@ def cmd_run(args: argparse.Namespace) -> int:
                 if writer is not None:
                     writer.add(result)
                 if trace is not None:  # streamed: a long batch never holds every sample in memory
-                    trace.writelines(json.dumps(record) + "\n" for record in result.trace)
-                    trace.write(json.dumps(_episode_record(result)) + "\n")
+                    # a sweep's seeds repeat once per combination: its records name theirs
+                    tag = {"point": place[point_key(result.grid)]} if result.grid else {}
+                    trace.writelines(json.dumps(record | tag) + "\n" for record in result.trace)
+                    trace.write(json.dumps(_episode_record(result) | tag) + "\n")
                     trace.flush()
                     result.trace = []
 
             try:
-                batch = run_batch(request, seeds, args.workers, advance, args.registry)
+                batch = run_batch(
+                    request,
+                    range(first, first + count),  # lazy: --episodes 10**9 is fine
+                    args.workers or 1,
+                    advance,
+                    args.registry,
+                    points=points,
+                    skip=finished,
+                    backend=args.backend,
+                    address=args.address,
+                )
             finally:
                 stop.raising = False  # a second signal now waits for the results to be written
                 if trace is not None:
                     trace.close()
-        batch.episodes = sorted([*previous, *batch.episodes], key=lambda e: e.seed)
+        batch.episodes = sorted([*previous, *batch.episodes], key=episode_order(points))
         batch.config = config
         if writer is not None:
             writer.finish(batch)
@@ -421,7 +515,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if batch.interrupted:
         console.print(f"interrupted: kept the {len(batch.episodes)} finished episodes")
         return stop.code
-    if args.require is not None and batch.success_rate < args.require:
+    if getattr(args, "require", None) is not None and batch.success_rate < args.require:
         console.print(f"success rate {batch.success_rate:.1%} is below the required {args.require:.1%}")
         return EXIT_BELOW_REQUIRED
     return EXIT_OK
@@ -505,27 +599,57 @@ def build_parser() -> argparse.ArgumentParser:
     add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 
-    run = commands.add_parser("run", help="tick a tree on a cell for some episodes")
-    run.add_argument("tree", metavar="TREE", nargs="?", help="the tree (optional with --resume/--replay)")
-    run.add_argument("--cell", help="'clock', a cell name (round_hole) or a cell file; default: the tree's cell")
-    run.add_argument("--episodes", type=positive_int, metavar="N", help="how many episodes (default 1)")
-    run.add_argument("--seed", type=seed, metavar="S", help="episode i uses seed S+i (default 0)")
-    params(run)
-    add_cell_params(run)
-    run.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
-    run.add_argument("--trace", metavar="OUT", help="write status changes and sensor samples as JSON Lines")
-    run.add_argument("--require", type=rate, metavar="RATE", help="exit 1 below this success rate")
-    run.add_argument("--workers", type=positive_int, default=1, metavar="K", help="run episodes in K processes")
-    run.add_argument("--quiet", action="store_true", help="no progress bar")
-    run.add_argument("--resume", metavar="OUT", help="continue the batch of this --json results file")
-    run.add_argument("--replay", metavar="OUT", help="run the batch of this --json results file again")
-    run.set_defaults(func=cmd_run)
+    def batch(sub: argparse.ArgumentParser) -> None:
+        """The options of a batch, `pegbt run`'s and `pegbt sweep`'s."""
+        sub.add_argument("tree", metavar="TREE", nargs="?", help="the tree (optional with --resume/--replay)")
+        sub.add_argument("--cell", help="'clock', a cell name (round_hole) or a cell file; default: the tree's cell")
+        sub.add_argument("--episodes", type=positive_int, metavar="N", help="how many episodes (default 1)")
+        sub.add_argument("--seed", type=seed, metavar="S", help="episode i uses seed S+i (default 0)")
+        params(sub)
+        add_cell_params(sub)
+        sub.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
+        sub.add_argument("--trace", metavar="OUT", help="write status changes and sensor samples as JSON Lines")
+        sub.add_argument(
+            "--workers",
+            type=positive_int,
+            metavar="K",
+            help="run episodes in K processes (Ray: a local instance's CPUs)",
+        )
+        sub.add_argument("--backend", choices=BACKENDS, default="local", help="local processes (default) or Ray tasks")
+        sub.add_argument("--address", metavar="auto|HOST:PORT", help="the Ray cluster to run on (--backend ray)")
+        sub.add_argument("--quiet", action="store_true", help="no progress bar")
+        sub.add_argument("--resume", metavar="OUT", help="continue the batch of this --json results file")
+        sub.add_argument("--replay", metavar="OUT", help="run the batch of this --json results file again")
+        sub.set_defaults(func=cmd_run)
 
-    report = commands.add_parser("report", help="plot a trace: force, torque, depth against time, stages shaded")
-    report.add_argument("trace", metavar="TRACE")
-    report.add_argument("--out", required=True, metavar="FILE.png", help="the image; its extension gives the format")
+    run = commands.add_parser("run", help="tick a tree on a cell for some episodes")
+    batch(run)
+    run.add_argument("--require", type=rate, metavar="RATE", help="exit 1 below this success rate")
+
+    sweep = commands.add_parser("sweep", help="run a tree for every combination of a grid of cell parameters")
+    batch(sweep)
+    sweep.add_argument(
+        "--grid",
+        action="append",
+        metavar="PATH=[V, ...]",
+        help="a cell parameter path (as --cell-param) and the values it takes, a YAML list; repeat for a grid",
+    )
+
+    report = commands.add_parser(
+        "report", help="plot a trace (an image), or report a batch's results file (.html or .md)"
+    )
+    report.add_argument("trace", metavar="TRACE|RESULTS", help="a --trace file, or a --json results file")
+    report.add_argument(
+        "--out",
+        required=True,
+        metavar="FILE",
+        help="an image of one traced episode (its extension gives the format), or a batch's report.html / report.md",
+    )
     report.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
     report.add_argument("--stages", default=None, metavar="GLOB", help="nodes to shade (default: the root's children)")
+    report.add_argument(
+        "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"
+    )
     report.set_defaults(func=cmd_report)
     _add_plugin_commands(commands)
     return parser

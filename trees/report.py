@@ -78,8 +78,9 @@ class TraceEpisode:
         return (f"tree {ends[-1]['new']}" if ends else "unfinished"), (reasons[-1] if reasons else "")
 
 
-def read_episode(trace: str | Path, seed: int | None = None) -> TraceEpisode:
-    """One episode of a trace (the first in the file unless `seed`). A last line cut off
+def read_episode(trace: str | Path, seed: int | None = None, point: int | None = None) -> TraceEpisode:
+    """One episode of a trace (the first in the file unless `seed`; in a sweep's trace, whose
+    seeds repeat, that of combination `point`, its place in the grid). A last line cut off
     mid-write (the run was killed) is dropped with a warning: the complete episodes before it
     still plot."""
     try:
@@ -110,7 +111,7 @@ def read_episode(trace: str | Path, seed: int | None = None) -> TraceEpisode:
             continue
         if episode.seed is None:
             episode.seed = record.get("seed")
-        if record.get("seed") != episode.seed:
+        if record.get("seed") != episode.seed or (point is not None and record.get("point") != point):
             continue
         if kind == "episode":
             episode.verdict = record
@@ -187,7 +188,9 @@ def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stag
     return out
 
 
-def report_figure(trace: str | Path, seed: int | None = None, stages: str | None = None) -> Any:
+def report_figure(
+    trace: str | Path, seed: int | None = None, stages: str | None = None, point: int | None = None
+) -> Any:
     """The report's matplotlib figure: three time panels (force, torque, depth), the stages
     shaded, and the tip's x-y path when the samples have tcp positions."""
     import matplotlib
@@ -196,7 +199,7 @@ def report_figure(trace: str | Path, seed: int | None = None, stages: str | None
     import matplotlib.pyplot as plt
     import numpy as np
 
-    episode = read_episode(trace, seed)
+    episode = read_episode(trace, seed, point)
     samples = episode.samples
     if not samples:
         raise InputError(

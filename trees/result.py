@@ -41,6 +41,7 @@ class EpisodeResult:
     stages: list[Stage] = field(default_factory=list)
     fallbacks_entered: list[str] = field(default_factory=list)
     peak_force_n: float | None = None
+    grid: dict[str, Any] = field(default_factory=dict)  # a sweep's combination: cell parameter path -> value
     trace: list[dict[str, Any]] = field(default_factory=list)  # written by --trace, not --json
 
     @property
@@ -61,6 +62,8 @@ class EpisodeResult:
     def to_json(self) -> dict[str, Any]:
         data = asdict(self)
         del data["trace"]
+        if not self.grid:
+            del data["grid"]  # outside a sweep the episode record stays as it was
         data["sim_time_s"], data["wall_time_s"] = _time(self.sim_time_s), _time(self.wall_time_s)
         data["stages"] = [
             {"path": s.path, "status": s.status, "start_s": _time(s.start_s), "end_s": _time(s.end_s)}
@@ -77,8 +80,11 @@ class EpisodeResult:
         episode.stages = [Stage(**s) for s in data.get("stages", [])]
         episode.fallbacks_entered = list(data.get("fallbacks_entered", []))
         episode.peak_force_n = data.get("peak_force_n")
+        episode.grid = data.get("grid", {})
         if not isinstance(episode.seed, int):
             raise TypeError("seed is not an integer")
+        if not isinstance(episode.grid, dict):
+            raise TypeError("grid is not a mapping")
         return episode
 
 

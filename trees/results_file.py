@@ -21,7 +21,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from pegbt.core.diagnostics import Diagnostic, InputError
-from pegbt.trees.batch import RunRequest
+from pegbt.trees.batch import RunRequest, episode_order, grid_points, point_key
 from pegbt.trees.result import BatchResult, EpisodeResult
 
 
@@ -55,10 +55,21 @@ def _versions() -> dict[str, str]:
 
 
 def run_config(
-    request: RunRequest, cell_ref: str | None, seed: int, episodes: int, workers: int, argv: list[str]
+    request: RunRequest,
+    cell_ref: str | None,
+    seed: int,
+    episodes: int,
+    workers: int,
+    argv: list[str],
+    *,
+    grid: dict[str, list[Any]] | None = None,
+    backend: dict[str, Any] | None = None,
+    trace: str | None = None,
 ) -> dict[str, Any]:
     """What `--replay` needs to run the batch again, and `--resume` to refuse another one: the
-    request, the tree and cell files with the sha256 of their content, seeds, versions, command."""
+    request, the tree and cell files with the sha256 of their content, seeds, versions, command;
+    a sweep's `grid` (`{path: [values]}`, `episodes` per combination). The backend and the trace
+    file are a record only (a batch may resume elsewhere): `pegbt report` finds the trace there."""
     cell = cell_file(cell_ref)
     return {
         "request": asdict(request) | {"trace": False},
@@ -71,6 +82,9 @@ def run_config(
         "seed": seed,
         "episodes": episodes,
         "workers": workers,
+        "backend": backend or {"name": "local"},
+        **({"grid": grid} if grid else {}),
+        "trace": str(Path(trace).resolve()) if trace else None,
         "versions": _versions(),
         "argv": list(argv),
     }
@@ -105,7 +119,8 @@ def request_of(config: dict[str, Any], trace: bool) -> RunRequest:
 def load_results(out: str | Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
     """The configuration and the finished episodes of a results file: its partial file when a
     batch broke off (a superset of OUT, see `ResultsWriter`), else OUT. A truncated last line of
-    the partial file (the crash came mid-write) is dropped; episodes are unique by seed."""
+    the partial file (the crash came mid-write) is dropped; episodes are unique by seed (and a
+    sweep's combination), sorted as the batch ran them."""
     partial = partial_path(out)
     source = partial if partial.exists() else Path(out)
     try:
@@ -123,13 +138,14 @@ def load_results(out: str | Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
         else:
             data = json.loads(text)
             config, raw = data["config"], data["episodes"]
-        episodes = {e.seed: e for e in map(EpisodeResult.from_json, raw)}
+        episodes = {(point_key(e.grid), e.seed): e for e in map(EpisodeResult.from_json, raw)}
         if not isinstance(config["tree"]["path"], str) or not isinstance(config["request"], dict):
             raise TypeError("the config names no tree file or request")
+        points = grid_points(config.get("grid") or {})
     except (ValueError, KeyError, TypeError, AttributeError, StopIteration) as exc:
         message = f"not a results file of `pegbt run --json` with its config: {type(exc).__name__}: {exc}"
         raise InputError([Diagnostic(str(source), 0, 0, message)]) from None
-    return config, sorted(episodes.values(), key=lambda e: e.seed)
+    return config, sorted(episodes.values(), key=episode_order(points))
 
 
 def _why(exc: Exception) -> str:

@@ -5,14 +5,91 @@ is folded to the table's width, and a tree path in it would break over lines."""
 
 from __future__ import annotations
 
+import math
 from collections import Counter, defaultdict
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 from rich.console import Group, RenderableType
 from rich.table import Table
 from rich.text import Text
 
 from pegbt.trees.failures import group_failures
-from pegbt.trees.result import BatchResult
+from pegbt.trees.result import BatchResult, EpisodeResult
+
+Z95 = 1.959964  # the normal quantile of a two-sided 95 % interval
+
+
+@dataclass(frozen=True)
+class StageRow:
+    """A node over a batch: in how many episodes it started, its mean time per such episode (all
+    its activations together) and how its activations ended."""
+
+    path: str
+    episodes: int
+    mean_s: float
+    outcomes: Counter[str]
+
+    def outcome_text(self) -> str:
+        return ", ".join(f"{k} {v}" for k, v in sorted(self.outcomes.items()))
+
+
+def stage_rows(episodes: Sequence[EpisodeResult]) -> list[StageRow]:
+    """Every node that started in `episodes`, in the order nodes first started."""
+    entered: dict[str, int] = defaultdict(int)
+    time_in: dict[str, float] = defaultdict(float)
+    outcomes: dict[str, Counter[str]] = defaultdict(Counter)
+    for episode in episodes:
+        for path in episode.visited():
+            entered[path] += 1
+        for stage in episode.stages:
+            end = stage.end_s if stage.end_s is not None else episode.sim_time_s
+            time_in[stage.path] += end - stage.start_s
+            outcomes[stage.path][stage.status] += 1
+    return [StageRow(path, count, time_in[path] / count, outcomes[path]) for path, count in entered.items()]
+
+
+def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval of a success rate: unlike rate +- z sqrt(rate (1 - rate) / n),
+    it stays inside [0, 1] and is not empty at 0 or n successes, where small batches often are."""
+    if n == 0:
+        return 0.0, 1.0
+    rate, z2 = successes / n, z * z
+    centre = (rate + z2 / (2 * n)) / (1 + z2 / n)
+    half = z * math.sqrt(rate * (1 - rate) / n + z2 / (4 * n * n)) / (1 + z2 / n)
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+@dataclass(frozen=True)
+class PointRow:
+    """One combination of a sweep: its values as written and its episodes' outcome."""
+
+    point: dict[str, object]
+    episodes: int
+    successes: int
+    mean_sim_time_s: float
+
+    @property
+    def rate(self) -> float:
+        return self.successes / self.episodes if self.episodes else 0.0
+
+
+def point_rows(episodes: Sequence[EpisodeResult]) -> list[PointRow]:
+    """Each sweep combination of `episodes`, in the order they come (a sweep's results are
+    sorted by combination); empty outside a sweep."""
+    groups: dict[str, list[EpisodeResult]] = {}
+    for episode in episodes:
+        if episode.grid:
+            groups.setdefault(repr(sorted(episode.grid.items())), []).append(episode)
+    return [
+        PointRow(
+            dict(group[0].grid),
+            len(group),
+            sum(e.success for e in group),
+            sum(e.sim_time_s for e in group) / len(group),
+        )
+        for group in groups.values()
+    ]
 
 
 def _titled(title: str, table: Table) -> list[RenderableType]:
@@ -32,24 +109,26 @@ def summary(batch: BatchResult) -> Group:
     if forces:
         head.add_row(Text("peak force [N]"), f"max {max(forces):.2f}, mean {sum(forces) / len(forces):.2f}")
 
-    entered: dict[str, int] = defaultdict(int)
-    time_in: dict[str, float] = defaultdict(float)
-    outcomes: dict[str, Counter[str]] = defaultdict(Counter)
-    for episode in episodes:
-        for path in episode.visited():
-            entered[path] += 1
-        for stage in episode.stages:
-            end = stage.end_s if stage.end_s is not None else episode.sim_time_s
-            time_in[stage.path] += end - stage.start_s
-            outcomes[stage.path][stage.status] += 1
     stages = Table()
     for column in ("node", "episodes", "mean time [s]", "outcomes"):
         stages.add_column(Text(column), justify="left" if column in ("node", "outcomes") else "right", overflow="fold")
-    for path, count in entered.items():
-        result = ", ".join(f"{k} {v}" for k, v in sorted(outcomes[path].items()))
-        stages.add_row(Text(path), str(count), f"{time_in[path] / count:.3f}", result)
+    for row in stage_rows(episodes):
+        stages.add_row(Text(row.path), str(row.episodes), f"{row.mean_s:.3f}", row.outcome_text())
 
-    parts = [*_titled(f"{batch.tree} on {batch.cell}", head), *_titled("stages", stages)]
+    parts = [*_titled(f"{batch.tree} on {batch.cell}", head)]
+    points = point_rows(episodes)
+    if points:
+        table = Table()
+        for column in (*points[0].point, "episodes", "success rate", "95 % interval", "mean sim time [s]"):
+            table.add_column(Text(column), justify="left" if column in points[0].point else "right")
+        for row in points:
+            low, high = wilson(row.successes, row.episodes)
+            values = [Text(str(value)) for value in row.point.values()]
+            table.add_row(
+                *values, str(row.episodes), f"{row.rate:.1%}", f"{low:.1%} - {high:.1%}", f"{row.mean_sim_time_s:.3f}"
+            )
+        parts += _titled("sweep: success per combination", table)
+    parts += _titled("stages", stages)
     fallbacks = Counter(path for e in episodes for path in e.fallbacks_entered)
     if fallbacks:
         table = Table()
