@@ -4,7 +4,8 @@ doc: >-
   Learning from a demonstration on a Cranfield plate (003): replay the demonstrated insertion as
   DMPs at the perceived part pose, with force/torque feedback and phase stopping; on a persistent
   wrench error (the phase stopped, the peg on the plate beside the hole), the exception
-  strategies of 003 (verification, then a search), then insert.
+  strategies of 003 (verification, then a search), then the replay resumes, shifted by the
+  offset they found (003 sec. 4).
 cell: ../sim/cells/cranfield.yaml
 params:
   demo: cranfield_round_demo.npz       # a path, or a file in skills/models (square: cranfield_square_demo.npz)
@@ -18,8 +19,6 @@ params:
   search: stochastic_search            # or spiral_search: the file under exceptions/
   sweep: "4 mm"
   depth: "26 mm"                       # along the perceived axis: 1 mm past the 25 mm success depth
-  insert_stiffness: ["200 N/m", "200 N/m", 0, "2 N m/rad", "2 N m/rad", "2 N m/rad"]
-  insert_damping: ["400 N s/m", "400 N s/m", "400 N s/m", "0.1 N m s/rad", "0.1 N m s/rad", "0.1 N m s/rad"]
 root:
   fallback:
     - sequence:
@@ -43,14 +42,19 @@ root:
             - include: "exceptions/${search}.yaml"
               with: {push_force: "${push}"}
           name: exception_strategies
-        - skill: Insert
-          name: insert
+        - skill: PlayDemonstration       # 003 sec. 4: the replay goes on, shifted by the offset found
+          name: resume
           with:
-            push_force: "${push}"
-            depth: "${depth}"
-            stiffness: "${insert_stiffness}"
-            damping: "${insert_damping}"
-          timeout: "5 s"
+            demo: "${demo}"
+            force_compliance: "${force_compliance}"
+            torque_compliance: "${torque_compliance}"
+            stopping_gain: "${stopping_gain}"
+            ilc: "${ilc}"
+            max_error: "${max_error}"
+            resume: true
+          timeout: "30 s"
+        - condition: Inserted
+          with: {depth: "${depth}"}
       name: recover
   guard:
     condition: ForceBelow

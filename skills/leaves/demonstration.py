@@ -4,11 +4,20 @@ part pose perception reports (eq. 10-11), corrects it by the force/torque error 
 wrench learnt along the phase (eq. 8-9, 12-14, pegbt.skills.controllers.wrench_feedback), slows
 the phase while that error is large (eq. 15-16) and, for iterative learning, samples the
 corrected trajectory on the phase grid (sec. 3.3). The arm tracks (p_r, q_r) with a Cartesian
-impedance, as 003's Kuka LWR does in its compliance mode."""
+impedance, as 003's Kuka LWR does in its compliance mode.
+
+An exception (a persistent wrench error) leaves the interrupted replay on the blackboard; after
+the exception strategies have found the hole, `resume: true` continues it from the phase where it
+stopped, shifted by the offset they found (003 sec. 4: the exceptions' offset is added to the
+learnt one). The offset enters the workpiece displacement of eq. 10, so the remaining trajectory
+moves with it and starts where the peg now is: no jump to filter."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from py_trees.common import Status
@@ -18,7 +27,7 @@ from pegbt.core.pose import Pose
 from pegbt.core.units import UnitError
 from pegbt.skills.base import Skill
 from pegbt.skills.controllers.wrench_feedback import WrenchFeedback
-from pegbt.skills.dmp.cartesian import ORIENTATIONS, CartesianDMP, Displacement, continuous
+from pegbt.skills.dmp.cartesian import ORIENTATIONS, CartesianDMP, CartesianState, Displacement, continuous
 from pegbt.skills.dmp.demonstration import Demonstration, DemonstrationError, load_demonstration
 from pegbt.skills.dmp.dmp import PhaseFunction, PhaseSampler, derivatives
 from pegbt.skills.registry import register
@@ -73,6 +82,21 @@ def adapted(demo: Demonstration, poses: list[Pose], rate: float, source: str) ->
     )
 
 
+@dataclass
+class InterruptedReplay:
+    """What a replay an exception stopped leaves for `resume: true`: its integration, its samples
+    and the displacement and reference it had at the stop."""
+
+    rollout: CartesianState
+    pose: Pose  # (p_DMP, q_DMP) at the stop, in the demonstration's frame
+    sampler: PhaseSampler
+    errors: PhaseSampler
+    perceived: Displacement  # from perception alone
+    displacement: Displacement  # with the offsets found so far
+    reference: Pose  # (p_r, q_r) at the stop, in world
+    offsets: list[tuple[int, np.ndarray]]  # (samples taken before it, offset in world) per exception
+
+
 @register
 class PlayDemonstration(Skill):
     """Replay a recorded demonstration as Cartesian DMPs at the perceived part pose, with
@@ -110,9 +134,18 @@ class PlayDemonstration(Skill):
             float, "force", default=8.0, range=(0.0, 1e3), doc="combined error e (eq. 16) that is an exception"
         ),
         "persistence": Field(float, "time", default=0.5, range=(0.0, 60.0), doc="how long it must last (sec. 3.4)"),
+        "resume": Field(
+            bool,
+            default=False,
+            doc="continue the replay an exception stopped, shifted by the offset the exception strategies found",
+        ),
     }
-    writes = ("phase", "wrench_error", "adapted_demonstration")
+    writes = ("phase", "wrench_error", "adapted_demonstration", "interrupted_replay", "exception_offset")
     needs = frozenset({"arm", "wrist", "perception"})
+
+    @classmethod
+    def keys_read(cls, params: Mapping[str, Any]) -> set[str]:
+        return {"interrupted_replay"} if params.get("resume") else set()
 
     def initialise(self) -> None:
         a = self.args
@@ -124,17 +157,37 @@ class PlayDemonstration(Skill):
         self.feedback = WrenchFeedback(
             np.array(a["force_compliance"]), np.array(a["torque_compliance"]), a["torque_weight"]
         )
-        self.displacement = Displacement.between(demo.part_pose, self.perception.perceived_hole_pose())
+        self.erring = HeldFor()
+        self.stiffness, self.damping = np.array(a["stiffness"]), np.array(a["damping"])
+        self.interrupted: InterruptedReplay | None = self.read("interrupted_replay", None) if a["resume"] else None
+        if self.interrupted is not None:
+            self._resume(self.interrupted)
+            return
+        self.perceived = self.displacement = Displacement.between(demo.part_pose, self.perception.perceived_hole_pose())
         self.pose = self.displacement.inverse().apply(self.arm.tcp_pose())  # (p_DMP, q_DMP), the demo's frame
         self.rollout = self.dmp.rollout(self.pose)
         self.sampler = PhaseSampler(grid)
         self.errors = PhaseSampler(grid)
-        self.end = float(grid[-1])
-        self.erring = HeldFor()
-        self.stiffness, self.damping = np.array(a["stiffness"]), np.array(a["damping"])
+        self.offsets: list[tuple[int, np.ndarray]] = []
+
+    def _resume(self, stopped: InterruptedReplay) -> None:
+        """Continue `stopped` where the peg now is: the exception strategies' offset, in the
+        plane of the perceived hole (along its axis the replay's own depth stands), is added to
+        the displacement (003 sec. 4)."""
+        axis = self.perception.perceived_hole_pose().z_axis
+        offset = self.arm.tcp_pose().position - stopped.reference.position
+        offset = offset - (offset @ axis) * axis
+        moved = stopped.displacement
+        self.displacement = Displacement(moved.translation + offset, moved.rotation)
+        self.perceived, self.pose, self.rollout = stopped.perceived, stopped.pose, stopped.rollout
+        self.sampler, self.errors = stopped.sampler, stopped.errors
+        self.offsets = [*stopped.offsets, (len(stopped.sampler.samples), offset)]
+        self.write("exception_offset", sum((o for _, o in self.offsets), np.zeros(3)))
 
     def update(self) -> Status:
         a = self.args
+        if a["resume"] and self.interrupted is None:
+            return self.fail("no interrupted replay to resume: the replay before it ended without an exception")
         tcp = self.arm.tcp_pose()
         x = self.rollout.x
         error = self.feedback.error(self.wrist.wrench(), self.desired(x), tcp.quaternion)  # eq. 12-13, 16
@@ -146,6 +199,19 @@ class PlayDemonstration(Skill):
             return self._finish()
         lasted = self.erring.update(error.combined > a["max_error"], self.now)
         if lasted >= a["persistence"] and error.combined > a["max_error"]:
+            self.write(
+                "interrupted_replay",
+                InterruptedReplay(
+                    self.rollout,
+                    self.pose,
+                    self.sampler,
+                    self.errors,
+                    self.perceived,
+                    self.displacement,
+                    reference,
+                    self.offsets,
+                ),
+            )
             return self.fail(
                 f"persistent F/T error {error.combined:.1f} N for {lasted:.2f} s at phase {x:.3f} "
                 f"(above {a['max_error']:g} N): exception"
@@ -158,7 +224,12 @@ class PlayDemonstration(Skill):
         errors = self.errors.array()[:, 0]
         self.write("wrench_error", float(np.sqrt(np.mean(errors**2))))
         if self.args["ilc"]:
-            back = self.displacement.inverse()
-            poses = [back.apply(Pose(row[:3], row[3:])) for row in self.sampler.array()]
+            # the next execution starts from perception again: every sample, also those taken
+            # before an exception, carries the offsets the exceptions learnt (003 sec. 4)
+            rows = self.sampler.array()
+            for taken, offset in self.offsets:
+                rows[:taken, :3] += offset
+            back = self.perceived.inverse()
+            poses = [back.apply(Pose(row[:3], row[3:])) for row in rows]
             self.write("adapted_demonstration", adapted(self.demo, poses, self.demo.rate, "ilc"))
         return Status.SUCCESS

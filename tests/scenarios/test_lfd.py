@@ -14,6 +14,7 @@ from pegbt.sim import load_cell
 from pegbt.skills.dmp.demonstration import load_demonstration
 from pegbt.trees.learning.lfd.ilc import learn
 from pegbt.trees.observers import Observer, Run
+from pegbt.trees.result import EpisodeResult
 from pegbt.trees.standins import StandIn
 from pegbt.trees.testing import assert_never_reached, assert_status
 
@@ -87,14 +88,31 @@ def test_ilc_reduces_the_wrench_error_over_three_iterations(tmp_path: Path) -> N
     assert history[-1].replay_time is not None and history[-1].replay_time < 1.5 * demonstrated  # 003: 6.7 s of 5 s
 
 
-def test_a_missed_hole_goes_to_the_exception_strategies(pegbt_run) -> None:
-    """A 4 mm calibration error: the replay stops on a persistent wrench error and the exception
-    subtrees find the hole (003 sec. 3.4)."""
+class _FinalBlackboard(Observer):
+    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
+        self.values = dict(run.ctx.blackboard)
+
+
+def test_a_missed_hole_goes_to_the_exception_strategies_and_the_replay_resumes_shifted(pegbt_run) -> None:
+    """A 4 mm calibration error: the replay stops on a persistent wrench error, the exception
+    subtrees find the hole (003 sec. 3.4), and the replay resumes from where it stopped with the
+    offset they found added (003 sec. 4): about the 4 mm the perception was off, the other way."""
     biased = {**EXACT, "sensors.perception.bias": [0.004, 0.0, 0.0]}
-    result = pegbt_run(TREE, cell="cranfield", seed=0, cell_params=biased)
+    board = _FinalBlackboard()
+    result = pegbt_run(TREE, cell="cranfield", seed=0, cell_params=biased, observers=[board])
     assert_status(result, "SUCCESS")
     (replay,) = result.stages_of("*/replay")
     assert replay.status == "FAILURE" and "persistent F/T error" in replay.reason
+    (resumed,) = result.stages_of("*/recover/resume")
+    assert resumed.status == "SUCCESS"
+    offset = board.values["exception_offset"]
+    assert offset[0] == pytest.approx(-0.004, abs=0.0015) and abs(offset[1]) < 0.0015
+    assert board.values["phase"] < replay_phase(replay.reason)  # the phase went on from the stop
+
+
+def replay_phase(reason: str) -> float:
+    """The phase a `persistent F/T error ... at phase X ...` reason names."""
+    return float(reason.split(" at phase ")[1].split()[0])
 
 
 def test_a_bad_demonstration_file_is_a_load_error_naming_it(tmp_path: Path, capsys) -> None:
