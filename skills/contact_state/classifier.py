@@ -53,12 +53,6 @@ def _pool2(x: np.ndarray) -> np.ndarray:
     return x.reshape(n, length // 2, 2, channels).max(axis=2)
 
 
-def _sigmoid(x: np.ndarray) -> np.ndarray:
-    """1 / (1 + e^-x) as (1 + tanh(x / 2)) / 2: the same function, without exp overflowing
-    (and warning) for a large negative gate input."""
-    return 0.5 + 0.5 * np.tanh(0.5 * x)
-
-
 class GruForward:
     """The 1DCNN-GRU's forward pass (pegbt.skills.contact_state.networks, arch `1dcnn-gru`) in
     numpy float32, from the network's state dict: conv 6->32, ReLU, max-pool, conv 32->64,
@@ -66,7 +60,10 @@ class GruForward:
     steps from a zero state, and the dense layer on its last state. The GRU is torch's
     (gates r, z, n in that order in the stacked weights):
     r = s(W_ir x + b_ir + W_hr h + b_hr), z = s(W_iz x + b_iz + W_hz h + b_hz),
-    n = tanh(W_in x + b_in + r (W_hn h + b_hn)), h' = (1 - z) n + z h."""
+    n = tanh(W_in x + b_in + r (W_hn h + b_hn)), h' = (1 - z) n + z h.
+    The sigmoid is taken as s(x) = (1 + tanh(x / 2)) / 2, which never overflows as e^-x does
+    for a large negative input, with the halving folded into the r and z rows of the weights
+    and biases (a power of two: exact)."""
 
     def __init__(self, state: dict[str, np.ndarray]) -> None:
         f32 = {name: np.asarray(value, np.float32) for name, value in state.items()}
@@ -80,6 +77,9 @@ class GruForward:
         self.b_input[:h2] += f32["rnn.bias_hh_l0"][:h2]
         self.w_hidden = np.ascontiguousarray(f32["rnn.weight_hh_l0"].T)
         self.b_hidden_n = f32["rnn.bias_hh_l0"][h2:].copy()
+        for gates in (self.w_input, self.w_hidden):
+            gates[:, :h2] *= 0.5
+        self.b_input[:h2] *= 0.5
         self.w_head = np.ascontiguousarray(f32["head.weight"].T)
         self.b_head = f32["head.bias"]
 
@@ -89,13 +89,13 @@ class GruForward:
         x = _pool2(np.maximum(_conv_same(x, *self.conv2), 0.0))
         gates_in = x @ self.w_input + self.b_input  # (n, steps, 3 hidden): every step's input at once
         h2 = 2 * self.hidden
+        in_rz, in_n = gates_in[:, :, :h2], gates_in[:, :, h2:]
         h = np.zeros((x.shape[0], self.hidden), np.float32)
         for step in range(gates_in.shape[1]):
-            g_in = gates_in[:, step]
             g_h = h @ self.w_hidden
-            rz = _sigmoid(g_in[:, :h2] + g_h[:, :h2])
+            rz = 0.5 + 0.5 * np.tanh(in_rz[:, step] + g_h[:, :h2])  # s() of the unhalved sums
             r, z = rz[:, : self.hidden], rz[:, self.hidden :]
-            n = np.tanh(g_in[:, h2:] + r * (g_h[:, h2:] + self.b_hidden_n))
+            n = np.tanh(in_n[:, step] + r * (g_h[:, h2:] + self.b_hidden_n))
             h = n + z * (h - n)  # (1 - z) n + z h
         return h @ self.w_head + self.b_head
 
