@@ -2,7 +2,7 @@
 teacher that stands in for the human of kinesthetic guiding.
 
 Both are observers (`pegbt.trees.observers`), outside the tree as a person is outside the robot's
-program: the tree the robot runs during a demonstration by hand is `trees/lfd_guided.yaml`, which
+program: the tree the robot runs during a demonstration by hand is `trees/learning/lfd/guided.yaml`, which
 commands nothing. The teacher sees the part as a person does, so it reads the true part pose from
 the episode's task (ground truth, which no leaf may read), and moves the peg only through the
 `arm` capability, feeling the contact through the `wrist`: it holds the peg on a compliant
@@ -33,7 +33,7 @@ from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
 from pegbt.trees.spec import TreeSpec
 
-GUIDED_TREE = Path(__file__).resolve().parents[2] / "lfd_guided.yaml"
+GUIDED_TREE = Path(__file__).resolve().parent / "guided.yaml"
 TEACHER = "teacher"  # `pegbt demo record teacher`: the guided tree with this teacher
 
 
