@@ -2,15 +2,25 @@
 the four lock poses (alpha, beta) of Table 5 and on random inclinations up to 35 deg. Per case:
 success rate, mean time, time per state, peak force, and why each failure failed.
 
-    python -m benchmarks.lock_insertion [--episodes 100] [--seed 0] [--workers 2] [--param NAME=VALUE] [--out FILE]
+    python -m benchmarks.lock_insertion [--episodes 100] [--blocks dev,fresh] [--seed S] [--workers 2]
+                                        [--param NAME=VALUE] [--out FILE]
+
+Two seed blocks (issue 14), each `--episodes` seeds per case:
+- `dev`: seeds 0-99, the development block the tree was tuned on;
+- `fresh`: a block fixed by a rule chosen before looking, so that nobody can have tuned on it:
+  it starts at 1000 x the month and day (MMDD) of the measuring run, e.g. seeds 1216000-1216099
+  on 16 December. A run on another day measures another fresh block; the JSON names the date.
+Develop on `--blocks dev`; the README and docs quote `fresh`. `--seed S` measures one block
+starting at S instead (`custom`).
 
 `--param` overrides a tree parameter, e.g. `--param model=my_model.pt` to measure your own
-classifier (the markdown table is then not written over).
+classifier. The markdown table is written only for the shipped tree on both blocks.
 """
 
 from __future__ import annotations
 
 import argparse
+import datetime
 import math
 from collections import Counter
 from pathlib import Path
@@ -37,6 +47,12 @@ def tilt_of(alpha_deg: float, beta_deg: float) -> tuple[float, float]:
     )
     axis = quat_to_matrix(q)[:, 2]
     return math.degrees(math.acos(axis[2])), math.degrees(math.atan2(axis[1], axis[0]))
+
+
+def fresh_seed(day: datetime.date) -> int:
+    """The first seed of the fresh block measured on `day`: 1000 x MMDD (issue 14's fixed rule;
+    MMDD <= 1231, so the block never reaches the 1,000,000+ seeds the classifier is tested on)."""
+    return 1000 * int(day.strftime("%m%d"))
 
 
 def case_cell_params(case: str) -> dict[str, object]:
@@ -73,23 +89,37 @@ def run_case(
     }
 
 
-def markdown(results: dict[str, dict[str, object]]) -> str:
-    lines = [
-        "| case | pose (alpha, beta) deg | episodes | success | mean time (s) | max peak force (N) |",
-        "|---|---|---|---|---|---|",
-    ]
-    for case, r in results.items():
-        peak = r["peak_force_n"]["max"] if r["peak_force_n"] else "-"
-        rate = f"{r['success_rate'] * 100:.0f} %"
-        pose = f"({r['pose'][0]}, {r['pose'][1]})" if case in TABLE5 else r["pose"]
-        lines.append(f"| {case} | {pose} | {r['episodes']} | {rate} | {r['mean_time_s']} | {peak} |")
+def markdown(blocks: dict[str, dict[str, Any]]) -> str:
+    """Table 5 with one success / mean time / peak column group per seed block."""
+    names = list(blocks)
+    head = ["case", "pose (alpha, beta) deg"]
+    for name in names:
+        first, last = blocks[name]["seeds"]
+        head += [f"{name} {first}-{last}: success", "mean time (s)", "max peak force (N)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    totals = {name: [0, 0] for name in names}
+    for case in blocks[names[0]]["cases"]:
+        r0 = blocks[names[0]]["cases"][case]
+        row = [case, f"({r0['pose'][0]}, {r0['pose'][1]})" if case in TABLE5 else str(r0["pose"])]
+        for name in names:
+            r = blocks[name]["cases"][case]
+            peak = r["peak_force_n"]["max"] if r["peak_force_n"] else "-"
+            row += [f"{r['success_rate'] * 100:.0f} %", str(r["mean_time_s"]), str(peak)]
+            totals[name][0] += round(r["success_rate"] * r["episodes"])
+            totals[name][1] += r["episodes"]
+        lines.append("| " + " | ".join(row) + " |")
+    row = ["all", ""]
+    for name in names:
+        row += [f"{totals[name][0]}/{totals[name][1]}", "", ""]
+    lines.append("| " + " | ".join(row) + " |")
     return "\n".join(lines) + "\n"
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--episodes", type=int, default=100, help="episodes per case (004: 100)")
-    parser.add_argument("--seed", type=int, default=0, help="episode i of each case has seed S+i")
+    parser.add_argument("--episodes", type=int, default=100, help="episodes per case and block (004: 100)")
+    parser.add_argument("--blocks", default="dev,fresh", help="seed blocks: dev (0-...), fresh (1000 x MMDD)")
+    parser.add_argument("--seed", type=int, default=None, help="one custom block instead: episode i has seed S+i")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--cases", default=",".join([*TABLE5, "random"]))
     parser.add_argument("--param", action="append", default=[], metavar="NAME=VALUE", help="tree parameter")
@@ -97,23 +127,37 @@ def main() -> None:
     args = parser.parse_args()
     params = dict(parse_assignment(text, "--param") for text in args.param)
     cases = args.cases.split(",")
-    results = {case: run_case(case, args.episodes, args.workers, params, args.seed) for case in cases}
-    for case, r in results.items():
-        print(case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
+    today = datetime.date.today()
+    starts = {"dev": 0, "fresh": fresh_seed(today)}
+    if args.seed is not None:
+        starts = {"custom": args.seed}
+    else:
+        unknown = set(args.blocks.split(",")) - set(starts)
+        if unknown:
+            parser.error(f"unknown block(s) {sorted(unknown)}: dev, fresh")
+        starts = {name: starts[name] for name in args.blocks.split(",")}
+    blocks: dict[str, dict[str, Any]] = {}
+    for name, start in starts.items():
+        results = {case: run_case(case, args.episodes, args.workers, params, start) for case in cases}
+        for case, r in results.items():
+            print(name, case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
+        blocks[name] = {"seeds": [start, start + args.episodes - 1], "cases": results}
+    blocks_rule = "dev: seeds 0..; fresh: 1000 x MMDD of the measuring run (issue 14)"
     path = write_result(
         "lock_insertion",
         {
             "episodes_per_case": args.episodes,
-            "seeds": [args.seed, args.seed + args.episodes - 1],
+            "date": today.isoformat(),
+            "blocks_rule": blocks_rule,
             "params": params,
-            "cases": results,
+            "blocks": blocks,
         },
         args.out,
     )
     print(f"wrote {path}")
-    if not params and args.seed == 0:
+    if not params and list(blocks) == ["dev", "fresh"] and args.episodes == 100 and args.out is None:
         table = Path(__file__).resolve().parents[1] / "docs" / "lock_insertion_table5.md"
-        table.write_text(markdown(results))
+        table.write_text(markdown(blocks))
         print(f"wrote {table}")
 
 
