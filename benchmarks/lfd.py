@@ -11,9 +11,9 @@ plate) replayed by trees/lfd_cranfield.yaml in four variants:
   (d) with feedback, phase stopping and the exception strategies on a persistent wrench error.
 
 (a)-(c) replay to the end of the phase (no persistent-error exit, as there is nothing to hand
-over to); their tree's exception branch is stood in by a failing leaf. Plate poses: the cells
-shift x and y alike, so 003's 0.5 x 0.2 m area becomes `--shift` (default +-100 mm, 0.2 x 0.2 m)
-and the cells' +-20 deg of yaw. Then ILC (sec. 3.3): `--ilc-iterations` executions on each of
+over to); their tree's exception branch is stood in by a failing leaf. Plate poses: 003's
+0.5 x 0.2 m area, `--shift X Y` (default +-250 mm in x, +-100 mm in y), and the cells' +-20 deg of
+yaw. Then ILC (sec. 3.3): `--ilc-iterations` executions on each of
 `--ilc-seeds` part poses with exact perception, the wrench error and the replay time per
 iteration. Writes benchmarks/results/lfd.json and docs/lfd_table.md.
 
@@ -68,12 +68,17 @@ def _episode(job: tuple[str, str, float, int]) -> dict[str, Any]:
     from pegbt.trees.runner import run_episode
     from pegbt.trees.standins import StandIn
 
-    peg, variant, shift, seed = job
+    peg, variant, (shift_x, shift_y), seed = job
     cell_name, demo = PEGS[peg]
-    key = (peg, variant, shift)
+    key = (peg, variant, shift_x, shift_y)
     if key not in _opened:
         tree = load_tree(TREE, {"demo": demo, **VARIANTS[variant]})
-        _opened[key] = (tree, open_cell(cell_name, {"random.hole_shift": [-shift, shift]}))
+        _opened[key] = (
+            tree,
+            open_cell(
+                cell_name, {"random.hole_shift": [-shift_x, shift_x], "random.hole_shift_y": [-shift_y, shift_y]}
+            ),
+        )
     tree, cell = _opened[key]
     removed = () if variant == "d" else (("*/recover", StandIn.fail(reason="no exception strategies")),)
     result = run_episode(tree, cell, seed, removed)
@@ -128,7 +133,8 @@ def markdown(data: dict[str, Any]) -> str:
     lines = [
         f"Measured by `python -m benchmarks.lfd --episodes {data['episodes_per_group']} --seed {first}` "
         f"({data['wall_s']:.0f} s wall on this machine): seeds {first}-{last}, "
-        f"plate shifted within +-{data['shift_m'] * 1e3:g} mm in x and y and turned within the cells' +-20 deg, "
+        f"plate shifted within +-{data['shift_m'][0] * 1e3:g} mm in x and +-{data['shift_m'][1] * 1e3:g} mm in y "
+        "and turned within the cells' +-20 deg, "
         "perception as the cells set it. Times are simulated seconds, of the successes.",
         "",
         "| peg | variant | success | mean time (s) | through exceptions | peak force (N) |",
@@ -165,7 +171,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--episodes", type=int, default=50, help="episodes per group (003: 50)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=1000, help="first seed of every group")
-    parser.add_argument("--shift", type=float, default=0.1, help="plate shift bound in x and y, m")
+    parser.add_argument(
+        "--shift", type=float, nargs=2, default=[0.25, 0.1], metavar=("X", "Y"), help="plate shift bounds in x, y, m"
+    )
     parser.add_argument("--ilc-seeds", type=int, default=3, help="part poses for ILC (seeds from --seed)")
     parser.add_argument("--ilc-iterations", type=int, default=5)
     parser.add_argument("--out", default=None, help="JSON path (default benchmarks/results/)")
@@ -173,7 +181,7 @@ def main(argv: list[str] | None = None) -> None:
 
     grid = [(peg, variant) for peg in PEGS for variant in VARIANTS]
     seeds = list(range(args.seed, args.seed + args.episodes))
-    jobs = [(peg, variant, args.shift, seed) for peg, variant in grid for seed in seeds]
+    jobs = [(peg, variant, tuple(args.shift), seed) for peg, variant in grid for seed in seeds]
     started = time.monotonic()
     with ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         results = list(pool.map(_episode, jobs, chunksize=max(1, args.episodes // 2)))

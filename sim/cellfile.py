@@ -212,7 +212,8 @@ SCHEMA: dict[str, Field | Section] = {
             "peg_height": _range("length", [0.005, 0.005], "tip height above the hole entry"),
             "peg_tilt": _range("angle", [0.0, 0.0], "peg axis tilt at any azimuth (000: 20-50 deg)"),
             "peg_axial": _range("angle", [0.0, 0.0], "turn about the peg axis (001: 0-180 deg)"),
-            "hole_shift": _range("length", [0.0, 0.0], "fixture shift, each of x and y"),
+            "hole_shift": _range("length", [0.0, 0.0], "fixture shift in x, and in y unless hole_shift_y is given"),
+            "hole_shift_y": _range("length", None, "fixture shift in y where it differs from x's (003: 0.5 x 0.2 m)"),
             "hole_yaw": _range("angle", [0.0, 0.0], "fixture yaw"),
             "hole_tilt": _range("angle", [0.0, 0.0], "added to fixture.tilt"),
             "hole_tilt_direction": _range("angle", [0.0, 0.0], "added to fixture.tilt_direction"),
@@ -347,6 +348,7 @@ def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[Hole
 def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> CellConfig:
     fx, peg, arm = v["fixture"], v["peg"], v["embodiment"]
     ft, per, phys, rnd = v["sensors"]["force_torque"], v["sensors"]["perception"], v["physics"], v["random"]
+    shift_y = rnd["hole_shift_y"] if rnd["hole_shift_y"] is not None else rnd["hole_shift"]
     return CellConfig(
         name=v["name"],
         doc=v["doc"],
@@ -416,7 +418,10 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             margin=phys["margin"],
             penetration_limit=phys["penetration_limit"],
         ),
-        random=RandomConfig(start_from=rnd.pop("start_from"), **{name: _pair(values) for name, values in rnd.items()}),
+        random=RandomConfig(
+            start_from=rnd.pop("start_from"),
+            **{name: _pair(values) for name, values in {**rnd, "hole_shift_y": shift_y}.items()},
+        ),
         success=SuccessConfig(depth=v["success"]["depth"], angle=v["success"]["angle"]),
         control_period=v["control_period"],
         time_limit=v["time_limit"],

@@ -113,7 +113,8 @@ class RandomConfig:
     peg_height: Range  # tip height above the hole entry along the hole axis
     peg_tilt: Range  # 000: 20-50 deg initial tilt, any azimuth
     peg_axial: Range  # rotation about the peg axis (001: 0-180 deg)
-    hole_shift: Range  # fixture position offset, each of x and y
+    hole_shift: Range  # fixture position offset in x
+    hole_shift_y: Range  # and in y (the file's hole_shift where it gives no hole_shift_y)
     hole_yaw: Range
     hole_tilt: Range  # added to the fixture's tilt
     hole_tilt_direction: Range  # added to its direction

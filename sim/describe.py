@@ -81,7 +81,9 @@ def describe_config(c: CellConfig) -> str:
         ),
         (
             "random hole",
-            f"shift {_range(rnd.hole_shift, _mm)}, yaw {_range(rnd.hole_yaw, _deg)}, "
+            f"shift {_range(rnd.hole_shift, _mm)}"
+            + (f" in x, {_range(rnd.hole_shift_y, _mm)} in y" if rnd.hole_shift_y != rnd.hole_shift else "")
+            + f", yaw {_range(rnd.hole_yaw, _deg)}, "
             f"tilt {_range(rnd.hole_tilt, _deg)}; friction {_range(rnd.friction, lambda v: f'{v:g}')}",
         ),
     ]

@@ -39,7 +39,7 @@ def randomise_world(
     """Shift, turn and tilt the fixture and set the sliding friction of every geom, in `model`
     (the episode's own copy)."""
     fx, rnd = config.fixture, config.random
-    shift = np.array([draw(hole_rng, rnd.hole_shift), draw(hole_rng, rnd.hole_shift), 0.0])
+    shift = np.array([draw(hole_rng, rnd.hole_shift), draw(hole_rng, rnd.hole_shift_y), 0.0])
     yaw = fx.yaw + draw(hole_rng, rnd.hole_yaw)
     tilt = fx.tilt + draw(hole_rng, rnd.hole_tilt)
     direction = fx.tilt_direction + draw(hole_rng, rnd.hole_tilt_direction)

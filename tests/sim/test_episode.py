@@ -122,3 +122,19 @@ def test_injected_faults_end_the_episode_with_a_reason(round_cell, fault, reason
     ep.advance()  # a faulted episode stays put and never raises
     assert ep.clock.time == time
     assert ep.task.should_terminate_episode() == why
+
+
+def test_the_plate_shifts_by_its_own_range_in_y_where_one_is_given() -> None:
+    """003's 0.5 x 0.2 m area: `hole_shift_y` bounds y apart from x; without it y takes x's range,
+    drawn in the same order, so cells that do not give one keep their episodes."""
+    from pegbt.sim import load_cell
+
+    quiet = {"random.hole_yaw": [0, 0]}
+    plain = load_cell("cranfield", quiet).episode(3).task.true_hole_pose().position
+    same = load_cell("cranfield", {**quiet, "random.hole_shift_y": ["-80 mm", "80 mm"]}).episode(3)
+    assert same.task.true_hole_pose().position.tolist() == plain.tolist()
+    narrow = load_cell("cranfield", {**quiet, "random.hole_shift_y": ["5 mm", "5 mm"]}).episode(3)
+    moved = narrow.task.true_hole_pose().position
+    assert moved[0] == plain[0]  # x drawn as before
+    centre = load_cell("cranfield", {**quiet, "random.hole_shift": [0, 0]}).episode(3).task.true_hole_pose().position
+    assert moved[1] - centre[1] == pytest.approx(0.005)
