@@ -25,38 +25,27 @@ import numpy as np
 
 from pegbt.core.pose import Pose
 from pegbt.core.vectors import rotate6
-from pegbt.skills.capabilities import CartesianArm, Clock, Frame
+from pegbt.skills.capabilities import ArmView, CartesianArm, Clock, Frame
 from pegbt.trees.cell import Cell, Episode, Task
 
 ActionKind = Literal["twist", "wrench"]
 _ZERO = np.zeros(6)
 
 
-class ResidualArm:
+class ResidualArm(ArmView):
     """A `CartesianArm` that adds `residual` (set by the environment before each tick) to the
     commands it passes on to `arm`."""
 
+    __slots__ = ("_applied", "_command", "_commanded", "_damping", "kind", "residual")
+
     def __init__(self, arm: CartesianArm, kind: ActionKind, damping: np.ndarray) -> None:
-        self._arm, self.kind, self._damping = arm, kind, damping
+        super().__init__(arm)
+        self.kind, self._damping = kind, damping
         self.residual = _ZERO
         self._applied = _ZERO  # the residual the command in force carries
         # the command in force, as it is issued again: a `tcp` frame fixed where it was given
         self._command: tuple[Callable[..., None], tuple[Any, ...]] = (self._hold, ())
         self._commanded = False  # whether a command came in this control period
-
-    @property
-    def control_period(self) -> float:
-        return self._arm.control_period
-
-    @property
-    def wrist_range(self) -> float:
-        return self._arm.wrist_range
-
-    def tcp_pose(self) -> Pose:
-        return self._arm.tcp_pose()
-
-    def tcp_twist(self) -> np.ndarray:
-        return self._arm.tcp_twist()
 
     def command_twist(self, twist: np.ndarray, frame: Frame = "world") -> None:
         self._in_force(self._twist, (np.asarray(twist, float), frame))

@@ -14,7 +14,7 @@ from py_trees.common import Status
 
 from pegbt.core.fields import Field
 from pegbt.core.pose import Pose
-from pegbt.skills.capabilities import CartesianArm, Clock, Frame, HoleEstimate, WristSensor
+from pegbt.skills.capabilities import ArmView, CartesianArm, Clock, Frame, HoleEstimate, WristSensor
 
 _MISSING: Any = object()
 _STATUSES = tuple(Status)  # py_trees' tick checks membership in list(Status), built every tick
@@ -56,28 +56,15 @@ class Context:
         self.failures.append((self.clock.time, path, reason))
 
 
-class _CommandingArm:
+class _CommandingArm(ArmView):
     """A leaf's view of the arm: the same arm, noting which leaf's command is in force, so that
     a leaf that stops holds the arm only if its own command is still the one running."""
 
-    __slots__ = ("_arm", "_ctx", "_leaf")
+    __slots__ = ("_ctx", "_leaf")
 
     def __init__(self, arm: CartesianArm, ctx: Context, leaf: Skill) -> None:
-        self._arm, self._ctx, self._leaf = arm, ctx, leaf
-
-    @property
-    def control_period(self) -> float:
-        return self._arm.control_period
-
-    @property
-    def wrist_range(self) -> float:
-        return self._arm.wrist_range
-
-    def tcp_pose(self) -> Pose:
-        return self._arm.tcp_pose()
-
-    def tcp_twist(self) -> np.ndarray:
-        return self._arm.tcp_twist()
+        super().__init__(arm)
+        self._ctx, self._leaf = ctx, leaf
 
     def command_twist(self, twist: np.ndarray, frame: Frame = "world") -> None:
         self._ctx.commander = self._leaf

@@ -80,6 +80,30 @@ class CartesianArm(Protocol):
         ...
 
 
+class ArmView:
+    """An arm that passes everything on to another: the base of the views that change what a
+    command does on its way (a leaf's own view, a residual policy's)."""
+
+    __slots__ = ("_arm",)
+
+    def __init__(self, arm: CartesianArm) -> None:
+        self._arm = arm
+
+    @property
+    def control_period(self) -> float:
+        return self._arm.control_period
+
+    @property
+    def wrist_range(self) -> float:
+        return self._arm.wrist_range
+
+    def tcp_pose(self) -> Pose:
+        return self._arm.tcp_pose()
+
+    def tcp_twist(self) -> np.ndarray:
+        return self._arm.tcp_twist()
+
+
 @runtime_checkable
 class WristSensor(Protocol):
     """A wrist force/torque sensor between the arm's flange and the peg."""

@@ -80,16 +80,21 @@ class Composite(Outcomes, py_trees.composites.Composite):
                 child.stop(_INVALID)
 
 
-class Sequence(Composite):
-    """BT.CPP Sequence (with memory: a RUNNING child is resumed, earlier children are not ticked
-    again) or, `reactive`, ReactiveSequence (every tick from the first child; a child that runs
-    or fails halts the children after it)."""
+class _Ordered(Composite):
+    """A composite that goes through its children in order, with memory (it resumes at the
+    child it stopped at) or `reactive` (from the first child every tick)."""
 
     def __init__(self, name: str, children: Seq[Behaviour], reactive: bool) -> None:
         super().__init__(name, children)
         self.reactive = reactive
         self.index = 0
         self.skipped_count = 0  # children skipped in this activation, before `index`
+
+
+class Sequence(_Ordered):
+    """BT.CPP Sequence (with memory: a RUNNING child is resumed, earlier children are not ticked
+    again) or, `reactive`, ReactiveSequence (every tick from the first child; a child that runs
+    or fails halts the children after it)."""
 
     def tick(self) -> Iterator[Behaviour]:
         children = self.children
@@ -118,15 +123,9 @@ class Sequence(Composite):
         yield from self.skip() if skips == len(children) else self.finish(_SUCCESS)
 
 
-class Fallback(Composite):
+class Fallback(_Ordered):
     """BT.CPP Fallback (with memory) or, `reactive`, ReactiveFallback: the first child that does
     not fail decides; a child that runs or succeeds after another had, halts those after it."""
-
-    def __init__(self, name: str, children: Seq[Behaviour], reactive: bool) -> None:
-        super().__init__(name, children)
-        self.reactive = reactive
-        self.index = 0
-        self.skipped_count = 0
 
     def tick(self) -> Iterator[Behaviour]:
         children = self.children
