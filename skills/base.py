@@ -3,6 +3,8 @@ reasons. Leaves reach the cell only through the capabilities they declare (`need
 
 from __future__ import annotations
 
+import inspect
+import re
 from collections import deque
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -17,6 +19,7 @@ from pegbt.core.pose import Pose
 from pegbt.skills.capabilities import ArmView, CartesianArm, Clock, Frame, HoleEstimate, WristSensor
 
 _MISSING: Any = object()
+_SENTENCE_END = re.compile(r"(?<!\beq)(?<!\bsec)(?<!\bFig)(?<!\bi\.e)(?<!\be\.g)[.!?](?=\s+[A-Z`(])")
 _STATUSES = tuple(Status)  # py_trees' tick checks membership in list(Status), built every tick
 _RUNNING = Status.RUNNING
 
@@ -134,7 +137,11 @@ class Skill(py_trees.behaviour.Behaviour):
 
     @classmethod
     def summary(cls) -> str:
-        return (cls.__doc__ or "").strip().splitlines()[0] if cls.__doc__ else ""
+        """The first sentence of the docstring's first paragraph, whole however many lines it
+        runs over (a citation's `eq.`, `sec.`, `Fig.`, `i.e.`, `e.g.` end no sentence)."""
+        paragraph = " ".join(inspect.cleandoc(cls.__doc__ or "").split("\n\n")[0].split())
+        end = _SENTENCE_END.search(paragraph)
+        return paragraph[: end.start() + 1] if end else paragraph
 
     @classmethod
     def keys_read(cls, params: Mapping[str, Any]) -> set[str]:

@@ -6,7 +6,6 @@ defaults, what it needs, its paper and its whole doc."""
 from __future__ import annotations
 
 import inspect
-import re
 from collections.abc import Iterable
 
 from rich.console import Group, RenderableType
@@ -20,20 +19,11 @@ from pegbt.trees.cells import capability_words, join_words
 
 # A sentence ends at `.`, `!` or `?` before a capital letter, but not after the abbreviations
 # the papers' citations use ("001 sec. IV.C", "004 eq. 9", "Fig. 4", "i.e. the").
-_SENTENCE_END = re.compile(r"(?<!\beq)(?<!\bsec)(?<!\bFig)(?<!\bi\.e)(?<!\be\.g)[.!?](?=\s+[A-Z`(])")
 
 
 def doc_of(cls: type[Skill]) -> str:
     """The leaf's whole docstring, dedented."""
     return inspect.cleandoc(cls.__doc__ or "")
-
-
-def summary_of(cls: type[Skill]) -> str:
-    """The first sentence of the first paragraph of the docstring, whole however many lines it
-    runs over (`Skill.summary()` stops at the end of the first line)."""
-    paragraph = " ".join(doc_of(cls).split("\n\n")[0].split())
-    end = _SENTENCE_END.search(paragraph)
-    return paragraph[: end.start() + 1] if end else paragraph
 
 
 def family_of(cls: type[Skill]) -> str:
@@ -71,7 +61,7 @@ def listing(registry: SkillRegistry) -> Group:
     parts: list[RenderableType] = []
     for name, cls in sorted(registry.items()):
         # the heading is a line of its own, not the table's title, which rich folds to the table's width
-        parts.append(Text(f"{cls.kind} {name} ({family_of(cls)}): {summary_of(cls)}", style="bold"))
+        parts.append(Text(f"{cls.kind} {name} ({family_of(cls)}): {cls.summary()}", style="bold"))
         if cls.params:
             parts.append(parameter_table(cls))
         parts.append(Text("  " + "; ".join(f"{k}: {v}" for k, v in facts_of(cls).items())))

@@ -445,7 +445,6 @@ def test_the_progress_bar_shows_the_time_left() -> None:
 
 
 def test_a_summary_is_the_whole_first_sentence_past_citations() -> None:
-    from pegbt.trees.skill_info import summary_of
 
     class Cited(Skill):
         """Turn the peg as 001 sec. IV.C and 004 eq. 9 say, i.e. Fig. 4's way, over
@@ -453,6 +452,4 @@ def test_a_summary_is_the_whole_first_sentence_past_citations() -> None:
 
         A second paragraph."""
 
-    assert (
-        summary_of(Cited) == "Turn the peg as 001 sec. IV.C and 004 eq. 9 say, i.e. Fig. 4's way, over several lines."
-    )
+    assert Cited.summary() == "Turn the peg as 001 sec. IV.C and 004 eq. 9 say, i.e. Fig. 4's way, over several lines."
