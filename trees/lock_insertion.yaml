@@ -8,6 +8,10 @@ params:
   align_time: "6 s"                  # Align gives up and backs off after this (the spiral then covers 3.9 mm)
   depth: "24 mm"                     # C5, along the perceived hole axis: 2 mm past the cell's 22 mm success
                                      # depth, room for perception's error along an axis inclined 35 deg (bore 26 mm)
+  max_tilt: "40 deg"                 # runaway tilt: Align fails, and its back-off turns the peg upright, when
+                                     # the peg is further than this from vertical (the lock: up to 35 deg, 004
+  max_axis_tilt: "50 deg"            # sec. 4) or than this from the perceived hole axis (S1 starts it up to
+                                     # 35 deg off; 40 deg tripped on transients of case 2, seeds 0-99: 92 %)
   success_depth: "22 mm"             # what the final check asks, as the inclined_lock cell's task does
   tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]   # 004 Table 4 t_dx per class, N m
   tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]   # 004 Table 4 t_dy per class, N m
@@ -41,13 +45,16 @@ root:
                 slide_speed: "2 mm/s"             # C3 counts no drop while the tip slides down the plate
                 search_pitch: "1 mm"
                 search_speed: "8 mm/s"
-                search_radius: "4 mm"
+                search_radius: "4 mm"             # 3.9 mm reached in 6 s; later tries starting 3.5 mm out
+                                                  # (retry_radius) lost more to the time limit than they found
                 centring_gain: "2 Hz"                # the spiral stays around the perceived hole position
+                max_tilt: "${max_tilt}"
+                max_axis_tilt: "${max_axis_tilt}"
               timeout: "${align_time}"
             - sequence:
                 - skill: BackOff
-                  with: {distance: "3 mm", speed: "10 mm/s"}
-                  timeout: "1 s"
+                  with: {distance: "3 mm", speed: "10 mm/s", upright_after_runaway: true}
+                  timeout: "2 s"                  # turning 40 deg back upright at 5 Hz takes about 0.75 s
                 - skill: Fail
                   with: {reason: "Align did not converge: backed off to retry"}
               name: back_off

@@ -11,19 +11,21 @@ along the peg's own axis (004 Fig. 9's p_z^c), which is the hole axis once the p
 
 from __future__ import annotations
 
+import math
 from typing import ClassVar
 
 import numpy as np
 from py_trees.common import Status
 
 from pegbt.core.fields import DAMPING, INERTIA, WRENCH, Field
+from pegbt.core.pose import Pose
 from pegbt.core.vectors import clip_norm, norm, rotate6
 from pegbt.skills.base import Skill
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
-from pegbt.skills.geometry import insertion_depth
+from pegbt.skills.geometry import insertion_depth, tilt
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
 
@@ -60,6 +62,11 @@ def sliding(velocity: np.ndarray, axis: np.ndarray, slide_speed: float) -> bool:
     along = float(velocity @ axis)
     sideways = norm(velocity - along * axis)
     return sideways > slide_speed and sideways > abs(along)
+
+
+def tilt_from_vertical(tcp: Pose) -> float:
+    """Angle (rad) of the peg axis from vertical, the orientation S1 leaves the peg in."""
+    return float(np.arccos(np.clip(tcp.z_axis[2], -1.0, 1.0)))
 
 
 def _gains(state: str) -> dict[str, Field]:
@@ -192,7 +199,7 @@ class Contact(AdmittanceState):
         "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="C2: for this long"),
     }
     reads = ()
-    writes = ("contact_point", "ft_window")
+    writes = ("contact_point", "ft_window", "align_tries")
     paper = "004 Fig. 4, S2"
 
     def initialise(self) -> None:
@@ -206,6 +213,7 @@ class Contact(AdmittanceState):
             return False
         self.write("contact_point", self.arm.tcp_pose().position.copy())
         self.write("ft_window", self.window)
+        self.write("align_tries", 0)  # Align's retries after this contact start counting again
         return True
 
 
@@ -222,6 +230,23 @@ class Align(ClassifiedState):
         "search_pitch": Field(float, "length", default=0.0005, range=(1e-5, 0.01), doc="spiral pitch of V_d"),
         "search_speed": Field(float, "velocity", default=0.005, range=(0.0, 0.1), doc="spiral speed; 0: none"),
         "search_radius": Field(float, "length", default=0.004, range=(1e-4, 0.05), doc="spiral stops growing here"),
+        "retry_radius": Field(
+            float,
+            "length",
+            default=0.0,
+            range=(0.0, 0.05),
+            doc="the tries from `outer_try` on after a contact start their spiral this far out instead "
+            "of at the centre, so that they reach the perception's error beyond what one try covers "
+            "in `align_time` (pi r^2 = pitch x speed x time: 3.9 mm in 6 s at 1 mm and 8 mm/s); 0: "
+            "every try from the centre",
+        ),
+        "outer_try": Field(
+            int,
+            default=3,
+            range=(1, 100),
+            doc="the first try after a contact that starts `retry_radius` out: the earlier ones search "
+            "near the centre first (every 2nd try out lost 22 episodes of seeds 0-99 to the time limit)",
+        ),
         "centring_gain": Field(
             float,
             "frequency",
@@ -239,8 +264,29 @@ class Align(ClassifiedState):
             "contact point moves with it, so that C3 counts the drop into the bore and not the slide "
             "down the inclined plate",
         ),
+        "max_tilt": Field(
+            float,
+            "angle",
+            default=math.radians(40.0),
+            range=(0.0, math.pi),
+            doc="runaway tilt: Align fails at once when the peg axis is further than this from vertical, "
+            "beyond the lock's inclination range (004 sec. 4; the cell: up to 35 deg), while it is also "
+            "further from the perceived hole axis than when Align started (a peg started tilted, as "
+            "004's Fig. 3 data are, and turning onto the axis is no runaway), so that its back-off "
+            "starts before a false C3 lets Fit and Insertion push the key across the base",
+        ),
+        "max_axis_tilt": Field(
+            float,
+            "angle",
+            default=math.radians(50.0),
+            range=(0.0, math.pi),
+            doc="runaway tilt against the perceived hole axis: Align fails when the peg axis is further "
+            "than this from it. Above the steepest start (S1 leaves the peg vertical, up to 35 deg off "
+            "the axis) plus a turn across it: at 40 deg, transients on a 34.5 deg hole tripped it",
+        ),
     }
-    writes = ("contact_point",)
+    reads = ("contact_point", "ft_window", "align_tries")
+    writes = ("contact_point", "align_tries", "runaway")
     needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S3"
 
@@ -248,10 +294,31 @@ class Align(ClassifiedState):
         super().initialise()
         a = self.args
         self.spiral = ArchimedeanSpiral(a["search_pitch"], max(a["search_speed"], 1e-9), a["search_radius"])
+        self.start_from_axis: float | None = None  # the peg's tilt from the perceived axis at the first tick
+        self.write("runaway", False)  # read by the back-off: turn upright only after a runaway
+        tries = int(self.read("align_tries", 0) or 0)
+        self.write("align_tries", tries + 1)
+        # the spiral's clock starts where its radius is retry_radius: r(t)^2 = pitch speed t / pi
+        outer = tries + 1 >= a["outer_try"] and a["retry_radius"] > 0
+        self.spiral_t0 = math.pi * a["retry_radius"] ** 2 / (a["search_pitch"] * max(a["search_speed"], 1e-9))
+        self.spiral_t0 = self.spiral_t0 if outer else 0.0
         if self.contact_point is not None:
             self.contact_point = np.array(self.contact_point, float)
 
     def update(self) -> Status:
+        tcp = self.arm.tcp_pose()
+        from_vertical = tilt_from_vertical(tcp)
+        from_axis = tilt(tcp, self.perception.perceived_hole_pose())
+        if self.start_from_axis is None:
+            self.start_from_axis = from_axis
+        away = from_vertical > self.args["max_tilt"] and from_axis > self.start_from_axis
+        if away or from_axis > self.args["max_axis_tilt"]:
+            self.write("runaway", True)
+            return self.fail(
+                f"runaway tilt: peg axis {math.degrees(from_vertical):.1f} deg from vertical, "
+                f"{math.degrees(from_axis):.1f} deg from the perceived hole axis (limits "
+                f"{math.degrees(self.args['max_tilt']):.0f}, {math.degrees(self.args['max_axis_tilt']):.0f} deg)"
+            )
         self.follow_slide()
         return super().update()
 
@@ -269,7 +336,7 @@ class Align(ClassifiedState):
         a = self.args
         if a["search_speed"] <= 0:
             return None
-        t, dt = self.now - self.started, self.arm.control_period
+        t, dt = self.now - self.started + self.spiral_t0, self.arm.control_period
         if self.spiral.exhausted(t + dt):
             return None
         velocity = np.zeros(6)
@@ -337,23 +404,49 @@ class Complete(AdmittanceState):
 
 @register
 class BackOff(AdmittanceState):
-    """Retreat along the peg axis (V_d of eq. 9, F_d = 0) by `distance`: Align's recovery."""
+    """Retreat along the peg axis (V_d of eq. 9, F_d = 0) by `distance`: Align's recovery. After
+    Align failed on a runaway tilt it can also turn the peg back to vertical, S1's orientation, so
+    that the retry does not start where Align ran away and fail again at once."""
 
     params = {
         **_gains("S6"),
         "distance": Field(float, "length", default=0.003, range=(0.0, 0.1), doc="how far to retreat"),
         "speed": Field(float, "velocity", default=0.01, range=(1e-4, 0.1), doc="retreat speed"),
+        "upright_after_runaway": Field(
+            bool,
+            default=False,
+            doc="after Align failed on a runaway tilt (its `runaway` key), also turn the peg back to "
+            "vertical; only then: turning upright with the key already in an inclined bore wedges it",
+        ),
+        "upright_gain": Field(
+            float, "frequency", default=5.0, range=(0.0, 50.0), doc="angular V_d: this rate times the tilt"
+        ),
+        "upright_within": Field(
+            float, "angle", default=math.radians(1.0), range=(0.0, 0.5), doc="done turning within this"
+        ),
     }
     reads = ()
     paper = "004 (recovery from S3)"
 
     def initialise(self) -> None:
         super().initialise()
-        self.origin = self.arm.tcp_pose().position.copy()
+        tcp = self.arm.tcp_pose()
+        self.origin = tcp.position.copy()
+        # an optional key: with Align stood in, or before any Align, there was no runaway
+        self.upright = self.args["upright_after_runaway"] and bool(self.read("runaway", False))
 
     def desired_velocity(self) -> np.ndarray | None:
-        return np.array([0.0, 0.0, self.args["speed"], 0.0, 0.0, 0.0])
+        velocity = np.array([0.0, 0.0, self.args["speed"], 0.0, 0.0, 0.0])
+        if self.upright:
+            tcp = self.arm.tcp_pose()
+            axis = np.cross(tcp.z_axis, [0.0, 0.0, 1.0])  # turning about it takes the peg axis to vertical
+            if norm(axis) > 1e-9:
+                turn = tilt_from_vertical(tcp) * axis / norm(axis)
+                velocity[3:] = self.args["upright_gain"] * (tcp.rotation.T @ turn)
+        return velocity
 
     def done(self, wrench: np.ndarray) -> bool:
         tcp = self.arm.tcp_pose()
+        if self.upright and tilt_from_vertical(tcp) > self.args["upright_within"]:
+            return False
         return float((tcp.position - self.origin) @ tcp.z_axis) >= self.args["distance"]

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 TREE = str(Path(__file__).resolve().parents[2] / "trees" / "lock_insertion.yaml")
@@ -71,3 +72,26 @@ def test_the_force_guard_stops_a_peg_jammed_against_the_lock_base(pegbt_run) -> 
     assert result.reason.endswith("above the 50 N limit")
     assert result.stages_of("*/S1_Approach")[-1].status == "INVALID"  # stopped by the guard
     assert_never_reached(result, "*/S2_Contact")
+
+
+def test_a_runaway_tilt_fails_align_at_once_and_its_back_off_turns_the_peg_upright(pegbt_run) -> None:
+    """A classifier that keeps choosing the wrong direction, provoked by Table 4's torques with
+    their signs flipped (a tree override): Align turns the key away from the hole axis. It fails
+    with the runaway reason as soon as the peg is 50 deg (`max_axis_tilt`) off the perceived hole
+    axis, and its back-off turns the peg back to vertical, so that the retry does not fail on the
+    same tilt at once; without the upright turn all nine tries fail on the first tick."""
+    flipped = {
+        "tdx": [str(-v) for v in TABLE4_TORQUES[:, 0]],
+        "tdy": [str(-v) for v in TABLE4_TORQUES[:, 1]],
+    }
+    result = pegbt_run(TREE, seed=SEED, cell_params=CASE1, params=flipped)
+    first = result.stages_of("*/S3_Align")[0]
+    assert first.status == "FAILURE"
+    assert first.reason.startswith("runaway tilt: peg axis")
+    assert first.reason.endswith("(limits 40, 50 deg)")
+    assert_visited(result, ["*/S3_Align", "*/back_off/BackOff"])
+    backoff = result.stages_of("*/back_off/BackOff")[0]
+    assert backoff.status == "SUCCESS"  # done: retreated 3 mm and within 1 deg of vertical
+    retry = result.stages_of("*/S3_Align")[1]
+    assert retry.end_s is not None and retry.end_s > retry.start_s  # not failed on its first tick
+    assert not (result.reason or "").startswith("/lock_insertion/Inserted")  # never pushed across the base
