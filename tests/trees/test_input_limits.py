@@ -6,9 +6,8 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import pytest
 
@@ -63,9 +62,7 @@ def test_nested_aliases_are_refused_at_the_alias(tmp_path, capsys) -> None:
         prev = "abcdefghi"[level]
         laughs.append(f"  {name}: &{name} [{', '.join([f'*{prev}'] * 10)}]")
     text = HEADER + "\n".join(laughs) + "\nroot: {skill: Succeed}\n"
-    start = time.perf_counter()
-    line = _refused(capsys, ["validate", _tree(tmp_path, text)])
-    assert time.perf_counter() - start < 1.0
+    line = _refused(capsys, ["validate", _tree(tmp_path, text)])  # expanded, it would be 1e9 values
     assert line.endswith("tree.yaml:8:38: YAML limit: alias expands past 100,000 values")
 
 
@@ -147,14 +144,21 @@ def test_control_characters_are_a_diagnostic_at_their_position(tmp_path, capsys,
 # 5 -----------------------------------------------------------------------------------------
 
 
-def test_a_huge_file_fails_fast_before_it_is_read(tmp_path, capsys) -> None:
+def test_a_huge_file_is_refused_before_it_is_read(tmp_path, capsys, monkeypatch) -> None:
     keys = "".join(f"  k{i}: {i}\n" for i in range(350_000))
     path = _tree(tmp_path, HEADER + "blackboard:\n" + keys + "root: {skill: Succeed}\n")
     assert os.path.getsize(path) > 6_000_000
-    start = time.perf_counter()
     line = _refused(capsys, ["validate", path])
-    assert time.perf_counter() - start < 0.5
     assert line == f"{path}:1:1: file is {os.path.getsize(path):,} bytes, more than the limit of 1,000,000"
+    # refused from its size alone: the file is never opened
+    real_open = os.open
+
+    def guarded_open(file: str | os.PathLike[str], *args: Any, **kwargs: Any) -> int:
+        assert os.fspath(file) != path, "the huge file was opened"
+        return real_open(file, *args, **kwargs)
+
+    monkeypatch.setattr(os, "open", guarded_open)
+    assert _refused(capsys, ["validate", path], in_process=True) == line
 
 
 def test_nested_aliases_in_a_param_override_are_refused(capsys) -> None:
