@@ -36,13 +36,14 @@ from pegbt.trees.build import Substitutions
 from pegbt.trees.cell import Cell
 from pegbt.trees.cells import open_cell
 from pegbt.trees.loader import SHIPPED, blackboard_problems, load_tree
-from pegbt.trees.observers import Observer
+from pegbt.trees.observers import Observer, Run
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
 from pegbt.trees.spec import NodeSpec, TreeSpec
 from pegbt.trees.standins import StandIn
 
 __all__ = [
+    "FinalBlackboard",
     "StandIn",
     "assert_fallback_entered",
     "assert_never_reached",
@@ -53,6 +54,17 @@ __all__ = [
 
 
 _cells: dict[str, Cell] = {}
+
+
+class FinalBlackboard(Observer):
+    """The blackboard as the episode left it, in `values` (entry name -> value; a scoped key
+    is named `<include path>/<key>`): `pegbt_run(tree, observers=[board])`."""
+
+    def __init__(self) -> None:
+        self.values: dict[str, Any] = {}
+
+    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
+        self.values = dict(run.ctx.blackboard)
 
 
 def run_tree(

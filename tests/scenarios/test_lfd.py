@@ -14,9 +14,8 @@ from pegbt.sim import load_cell
 from pegbt.skills.dmp.demonstration import load_demonstration
 from pegbt.trees.learning.lfd.ilc import learn
 from pegbt.trees.observers import Observer, Run
-from pegbt.trees.result import EpisodeResult
 from pegbt.trees.standins import StandIn
-from pegbt.trees.testing import assert_never_reached, assert_status
+from pegbt.trees.testing import FinalBlackboard, assert_never_reached, assert_status
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = str(ROOT / "trees" / "lfd_cranfield.yaml")
@@ -88,17 +87,12 @@ def test_ilc_reduces_the_wrench_error_over_three_iterations(tmp_path: Path) -> N
     assert history[-1].replay_time is not None and history[-1].replay_time < 1.5 * demonstrated  # 003: 6.7 s of 5 s
 
 
-class _FinalBlackboard(Observer):
-    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
-        self.values = dict(run.ctx.blackboard)
-
-
 def test_a_missed_hole_goes_to_the_exception_strategies_and_the_replay_resumes_shifted(pegbt_run) -> None:
     """A 4 mm calibration error: the replay stops on a persistent wrench error, the exception
     subtrees find the hole (003 sec. 3.4), and the replay resumes from where it stopped with the
     offset they found added (003 sec. 4): about the 4 mm the perception was off, the other way."""
     biased = {**EXACT, "sensors.perception.bias": [0.004, 0.0, 0.0]}
-    board = _FinalBlackboard()
+    board = FinalBlackboard()
     result = pegbt_run(TREE, cell="cranfield", seed=0, cell_params=biased, observers=[board])
     assert_status(result, "SUCCESS")
     (replay,) = result.stages_of("*/replay")

@@ -15,20 +15,9 @@ from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cli import main
 from pegbt.trees.clock import ClockCell
 from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
-from pegbt.trees.testing import assert_status
-
-
-class FinalBlackboard(Observer):
-    """Keeps the blackboard as the episode left it."""
-
-    def __init__(self) -> None:
-        self.values: dict[str, Any] = {}
-
-    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
-        self.values = dict(run.ctx.blackboard)
+from pegbt.trees.testing import FinalBlackboard, assert_status
 
 
 @pytest.fixture

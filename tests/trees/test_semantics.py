@@ -14,7 +14,7 @@ from pegbt.trees.clock import ClockCell
 from pegbt.trees.loader import load_tree
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
-from pegbt.trees.testing import assert_never_reached, assert_status, assert_visited
+from pegbt.trees.testing import FinalBlackboard, assert_never_reached, assert_status, assert_visited
 
 TICK = 0.008
 
@@ -28,23 +28,11 @@ def run(registry: SkillRegistry) -> Callable[..., EpisodeResult]:
     return run
 
 
-def _final_board(registry: SkillRegistry, path: str, initial: dict | None = None) -> dict:
-    """The blackboard after ticking the tree to its end (at most 1000 ticks): the runner keeps
-    its Context to itself, so these tests tick the built tree directly."""
-    from pegbt.skills.base import Context
-    from pegbt.trees.build import build
-    from pegbt.trees.clock import TickClock
-
-    tree = load_tree(path, blackboard=initial, registry=registry)
-    ctx = Context(TickClock(TICK), {}, {**tree.blackboard, **(initial or {})})
-    root = build(tree.root, ctx)
-    for _ in range(1000):
-        for _node in root.tick():
-            pass
-        if root.status.name in ("SUCCESS", "FAILURE"):
-            break
-        ctx.clock.ticks += 1  # type: ignore[attr-defined]
-    return ctx.blackboard
+def _final_board(registry: SkillRegistry, path: str) -> dict:
+    """The blackboard the episode (on the clock cell, seed 0) left."""
+    board = FinalBlackboard()
+    run_episode(load_tree(path, registry=registry), ClockCell(), seed=0, observers=[board])
+    return board.values
 
 
 # -- loops -------------------------------------------------------------------------------------
