@@ -34,6 +34,7 @@ from pegbt.trees.cells import check_cell, open_cell
 from pegbt.trees.loader import load_tree
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.runner import run_episode
+from pegbt.trees.sources import Digests, first_difference, run_digests
 from pegbt.trees.spec import TreeSpec
 
 STOP_SIGNALS = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
@@ -63,6 +64,7 @@ class Job:
     request: RunRequest
     seed: int
     point: Mapping[str, Any] = field(default_factory=dict)
+    sources: Digests = ()  # the driver's files; a worker whose copies differ fails the episode
 
 
 def grid_points(grid: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
@@ -75,7 +77,9 @@ def point_key(point: Mapping[str, Any]) -> str:
     return json.dumps(dict(point), sort_keys=True, default=str)
 
 
-_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell]] = OrderedDict()
+_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell, Digests]] = (
+    OrderedDict()
+)
 
 
 def _registry_key(registry: SkillRegistry | None) -> tuple[tuple[str, str, str], ...] | None:
@@ -89,20 +93,32 @@ def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> 
     """The validated tree and the cell of a request, loaded once per process and registry; the
     least recently used is closed past OPENED_PER_PROCESS, so a sweep over many cells keeps a
     worker's memory bounded."""
+    tree, cell, _ = _open(request, registry)
+    return tree, cell
+
+
+def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec, Cell, Digests]:
+    """`open_request`, with the digests of the files as this process read them."""
     key = (request.key(), _registry_key(registry))
     if key in _opened:
         _opened.move_to_end(key)
     else:
         tree = load_tree(request.tree_file, request.params, registry=registry, include_path=request.include_path)
-        _opened[key] = (tree, open_cell(request.cell or tree.cell, request.cell_params))
+        cell_ref = request.cell or tree.cell
+        digests = run_digests(tree.sources, cell_ref)  # before the cell opens: what it reads is what was hashed
+        _opened[key] = (tree, open_cell(cell_ref, request.cell_params), digests)
         while len(_opened) > OPENED_PER_PROCESS:
             _opened.popitem(last=False)
     return _opened[key]
 
 
 def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
-    """One episode, in whichever process runs it; its result carries the sweep's combination."""
-    tree, cell = open_request(job.request, registry)
+    """One episode, in whichever process runs it; its result carries the sweep's combination.
+    A worker whose tree or cell files are not the driver's (a Ray node's synced folder that lags,
+    a file edited while the batch runs) fails the episode with the reason instead of ticking it."""
+    tree, cell, digests = _open(job.request, registry)
+    if job.sources and (difference := first_difference(job.sources, digests)) is not None:
+        return failed(job, f"error: the worker's files are not the driver's: {difference}")
     result = run_episode(tree, cell, job.seed, trace=job.request.trace)
     result.grid = dict(job.point)
     return result
@@ -276,7 +292,11 @@ def open_backend(name: str, workers: int | None, registry: SkillRegistry | None,
 
 
 def sweep_jobs(
-    request: RunRequest, seeds: Iterable[int], points: Sequence[Mapping[str, Any]], skip: Container[tuple[str, int]]
+    request: RunRequest,
+    seeds: Iterable[int],
+    points: Sequence[Mapping[str, Any]],
+    skip: Container[tuple[str, int]],
+    sources: Digests = (),
 ) -> Iterator[Job]:
     """Every (combination, seed) not in `skip`, lazily: a batch without a grid is one
     combination, the empty one. The combinations come one after another, every seed of each (so
@@ -284,13 +304,13 @@ def sweep_jobs(
     for point in points or ({},):
         combined = replace(request, cell_params=request.cell_params | dict(point)) if point else request
         key = point_key(point)
-        yield from (Job(combined, seed, point) for seed in seeds if (key, seed) not in skip)
+        yield from (Job(combined, seed, point, sources) for seed in seeds if (key, seed) not in skip)
 
 
 def run_batch(
     request: RunRequest,
     seeds: Iterable[int],
-    workers: int = 1,
+    workers: int | None = 1,
     on_result: Callable[[EpisodeResult], None] | None = None,
     registry: SkillRegistry | None = None,
     *,
@@ -304,13 +324,13 @@ def run_batch(
     combination, then seed. Ctrl-C keeps the episodes already finished. The tree, the cell and
     the cell's capabilities are checked here, before any worker starts, so bad input is an
     InputError rather than a batch of failed episodes."""
-    tree, cell = open_request(request, registry)
+    tree, cell, sources = _open(request, registry)
     check_cell(tree, cell)
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
-    jobs = sweep_jobs(request, seeds, points, skip)
+    jobs = sweep_jobs(request, seeds, points, skip, sources)
     results: Iterator[EpisodeResult] = (
         (run_job(job, registry) for job in jobs)
-        if backend == "local" and workers <= 1
+        if backend == "local" and (workers or 1) <= 1
         else _in_backend(open_backend(backend, workers, registry, address), jobs)
     )
     done: list[EpisodeResult] = []

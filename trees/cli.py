@@ -415,7 +415,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     from pegbt.trees.batch import RunRequest, episode_order, grid_points, open_request, point_key, run_batch
     from pegbt.trees.console import console as output
     from pegbt.trees.console import episode_progress
-    from pegbt.trees.results_file import ResultsWriter, cell_file, partial_path, run_config
+    from pegbt.trees.results_file import ResultsWriter, partial_path, run_config
+    from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
 
     if args.resume and args.replay:
@@ -464,9 +465,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     _check_outputs(outputs, inputs)
     points = grid_points(grid)
     backend = {"name": args.backend, **({"address": args.address} if args.address else {})}
-    config = run_config(
-        request, cell_ref, first, count, args.workers or 1, sys.argv, grid=grid, backend=backend, trace=args.trace
-    )
+    # Ray without --workers: every core of a local instance, or whatever the cluster at --address has
+    workers = args.workers or (1 if args.backend == "local" else None if args.address else os.cpu_count())
+    config = run_config(request, cell_ref, first, count, workers, sys.argv, grid=grid, backend=backend, trace=args.trace)
     place = {point_key(point): index for index, point in enumerate(points)}
     finished = {(point_key(e.grid), e.seed) for e in previous}
     console = output(stderr=True)
@@ -495,7 +496,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                 batch = run_batch(
                     request,
                     range(first, first + count),  # lazy: --episodes 10**9 is fine
-                    args.workers or 1,
+                    workers,
                     advance,
                     args.registry,
                     points=points,

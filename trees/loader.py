@@ -18,6 +18,7 @@ from pegbt.core.units import UnitError
 from pegbt.core.yamlnodes import NOT_FOUND, Node, from_plain, load_file, unreadable
 from pegbt.skills.base import KeyMap
 from pegbt.skills.registry import SkillRegistry
+from pegbt.trees.sources import sha256
 from pegbt.trees.spec import (
     BRANCHES,
     COMPOSITES,
@@ -96,6 +97,7 @@ def load_tree(
         tree.blackboard = initial_blackboard(tree)
         loader.diagnostics.extend(blackboard_problems(tree, set(blackboard or {})))
         tree.warnings = reactive_warnings(tree) + scope_warnings(tree)
+        tree.sources = loader.sources
     if loader.diagnostics or tree is None:
         raise InputError(loader.reported())
     return tree
@@ -108,6 +110,7 @@ class _Loader:
         self.folders = folders  # the tree's folder, then the --include-path ones
         self.nodes = 0  # nodes read so far, against MAX_NODES
         self.bytes = 0  # bytes of the included files read so far, against MAX_TREE_BYTES
+        self.sources: dict[str, str] = {}  # every file read, absolute path -> sha256 (`TreeSpec.sources`)
 
     def error(self, node: Node, message: str) -> None:
         self.diagnostics.append(node.diag(message))
@@ -131,6 +134,7 @@ class _Loader:
         except InputError as exc:
             self.diagnostics.extend(exc.diagnostics)
             return None
+        self.sources[str(file.resolve())] = sha256(file)
         if not doc.is_mapping:
             self.error(doc, "a tree file is a mapping with keys pegbt, name and root")
             return None

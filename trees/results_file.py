@@ -10,7 +10,6 @@ is removed. Appending lines rather than rewriting OUT every episode keeps a long
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import os
 import sys
@@ -23,23 +22,11 @@ from typing import Any, TextIO
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.trees.batch import RunRequest, episode_order, grid_points, point_key
 from pegbt.trees.result import BatchResult, EpisodeResult
+from pegbt.trees.sources import cell_file, sha256
 
 
 def partial_path(out: str | Path) -> Path:
     return Path(f"{out}.partial.jsonl")
-
-
-def sha256(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
-
-
-def cell_file(ref: str | None) -> Path | None:
-    """The cell file a cell reference names; None for the clock cell (it has none)."""
-    if ref is None or ref == "clock":
-        return None
-    from pegbt.sim.cellfile import resolve  # the schema only: no mujoco
-
-    return resolve(ref)
 
 
 def _versions() -> dict[str, str]:
@@ -59,7 +46,7 @@ def run_config(
     cell_ref: str | None,
     seed: int,
     episodes: int,
-    workers: int,
+    workers: int | None,
     argv: list[str],
     *,
     grid: dict[str, list[Any]] | None = None,

@@ -120,6 +120,7 @@ class TreeSpec:
     blackboard: dict[str, Any]  # initial values, from this file and its includes
     cell: str | None = None  # default cell file, relative to the working directory
     warnings: list[Diagnostic] = field(default_factory=list)  # `pegbt validate` shows them; nothing fails
+    sources: dict[str, str] = field(default_factory=dict)  # every file read, absolute path -> sha256
 
     @property
     def node_count(self) -> int:

@@ -59,6 +59,7 @@ def test_ray_results_equal_a_local_run_for_the_same_seeds(ray_instance, tmp_path
     assert main([*args, "--json", str(out), "--quiet"]) == 0
     results = json.loads(out.read_text())
     assert results["config"]["backend"] == {"name": "ray"}
+    assert results["config"]["workers"] == os.cpu_count()  # no --workers: a local instance of every core
     assert [(e["grid"]["time_limit"], e["seed"]) for e in results["episodes"]] == [
         (t, s) for t in (0.5, 5) for s in range(3)
     ]
