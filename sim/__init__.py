@@ -29,4 +29,5 @@ def cell_capabilities(config: CellConfig) -> frozenset[str]:
     """The capabilities (`pegbt.skills.capabilities.CAPABILITIES`) a MuJoCo cell built from
     `config` provides, known from the cell file alone: `pegbt validate --cell` checks a tree
     against them without importing mujoco."""
-    return frozenset({"arm", "wrist", "perception"})
+    base = {"arm", "wrist", "perception"}
+    return frozenset(base | {"hand"} if config.hand is not None else base)

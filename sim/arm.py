@@ -7,7 +7,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from pegbt.core.pose import Pose
+from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver
 from pegbt.sim.handles import Ids, site_pose
@@ -42,6 +42,18 @@ class SimArm:
             pose.quaternion.setflags(write=False)
             self._pose, self._pose_time = pose, time
         return self._pose
+
+    def turn_tcp(self, angle: float) -> None:
+        """The tcp (a hand's grasp frame) turned by `angle` about its own z axis against the
+        flange: the held peg turned in the hand. The site turns in the episode's own model, the
+        servos' setpoint with it (so nothing moves), and the wrist's range keeps counting the
+        flange's turn."""
+        turn = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), angle)
+        self._model.site_quat[self._tcp] = quat_mul(self._model.site_quat[self._tcp], turn)
+        self._driver.turn_setpoint(turn)
+        self._wrist.start = quat_mul(self._wrist.start, turn)
+        mujoco.mj_kinematics(self._model, self._data)
+        self.forget_pose()
 
     def forget_pose(self) -> None:
         """The peg was moved without a step (a teleport): read the tcp afresh."""

@@ -17,6 +17,7 @@ from pegbt.sim.config import (
     EmbodimentConfig,
     FixtureConfig,
     ForceSensorConfig,
+    HandConfig,
     HoleConfig,
     PegConfig,
     PerceptionConfig,
@@ -124,6 +125,42 @@ SCHEMA: dict[str, Field | Section] = {
             ),
         },
         "how the peg is moved",
+    ),
+    "hand": Section(
+        {
+            "kind": Field(
+                str,
+                default="none",
+                choices=("none", "four_finger"),
+                doc="none: the peg is fixed to the flange; four_finger: 001's hand holds a free peg by friction",
+            ),
+            "base_radius": _length(0.032, "the fingers' bases round the palm's axis", 0.005, 0.2),
+            "palm_thickness": _length(0.012, "palm plate below the flange", 0.002, 0.1),
+            "palm_mass": Field(float, "mass", 0.3, (0.01, 10.0), "palm (carried by the arm)"),
+            "link_lengths": Field(
+                list, "length", [0.014, 0.012, 0.01], (0.002, 0.2), "phalanges, base to tip", length=3
+            ),
+            "link_radius": _length(0.004, "phalanx capsule radius", 0.001, 0.05),
+            "tip_radius": _length(0.006, "fingertip sphere radius", 0.001, 0.05),
+            "finger_mass": Field(float, "mass", 0.06, (0.001, 5.0), "each finger, links and tip"),
+            "tip_friction": Field(float, "dimensionless", 1.0, (0.0, 5.0), "fingertip sliding friction (rubber)"),
+            "tip_torsional_friction": _length(0.005, "fingertip torsional friction", 0.0, 0.1),
+            "tip_rolling_friction": _length(0.0001, "fingertip rolling friction", 0.0, 0.1),
+            "abduction_range": Field(list, "angle", [-0.9, 0.9], (-3.2, 3.2), "abduction joint limits", length=2),
+            "flexion_range": Field(list, "angle", [-0.8, 1.7], (-3.2, 3.2), "flexion joint limits", length=2),
+            "rest_flexion": Field(
+                list, "angle", [-0.5, 0.7, 1.4], (-3.2, 3.2), "each finger's flexions at the start", length=3
+            ),
+            "joint_damping": Field(float, "rotational_damping", 0.02, (0.0, 10.0), "viscous, per joint"),
+            "joint_friction": Field(float, "torque", 0.003, (0.0, 10.0), "Coulomb, per joint (001 eq. 12 tau_f)"),
+            "armature": Field(float, "inertia", 2e-4, (0.0, 1.0), "motor inertia reflected at each joint"),
+            "max_torque": Field(float, "torque", 1.0, (0.001, 100.0), "per joint"),
+            "peg_stand": Field(
+                list, "length", [0.35, 0.0, 0.1], (-5.0, 5.0), "where the peg's tip stands on the table", length=3
+            ),
+            "table_size": Field(list, "length", [0.16, 0.16], (0.01, 5.0), "table top x, y", length=2),
+        },
+        "a dexterous hand on the flange (paper 001); the peg starts standing on the table under it",
     ),
     "sensors": Section(
         {
@@ -309,8 +346,16 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
     peg, hole = v["peg"], v["fixture"]["hole"]
     if peg["chamfer"] >= peg["size"] / 2:
         refuse("peg.chamfer", f"chamfer {peg['chamfer'] * 1e3:g} mm does not fit the {peg['size'] * 1e3:g} mm peg")
-    if peg["grasp"] > peg["length"]:
+    if peg["grasp"] > peg["length"] and v["hand"]["kind"] == "none":  # a hand's flange is above the peg
         refuse("peg.grasp", f"grasp {peg['grasp'] * 1e3:g} mm is beyond the {peg['length'] * 1e3:g} mm peg")
+    hand = v["hand"]
+    if hand["kind"] != "none" and peg["grasp"] < peg["length"] + hand["palm_thickness"]:
+        room = (peg["length"] + hand["palm_thickness"]) * 1e3
+        refuse(
+            "peg.grasp", f"grasp {peg['grasp'] * 1e3:g} mm puts the palm into the peg: a hand needs {room:g} mm or more"
+        )
+    if hand["kind"] != "none" and max(abs(t) for t in v["random"]["peg_tilt"]) > 0:
+        refuse("random.peg_tilt", "a hand cell's peg stands upright on the table: peg_tilt must be 0")
     if v["success"]["depth"] > hole["depth"]:
         depth, bore = v["success"]["depth"] * 1e3, hole["depth"] * 1e3
         refuse("success.depth", f"success depth {depth:g} mm is deeper than the {bore:g} mm hole")
@@ -426,6 +471,33 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
         control_period=v["control_period"],
         time_limit=v["time_limit"],
         source=source,
+        hand=_hand(v["hand"]),
+    )
+
+
+def _hand(h: dict[str, Any]) -> HandConfig | None:
+    if h["kind"] == "none":
+        return None
+    return HandConfig(
+        base_radius=h["base_radius"],
+        palm_thickness=h["palm_thickness"],
+        palm_mass=h["palm_mass"],
+        link_lengths=tuple(h["link_lengths"]),
+        link_radius=h["link_radius"],
+        tip_radius=h["tip_radius"],
+        finger_mass=h["finger_mass"],
+        tip_friction=h["tip_friction"],
+        tip_torsional_friction=h["tip_torsional_friction"],
+        tip_rolling_friction=h["tip_rolling_friction"],
+        abduction_range=tuple(h["abduction_range"]),
+        flexion_range=tuple(h["flexion_range"]),
+        rest_flexion=tuple(h["rest_flexion"]),
+        joint_damping=h["joint_damping"],
+        joint_friction=h["joint_friction"],
+        armature=h["armature"],
+        max_torque=h["max_torque"],
+        peg_stand=tuple(h["peg_stand"]),
+        table_size=tuple(h["table_size"]),
     )
 
 

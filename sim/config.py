@@ -128,6 +128,32 @@ class SuccessConfig:
 
 
 @dataclass(frozen=True)
+class HandConfig:
+    """A four-finger hand on the end effector's flange, holding a free peg by friction (001
+    sec. III, V.A); `sim.hand` builds it."""
+
+    base_radius: float  # the fingers' bases round the palm's axis
+    palm_thickness: float
+    palm_mass: float
+    link_lengths: tuple[float, float, float]  # the three phalanges, base to tip
+    link_radius: float
+    tip_radius: float
+    finger_mass: float  # each finger, links and tip
+    tip_friction: float  # sliding; the fingertip geom's friction wins the contact (priority)
+    tip_torsional_friction: float  # m
+    tip_rolling_friction: float  # m
+    abduction_range: tuple[float, float]  # rad
+    flexion_range: tuple[float, float]
+    joint_damping: float  # N m s/rad
+    joint_friction: float  # Coulomb, N m (what eq. 12's tau_f compensates)
+    armature: float  # kg m^2, the motor's reflected inertia
+    max_torque: float  # N m per joint
+    rest_flexion: tuple[float, float, float]  # each finger's flexions at the start (rad)
+    peg_stand: tuple[float, float, float]  # where the peg's tip stands on the table at the start
+    table_size: tuple[float, float]  # the table's top, centred under the peg stand
+
+
+@dataclass(frozen=True)
 class CellConfig:
     name: str
     doc: str
@@ -142,6 +168,7 @@ class CellConfig:
     control_period: float
     time_limit: float
     source: str = field(default="", compare=False)  # the file it came from
+    hand: HandConfig | None = None  # None: the peg is fixed to the flange (a rigid grasp)
 
     @property
     def target_hole(self) -> HoleConfig:

@@ -29,8 +29,9 @@ import numpy as np
 
 from pegbt.core.pose import Pose, quat_mul, rotvec_to_quat
 from pegbt.core.vectors import norm
-from pegbt.sim.config import EmbodimentConfig, PegConfig
-from pegbt.sim.fixtures import PegHandles, add_peg
+from pegbt.sim.config import EmbodimentConfig, HandConfig, PegConfig
+from pegbt.sim.fixtures import PegHandles, add_free_peg, add_peg
+from pegbt.sim.hand import HandHandles, add_hand
 
 if TYPE_CHECKING:
     from pegbt.sim.handles import Ids
@@ -50,12 +51,20 @@ class ArmHandles:
     force: mujoco.MjsSensor  # the wrist force/torque sensor, at the peg's wrist site
     torque: mujoco.MjsSensor
     peg: PegHandles
+    tcp: mujoco.MjsSite  # what the actuators move: the peg's tip, or a hand's grasp frame
+    wrist: mujoco.MjsSite  # the sensor's site: the peg's wrist, or the hand's flange
+    payload: mujoco.MjsBody  # what the sensor carries: the peg, or the palm with its fingers
+    hand: HandHandles | None = None
 
 
-def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig) -> ArmHandles:
+def add_floating_arm(
+    spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig, hand: HandConfig | None = None
+) -> ArmHandles:
     """Add the end-effector body (its frame is the tcp frame) carrying the peg
     (`sim.fixtures.add_peg`), the setpoint mocap body, the actuators and the wrist force/torque
-    sensors."""
+    sensors. With a hand, the end effector carries the hand (`sim.hand.add_hand`) with its
+    flange `peg.grasp` above the tcp, the tcp is the grasp frame (docs/design.md, "Decisions":
+    where the hand's grasp puts the peg's tip), and the peg is a free body the fingers hold."""
     ee = spec.worldbody.add_body(name="ee")
     ee.gravcomp = 1.0  # the arm's own weight is the arm controller's business, not the sensor's
     slides = tuple(
@@ -68,7 +77,15 @@ def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig)
 
     setpoint = spec.worldbody.add_body(name="setpoint", mocap=True)
     setpoint_site = setpoint.add_site(name="setpoint", size=[0.001, 0, 0], group=4)
-    payload = add_peg(spec, ee, peg)
+    if hand is None:
+        carried = add_peg(spec, ee, peg)
+        tcp_site, wrist_site, payload = carried.tcp, carried.wrist, carried.body
+        hand_handles = None
+    else:
+        hand_handles = add_hand(spec, ee, hand, [0.0, 0.0, peg.grasp_length])
+        tcp_site = ee.add_site(name="grasp", size=[0.002, 0, 0])
+        wrist_site, payload = hand_handles.flange, hand_handles.palm
+        carried = add_free_peg(spec, peg)
 
     servos, drives = [], []
     for k, axis in enumerate(AXES):
@@ -77,7 +94,7 @@ def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig)
         limit = arm.max_force if k < 3 else arm.max_force / 10
         common = dict(
             trntype=mujoco.mjtTrn.mjTRN_SITE,
-            target=payload.tcp.name,
+            target=tcp_site.name,
             refsite=setpoint_site.name,
             gear=gear,
             forcelimited=True,
@@ -101,10 +118,23 @@ def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig)
             )
         )
     site = mujoco.mjtObj.mjOBJ_SITE
-    wrist = payload.wrist.name
+    wrist = wrist_site.name
     force = spec.add_sensor(name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=site, objname=wrist)
     torque = spec.add_sensor(name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=site, objname=wrist)
-    return ArmHandles(slides, ball, setpoint, tuple(servos), tuple(drives), force, torque, payload)
+    return ArmHandles(
+        slides,
+        ball,
+        setpoint,
+        tuple(servos),
+        tuple(drives),
+        force,
+        torque,
+        carried,
+        tcp_site,
+        wrist_site,
+        payload,
+        hand_handles,
+    )
 
 
 class ArmDriver:
@@ -170,6 +200,12 @@ class ArmDriver:
         self.data.mocap_quat[self.mocap] = quat
         self.data.act[self.servo_act] = 0.0
         return Pose(position, quat)
+
+    def turn_setpoint(self, turn: np.ndarray) -> None:
+        """Turn the setpoint by the quaternion `turn` in its own frame, with the tcp it tracks
+        (`SimArm.turn_tcp`), the gears following so that commands keep their frame."""
+        pose = self.fold_setpoint() if self.twist_mode else self.setpoint()
+        self._place(Pose(pose.position, quat_mul(pose.quaternion, turn)), self.axes)
 
     def servo_to(self, pose: Pose) -> None:
         """Servo to a fixed pose (the start of an episode)."""

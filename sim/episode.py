@@ -16,10 +16,11 @@ import math
 import mujoco
 import numpy as np
 
-from pegbt.core.pose import Pose
+from pegbt.core.pose import Pose, quat_from_axis_angle
 from pegbt.sim.arm import SimArm
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver
+from pegbt.sim.hand_driver import SimHand
 from pegbt.sim.handles import Ids
 from pegbt.sim.perception import SimHoleEstimate, perceive
 from pegbt.sim.physics import FAULTS, Physics, SimClock
@@ -51,10 +52,15 @@ class MujocoEpisode:
         )
         if config.random.start_from == "perceived":
             hole = perception.perceived_hole_pose()
-        self.set_tcp_pose(start_pose(config, hole, rng["peg"]))
+        start = start_pose(config, hole, rng["peg"])
+        if ids.hand is not None:
+            start = self._stand_peg(start)
+        self.set_tcp_pose(start)
         self._wrist = SimWristSensor(self.model, self.data, ids, config, rng["sensor"])
         self._arm = SimArm(self.model, self.data, ids, self._driver, config)
         self.capabilities = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
+        if ids.hand is not None:
+            self.capabilities["hand"] = SimHand(self.model, self.data, ids.hand, self._turn_tcp)
 
     def advance(self) -> None:
         """Apply the latest command for one control period, unless a fault has stopped the
@@ -80,6 +86,28 @@ class MujocoEpisode:
         mujoco.mj_forward(self.model, d)
         if self._arm is not None:  # none yet while the episode is being made
             self._arm.forget_pose()
+
+    def _stand_peg(self, start: Pose) -> Pose:
+        """A hand cell's start: the peg upright on the table at the stand, turned about its axis
+        as `start` is (001: axial error 0-180 deg), at rest; the hand's grasp frame on it with
+        the fingers open at their rest posture. Returns the grasp frame's pose."""
+        hand, ids, d = self.config.hand, self._ids, self.data
+        key = start.rotation[:, 0]
+        pose = Pose(np.asarray(hand.peg_stand, float), quat_from_axis_angle([0, 0, 1.0], math.atan2(key[1], key[0])))
+        d.qpos[ids.peg_qpos : ids.peg_qpos + 3] = pose.position
+        d.qpos[ids.peg_qpos + 3 : ids.peg_qpos + 7] = pose.quaternion
+        d.qvel[ids.peg_dof : ids.peg_dof + 6] = 0.0
+        per_finger = len(ids.hand.qpos) // len(ids.hand.tips)
+        for finger in range(len(ids.hand.tips)):
+            joints = ids.hand.qpos[finger * per_finger : (finger + 1) * per_finger]
+            d.qpos[joints] = [0.0, *hand.rest_flexion]  # abduction 0, then the flexions
+        self.model.geom_friction[ids.hand.tip_geoms, 0] = hand.tip_friction  # randomise_world set every geom's
+        return pose
+
+    def _turn_tcp(self, angle: float) -> None:
+        """The hand measured the held peg turning in its grasp: the grasp frame turns with it."""
+        self._arm.turn_tcp(angle)
+        self._wrist.turn_tcp(angle)
 
     def inject_fault(self, kind: str) -> None:
         """Break the physics for fault-handling tests: a NaN velocity, a NaN control (MuJoCo

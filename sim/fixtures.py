@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pegbt.sim.config import FixtureConfig, HoleConfig, PegConfig
+from pegbt.sim.config import FixtureConfig, HandConfig, HoleConfig, PegConfig
 
 WALL = 0.006  # m of material between a bore (or its key slot) and its cell's edge
 SEAM = 1.02  # pieces span this much more than their share of the circle: seams hide in the neighbour
@@ -277,3 +277,28 @@ def add_peg(spec: mujoco.MjSpec, parent: mujoco.MjsBody, peg: PegConfig) -> PegH
     tcp = body.add_site(name="tcp", size=[0.002, 0, 0])
     wrist = body.add_site(name="wrist", pos=[0, 0, peg.grasp_length], size=[0.003, 0, 0])
     return PegHandles(body, tcp, wrist)
+
+
+def add_free_peg(spec: mujoco.MjSpec, peg: PegConfig) -> PegHandles:
+    """The peg as a free body in the world, for a hand to hold by friction: it carries its own
+    weight (no gravity compensation). The episode places it."""
+    handles = add_peg(spec, spec.worldbody, peg)
+    handles.body.add_freejoint(name="peg_free")
+    handles.body.gravcomp = 0.0
+    return handles
+
+
+TABLE_THICKNESS = 0.02
+
+
+def add_table(spec: mujoco.MjSpec, hand: HandConfig) -> mujoco.MjsGeom:
+    """A static table top with its surface at the peg stand, for a hand cell's peg to stand and
+    be put down on."""
+    x, y, z = hand.peg_stand
+    return spec.worldbody.add_geom(
+        name="table",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[hand.table_size[0] / 2, hand.table_size[1] / 2, TABLE_THICKNESS / 2],
+        pos=[x, y, z - TABLE_THICKNESS / 2],
+        rgba=[0.55, 0.45, 0.35, 1.0],
+    )

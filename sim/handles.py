@@ -13,8 +13,10 @@ import mujoco
 import numpy as np
 
 from pegbt.core.pose import Pose
+from pegbt.sim.hand_driver import HandIds
 
 if TYPE_CHECKING:
+    from pegbt.sim.hand import HandHandles
     from pegbt.sim.world import CellHandles
 
 
@@ -34,6 +36,11 @@ class Ids:
     servo_act: np.ndarray  # the servos' activations
     force: int  # sensordata address of the wrist force (3 values)
     torque: int  # and torque
+    peg_tip: int = -1  # site: the peg's own tip frame (the truth); `tcp` itself on a rigid grasp
+    payload: int = -1  # body: what the wrist sensor carries, its subtree's weight compensated
+    peg_qpos: int = -1  # a free peg's joint: 7 qpos from here (-1: fixed to the flange)
+    peg_dof: int = -1  # and 6 dofs
+    hand: HandIds | None = None
 
 
 def _id(element: mujoco.MjsElement) -> int:
@@ -57,9 +64,10 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
         raise ValueError(f"the end effector's joints are not consecutive in qpos: {qpos}")
     servo = [_id(a) for a in arm.servos]
     peg_body = _id(peg.body)
+    free = peg.body.first_joint() if arm.hand is not None else None
     return Ids(
-        tcp=_id(peg.tcp),
-        wrist=_id(peg.wrist),
+        tcp=_id(arm.tcp),
+        wrist=_id(arm.wrist),
         hole=_id(handles.fixture.holes[0]),
         peg=peg_body,
         fixture=_id(handles.fixture.body),
@@ -72,6 +80,25 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
         servo_act=_frozen([int(model.actuator_actadr[i]) for i in servo]),
         force=int(model.sensor_adr[_id(arm.force)]),
         torque=int(model.sensor_adr[_id(arm.torque)]),
+        peg_tip=_id(peg.tcp),
+        payload=_id(arm.payload),
+        peg_qpos=-1 if free is None else int(model.jnt_qposadr[_id(free)]),
+        peg_dof=-1 if free is None else int(model.jnt_dofadr[_id(free)]),
+        hand=None if arm.hand is None else _hand_ids(model, arm.hand),
+    )
+
+
+def _hand_ids(model: mujoco.MjModel, hand: HandHandles) -> HandIds:
+    joints = [_id(j) for j in hand.joints]
+    return HandIds(
+        palm=_id(hand.palm),
+        qpos=_frozen([int(model.jnt_qposadr[j]) for j in joints]),
+        dofs=_frozen([int(model.jnt_dofadr[j]) for j in joints]),
+        links=_frozen([_id(b) for b in hand.links]),
+        tips=_frozen([_id(t) for t in hand.tips]),
+        tip_geoms=_frozen([_id(g) for g in hand.tip_geoms]),
+        motors=_frozen([_id(a) for a in hand.motors]),
+        friction=_frozen([float(model.dof_frictionloss[model.jnt_dofadr[j]]) for j in joints]),
     )
 
 

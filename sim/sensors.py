@@ -124,14 +124,17 @@ class SimWristSensor:
         self._sensor = ForceSensor(config.force_sensor, rng)
         self._flange = np.array([0.0, 0.0, config.peg.grasp_length])  # the wrist site in tcp
         self._flange_rot = np.eye(3)  # and its axes, those of tcp
-        self._payload_mass = float(model.body_mass[ids.peg])
+        # a hand's palm carries its fingers: its subtree is the payload (a held peg's weight is
+        # the environment's, as a real wrist sensor feels it until tared)
+        held = ids.hand is not None
+        self._payload_mass = float(model.body_subtreemass[ids.payload] if held else model.body_mass[ids.peg])
         # views into the data and model, which MuJoCo never reallocates: read every period
         # without building them again (issue 11)
         self._force = data.sensordata[ids.force : ids.force + 3]
         self._torque = data.sensordata[ids.torque : ids.torque + 3]
         self._wrist_rot = data.site_xmat[ids.wrist].reshape(3, 3)
         self._wrist_pos = data.site_xpos[ids.wrist]
-        self._payload_com = data.xipos[ids.peg]
+        self._payload_com = data.subtree_com[ids.payload] if held else data.xipos[ids.peg]
         self._gravity = model.opt.gravity
         self._reading = np.zeros(6)
         self._tare = np.zeros(6)
@@ -157,6 +160,12 @@ class SimWristSensor:
 
     def wrench(self) -> np.ndarray:
         return self._reading - self._tare
+
+    def turn_tcp(self, angle: float) -> None:
+        """The tcp turned by `angle` about its z axis against the flange (a hand's in-hand
+        rotation): readings are expressed in the turned frame from now on."""
+        c, s = math.cos(angle), math.sin(angle)
+        self._flange_rot = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]]) @ self._flange_rot
 
     def zero(self) -> None:
         self._tare = self._reading.copy()

@@ -58,14 +58,29 @@ class InsertionTask:
         """How far (m) the peg tip is below the hole's entry, along the hole axis."""
         d, ids = self._data, self._ids
         axis = d.site_xmat[ids.hole].reshape(3, 3)[:, 2]
-        return float(-axis @ (d.site_xpos[ids.tcp] - d.site_xpos[ids.hole]))
+        return float(-axis @ (d.site_xpos[ids.peg_tip] - d.site_xpos[ids.hole]))
 
     def axis_angle(self) -> float:
         """Angle (rad) between the peg axis and the hole axis."""
         d, ids = self._data, self._ids
-        peg = d.site_xmat[ids.tcp].reshape(3, 3)[:, 2]
+        peg = d.site_xmat[ids.peg_tip].reshape(3, 3)[:, 2]
         hole = d.site_xmat[ids.hole].reshape(3, 3)[:, 2]
         return float(np.arccos(np.clip(peg @ hole, -1.0, 1.0)))
+
+    def peg_tip_pose(self) -> Pose:
+        """The peg's own tip frame in world (on a hand cell the tcp is only where the grasp
+        puts it)."""
+        return site_pose(self._data, self._ids.peg_tip)
+
+    def peg_in_hand(self) -> Pose | None:
+        """The peg's tip frame in the palm's frame, on a hand cell (None otherwise): how far the
+        peg has slipped or turned in the grasp."""
+        ids = self._ids
+        if ids.hand is None:
+            return None
+        d = self._data
+        palm = Pose(d.xpos[ids.hand.palm].copy(), d.xquat[ids.hand.palm].copy())
+        return site_pose(d, ids.peg_tip).relative_to(palm)
 
     def inserted(self) -> bool:
         s = self._config.success
@@ -79,7 +94,7 @@ class InsertionTask:
         """Sum of the contact forces on the peg, in tcp about the tip, from MuJoCo's contact
         list: the ground truth the wrist reading is checked against."""
         d, m, ids = self._data, self._model, self._ids
-        tcp = site_pose(d, ids.tcp)
+        tcp = site_pose(d, ids.peg_tip)
         force, torque = np.zeros(3), np.zeros(3)
         local = np.empty(6)
         for i in range(d.ncon):

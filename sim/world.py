@@ -11,7 +11,7 @@ import numpy as np
 from pegbt.core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmHandles, add_floating_arm
-from pegbt.sim.fixtures import FixtureHandles, add_fixture
+from pegbt.sim.fixtures import FixtureHandles, add_fixture, add_table
 from pegbt.sim.handles import Ids, resolve_ids
 
 INTEGRATORS = {
@@ -30,6 +30,7 @@ class CellHandles:
 
     fixture: FixtureHandles
     arm: ArmHandles  # with the peg it carries
+    table: mujoco.MjsGeom | None = None  # where a hand cell's peg stands
 
 
 def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
@@ -58,9 +59,10 @@ def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture
     fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
-    arm = add_floating_arm(spec, cell.embodiment, cell.peg)
+    arm = add_floating_arm(spec, cell.embodiment, cell.peg, cell.hand)
+    table = None if cell.hand is None else add_table(spec, cell.hand)
     spec.worldbody.add_light(name="key", pos=[0.3, -0.3, 0.8], dir=[-0.3, 0.3, -0.8])
-    return spec, CellHandles(fixture, arm)
+    return spec, CellHandles(fixture, arm, table)
 
 
 def build_model(cell: CellConfig) -> tuple[mujoco.MjModel, Ids]:

@@ -162,6 +162,37 @@ class Hand(Protocol):
         """Joint torques (N m) until the next command."""
         ...
 
+    # What a torque-controlled hand's driver knows from its kinematic and dynamic model, for
+    # 001's control laws (eq. 12-15: J, tau_g, tau_f):
+
+    @property
+    def fingertip_radius(self) -> float:
+        """The round fingertips' radius (m): they roll on what they hold."""
+        ...
+
+    @property
+    def joint_friction(self) -> np.ndarray:
+        """Each joint's Coulomb friction (N m), as calibrated: what tau_f compensates."""
+        ...
+
+    def joint_velocities(self) -> np.ndarray:
+        """Finger joint velocities (rad/s), finger by finger."""
+        ...
+
+    def fingertip_jacobians(self) -> np.ndarray:
+        """(fingers, 3, joints per finger): each fingertip's translational Jacobian in the palm
+        frame."""
+        ...
+
+    def gravity_torques(self) -> np.ndarray:
+        """The joint torques that hold the fingers' own weight in their present posture."""
+        ...
+
+    def object_turned(self, angle: float) -> None:
+        """The held object turned by `angle` (rad) about the palm's z axis in the grasp, as the
+        fingers measured it (001 eq. 11): a carrier whose `tcp` is the grasp frame turns it too."""
+        ...
+
 
 CAPABILITIES: dict[str, tuple[type, str]] = {
     "arm": (CartesianArm, "a Cartesian arm"),

@@ -145,3 +145,46 @@ class Reorient(ServoToPose):
                 f"axial error {math.degrees(self.error):.0f} deg beyond the wrist range {math.degrees(reach):.0f} deg"
             )
         return super().update()
+
+
+@register
+class MoveBy(ServoToPose):
+    """Move the tcp by `offset` in `world`, keeping its orientation (lift a grasped part off
+    the table, 001 Fig. 1)."""
+
+    paper = "001 Fig. 1 (lift)"
+    params = {
+        **ServoToPose.params,
+        "offset": Field(list, "length", default=[0.0, 0.0, 0.05], range=(-1.0, 1.0), length=3, doc="x, y, z in world"),
+    }
+    needs = frozenset({"arm"})
+
+    def goal(self) -> Pose:
+        tcp = self.arm.tcp_pose()
+        return Pose(tcp.position + np.asarray(self.args["offset"], float), tcp.quaternion)
+
+
+@register
+class PutDown(Skill):
+    """Lower the held part straight down until the wrist feels the surface under it push back
+    `contact_force` (the wrist is tared first, in the air, so the part's weight reads zero)."""
+
+    paper = "001 Fig. 1 (put down)"
+    params = {
+        "speed": Touch.params["speed"],
+        "contact_force": Touch.params["contact_force"],
+        "max_travel": Touch.params["max_travel"],
+    }
+    needs = frozenset({"arm", "wrist"})
+
+    def initialise(self) -> None:
+        self.wrist.zero()
+        self.start = float(self.arm.tcp_pose().position[2])
+
+    def update(self) -> Status:
+        if self.wrist.wrench()[2] >= self.args["contact_force"]:
+            return Status.SUCCESS
+        if self.start - float(self.arm.tcp_pose().position[2]) > self.args["max_travel"]:
+            return self.fail(f"no surface within {self.args['max_travel'] * 1e3:g} mm")
+        self.arm.command_twist(np.array([0.0, 0.0, -self.args["speed"], 0.0, 0.0, 0.0]))
+        return Status.RUNNING

@@ -12,7 +12,7 @@ import pytest
 from pegbt.core.pose import Pose
 from pegbt.core.verdict import Verdict
 from pegbt.sim import load_cell
-from pegbt.sim.cellfile import cell_names
+from pegbt.sim.cellfile import cell_names, load_cell_config
 from tests.sim.conftest import QUIET, compliant_push, straight_insert
 
 
@@ -53,7 +53,7 @@ def test_vertical_push_with_spiral_inserts_fully_with_stiff_walls():
 
 @pytest.mark.parametrize(
     ("name", "overrides"),
-    [(name, {}) for name in cell_names()]
+    [(name, {}) for name in cell_names() if load_cell_config(name).hand is None]  # a hand must grasp first
     + [("inclined_lock", {"fixture.tilt": "35 deg", "random.hole_tilt": [0, 0], "fixture.tilt_direction": "60 deg"})],
 )
 def test_straight_insertion_along_true_axis(name, overrides):
