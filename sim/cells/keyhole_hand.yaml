@@ -21,7 +21,7 @@ peg:
   key_length: "30 mm"
   key_height: "4 mm"
   mass: "60 g"
-  grasp: "80 mm"          # tip to the hand's flange: the palm 8 mm above the peg's top
+  grasp: "72.5 mm"        # tip to the hand's flange: the palm (12 mm) 0.5 mm above the peg's top, so a push bears on it
 embodiment:
   wrist_range: "30 deg"   # 001 sec. II: the wrist alone cannot take back 0-180 deg
 hand:

@@ -76,7 +76,7 @@ class PreShape(HandSkill):
     paper = "001 sec. III.C, eq. 12"
     params = {
         "opening": Field(float, "length", default=0.026, range=(0.0, 0.2), doc="fingertips' distance from the axis"),
-        "reach": Field(float, "length", default=0.036, range=(0.0, 0.2), doc="fingertips' depth below the palm"),
+        "reach": Field(float, "length", default=0.034, range=(0.0, 0.2), doc="fingertips' depth below the palm"),
         "finger_azimuths": Field(
             list,
             "angle",
@@ -104,13 +104,21 @@ class PreShape(HandSkill):
 
 @register
 class Release(PreShape):
-    """Open the fingers off the held object, by the shaping law (001 eq. 12), to `opening` from
-    the palm's axis: the object stays where it is put down."""
+    """Open the fingers off the held object by the shaping law (001 eq. 12): each fingertip
+    straight out from the palm's axis to `opening`, at its present direction and height, so it
+    leaves the object where it was put down (a `PreShape` after it takes the fingers home)."""
 
     params = {
-        **PreShape.params,
         "opening": Field(float, "length", default=0.028, range=(0.0, 0.2), doc=PreShape.params["opening"].doc),
+        "finger_stiffness": FINGER_STIFFNESS,
+        "tolerance": PreShape.params["tolerance"],
     }
+
+    def initialise(self) -> None:
+        tips = self.hand.fingertip_positions()
+        levers = lever_arms(tips, PALM_AXIS)
+        outwards = levers / np.linalg.norm(levers, axis=1, keepdims=True)
+        self.targets = tips - levers + self.args["opening"] * outwards
 
 
 @register

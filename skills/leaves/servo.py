@@ -188,3 +188,17 @@ class PutDown(Skill):
             return self.fail(f"no surface within {self.args['max_travel'] * 1e3:g} mm")
         self.arm.command_twist(np.array([0.0, 0.0, -self.args["speed"], 0.0, 0.0, 0.0]))
         return Status.RUNNING
+
+
+@register
+class Tare(Skill):
+    """Take the wrist's present reading as zero, out of contact: after picking a part up, so that
+    its weight, which the sensor feels through the hand, reads as no contact."""
+
+    paper = "004 eq. 1-2 (F_0, T_0)"
+    needs = frozenset({"wrist"})
+    finishes_at_once = True
+
+    def update(self) -> Status:
+        self.wrist.zero()
+        return Status.SUCCESS
