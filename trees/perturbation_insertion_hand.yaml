@@ -6,6 +6,7 @@ params:
   force_limit: "60 N"
   push_force: "10 N"
   rub_range: "15 deg"
+  rub_torque: "0.6 N m"  # twice the rigid tree's: its swing also takes up the hand's drift in the axial estimate
   lift: "60 mm"
   grasp_force: "40 N"
   finger_stiffness: "3000 N/m"
@@ -33,13 +34,13 @@ root:
               timeout: "4 s"
             - fallback:
                 - include: perturbation/stages.yaml
-                  with: {push_force: "${push_force}", depth: "${depth}"}
+                  with: {push_force: "${push_force}", depth: "${depth}", rub_torque: "${rub_torque}"}
                   remap: {slot_offset: slot_offset}
                 - sequence:  # where the stages' own recovery ends: the hole beyond the spiral's reach (003)
                     - include: exceptions/stochastic_search.yaml
                       with: {push_force: "${push_force}"}
                     - include: perturbation/stages.yaml
-                      with: {push_force: "${push_force}", depth: "${depth}"}
+                      with: {push_force: "${push_force}", depth: "${depth}", rub_torque: "${rub_torque}"}
                       remap: {slot_offset: slot_offset}
                   name: exception_strategies
               name: assembly

@@ -11,6 +11,7 @@ params:
   align_time: "3 s"
   sweep: "40 deg"
   insert_time: "5 s"
+  rub_torque: "0.3 N m"  # 001 eq. 20 f_rub
   depth: "26 mm"         # along the perceived axis: 1 mm past the keyhole cell's 25 mm success depth (bore 30 mm)
 root:
   sequence:
@@ -42,7 +43,7 @@ root:
             push_force: "${push_force}"
             wiggle_torque: "0.06 N m"       # 001 eq. 21 f_wiggle
             wiggle_rate: "8 rad/s"          # v_wiggle
-            rub_torque: "0.3 N m"           # 001 eq. 20 f_rub
+            rub_torque: "${rub_torque}"     # 001 eq. 20 f_rub
             rub_rate: "3 rad/s"             # v_rub
             past_depth: "${past_depth}"
             max_tilt: "${max_tilt}"
