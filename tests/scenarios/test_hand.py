@@ -6,12 +6,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import pytest
 
 from benchmarks.grasp_slip import GraspSlip
 from pegbt.trees.observers import Observer
-from pegbt.trees.testing import assert_status
+from pegbt.trees.testing import assert_status, assert_visited
 
 TREE = "hand_grasp_lift.yaml"
 
@@ -59,3 +60,37 @@ def test_a_grasp_on_nothing_fails(pegbt_run, tmp_path, monkeypatch) -> None:
     result = pegbt_run(TREE, seed=0, observers=[PegAway()])
     assert_status(result, "FAILURE")
     assert "closed on nothing" in result.reason
+
+
+HAND_TREE = str(Path(__file__).resolve().parents[2] / "trees" / "perturbation_insertion_hand.yaml")
+REORIENT = "*/reorientation/reorientation/InHandReorient"
+
+
+def test_a_keyhole_at_150_deg_needs_two_reorientations_and_ends_inserted(pegbt_run) -> None:
+    """One in-hand rotation turns the peg at most 70 deg: 150 -> about 80 -> about 10 deg, which
+    the stages' rubbing takes up."""
+    slip = GraspSlip()
+    result = pegbt_run(HAND_TREE, seed=1, cell_params={"random.peg_axial": ["150 deg", "150 deg"]}, observers=[slip])
+    assert_status(result, "SUCCESS")
+    assert [s.status for s in result.stages_of(REORIENT)] == ["SUCCESS", "SUCCESS"]
+    assert_visited(result, ["*/Release", "*/PreShape", "*/BlindGrasp", "*/held/SecureGrasp", "*/stages/Inserting"])
+    # the secure grasp through lift, approach and insertion: the tip stays within 3 mm of where
+    # the grasp put it; the fingers yield to the rub about the peg axis (0.6 N m on 3000 N/m
+    # fingertips) by some degrees, most while the tab is caught in the slot (1.8-11.8 deg on
+    # seeds 0-3), never by a slip out of the grasp
+    (hold,) = slip.of("hold")
+    assert hold.displacement < 3e-3
+    assert math.degrees(hold.turn) < 15.0
+
+
+def test_a_small_axial_error_is_not_reoriented(pegbt_run) -> None:
+    result = pegbt_run(HAND_TREE, seed=2, cell_params={"random.peg_axial": ["5 deg", "5 deg"]})
+    assert_status(result, "SUCCESS")
+    assert result.stages_of(REORIENT) == []
+
+
+def test_a_hand_tree_is_refused_on_a_cell_without_a_hand(capsys) -> None:
+    from pegbt.trees.cli import main
+
+    assert main(["validate", HAND_TREE, "--cell", "keyhole"]) == 2
+    assert "PreShape needs a dexterous hand" in capsys.readouterr().err
