@@ -50,6 +50,7 @@ class SimArm:
         flange's turn."""
         turn = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), angle)
         self._model.site_quat[self._tcp] = quat_mul(self._model.site_quat[self._tcp], turn)
+        self._model.site_sameframe[self._tcp] = 0  # MuJoCo skips site_quat for a site compiled on its body's frame
         self._driver.turn_setpoint(turn)
         self._wrist.start = quat_mul(self._wrist.start, turn)
         mujoco.mj_kinematics(self._model, self._data)

@@ -62,6 +62,18 @@ def describe_config(c: CellConfig) -> str:
             f"{c.embodiment.kind} end effector, {c.embodiment.mass:g} kg, "
             f"servo {c.embodiment.servo_stiffness[0]:g} N/m",
         ),
+        *(
+            [
+                (
+                    "hand",
+                    f"four fingers x 4 torque joints, fingertips {_mm(c.hand.tip_radius)} radius, friction "
+                    f"{c.hand.tip_friction:g}, {c.hand.max_torque:g} N m a joint; the peg stands at "
+                    f"({', '.join(_mm(v) for v in c.hand.peg_stand)})",
+                )
+            ]
+            if c.hand is not None
+            else []
+        ),
         ("F/T sensor", f"noise {ft.noise[0]:g} N / {ft.noise[1]:g} N m, {ft.rate:g} Hz, filter {ft.filter}, {bias}"),
         (
             "perception",

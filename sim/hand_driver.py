@@ -35,7 +35,6 @@ class SimHand:
         self.fingertip_radius = float(model.geom_size[ids.tip_geoms[0], 0])
         self._jac = np.zeros((3, model.nv))
         self._mass = np.outer(model.body_mass[ids.links], -model.opt.gravity)  # each link's weight, world
-        self._command = np.zeros(len(ids.motors))
 
     def _palm(self) -> tuple[np.ndarray, np.ndarray]:
         d = self._data
@@ -71,8 +70,7 @@ class SimHand:
         return tau
 
     def command_joint_torques(self, torques: np.ndarray) -> None:
-        self._command = np.asarray(torques, float)
-        self._data.ctrl[self._ids.motors] = self._command
+        self._data.ctrl[self._ids.motors] = torques
 
     def object_turned(self, angle: float) -> None:
         self._on_turn(angle)

@@ -39,6 +39,11 @@ def _scene(
     camera = mujoco.MjvCamera()
     camera.lookat[:] = hole.position + np.array([0.0, 0.0, 0.01])
     camera.distance = 3.0 * max(cell.config.fixture.size_x, cell.config.fixture.size_y, 0.08)
+    hand = cell.config.hand
+    if hand is not None:  # the peg stands on the table beside the fixture: frame both, the hand above
+        stand = np.asarray(hand.peg_stand, float)
+        camera.lookat[:] = (hole.position + stand) / 2.0 + np.array([0.0, 0.0, 0.04])
+        camera.distance = 1.5 * float(np.linalg.norm(hole.position - stand)) + camera.distance / 2.0
     camera.azimuth, camera.elevation = 135.0, -30.0
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)

@@ -165,32 +165,6 @@ class MoveBy(ServoToPose):
 
 
 @register
-class PutDown(Skill):
-    """Lower the held part straight down until the wrist feels the surface under it push back
-    `contact_force` (the wrist is tared first, in the air, so the part's weight reads zero)."""
-
-    paper = "001 Fig. 1 (put down)"
-    params = {
-        "speed": Touch.params["speed"],
-        "contact_force": Touch.params["contact_force"],
-        "max_travel": Touch.params["max_travel"],
-    }
-    needs = frozenset({"arm", "wrist"})
-
-    def initialise(self) -> None:
-        self.wrist.zero()
-        self.start = float(self.arm.tcp_pose().position[2])
-
-    def update(self) -> Status:
-        if self.wrist.wrench()[2] >= self.args["contact_force"]:
-            return Status.SUCCESS
-        if self.start - float(self.arm.tcp_pose().position[2]) > self.args["max_travel"]:
-            return self.fail(f"no surface within {self.args['max_travel'] * 1e3:g} mm")
-        self.arm.command_twist(np.array([0.0, 0.0, -self.args["speed"], 0.0, 0.0, 0.0]))
-        return Status.RUNNING
-
-
-@register
 class Tare(Skill):
     """Take the wrist's present reading as zero, out of contact: after picking a part up, so that
     its weight, which the sensor feels through the hand, reads as no contact."""

@@ -1,0 +1,198 @@
+"""Paper 001's whole procedure on the hand cell as its Table I: the four-finger hand grasps the
+keyhole peg standing on the table (axial error 0-180 deg), reorients it in the hand (grasp,
+rotate, release, repeated), holds it by secure grasping and the floating arm inserts it by the
+four perturbation stages, switched automatically. Per episode: success, the Table I case, the
+assembly time (the four stages, reorientation excluded, as 001 times it), the whole procedure's
+time, the reorientations, and grasp stability from ground truth (`benchmarks.grasp_slip`): the
+peg's true turn against the hand's measured one in each in-hand rotation, and its slip in the
+palm under the secure grasp through lift, approach and insertion.
+
+The dual-arm cell of issue 17 part A is not on this branch: the hole is on the keyhole cell's
+compliant mount (a second arm's grasp as a spring) and the hand rides the floating end effector.
+
+    python -m benchmarks.keyhole_hand [--episodes 100] [--workers 2] [--seed 0]
+
+Writes benchmarks/results/keyhole_hand.json and docs/keyhole_hand_results.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import multiprocessing
+import statistics
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+from typing import Any
+
+from benchmarks._common import machine, write_result
+from benchmarks.grasp_slip import GraspSlip
+from benchmarks.perturbation_insertion import PAPER, table_i_case
+from pegbt.trees.result import EpisodeResult
+
+ROOT = Path(__file__).resolve().parents[1]
+TREE = ROOT / "trees" / "perturbation_insertion_hand.yaml"
+CELL = "keyhole_hand"
+TABLE = ROOT / "docs" / "keyhole_hand_results.md"
+CELL_PARAMS = {"random.peg_axial": ["0 deg", "180 deg"]}  # 001: 0-180 deg, stated here as in the issue
+ASSEMBLY = "*/held/sequence/assembly"  # the four stages (and the exception branch where it ran)
+REORIENTATION = "*/reorientation/reorientation/InHandReorient"
+PAPER_WHOLE_S = 52.0  # 001 sec. V.B: the whole procedure, reorientation included
+
+
+def _episode(seed: int) -> dict[str, Any]:
+    from pegbt.trees.testing import run_tree  # in the worker
+
+    slip = GraspSlip()
+    result = run_tree(TREE, CELL, seed, cell_params=CELL_PARAMS, observers=[slip])
+    return {"result": result, "rotations": slip.of("rotation"), "holds": slip.of("hold")}
+
+
+def assembly_time(result: EpisodeResult) -> float | None:
+    """From the start of the assembly (the first Approaching) to its end: 001's assembly time,
+    the pre-assembly steps (grasp, reorientation, lift and the move over the hole) excluded."""
+    spans = result.stages_of(ASSEMBLY)
+    if not spans:
+        return None
+    return (spans[-1].end_s or result.sim_time_s) - spans[0].start_s
+
+
+def _mean(values: list[float]) -> float | None:
+    return statistics.fmean(values) if values else None
+
+
+def _spread(values: list[float]) -> dict[str, float | None]:
+    return {"mean": _mean(values), "max": max(values) if values else None}
+
+
+def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    episodes = [r["result"] for r in runs]
+    successes = [e for e in episodes if e.success]
+    cases = {}
+    for case in (1, 2, 3, 4):
+        of_case = [e for e in successes if table_i_case(e.stages) == case]
+        cases[str(case)] = {"successes": len(of_case), "mean_time_s": _mean([assembly_time(e) for e in of_case])}
+    reorientations = [len(e.stages_of(REORIENTATION)) for e in episodes]
+    rotations = [s for r in runs for s in r["rotations"]]
+    holds = [s for r in runs for s in r["holds"]]
+    return {
+        "episodes": len(episodes),
+        "success_rate": len(successes) / len(episodes) if episodes else 0.0,
+        "mean_assembly_time_s": _mean([assembly_time(e) for e in successes]),
+        "mean_whole_time_s": _mean([e.sim_time_s for e in successes]),
+        "mean_time_all_s": _mean([e.sim_time_s for e in episodes]),
+        "table_i": cases,
+        "reorientations": {
+            "mean": _mean([float(n) for n in reorientations]),
+            "histogram": {str(n): reorientations.count(n) for n in sorted(set(reorientations))},
+        },
+        "rotation_turn_error_deg": _spread([abs(math.degrees(s.turn_error)) for s in rotations]),
+        "rotation_slip_mm": _spread([s.displacement * 1e3 for s in rotations]),
+        "hold_slip_mm": _spread([s.displacement * 1e3 for s in holds]),
+        "hold_turn_deg": _spread([math.degrees(s.turn) for s in holds]),
+        "mean_wall_time_s": _mean([e.wall_time_s for e in episodes]),
+        "real_time_factor": sum(e.sim_time_s for e in episodes) / max(sum(e.wall_time_s for e in episodes), 1e-9),
+        "failures": [
+            {"seed": e.seed, "reason": e.reason, "sim_time_s": e.sim_time_s} for e in episodes if not e.success
+        ],
+    }
+
+
+def _s(value: float | None) -> str:
+    return "-" if value is None else f"{value:.2f} s"
+
+
+def _n(spread: dict[str, float | None], unit: str) -> str:
+    if spread["mean"] is None:
+        return "-"
+    return f"mean {spread['mean']:.2f} {unit}, max {spread['max']:.2f} {unit}"
+
+
+def markdown(summary: dict[str, Any], command: str) -> str:
+    lines = [
+        "<!-- written by benchmarks/keyhole_hand.py: do not edit -->",
+        f"`{command}` on {summary['machine']['cores']} cores, seeds {summary['seeds']}, simulated time; "
+        "the hand on the floating end effector (the dual-arm cell is issue 17 part A).",
+        "",
+        "| case | stages | successes | mean assembly time | paper 001 Table I |",
+        "|---|---|---|---|---|",
+    ]
+    names = {1: "all four", 2: "no aligning", 3: "no searching", 4: "neither"}
+    for case in (1, 2, 3, 4):
+        row = summary["table_i"][str(case)]
+        count, seconds = PAPER[case]
+        lines.append(
+            f"| {case} | {names[case]} | {row['successes']} | {_s(row['mean_time_s'])} | {count}, {seconds} s |"
+        )
+    n, ok = summary["episodes"], round(summary["success_rate"] * summary["episodes"])
+    count, seconds = PAPER["total"]
+    histogram = ", ".join(f"{k}: {v}" for k, v in summary["reorientations"]["histogram"].items())
+    lines += [
+        f"| total | | {ok}/{n} | {_s(summary['mean_assembly_time_s'])} | {count}/100, {seconds} s |",
+        "",
+        f"Whole procedure (grasp, reorientation, lift, approach, assembly), successes: "
+        f"{_s(summary['mean_whole_time_s'])} (paper 001: {PAPER_WHOLE_S:g} s); all episodes: "
+        f"{_s(summary['mean_time_all_s'])}.",
+        f"Reorientations per episode: mean {summary['reorientations']['mean']:.2f} (episodes by count: {histogram}).",
+        "",
+        "| grasp stability (ground truth) | |",
+        "|---|---|",
+        f"| in-hand rotation: true less measured turn | {_n(summary['rotation_turn_error_deg'], 'deg')} |",
+        f"| in-hand rotation: tip displacement in the palm | {_n(summary['rotation_slip_mm'], 'mm')} |",
+        f"| secure grasp (lift, approach, insertion): tip displacement | {_n(summary['hold_slip_mm'], 'mm')} |",
+        f"| secure grasp: turn about the peg axis in the palm | {_n(summary['hold_turn_deg'], 'deg')} |",
+        "",
+        f"Real-time factor {summary['real_time_factor']:.2f} (simulated over wall time, per worker); mean wall "
+        f"time per episode {_s(summary['mean_wall_time_s'])}.",
+        "",
+        "Failures:" if summary["failures"] else "Failures: none.",
+        *(f"- seed {f['seed']}: {f['reason']} (after {f['sim_time_s']:.2f} s)" for f in summary["failures"]),
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    from pegbt.trees.console import console, episode_progress
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=0, help="first seed")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", help="JSON path (default benchmarks/results/keyhole_hand.json)")
+    parser.add_argument("--table", default=str(TABLE), help="markdown table path ('' for none)")
+    args = parser.parse_args(argv)
+    seeds = list(range(args.seed, args.seed + args.episodes))
+    started = time.monotonic()
+    runs = []
+    with (
+        ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("spawn")) as pool,
+        episode_progress(console(stderr=True)) as progress,
+    ):
+        task = progress.add_task("run", total=len(seeds), ok=0)
+        for future in as_completed([pool.submit(_episode, seed) for seed in seeds]):
+            runs.append(future.result())
+            progress.update(task, advance=1, ok=sum(r["result"].success for r in runs))
+    runs.sort(key=lambda r: r["result"].seed)
+    summary = {
+        "tree": str(TREE.relative_to(ROOT)),
+        "cell": CELL,
+        "cell_params": CELL_PARAMS,
+        "seeds": f"{seeds[0]}-{seeds[-1]}",
+        "machine": machine(),
+        "wall_s": time.monotonic() - started,
+        **summarise(runs),
+    }
+    path = write_result("keyhole_hand", summary, args.out)
+    given = sys.argv[1:] if argv is None else argv
+    command = " ".join(["python -m benchmarks.keyhole_hand", *given])
+    if args.table:
+        Path(args.table).write_text(markdown(summary, command))
+    print(markdown(summary, command))
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

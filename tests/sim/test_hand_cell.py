@@ -1,0 +1,94 @@
+"""The hand cell's parts: its file's checks, the `hand` capability's kinematics and gravity
+torques against MuJoCo itself, and the grasp frame turning with an in-hand rotation without the
+arm moving."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from pegbt.core.diagnostics import InputError
+from pegbt.sim import cell_capabilities, load_cell
+from pegbt.sim.cellfile import CELLS_DIR, load_cell_config
+from pegbt.sim.wrist import turn_about_axis
+
+
+@pytest.fixture(scope="module")
+def cell():
+    return load_cell("keyhole_hand")
+
+
+def test_a_hand_section_gives_the_hand_capability() -> None:
+    assert "hand" in cell_capabilities(load_cell_config("keyhole_hand"))
+    assert "hand" not in cell_capabilities(load_cell_config("keyhole"))
+
+
+@pytest.mark.parametrize(
+    ("override", "message"),
+    [
+        ({"peg.grasp": "65 mm"}, "grasp 65 mm puts the palm into the peg: a hand needs 72 mm or more"),
+        ({"random.peg_tilt": ["0 deg", "5 deg"]}, "a hand cell's peg stands upright on the table: peg_tilt must be 0"),
+    ],
+)
+def test_hand_cell_files_are_checked(override, message) -> None:
+    with pytest.raises(InputError) as info:
+        load_cell_config(CELLS_DIR / "keyhole_hand.yaml", override)
+    assert any(message in d.message for d in info.value.diagnostics), info.value.diagnostics
+
+
+def test_fingertip_jacobians_match_finite_differences(cell) -> None:
+    ep = cell.episode(0)
+    hand = ep.capabilities["hand"]
+    ids = ep._ids.hand
+    jac = hand.fingertip_jacobians()
+    tips = hand.fingertip_positions()
+    step = 1e-6
+    for joint in (0, 5, 10, 15):  # an abduction and flexions on different fingers
+        ep.data.qpos[ids.qpos[joint]] += step
+        mujoco.mj_kinematics(ep.model, ep.data)
+        moved = hand.fingertip_positions()
+        ep.data.qpos[ids.qpos[joint]] -= step
+        mujoco.mj_kinematics(ep.model, ep.data)
+        finger, column = divmod(joint, 4)
+        assert np.allclose((moved[finger] - tips[finger]) / step, jac[finger][:, column], atol=1e-5)
+        others = np.delete(np.arange(4), finger)
+        assert np.allclose(moved[others], tips[others])  # a finger's joint moves its own tip only
+
+
+def test_gravity_torques_hold_the_fingers_still(cell, tmp_path, monkeypatch) -> None:
+    """With only tau_g commanded, the open fingers stay where they are; without it they sag."""
+    monkeypatch.chdir(tmp_path)
+
+    def sag(compensate: bool) -> float:
+        ep = cell.episode(0)
+        hand = ep.capabilities["hand"]
+        start = hand.fingertip_positions()
+        for _ in range(40):  # 0.32 s
+            hand.command_joint_torques(hand.gravity_torques() if compensate else np.zeros(16))
+            ep.advance()
+        return float(np.linalg.norm(hand.fingertip_positions() - start, axis=1).max())
+
+    held, free = sag(True), sag(False)
+    assert held < 0.2e-3
+    assert free > 5 * held
+
+
+def test_an_in_hand_turn_turns_the_grasp_frame_and_not_the_arm(cell, tmp_path, monkeypatch) -> None:
+    """The same episode with and without a reported 40 deg turn: the tcp reads the turn, the
+    palm and every joint of the arm stay where the untouched twin has them."""
+    monkeypatch.chdir(tmp_path)
+    turned, twin = cell.episode(3), cell.episode(3)
+    start = turned.capabilities["arm"].tcp_pose()
+    turned.capabilities["hand"].object_turned(math.radians(40.0))
+    for ep in (turned, twin):
+        ep.capabilities["arm"].hold()
+        for _ in range(25):
+            ep.advance()
+    after = turned.capabilities["arm"].tcp_pose()
+    assert math.isclose(turn_about_axis(start.quaternion, after.quaternion), math.radians(40.0), abs_tol=1e-3)
+    assert np.allclose(after.position, twin.capabilities["arm"].tcp_pose().position, atol=1e-6)
+    q = turned._ids.ee_qpos
+    assert np.allclose(turned.data.qpos[q : q + 7], twin.data.qpos[q : q + 7], atol=1e-6)
