@@ -5,7 +5,6 @@ cell: ../../sim/cells/keyhole_hand.yaml
 params:
   max_axial_error: "15 deg"   # what the stages' rubbing and key turn take up
   turn: "70 deg"              # one in-hand rotation's range on this hand
-  checks: 4                   # looks at the axial error: at most checks - 1 reorientations
 root:
   fallback:
     - condition: AxialErrorBelow
@@ -23,5 +22,5 @@ root:
         - skill: Fail
           with: {reason: "reoriented: look at the axial error again"}
       name: reorientation
-  retry: "${checks}"
+  retry: 4                      # looks at the axial error: at most three reorientations
   name: in_hand
