@@ -37,7 +37,8 @@ TREE = ROOT / "trees" / "perturbation_insertion_hand.yaml"
 CELL = "keyhole_hand"
 TABLE = ROOT / "docs" / "keyhole_hand_results.md"
 CELL_PARAMS = {"random.peg_axial": ["0 deg", "180 deg"]}  # 001: 0-180 deg, stated here as in the issue
-ASSEMBLY = "*/held/sequence/assembly"  # the four stages (and the exception branch where it ran)
+ASSEMBLY = "*/held/sequence/assembly"  # the move over the hole and the four stages, retried when jammed
+APPROACHING = ASSEMBLY + "/stages/Approaching"
 REORIENTATION = "*/reorientation/reorientation/InHandReorient"
 PAPER_WHOLE_S = 52.0  # 001 sec. V.B: the whole procedure, reorientation included
 
@@ -51,12 +52,13 @@ def _episode(seed: int) -> dict[str, Any]:
 
 
 def assembly_time(result: EpisodeResult) -> float | None:
-    """From the start of the assembly (the first Approaching) to its end: 001's assembly time,
-    the pre-assembly steps (grasp, reorientation, lift and the move over the hole) excluded."""
-    spans = result.stages_of(ASSEMBLY)
-    if not spans:
+    """From the first Approaching to the end of the assembly: 001's assembly time, the
+    pre-assembly steps (grasp, reorientation, lift and the first move over the hole) excluded;
+    a jammed attempt's back-out and retry count."""
+    spans, approaches = result.stages_of(ASSEMBLY), result.stages_of(APPROACHING)
+    if not spans or not approaches:
         return None
-    return (spans[-1].end_s or result.sim_time_s) - spans[0].start_s
+    return (spans[-1].end_s or result.sim_time_s) - approaches[0].start_s
 
 
 def _mean(values: list[float]) -> float | None:

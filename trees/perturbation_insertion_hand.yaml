@@ -29,20 +29,14 @@ root:
               timeout: "3 s"
               name: Lift
             - skill: Tare      # the peg's weight, felt through the fingers, is no contact
-            - skill: ApproachHole
-              with: {height: "8 mm", tolerance: "0.5 mm", max_speed: "150 mm/s"}
-              timeout: "4 s"
-            - fallback:
+            - sequence:  # a jammed attempt backs out over the hole, upright, and tries again
+                - skill: ApproachHole
+                  with: {height: "8 mm", tolerance: "0.5 mm", max_speed: "150 mm/s"}
+                  timeout: "4 s"
                 - include: perturbation/stages.yaml
                   with: {push_force: "${push_force}", depth: "${depth}", rub_torque: "${rub_torque}"}
                   remap: {slot_offset: slot_offset}
-                - sequence:  # where the stages' own recovery ends: the hole beyond the spiral's reach (003)
-                    - include: exceptions/stochastic_search.yaml
-                      with: {push_force: "${push_force}"}
-                    - include: perturbation/stages.yaml
-                      with: {push_force: "${push_force}", depth: "${depth}", rub_torque: "${rub_torque}"}
-                      remap: {slot_offset: slot_offset}
-                  name: exception_strategies
+              retry: 3
               name: assembly
       policy: one
       name: held
