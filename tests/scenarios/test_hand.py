@@ -76,8 +76,9 @@ def test_a_keyhole_at_150_deg_needs_two_reorientations_and_ends_inserted(pegbt_r
     assert_visited(result, ["*/Release", "*/PreShape", "*/BlindGrasp", "*/held/SecureGrasp", "*/stages/Inserting"])
     # the secure grasp through lift, approach and insertion: the tip stays within 3 mm of where
     # the grasp put it; the fingers yield to the rub about the peg axis (0.6 N m on 3000 N/m
-    # fingertips) by some degrees, most while the tab is caught in the slot (1.8-11.8 deg on
-    # seeds 0-3), never by a slip out of the grasp
+    # fingertips) by some degrees, most while the tab is caught in the slot (here 2.0 mm and
+    # 3.6 deg; 5.0 deg on average, 15 deg at most over the benchmark's fresh 100 episodes),
+    # never by a slip out of the grasp
     (hold,) = slip.of("hold")
     assert hold.displacement < 3e-3
     assert math.degrees(hold.turn) < 15.0
