@@ -223,12 +223,12 @@ class InHandRotate(HandSkill):
 @register
 class InHandReorient(InHandRotate):
     """Turn the grasped peg in the hand towards the key slot: by the estimated axial error,
-    at most `angle` either way (001 sec. II: one in-hand rotation's range is limited, so the
-    reorientation repeats grasp, rotation and release)."""
+    at most `max_angle` either way (001 sec. II: one in-hand rotation's range is limited, so
+    the reorientation repeats grasp, rotation and release)."""
 
     params = {
-        **InHandRotate.params,
-        "angle": Field(float, "angle", default=1.22, range=(0.0, math.pi), doc="the largest turn (70 deg)"),
+        "max_angle": Field(float, "angle", default=1.22, range=(0.0, math.pi), doc="the largest turn (70 deg)"),
+        **{name: field for name, field in InHandRotate.params.items() if name != "angle"},
     }
     reads = (SLOT_OFFSET,)
     defaults = {SLOT_OFFSET: 0.0}
@@ -238,7 +238,7 @@ class InHandReorient(InHandRotate):
         error = estimated_axial_error(
             self.arm.tcp_pose(), self.perception.perceived_hole_pose(), self.read(SLOT_OFFSET)
         )
-        limit = self.args["angle"]
+        limit = self.args["max_angle"]
         return max(-limit, min(limit, -error))
 
 

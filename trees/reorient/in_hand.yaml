@@ -11,7 +11,7 @@ root:
       with: {max_axial_error: "${max_axial_error}"}
     - sequence:
         - skill: InHandReorient
-          with: {angle: "${turn}"}
+          with: {max_angle: "${turn}"}
           timeout: "3 s"
         - skill: Release
           timeout: "1 s"
