@@ -145,3 +145,34 @@ class Reorient(ServoToPose):
                 f"axial error {math.degrees(self.error):.0f} deg beyond the wrist range {math.degrees(reach):.0f} deg"
             )
         return super().update()
+
+
+@register
+class MoveBy(ServoToPose):
+    """Move the tcp by `offset` in `world`, keeping its orientation (lift a grasped part off
+    the table, 001 Fig. 1)."""
+
+    paper = "001 Fig. 1 (lift)"
+    params = {
+        **ServoToPose.params,
+        "offset": Field(list, "length", default=[0.0, 0.0, 0.05], range=(-1.0, 1.0), length=3, doc="x, y, z in world"),
+    }
+    needs = frozenset({"arm"})
+
+    def goal(self) -> Pose:
+        tcp = self.arm.tcp_pose()
+        return Pose(tcp.position + np.asarray(self.args["offset"], float), tcp.quaternion)
+
+
+@register
+class Tare(Skill):
+    """Take the wrist's present reading as zero, out of contact: after picking a part up, so that
+    its weight, which the sensor feels through the hand, reads as no contact."""
+
+    paper = "004 eq. 1-2 (F_0, T_0)"
+    needs = frozenset({"wrist"})
+    finishes_at_once = True
+
+    def update(self) -> Status:
+        self.wrist.zero()
+        return Status.SUCCESS
