@@ -29,4 +29,4 @@ def cell_capabilities(config: CellConfig) -> frozenset[str]:
     """The capabilities (`pegbt.skills.capabilities.CAPABILITIES`) a MuJoCo cell built from
     `config` provides, known from the cell file alone: `pegbt validate --cell` checks a tree
     against them without importing mujoco."""
-    return frozenset({"arm", "wrist", "perception"})
+    return frozenset({"arm", "wrist", "perception"} | ({"camera"} if config.cameras else set()))

@@ -13,6 +13,7 @@ from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
 from pegbt.core.fields import REQUIRED, WRENCH, Field, Section, apply_override, check_mapping
 from pegbt.core.yamlnodes import Node, load_file
 from pegbt.sim.config import (
+    CameraConfig,
     CellConfig,
     EmbodimentConfig,
     FixtureConfig,
@@ -47,6 +48,23 @@ HOLE = {
     "key_width": _length(0.0, "width of a key slot along the hole's +x; 0: none"),
     "key_depth": _length(0.0, "radial reach of the key slot beyond the bore"),
     "chamfer": _length(0.0, "45 deg chamfer leg at the bore's entry (not along a key slot); 0: none", 0.0, 0.005),
+}
+
+CAMERA = {
+    "name": Field(str, default="camera", doc="what the camera is called in reports"),
+    "mount": Field(
+        str,
+        default="fixed",
+        choices=("fixed", "wrist"),
+        doc="fixed: position and target in world; wrist: in the tcp frame, moving with the peg",
+    ),
+    "position": Field(list, "length", REQUIRED, (-5.0, 5.0), "where the camera is", length=3),
+    "target": Field(list, "length", REQUIRED, (-5.0, 5.0), "a point on its optical axis", length=3),
+    "resolution": Field(list, None, [320, 240], (16, 4096), "width, height in pixels", length=2),
+    "fovy": Field(float, "angle", 0.7, (0.05, 2.5), "vertical field of view (D455 depth: 58 deg)"),
+    "depth_range": Field(list, "length", [0.1, 2.0], (0.001, 100.0), "depth seen [near, far]", length=2),
+    "depth_noise": _length(0.0005, "Gaussian std of the depth (D455: about 1 % at 1 m)", 0.0, 0.1),
+    "rgb_noise": Field(float, "dimensionless", 2.0, (0.0, 100.0), "Gaussian std of the colour, 0-255 levels"),
 }
 
 SCHEMA: dict[str, Field | Section] = {
@@ -178,8 +196,20 @@ SCHEMA: dict[str, Field | Section] = {
                         doc="on a compliant mount, the estimate moves with the part, its error fixed to it: the "
                         "part is held by a second arm whose kinematics report it (001); else one snapshot",
                     ),
+                    "kind": Field(
+                        str,
+                        default="error_model",
+                        choices=("error_model", "camera"),
+                        doc="error_model: the true pose plus the errors above; camera: the pose LocateHole "
+                        "finds in the cell's camera frame (002 sec. 2), none before it has run",
+                    ),
                 },
                 "vision estimate of the hole pose",
+            ),
+            "cameras": Field(
+                object,
+                default=[],
+                doc="RGB-D cameras (a list of camera mappings, at most one so far: the `camera` capability)",
             ),
         },
         "sensor models",
@@ -345,7 +375,61 @@ def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[Hole
     return tuple(HoleConfig(**h) for h in holes if len(h) == len(HOLE))
 
 
-def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> CellConfig:
+def _cameras(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[CameraConfig, ...]:
+    """`sensors.cameras`, each mapping checked against CAMERA where the file wrote it."""
+    sensors = node.value.get("sensors")
+    written = sensors.value.get("cameras") if sensors is not None and sensors.is_mapping else None
+    if written is None:
+        if v["sensors"]["perception"]["kind"] == "camera":
+            diags.append(_written(node, "sensors.perception.kind").diag("perception kind camera needs a camera"))
+        return ()
+    if not written.is_sequence:
+        diags.append(written.diag("cameras: expected a list of camera mappings"))
+        return ()
+    if len(written.value) > 1:
+        diags.append(written.value[1].diag("cameras: one camera per cell so far (the `camera` capability)"))
+    cameras = []
+    for item in written.value[:1]:
+        c = check_mapping(item, CAMERA, diags, owner="sensors.cameras")
+        if len(c) != len(CAMERA):
+            continue
+        near, far = c["depth_range"]
+        if near >= far:
+            diags.append(item.value["depth_range"].diag(f"depth_range: near {near:g} m is not below far {far:g} m"))
+        if max(abs(p - t) for p, t in zip(c["position"], c["target"], strict=True)) < 1e-6:
+            diags.append(item.value["target"].diag("target: the camera cannot look at its own position"))
+        width, height = c["resolution"]
+        if width != int(width) or height != int(height):
+            diags.append(item.value["resolution"].diag("resolution: whole pixels"))
+        cameras.append(
+            CameraConfig(
+                name=c["name"],
+                mount=c["mount"],
+                position=tuple(c["position"]),
+                target=tuple(c["target"]),
+                width=int(width),
+                height=int(height),
+                fovy=c["fovy"],
+                depth_range=(near, far),
+                depth_noise=c["depth_noise"],
+                rgb_noise=c["rgb_noise"],
+            )
+        )
+    if v["sensors"]["perception"]["kind"] == "camera":
+        if not cameras:
+            diags.append(_written(node, "sensors.perception.kind").diag("perception kind camera needs a camera"))
+        if v["random"]["start_from"] == "perceived":
+            diags.append(
+                _written(node, "random.start_from").diag(
+                    "start_from perceived: with perception kind camera there is no estimate before LocateHole"
+                )
+            )
+    return tuple(cameras)
+
+
+def _config(
+    v: dict[str, Any], holes: tuple[HoleConfig, ...], cameras: tuple[CameraConfig, ...], source: str
+) -> CellConfig:
     fx, peg, arm = v["fixture"], v["peg"], v["embodiment"]
     ft, per, phys, rnd = v["sensors"]["force_torque"], v["sensors"]["perception"], v["physics"], v["random"]
     shift_y = rnd["hole_shift_y"] if rnd["hole_shift_y"] is not None else rnd["hole_shift"]
@@ -406,6 +490,7 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             angle_error=per["angle_error"],
             bias=tuple(per["bias"]),
             follows_mount=per["follows_mount"],
+            kind=per["kind"],
         ),
         physics=PhysicsConfig(
             timestep=phys["timestep"],
@@ -426,13 +511,15 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
         control_period=v["control_period"],
         time_limit=v["time_limit"],
         source=source,
+        cameras=cameras,
     )
 
 
 def _checked(
     ref: str | Path, overrides: Mapping[str, Any] | None
-) -> tuple[Path, dict[str, Any], tuple[HoleConfig, ...]]:
-    """The file, its checked values (SI, nested as SCHEMA) and its holes; every problem raised."""
+) -> tuple[Path, dict[str, Any], tuple[HoleConfig, ...], tuple[CameraConfig, ...]]:
+    """The file, its checked values (SI, nested as SCHEMA), its holes and cameras; every problem
+    raised."""
     path = resolve(ref)
     root = load_file(path)
     if not root.is_mapping:
@@ -444,9 +531,10 @@ def _checked(
     if not diags:
         _check_geometry(values, root, diags)
     holes = _holes(values, root, diags) if not diags else ()
+    cameras = _cameras(values, root, diags) if not diags else ()
     if diags:
         raise InputError(diags)
-    return path, values, holes
+    return path, values, holes, cameras
 
 
 def load_cell_values(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> dict[str, Any]:
@@ -458,5 +546,5 @@ def load_cell_values(ref: str | Path, overrides: Mapping[str, Any] | None = None
 def load_cell_config(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> CellConfig:
     """Load and check a cell file; raises `InputError` with every problem found. `overrides`
     map dotted paths (`fixture.tilt`) to values as written on the command line (`"20 deg"`)."""
-    path, values, holes = _checked(ref, overrides)
-    return _config(values, holes, str(path))
+    path, values, holes, cameras = _checked(ref, overrides)
+    return _config(values, holes, cameras, str(path))

@@ -85,6 +85,23 @@ class PerceptionConfig:
     angle_error: float  # std of orientation error, rad
     bias: tuple[float, float, float]  # systematic position error (calibration offset), m
     follows_mount: bool  # the estimate moves with a compliant mount (a holding arm's kinematics)
+    kind: str = "error_model"  # "error_model" | "camera": the estimate LocateHole reports (002 sec. 2)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """An RGB-D camera (002 sec. 2: a RealSense D455), fixed in the world or on the wrist."""
+
+    name: str
+    mount: str  # "fixed": position and target in world | "wrist": in the `tcp` frame, moving with the peg
+    position: tuple[float, float, float]
+    target: tuple[float, float, float]  # the point the optical axis passes through
+    width: int  # pixels
+    height: int
+    fovy: float  # vertical field of view, rad
+    depth_range: tuple[float, float]  # m; depth outside it reads 0 (nothing seen)
+    depth_noise: float  # std of the depth error, m
+    rgb_noise: float  # std of the colour noise, in 0-255 levels
 
 
 @dataclass(frozen=True)
@@ -142,6 +159,7 @@ class CellConfig:
     control_period: float
     time_limit: float
     source: str = field(default="", compare=False)  # the file it came from
+    cameras: tuple[CameraConfig, ...] = ()  # sensors.cameras: at most one, the `camera` capability
 
     @property
     def target_hole(self) -> HoleConfig:

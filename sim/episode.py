@@ -4,7 +4,8 @@ and its own data, so that episodes of one cell may advance side by side.
 
 - `sim.randomise`: the seeded world and start pose;
 - `sim.physics`: stepping one control period at a time and the fault monitor;
-- `sim.arm`, `sim.sensors`, `sim.perception`: the capabilities `arm`, `wrist`, `perception`;
+- `sim.arm`, `sim.sensors`, `sim.perception`, `sim.camera`: the capabilities `arm`, `wrist`,
+  `perception`, `camera`;
 - `sim.task`: the judge and the ground truth.
 """
 
@@ -18,10 +19,11 @@ import numpy as np
 
 from pegbt.core.pose import Pose
 from pegbt.sim.arm import SimArm
+from pegbt.sim.camera import SimCamera
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver
 from pegbt.sim.handles import Ids
-from pegbt.sim.perception import SimHoleEstimate, perceive
+from pegbt.sim.perception import LocatedHoleEstimate, SimHoleEstimate, perceive
 from pegbt.sim.physics import FAULTS, Physics, SimClock
 from pegbt.sim.randomise import randomise_world, start_pose, streams
 from pegbt.sim.sensors import SimWristSensor
@@ -46,15 +48,23 @@ class MujocoEpisode:
         mujoco.mj_forward(self.model, self.data)
         hole = self.task.true_hole_pose()
         follows = config.perception.follows_mount and config.fixture.mount == "compliant"
-        perception = SimHoleEstimate(
+        perception: SimHoleEstimate | LocatedHoleEstimate = SimHoleEstimate(
             perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if follows else None
         )
-        if config.random.start_from == "perceived":
+        if config.perception.kind == "camera":  # the error model's draw is still taken: seeds stay as they were
+            perception = LocatedHoleEstimate()
+        elif config.random.start_from == "perceived":
             hole = perception.perceived_hole_pose()
         self.set_tcp_pose(start_pose(config, hole, rng["peg"]))
         self._wrist = SimWristSensor(self.model, self.data, ids, config, rng["sensor"])
         self._arm = SimArm(self.model, self.data, ids, self._driver, config)
         self.capabilities = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
+        self._cameras = [
+            SimCamera(self.model, self.data, int(camera_id), camera, self.clock, rng["camera"])
+            for camera_id, camera in zip(ids.cameras, config.cameras, strict=True)
+        ]
+        if self._cameras:
+            self.capabilities["camera"] = self._cameras[0]
 
     def advance(self) -> None:
         """Apply the latest command for one control period, unless a fault has stopped the
@@ -65,7 +75,10 @@ class MujocoEpisode:
         self._wrist.update()
 
     def close(self) -> None:
-        """Nothing to release: the episode's model and data go with it."""
+        """Release the camera's renderer, if a frame was taken; the model and data go with the
+        episode."""
+        for camera in self._cameras:
+            camera.close()
 
     # --- setting up episodes and tests -----------------------------------------------------
 

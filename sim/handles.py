@@ -6,7 +6,7 @@ model that episodes take share these ids. `site_pose` reads a site's frame by it
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -16,6 +16,12 @@ from pegbt.core.pose import Pose
 
 if TYPE_CHECKING:
     from pegbt.sim.world import CellHandles
+
+
+def _frozen(values: list[int]) -> np.ndarray:
+    array = np.array(values, dtype=int)
+    array.setflags(write=False)
+    return array
 
 
 @dataclass(frozen=True, eq=False)
@@ -34,18 +40,13 @@ class Ids:
     servo_act: np.ndarray  # the servos' activations
     force: int  # sensordata address of the wrist force (3 values)
     torque: int  # and torque
+    cameras: np.ndarray = field(default_factory=lambda: _frozen([]))  # sensors.cameras, in order
 
 
 def _id(element: mujoco.MjsElement) -> int:
     if element.id < 0:
         raise ValueError(f"{element.name!r} is not in the compiled model")
     return element.id
-
-
-def _frozen(values: list[int]) -> np.ndarray:
-    array = np.array(values)
-    array.setflags(write=False)
-    return array
 
 
 def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
@@ -72,6 +73,7 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
         servo_act=_frozen([int(model.actuator_actadr[i]) for i in servo]),
         force=int(model.sensor_adr[_id(arm.force)]),
         torque=int(model.sensor_adr[_id(arm.torque)]),
+        cameras=_frozen([_id(c) for c in handles.cameras]),
     )
 
 

@@ -15,7 +15,7 @@ from pegbt.sim.fixtures import peg_reach
 from pegbt.sim.handles import Ids
 from pegbt.sim.world import fixture_quat
 
-STREAMS = ("peg", "hole", "perception", "friction", "sensor")  # append only: order fixes seeds
+STREAMS = ("peg", "hole", "perception", "friction", "sensor", "camera")  # append only: order fixes seeds
 
 
 def streams(seed: int) -> dict[str, np.random.Generator]:

@@ -81,7 +81,10 @@ def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height
     try:
         pixels, project, right, front = _scene(cell, episode, width, height)
         true_hole = episode.task.true_hole_pose()
-        perceived = episode.capabilities["perception"].perceived_hole_pose()
+        try:
+            perceived: Pose | None = episode.capabilities["perception"].perceived_hole_pose()
+        except RuntimeError:  # a camera cell's perception: nothing located before a tree has looked
+            perceived = None
     finally:
         episode.close()
     fixture, target = cell.config.fixture, cell.config.target_hole
@@ -95,11 +98,11 @@ def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height
     ax.set_axis_off()
     size = max(4.0, height / 45.0)  # text in points, in proportion to the picture
 
-    error = float(np.linalg.norm(perceived.position[:2] - true_hole.position[:2]))
-    for pose, colour, style, label in (
-        (true_hole, TRUE, "-", "true hole"),
-        (perceived, PERCEIVED, "--", f"perceived hole ({error * 1e3:.1f} mm off)"),
-    ):
+    holes = [(true_hole, TRUE, "-", "true hole")]
+    if perceived is not None:
+        error = float(np.linalg.norm(perceived.position[:2] - true_hole.position[:2]))
+        holes.append((perceived, PERCEIVED, "--", f"perceived hole ({error * 1e3:.1f} mm off)"))
+    for pose, colour, style, label in holes:
         outline = project(_outline(pose, target.size / 2.0))
         ax.plot(outline[:, 0], outline[:, 1], style, color=colour, lw=max(0.6, height / 400), label=label)
         centre = project(pose.position)[0]

@@ -9,6 +9,7 @@ import mujoco
 import numpy as np
 
 from pegbt.core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
+from pegbt.sim.camera import add_camera
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmHandles, add_floating_arm
 from pegbt.sim.fixtures import FixtureHandles, add_fixture
@@ -30,6 +31,7 @@ class CellHandles:
 
     fixture: FixtureHandles
     arm: ArmHandles  # with the peg it carries
+    cameras: tuple[mujoco.MjsCamera, ...] = ()  # sensors.cameras, in the file's order
 
 
 def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
@@ -60,7 +62,8 @@ def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
     arm = add_floating_arm(spec, cell.embodiment, cell.peg)
     spec.worldbody.add_light(name="key", pos=[0.3, -0.3, 0.8], dir=[-0.3, 0.3, -0.8])
-    return spec, CellHandles(fixture, arm)
+    cameras = tuple(add_camera(spec, camera, arm.peg.body) for camera in cell.cameras)
+    return spec, CellHandles(fixture, arm, cameras)
 
 
 def build_model(cell: CellConfig) -> tuple[mujoco.MjModel, Ids]:

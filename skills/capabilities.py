@@ -15,12 +15,12 @@ None of these reads the simulator's truth: success and ground truth belong to th
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
 from pegbt.core.pose import Pose
+from pegbt.core.rgbd import RGBDFrame
 
 Frame = Literal["world", "tcp"] | Pose
 """The frame a command is expressed in: `world`, `tcp`, or any frame given by its world pose
@@ -127,16 +127,13 @@ class HoleEstimate(Protocol):
         ...
 
 
-@dataclass(frozen=True)
-class RGBDFrame:
-    """One camera frame: colour (h, w, 3) uint8, metric depth (h, w) in m (0 where nothing is
-    seen), the 3x3 pinhole intrinsics, and the camera's pose in `world` (+z along the view)."""
+@runtime_checkable
+class HoleReport(Protocol):
+    """Perception that a localising leaf feeds: a cell whose hole estimate comes from its camera
+    (`sensors.perception.kind: camera`) takes the pose `LocateHole` found (002 sec. 2) as
+    `perceived_hole_pose()` from then on."""
 
-    rgb: np.ndarray
-    depth: np.ndarray
-    intrinsics: np.ndarray
-    pose: Pose
-    time: float
+    def report(self, estimate: Pose) -> None: ...
 
 
 @runtime_checkable

@@ -23,3 +23,16 @@ random:
 success:
   depth: "28 mm"
   angle: "3 deg"
+sensors:
+  perception:
+    kind: camera  # the hole pose is what LocateHole finds in the camera's frame (002 sec. 2)
+  cameras:
+    # an RGB-D camera on a stand in front of the plate, 20 deg off vertical (002: a RealSense D455)
+    - name: overhead
+      position: ["500 mm", "-120 mm", "420 mm"]
+      target: ["500 mm", "0 mm", "100 mm"]
+      resolution: [320, 240]
+      fovy: "30 deg"
+      depth_range: ["100 mm", "1000 mm"]
+      depth_noise: "0.3 mm"
+      rgb_noise: 2

@@ -145,3 +145,20 @@ class Reorient(ServoToPose):
                 f"axial error {math.degrees(self.error):.0f} deg beyond the wrist range {math.degrees(reach):.0f} deg"
             )
         return super().update()
+
+
+@register
+class MoveBy(ServoToPose):
+    """Move the tip by `offset` in the world, orientation kept: to a pose of known clearance,
+    such as out of a fixed camera's view of the hole before it looks (002 Fig. 1)."""
+
+    paper = "002 Fig. 1"
+    params = {
+        **ServoToPose.params,
+        "offset": Field(list, "length", default=[0.0, 0.0, 0.05], range=(-1.0, 1.0), doc="x, y, z in world", length=3),
+    }
+    needs = frozenset({"arm"})
+
+    def goal(self) -> Pose:
+        tcp = self.arm.tcp_pose()
+        return Pose(tcp.position + np.asarray(self.args["offset"]), tcp.quaternion)
