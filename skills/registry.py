@@ -32,6 +32,7 @@ LEAF_MODULES = tuple(
         "pressing",
         "demonstration",
         "vision",
+        "adjustment",
     )
 )
 

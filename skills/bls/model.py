@@ -33,7 +33,7 @@ class BLSShape:
     groups: int = 10
     features: int = 10
     enhancement: int = 200
-    regularisation: float = 1e-3
+    regularisation: float = 0.1  # measured on the dev poses: 1e-3 let learnt samples swing the fit
 
 
 class BroadLearningSystem:
@@ -55,7 +55,7 @@ class BroadLearningSystem:
         self.std = np.ones(inputs)
         self.weights = np.zeros((mapped + shape.enhancement, outputs))
         self.inverse: np.ndarray | None = None  # P = (lambda I + A^T A)^-1
-        self.samples = 0
+        self.seen = np.zeros((0, inputs))  # every input row learnt: P follows from them (save, load)
 
     def normalise(self, x: np.ndarray) -> np.ndarray:
         """002 eq. 2: F_norm = (F - F_mean) / F_std."""
@@ -76,7 +76,7 @@ class BroadLearningSystem:
         a = self.nodes(x)
         self.inverse = np.linalg.inv(self.shape.regularisation * np.eye(a.shape[1]) + a.T @ a)
         self.weights = self.inverse @ a.T @ y
-        self.samples = len(x)
+        self.seen = x.copy()
 
     def add_samples(self, x: np.ndarray, y: np.ndarray) -> None:
         """eq. 8-10: learn rows (X_a, Y_a) on top of what is learnt, without refitting: the
@@ -88,7 +88,12 @@ class BroadLearningSystem:
         gain = p @ ax.T @ np.linalg.inv(np.eye(len(ax)) + ax @ p @ ax.T)  # Woodbury
         self.inverse = p - gain @ ax @ p
         self.weights = self.weights + self.inverse @ ax.T @ (y - ax @ self.weights)
-        self.samples += len(ax)
+        self.seen = np.vstack([self.seen, np.atleast_2d(x)])
+
+    @property
+    def samples(self) -> int:
+        """Rows learnt so far, the first fit's and every increment's."""
+        return len(self.seen)
 
     def predict(self, x: np.ndarray) -> np.ndarray:
         """Y = A W (eq. 4), one row per input row."""
@@ -97,7 +102,8 @@ class BroadLearningSystem:
     # --- save and load --------------------------------------------------------------------
 
     def save(self, path: str | Path) -> Path:
-        """Write the model, learnt increments included, to an .npz file."""
+        """Write the model, learnt increments included, to an .npz file: the random weights, the
+        output weights and the inputs seen (P is rebuilt from them on loading, exactly)."""
         if self.inverse is None:
             raise RuntimeError("an untrained broad learning system has nothing to save")
         out = Path(path)
@@ -109,7 +115,7 @@ class BroadLearningSystem:
                 format=FORMAT,
                 shape=np.array([s.groups, s.features, s.enhancement]),
                 regularisation=s.regularisation,
-                sizes=np.array([self.inputs, self.outputs, self.samples]),
+                sizes=np.array([self.inputs, self.outputs]),
                 feature_weights=self.feature_weights,
                 feature_biases=self.feature_biases,
                 enhancement_weights=self.enhancement_weights,
@@ -117,7 +123,7 @@ class BroadLearningSystem:
                 mean=self.mean,
                 std=self.std,
                 weights=self.weights,
-                inverse=self.inverse,
+                seen=self.seen,
             )
         return out
 
@@ -129,7 +135,7 @@ class BroadLearningSystem:
                 if int(data["format"]) != FORMAT:
                     raise ValueError(f"{path}: broad learning system format {int(data['format'])}, expected {FORMAT}")
                 groups, features, enhancement = (int(v) for v in data["shape"])
-                inputs, outputs, samples = (int(v) for v in data["sizes"])
+                inputs, outputs = (int(v) for v in data["sizes"])
                 model = cls(inputs, outputs, BLSShape(groups, features, enhancement, float(data["regularisation"])))
                 for name in (
                     "feature_weights",
@@ -139,10 +145,11 @@ class BroadLearningSystem:
                     "mean",
                     "std",
                     "weights",
-                    "inverse",
+                    "seen",
                 ):
                     setattr(model, name, np.array(data[name]))
         except (OSError, KeyError, ValueError) as exc:
             raise ValueError(f"{path}: not a broad learning system file ({exc})") from exc
-        model.samples = samples
+        a = model.nodes(model.seen)
+        model.inverse = np.linalg.inv(model.shape.regularisation * np.eye(a.shape[1]) + a.T @ a)
         return model

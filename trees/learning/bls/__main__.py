@@ -1,0 +1,3 @@
+from pegbt.trees.learning.bls.train import main
+
+raise SystemExit(main())
