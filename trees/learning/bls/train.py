@@ -13,9 +13,9 @@ MODELS = Path(__file__).resolve().parents[3] / "skills" / "models"
 SHIPPED = MODELS / "adjustment_bls.npz"
 
 
-def train(data: Collected, shape: BLSShape = BLSShape(), seed: int = 0) -> BroadLearningSystem:
+def train(data: Collected, shape: BLSShape | None = None, seed: int = 0) -> BroadLearningSystem:
     """A broad learning system fitted (002 eq. 6) on `data`: wrench in, delta out."""
-    model = BroadLearningSystem(data.wrenches.shape[1], data.deltas.shape[1], shape, seed)
+    model = BroadLearningSystem(data.wrenches.shape[1], data.deltas.shape[1], shape or BLSShape(), seed)
     model.fit(data.wrenches, data.deltas)
     return model
 
