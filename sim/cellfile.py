@@ -416,7 +416,7 @@ def _cameras(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[Ca
             )
         )
     if v["sensors"]["perception"]["kind"] == "camera":
-        if not cameras:
+        if not written.value:  # a camera written wrongly has its own diagnostics
             diags.append(_written(node, "sensors.perception.kind").diag("perception kind camera needs a camera"))
         if v["random"]["start_from"] == "perceived":
             diags.append(
