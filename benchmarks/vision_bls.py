@@ -3,7 +3,8 @@
 DNNs (sec. 4.2.1), vision-only hole localisation (sec. 4.1), and the whole framework (sec. 4.3).
 
     python -m benchmarks.vision_bls [--blocks dev,fresh] [--seed S] [--sets 3] [--poses 50]
-                                    [--dnn-poses 20] [--vision 30] [--framework 30] [--out FILE]
+                                    [--dnn-poses 10] [--vision 30] [--framework 10] [--out FILE]
+    python -m benchmarks.vision_bls --tables RESULT.json... (the markdown of blocks run apart)
 
 - Tables 1-2: `--sets` sets of `--poses` start poses, OA in [3, 5] mm, OB in [17, 23] mm, alpha in
   [0, 360) deg (002 sec. 4.2.1), on large_hole (36/38 mm) with exact perception, so that what is
@@ -28,6 +29,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import json
 import math
 import time
 from pathlib import Path
@@ -275,11 +277,22 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=None, help="one custom block starting at S instead")
     parser.add_argument("--sets", type=int, default=3, help="sets of start poses (002: 3)")
     parser.add_argument("--poses", type=int, default=50, help="start poses per set (002: 50)")
-    parser.add_argument("--dnn-poses", type=int, default=20, help="poses per DNN (0: none)")
+    parser.add_argument("--dnn-poses", type=int, default=10, help="poses per DNN (0: none)")
     parser.add_argument("--vision", type=int, default=30, help="frames per cell (002: 30 tests; 0: none)")
-    parser.add_argument("--framework", type=int, default=30, help="framework episodes per cell (0: none)")
+    parser.add_argument("--framework", type=int, default=10, help="framework episodes per cell (0: none)")
     parser.add_argument("--out", default=None)
+    parser.add_argument(
+        "--tables", nargs="+", default=None, metavar="JSON", help="only write the markdown from these results"
+    )
     args = parser.parse_args()
+    if args.tables:  # blocks measured in separate runs (one process each), tabled together
+        merged = {}
+        for file in args.tables:
+            merged.update(json.loads(Path(file).read_text())["blocks"])
+        table = ROOT / "docs" / "vision_bls_tables.md"
+        table.write_text(markdown(merged))
+        print(f"wrote {table}")
+        return
     today = datetime.date.today()
     starts = {"dev": 0, "fresh": fresh_seed(today)}
     starts = {"custom": args.seed} if args.seed is not None else {n: starts[n] for n in args.blocks.split(",")}
@@ -292,7 +305,7 @@ def main() -> None:
     settings = {k: getattr(args, k) for k in ("sets", "poses", "dnn_poses", "vision", "framework")}
     path = write_result("vision_bls", {"date": today.isoformat(), "settings": settings, "blocks": blocks}, args.out)
     print(f"wrote {path}")
-    default = settings == {"sets": 3, "poses": 50, "dnn_poses": 20, "vision": 30, "framework": 30}
+    default = settings == {"sets": 3, "poses": 50, "dnn_poses": 10, "vision": 30, "framework": 10}
     if default and list(blocks) == ["dev", "fresh"] and args.out is None:
         table = ROOT / "docs" / "vision_bls_tables.md"
         table.write_text(markdown(blocks))
