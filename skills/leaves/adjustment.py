@@ -139,11 +139,15 @@ class AdjustByContact(Skill):
     def _height(self, tcp: Pose) -> float:
         return -insertion_depth(tcp, self.hole)
 
+    def reset(self) -> None:
+        self._loaded: AdjustmentModel | None = None
+
     def _model(self) -> AdjustmentModel:
         model = self.ctx.models.get(ROLE)
         if model is None:  # one per leaf: learning without a shared model stays in this episode
-            model = getattr(self, "_loaded", None) or load_model(self.args["model"])
-            self._loaded = model
+            if self._loaded is None:
+                self._loaded = load_model(self.args["model"])
+            model = self._loaded
         return model
 
     def update(self) -> Status:
