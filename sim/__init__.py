@@ -29,5 +29,5 @@ def cell_capabilities(config: CellConfig) -> frozenset[str]:
     """The capabilities (`pegbt.skills.capabilities.CAPABILITIES`) a MuJoCo cell built from
     `config` provides, known from the cell file alone: `pegbt validate --cell` checks a tree
     against them without importing mujoco."""
-    base = {"arm", "wrist", "perception"}
-    return frozenset(base | {"hand"} if config.hand is not None else base)
+    extra = ({"hand"} if config.hand is not None else set()) | ({"camera"} if config.cameras else set())
+    return frozenset({"arm", "wrist", "perception"} | extra)

@@ -6,7 +6,7 @@ model that episodes take share these ids. `site_pose` reads a site's frame by it
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -18,6 +18,12 @@ from pegbt.sim.hand_driver import HandIds
 if TYPE_CHECKING:
     from pegbt.sim.hand import HandHandles
     from pegbt.sim.world import CellHandles
+
+
+def _frozen(values: list[int]) -> np.ndarray:
+    array = np.array(values, dtype=int)
+    array.setflags(write=False)
+    return array
 
 
 @dataclass(frozen=True, eq=False)
@@ -41,18 +47,13 @@ class Ids:
     peg_qpos: int = -1  # a free peg's joint: 7 qpos from here (-1: fixed to the flange)
     peg_dof: int = -1  # and 6 dofs
     hand: HandIds | None = None
+    cameras: np.ndarray = field(default_factory=lambda: _frozen([]))  # sensors.cameras, in order
 
 
 def _id(element: mujoco.MjsElement) -> int:
     if element.id < 0:
         raise ValueError(f"{element.name!r} is not in the compiled model")
     return element.id
-
-
-def _frozen(values: list[int]) -> np.ndarray:
-    array = np.array(values)
-    array.setflags(write=False)
-    return array
 
 
 def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
@@ -85,6 +86,7 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
         peg_qpos=-1 if free is None else int(model.jnt_qposadr[_id(free)]),
         peg_dof=-1 if free is None else int(model.jnt_dofadr[_id(free)]),
         hand=None if arm.hand is None else _hand_ids(model, arm.hand),
+        cameras=_frozen([_id(c) for c in handles.cameras]),
     )
 
 

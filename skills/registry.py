@@ -32,6 +32,8 @@ LEAF_MODULES = tuple(
         "pressing",
         "demonstration",
         "hand",
+        "vision",
+        "adjustment",
     )
 )
 

@@ -467,7 +467,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     backend = {"name": args.backend, **({"address": args.address} if args.address else {})}
     # Ray without --workers: every core of a local instance, or whatever the cluster at --address has
     workers = args.workers or (1 if args.backend == "local" else None if args.address else os.cpu_count())
-    config = run_config(request, cell_ref, first, count, workers, sys.argv, grid=grid, backend=backend, trace=args.trace)
+    config = run_config(
+        request, cell_ref, first, count, workers, sys.argv, grid=grid, backend=backend, trace=args.trace
+    )
     place = {point_key(point): index for index, point in enumerate(points)}
     finished = {(point_key(e.grid), e.seed) for e in previous}
     console = output(stderr=True)

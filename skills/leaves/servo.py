@@ -149,10 +149,11 @@ class Reorient(ServoToPose):
 
 @register
 class MoveBy(ServoToPose):
-    """Move the tcp by `offset` in `world`, keeping its orientation (lift a grasped part off
-    the table, 001 Fig. 1)."""
+    """Move the tcp by `offset` in `world`, keeping its orientation: lift a grasped part off the
+    table (001 Fig. 1), or move out of a fixed camera's view of the hole before it looks (002
+    Fig. 1)."""
 
-    paper = "001 Fig. 1 (lift)"
+    paper = "001 Fig. 1 (lift), 002 Fig. 1"
     params = {
         **ServoToPose.params,
         "offset": Field(list, "length", default=[0.0, 0.0, 0.05], range=(-1.0, 1.0), length=3, doc="x, y, z in world"),
