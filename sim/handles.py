@@ -20,8 +20,9 @@ if TYPE_CHECKING:
     from pegbt.sim.world import CellHandles
 
 
-def _frozen(values: list[int]) -> np.ndarray:
-    array = np.array(values, dtype=int)
+def _frozen(values: list[int] | list[float], dtype: type = int) -> np.ndarray:
+    """A read-only array of ids (int, also when empty), or of `dtype` values."""
+    array = np.array(values, dtype=dtype)
     array.setflags(write=False)
     return array
 
@@ -100,7 +101,7 @@ def _hand_ids(model: mujoco.MjModel, hand: HandHandles) -> HandIds:
         tips=_frozen([_id(t) for t in hand.tips]),
         tip_geoms=_frozen([_id(g) for g in hand.tip_geoms]),
         motors=_frozen([_id(a) for a in hand.motors]),
-        friction=_frozen([float(model.dof_frictionloss[model.jnt_dofadr[j]]) for j in joints]),
+        friction=_frozen([float(model.dof_frictionloss[model.jnt_dofadr[j]]) for j in joints], float),
     )
 
 

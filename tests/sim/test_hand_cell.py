@@ -39,6 +39,15 @@ def test_hand_cell_files_are_checked(override, message) -> None:
     assert any(message in d.message for d in info.value.diagnostics), info.value.diagnostics
 
 
+def test_the_hand_knows_its_joints_coulomb_friction_as_the_model_has_it(cell) -> None:
+    """tau_f of 001 eq. 12-15 compensates the joints' friction: the hand reads it from the model,
+    fractional values and all (an integer array of ids once truncated it to zero)."""
+    ep = cell.episode(0)
+    hand, ids = ep.capabilities["hand"], ep._ids.hand
+    assert np.array_equal(hand.joint_friction, ep.model.dof_frictionloss[ids.dofs])
+    assert np.all(hand.joint_friction > 0.0)
+
+
 def test_fingertip_jacobians_match_finite_differences(cell) -> None:
     ep = cell.episode(0)
     hand = ep.capabilities["hand"]
