@@ -109,7 +109,13 @@ SCHEMA: dict[str, Field | Section] = {
     ),
     "embodiment": Section(
         {
-            "kind": Field(str, default="floating", choices=("floating",), doc="a compliant floating end effector"),
+            "kind": Field(
+                str,
+                default="floating",
+                choices=("floating", "ur5e", "dual_ur5e"),
+                doc="floating: a compliant floating end effector; ur5e: a UR5e arm under Cartesian impedance; "
+                "dual_ur5e: and a second UR5e holding the fixture",
+            ),
             "mass": Field(float, "mass", 2.0, (0.01, 100.0), "effective arm mass at the flange"),
             "inertia": Field(float, "inertia", 0.01, (1e-6, 10.0), "effective arm inertia at the flange"),
             "servo_stiffness": Field(float, "stiffness", 2.0e4, (1.0, 1e8), "twist-mode tracking servo"),
@@ -121,6 +127,17 @@ SCHEMA: dict[str, Field | Section] = {
             "max_force": Field(float, "force", 200.0, (1.0, 1e5), "actuator saturation (torques: a tenth, in N m)"),
             "wrist_range": Field(
                 float, "angle", 6.283185307179586, (0.0, 20.0), "largest turn about the peg axis from the start"
+            ),
+            "base": Field(
+                list, "length", [0.0, 0.0, 0.0], (-5.0, 5.0), "ur5e: the arm's base (DH frame 0) in world", length=3
+            ),
+            "base_yaw": Field(float, "angle", 0.0, (-7.0, 7.0), "ur5e: the base's turn about the vertical"),
+            "min_manipulability": Field(
+                float,
+                "dimensionless",
+                1e-3,
+                (0.0, 1.0),
+                "ur5e: |det J| (m^3) of the tcp's Jacobian below which the episode ends at a singularity",
             ),
         },
         "how the peg is moved",
@@ -387,6 +404,9 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             servo_damping=(arm["servo_damping"], arm["servo_rot_damping"]),
             max_force=arm["max_force"],
             wrist_range=arm["wrist_range"],
+            base=tuple(arm["base"]),
+            base_yaw=arm["base_yaw"],
+            min_manipulability=arm["min_manipulability"],
         ),
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),

@@ -55,13 +55,16 @@ class PegConfig:
 
 @dataclass(frozen=True)
 class EmbodimentConfig:
-    kind: str  # "floating"
+    kind: str  # "floating" | "ur5e" | "dual_ur5e"
     mass: float  # effective moving mass of the arm at the flange
     inertia: float
     servo_stiffness: tuple[float, float]  # twist-mode tracking servo, linear and angular
     servo_damping: tuple[float, float]
     max_force: float  # actuator saturation, N (and N m for torques / 10)
     wrist_range: float = 6.283185307179586  # rad (360 deg): largest turn about the peg axis from the start
+    base: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ur5e: the arm's base (DH frame 0) in world
+    base_yaw: float = 0.0  # and its turn about the vertical
+    min_manipulability: float = 1e-3  # ur5e: |det J| below this ends the episode (a singularity), m^3
 
 
 @dataclass(frozen=True)

@@ -30,10 +30,10 @@ import numpy as np
 from pegbt.core.pose import Pose, quat_mul, rotvec_to_quat
 from pegbt.core.vectors import norm
 from pegbt.sim.config import EmbodimentConfig, PegConfig
-from pegbt.sim.fixtures import PegHandles, add_peg
+from pegbt.sim.tool import ToolHandles, mount_peg
 
 if TYPE_CHECKING:
-    from pegbt.sim.handles import Ids
+    from pegbt.sim.handles import FloatingIds
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
 _UNIT_GAIN = np.ones(6)  # the drives' gain in wrench mode: the command is the wrench itself
@@ -47,15 +47,11 @@ class ArmHandles:
     setpoint: mujoco.MjsBody  # mocap
     servos: tuple[mujoco.MjsActuator, ...]  # in AXES order
     drives: tuple[mujoco.MjsActuator, ...]
-    force: mujoco.MjsSensor  # the wrist force/torque sensor, at the peg's wrist site
-    torque: mujoco.MjsSensor
-    peg: PegHandles
 
 
-def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig) -> ArmHandles:
-    """Add the end-effector body (its frame is the tcp frame) carrying the peg
-    (`sim.fixtures.add_peg`), the setpoint mocap body, the actuators and the wrist force/torque
-    sensors."""
+def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig) -> tuple[ArmHandles, ToolHandles]:
+    """Add the end-effector body (its frame is the tcp frame) carrying the peg and the wrist
+    force/torque sensor (`sim.tool.mount_peg`), the setpoint mocap body and the actuators."""
     ee = spec.worldbody.add_body(name="ee")
     ee.gravcomp = 1.0  # the arm's own weight is the arm controller's business, not the sensor's
     slides = tuple(
@@ -68,7 +64,8 @@ def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig)
 
     setpoint = spec.worldbody.add_body(name="setpoint", mocap=True)
     setpoint_site = setpoint.add_site(name="setpoint", size=[0.001, 0, 0], group=4)
-    payload = add_peg(spec, ee, peg)
+    tool = mount_peg(spec, ee, peg, outward=False)
+    payload = tool.peg
 
     servos, drives = [], []
     for k, axis in enumerate(AXES):
@@ -100,19 +97,15 @@ def add_floating_arm(spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig)
                 **common,
             )
         )
-    site = mujoco.mjtObj.mjOBJ_SITE
-    wrist = payload.wrist.name
-    force = spec.add_sensor(name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=site, objname=wrist)
-    torque = spec.add_sensor(name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=site, objname=wrist)
-    return ArmHandles(slides, ball, setpoint, tuple(servos), tuple(drives), force, torque, payload)
+    return ArmHandles(slides, ball, setpoint, tuple(servos), tuple(drives)), tool
 
 
 class ArmDriver:
     """Turns one arm command into actuator parameters, once per control period, in one
     episode's own model and data."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, arm: EmbodimentConfig) -> None:
-        self.model, self.data = model, data
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ids: FloatingIds, arm: EmbodimentConfig) -> None:
+        self.model, self.data, self._ids = model, data, ids
         self.servo, self.drive, self.servo_act, self.mocap = ids.servo, ids.drive, ids.servo_act, ids.setpoint
         lin_k, rot_k = arm.servo_stiffness
         lin_d, rot_d = arm.servo_damping
@@ -170,6 +163,15 @@ class ArmDriver:
         self.data.mocap_quat[self.mocap] = quat
         self.data.act[self.servo_act] = 0.0
         return Pose(position, quat)
+
+    def place(self, pose: Pose) -> None:
+        """Teleport the end effector (at rest) to `pose` and servo it there."""
+        d = self.data
+        q, v = self._ids.ee_qpos, self._ids.ee_dof  # the three slides, then the ball joint
+        d.qpos[q : q + 3] = pose.position
+        d.qpos[q + 3 : q + 7] = pose.quaternion / np.linalg.norm(pose.quaternion)
+        d.qvel[v : v + 6] = 0.0
+        self.servo_to(pose)
 
     def servo_to(self, pose: Pose) -> None:
         """Servo to a fixed pose (the start of an episode)."""

@@ -19,8 +19,9 @@ import numpy as np
 from pegbt.core.pose import Pose
 from pegbt.sim.arm import SimArm
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import ArmDriver
+from pegbt.sim.embodiments import make_driver
 from pegbt.sim.handles import Ids
+from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.perception import SimHoleEstimate, perceive
 from pegbt.sim.physics import FAULTS, Physics, SimClock
 from pegbt.sim.randomise import randomise_world, start_pose, streams
@@ -36,13 +37,14 @@ class MujocoEpisode:
         self.model = copy.copy(model)  # a deep copy (0.2 ms): the cell's model never changes
         self.data = mujoco.MjData(self.model)
         self.clock = SimClock(self.data)
-        self.physics = Physics(self.model, self.data, config)
+        self._driver = make_driver(self.model, self.data, ids, config)
+        controller = self._driver if isinstance(self._driver, JointArmDriver) else None
+        self.physics = Physics(self.model, self.data, config, controller)
         self.task = InsertionTask(self.model, self.data, ids, self.physics, config)
         rng = streams(seed)
         self._arm: SimArm | None = None
 
         randomise_world(self.model, ids, config, rng["hole"], rng["friction"])
-        self._driver = ArmDriver(self.model, self.data, ids, config.embodiment)
         mujoco.mj_forward(self.model, self.data)
         hole = self.task.true_hole_pose()
         follows = config.perception.follows_mount and config.fixture.mount == "compliant"
@@ -71,13 +73,8 @@ class MujocoEpisode:
 
     def set_tcp_pose(self, pose: Pose) -> None:
         """Teleport the peg (at rest) and servo it there."""
-        d = self.data
-        q, v = self._ids.ee_qpos, self._ids.ee_dof  # the three slides, then the ball joint
-        d.qpos[q : q + 3] = pose.position
-        d.qpos[q + 3 : q + 7] = pose.quaternion / np.linalg.norm(pose.quaternion)
-        d.qvel[v : v + 6] = 0.0
-        self._driver.servo_to(pose)
-        mujoco.mj_forward(self.model, d)
+        self._driver.place(pose)
+        mujoco.mj_forward(self.model, self.data)
         if self._arm is not None:  # none yet while the episode is being made
             self._arm.forget_pose()
 

@@ -13,9 +13,34 @@ import mujoco
 import numpy as np
 
 from pegbt.core.pose import Pose
+from pegbt.sim.ur5e import JointArmHandles
 
 if TYPE_CHECKING:
+    from pegbt.sim.embodiment import ArmHandles
     from pegbt.sim.world import CellHandles
+
+
+@dataclass(frozen=True, eq=False)
+class FloatingIds:
+    """The floating end effector's (`sim.embodiment`)."""
+
+    setpoint: int  # mocap index of the servos' setpoint
+    ee_qpos: int  # the end effector's three slides then its ball joint: 7 qpos from here
+    ee_dof: int  # and 6 dofs
+    servo: np.ndarray  # actuators, in `sim.embodiment.AXES` order
+    drive: np.ndarray
+    servo_act: np.ndarray  # the servos' activations
+
+
+@dataclass(frozen=True, eq=False)
+class JointArmIds:
+    """A jointed arm's (`sim.ur5e`), its joints in order."""
+
+    base: int  # body
+    flange: int  # body
+    qpos: np.ndarray  # each joint's qpos address
+    dofs: np.ndarray  # and dof
+    motors: np.ndarray  # actuators
 
 
 @dataclass(frozen=True, eq=False)
@@ -26,14 +51,9 @@ class Ids:
     peg: int  # body
     fixture: int  # body
     peg_geoms: np.ndarray  # the peg's geoms
-    setpoint: int  # mocap index of the servos' setpoint
-    ee_qpos: int  # the end effector's three slides then its ball joint: 7 qpos from here
-    ee_dof: int  # and 6 dofs
-    servo: np.ndarray  # actuators, in `sim.embodiment.AXES` order
-    drive: np.ndarray
-    servo_act: np.ndarray  # the servos' activations
     force: int  # sensordata address of the wrist force (3 values)
     torque: int  # and torque
+    arm: FloatingIds | JointArmIds  # the embodiment's own
 
 
 def _id(element: mujoco.MjsElement) -> int:
@@ -48,15 +68,38 @@ def _frozen(values: list[int]) -> np.ndarray:
     return array
 
 
-def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
-    """The ids of `handles` in `model`, compiled from their spec just now."""
-    arm, peg = handles.arm, handles.arm.peg
+def _floating_ids(model: mujoco.MjModel, arm: ArmHandles) -> FloatingIds:
     slides, ball = [_id(j) for j in arm.slides], _id(arm.ball)
     qpos = [int(model.jnt_qposadr[j]) for j in (*slides, ball)]
     if qpos != [qpos[0], qpos[0] + 1, qpos[0] + 2, qpos[0] + 3]:
         raise ValueError(f"the end effector's joints are not consecutive in qpos: {qpos}")
     servo = [_id(a) for a in arm.servos]
+    return FloatingIds(
+        setpoint=int(model.body_mocapid[_id(arm.setpoint)]),
+        ee_qpos=qpos[0],
+        ee_dof=int(model.jnt_dofadr[slides[0]]),
+        servo=_frozen(servo),
+        drive=_frozen([_id(a) for a in arm.drives]),
+        servo_act=_frozen([int(model.actuator_actadr[i]) for i in servo]),
+    )
+
+
+def joint_arm_ids(model: mujoco.MjModel, arm: JointArmHandles) -> JointArmIds:
+    joints = [_id(j) for j in arm.joints]
+    return JointArmIds(
+        base=_id(arm.base),
+        flange=_id(arm.flange),
+        qpos=_frozen([int(model.jnt_qposadr[j]) for j in joints]),
+        dofs=_frozen([int(model.jnt_dofadr[j]) for j in joints]),
+        motors=_frozen([_id(a) for a in arm.motors]),
+    )
+
+
+def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
+    """The ids of `handles` in `model`, compiled from their spec just now."""
+    tool, peg = handles.tool, handles.tool.peg
     peg_body = _id(peg.body)
+    arm = handles.arm
     return Ids(
         tcp=_id(peg.tcp),
         wrist=_id(peg.wrist),
@@ -64,14 +107,9 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
         peg=peg_body,
         fixture=_id(handles.fixture.body),
         peg_geoms=_frozen(list(np.flatnonzero(model.geom_bodyid == peg_body))),
-        setpoint=int(model.body_mocapid[_id(arm.setpoint)]),
-        ee_qpos=qpos[0],
-        ee_dof=int(model.jnt_dofadr[slides[0]]),
-        servo=_frozen(servo),
-        drive=_frozen([_id(a) for a in arm.drives]),
-        servo_act=_frozen([int(model.actuator_actadr[i]) for i in servo]),
-        force=int(model.sensor_adr[_id(arm.force)]),
-        torque=int(model.sensor_adr[_id(arm.torque)]),
+        force=int(model.sensor_adr[_id(tool.force)]),
+        torque=int(model.sensor_adr[_id(tool.torque)]),
+        arm=joint_arm_ids(model, arm) if isinstance(arm, JointArmHandles) else _floating_ids(model, arm),
     )
 
 

@@ -1,11 +1,18 @@
 """Stepping one episode's physics, one control period per call with `mj_step(model, data, nstep)`
 (docs/design.md, "The loop": no Python between two physics steps), and the fault monitor: a NaN
 state, a MuJoCo warning or a contact deeper than the cell's bound sets a reason that ends the
-episode instead of raising (docs/design.md, "Cells")."""
+episode instead of raising (docs/design.md, "Cells").
+
+An embodiment whose torques are Python's (`sim.joint_arm`) is a `StepController`: then each
+physics step is `mj_step1`, the controller's `before_step` on the state just computed, then
+`mj_step2`, in this episode alone (no global mujoco callback, which every episode in the process
+would share); its `fault` (a joint, singularity or reach limit) ends the episode as a physics
+fault does."""
 
 from __future__ import annotations
 
 import math
+from typing import Protocol
 
 import mujoco
 import numpy as np
@@ -14,6 +21,16 @@ from pegbt.sim.config import CellConfig
 
 WARNINGS = [w for w in mujoco.mjtWarning.__members__.values() if int(w) != int(mujoco.mjtWarning.mjNWARNING)]
 FAULTS = ("nan", "warning", "penetration")  # what `MujocoEpisode.inject_fault` can break
+
+
+class StepController(Protocol):
+    def before_step(self) -> None:
+        """Set the controls for the step about to be taken, from the state `mj_step1` computed."""
+        ...
+
+    def fault(self) -> str | None:
+        """Why the embodiment cannot go on (checked after each period), or None."""
+        ...
 
 
 class SimClock:
@@ -30,8 +47,10 @@ class SimClock:
 class Physics:
     """Steps the episode and remembers the first fault; after one, the world stands still."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, config: CellConfig) -> None:
-        self.model, self.data = model, data
+    def __init__(
+        self, model: mujoco.MjModel, data: mujoco.MjData, config: CellConfig, controller: StepController | None = None
+    ) -> None:
+        self.model, self.data, self.controller = model, data, controller
         self._qpos, self._qvel, self._warnings = data.qpos, data.qvel, data.warning  # views, never reallocated
         self.nstep = max(1, round(config.control_period / config.physics.timestep))
         self.penetration_limit = config.physics.penetration_limit
@@ -41,8 +60,15 @@ class Physics:
 
     def step(self) -> None:
         """Advance by one control period, then look for a fault."""
-        m, d = self.model, self.data
-        if self.monitor_substeps:
+        m, d, controller = self.model, self.data, self.controller
+        if controller is not None:
+            for _ in range(self.nstep):
+                mujoco.mj_step1(m, d)
+                controller.before_step()
+                mujoco.mj_step2(m, d)
+                if self.monitor_substeps:
+                    self.penetration()
+        elif self.monitor_substeps:
             for _ in range(self.nstep):
                 mujoco.mj_step(m, d)
                 self.penetration()
@@ -74,4 +100,4 @@ class Physics:
         depth, limit = self.penetration(), self.penetration_limit
         if depth > limit:
             return f"physics: penetration {depth * 1e3:.3f} mm beyond the {limit * 1e3:.3f} mm bound"
-        return None
+        return self.controller.fault() if self.controller is not None else None

@@ -10,9 +10,12 @@ import numpy as np
 
 from pegbt.core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import ArmHandles, add_floating_arm
+from pegbt.sim.embodiment import ArmHandles
+from pegbt.sim.embodiments import add_embodiment
 from pegbt.sim.fixtures import FixtureHandles, add_fixture
 from pegbt.sim.handles import Ids, resolve_ids
+from pegbt.sim.tool import ToolHandles
+from pegbt.sim.ur5e import JointArmHandles
 
 INTEGRATORS = {
     "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -29,7 +32,8 @@ class CellHandles:
     """What `build_spec` created, as spec elements."""
 
     fixture: FixtureHandles
-    arm: ArmHandles  # with the peg it carries
+    arm: ArmHandles | JointArmHandles  # as `embodiment.kind` says
+    tool: ToolHandles  # the peg it carries, with the wrist sensor
 
 
 def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
@@ -41,6 +45,7 @@ def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
 def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     spec = mujoco.MjSpec()
     spec.modelname = cell.name
+    spec.compiler.degree = False  # joint ranges (sim.ur5e) are in radians, as everything in pegbt
     opt, phys = spec.option, cell.physics
     opt.timestep = phys.timestep
     opt.integrator = INTEGRATORS[phys.integrator]
@@ -58,9 +63,9 @@ def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture
     fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
-    arm = add_floating_arm(spec, cell.embodiment, cell.peg)
+    arm, tool = add_embodiment(spec, cell)
     spec.worldbody.add_light(name="key", pos=[0.3, -0.3, 0.8], dir=[-0.3, 0.3, -0.8])
-    return spec, CellHandles(fixture, arm)
+    return spec, CellHandles(fixture, arm, tool)
 
 
 def build_model(cell: CellConfig) -> tuple[mujoco.MjModel, Ids]:

@@ -1,0 +1,40 @@
+"""The embodiment a cell names (`embodiment.kind`), in one dispatch: what it adds to the spec
+and the driver that turns arm commands into actuation in an episode.
+
+- `floating`: the compliant floating end effector (`sim.embodiment`), on MuJoCo actuators;
+- `ur5e`: a UR5e (`sim.ur5e`) under Cartesian impedance recomputed every physics step
+  (`sim.joint_arm`);
+- `dual_ur5e`: the same, and a second UR5e holding the fixture (`sim.holder`).
+
+Every kind mounts its tool through `sim.tool`.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from pegbt.sim.config import CellConfig
+from pegbt.sim.embodiment import ArmDriver, ArmHandles, add_floating_arm
+from pegbt.sim.handles import FloatingIds, Ids
+from pegbt.sim.joint_arm import JointArmDriver
+from pegbt.sim.tool import ToolHandles, mount_peg
+from pegbt.sim.ur5e import JointArmHandles, add_ur5e
+
+KINDS = ("floating", "ur5e", "dual_ur5e")
+JOINTED = ("ur5e", "dual_ur5e")
+
+
+def add_embodiment(spec: mujoco.MjSpec, cell: CellConfig) -> tuple[ArmHandles | JointArmHandles, ToolHandles]:
+    """The arm that carries the peg, and the peg with its wrist sensor on the arm's flange."""
+    arm = cell.embodiment
+    if arm.kind == "floating":
+        return add_floating_arm(spec, arm, cell.peg)
+    handles = add_ur5e(spec, "arm_", np.asarray(arm.base), arm.base_yaw)
+    return handles, mount_peg(spec, handles.flange, cell.peg, outward=True)
+
+
+def make_driver(model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, cell: CellConfig) -> ArmDriver | JointArmDriver:
+    if isinstance(ids.arm, FloatingIds):
+        return ArmDriver(model, data, ids.arm, cell.embodiment)
+    return JointArmDriver(model, data, ids.tcp, ids.arm, cell.embodiment, cell.peg.grasp_length)
