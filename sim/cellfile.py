@@ -112,9 +112,8 @@ SCHEMA: dict[str, Field | Section] = {
             "kind": Field(
                 str,
                 default="floating",
-                choices=("floating", "ur5e", "dual_ur5e"),
-                doc="floating: a compliant floating end effector; ur5e: a UR5e arm under Cartesian impedance; "
-                "dual_ur5e: and a second UR5e holding the fixture",
+                choices=("floating", "ur5e"),
+                doc="floating: a compliant floating end effector; ur5e: a UR5e arm under Cartesian impedance",
             ),
             "mass": Field(float, "mass", 2.0, (0.01, 100.0), "effective arm mass at the flange"),
             "inertia": Field(float, "inertia", 0.01, (1e-6, 10.0), "effective arm inertia at the flange"),
@@ -336,6 +335,10 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
     for name in ("peg_tilt", "hole_tilt"):
         if max(abs(t) for t in v["random"][name]) > math.pi:
             refuse(f"random.{name}", f"{name}: a tilt lies within 180 deg")
+    if v["embodiment"]["kind"] != "floating" and v["physics"]["integrator"] == "rk4":
+        # sim.physics steps a jointed arm as mj_step1, its torques, mj_step2: MuJoCo has no such split for RK4
+        where = "physics.integrator" if "integrator" in node.value.get("physics", node).value else "embodiment.kind"
+        refuse(where, f"embodiment {v['embodiment']['kind']} computes torques every step: not with the rk4 integrator")
 
 
 def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[HoleConfig, ...]:

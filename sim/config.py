@@ -55,7 +55,7 @@ class PegConfig:
 
 @dataclass(frozen=True)
 class EmbodimentConfig:
-    kind: str  # "floating" | "ur5e" | "dual_ur5e"
+    kind: str  # "floating" | "ur5e"
     mass: float  # effective moving mass of the arm at the flange
     inertia: float
     servo_stiffness: tuple[float, float]  # twist-mode tracking servo, linear and angular

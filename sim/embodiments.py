@@ -3,8 +3,7 @@ and the driver that turns arm commands into actuation in an episode.
 
 - `floating`: the compliant floating end effector (`sim.embodiment`), on MuJoCo actuators;
 - `ur5e`: a UR5e (`sim.ur5e`) under Cartesian impedance recomputed every physics step
-  (`sim.joint_arm`);
-- `dual_ur5e`: the same, and a second UR5e holding the fixture (`sim.holder`).
+  (`sim.joint_arm`).
 
 Every kind mounts its tool through `sim.tool`.
 """
@@ -20,9 +19,6 @@ from pegbt.sim.handles import FloatingIds, Ids
 from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.tool import ToolHandles, mount_peg
 from pegbt.sim.ur5e import JointArmHandles, add_ur5e
-
-KINDS = ("floating", "ur5e", "dual_ur5e")
-JOINTED = ("ur5e", "dual_ur5e")
 
 
 def add_embodiment(spec: mujoco.MjSpec, cell: CellConfig) -> tuple[ArmHandles | JointArmHandles, ToolHandles]:
