@@ -1,0 +1,106 @@
+"""The shipped trees on the UR5e arm against the floating end effector: success rate, mean
+simulated time of the successes, the failure reasons, and the throughput (x real time: simulated
+seconds per wall-clock second of the whole batch) of each embodiment.
+
+    python -m benchmarks.embodiments [--episodes 100] [--seed 0] [--workers 2]
+
+Each tree runs on its own cell, with `embodiment.kind` set by `--cell-param` (the arm's default
+base at the world origin reaches every shipped fixture). Writes
+benchmarks/results/embodiments.json and docs/embodiments_table.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from benchmarks._common import machine, write_result
+from pegbt.trees.batch import RunRequest, run_batch
+from pegbt.trees.console import console, episode_progress
+from pegbt.trees.result import EpisodeResult
+
+ROOT = Path(__file__).resolve().parents[1]
+TABLE = ROOT / "docs" / "embodiments_table.md"
+TREES = ("round_hole_insertion", "cranfield_insertion", "perturbation_insertion", "lock_insertion")
+KINDS = ("floating", "ur5e")
+
+
+def summarise(episodes: list[EpisodeResult]) -> dict[str, Any]:
+    successes = [e for e in episodes if e.success]
+    sim, wall = sum(e.sim_time_s for e in episodes), sum(e.wall_time_s for e in episodes)
+    reasons = Counter(e.reason for e in episodes if not e.success)
+    return {
+        "episodes": len(episodes),
+        "successes": len(successes),
+        "success_rate": len(successes) / len(episodes),
+        "mean_time_s": statistics.fmean(e.sim_time_s for e in successes) if successes else None,
+        "sim_time_s": sim,
+        "wall_time_s": wall,
+        "x_real_time": sim / wall if wall > 0 else None,
+        "failures": dict(reasons.most_common(5)),
+    }
+
+
+def markdown(summary: dict[str, Any], command: str) -> str:
+    lines = [
+        "# Shipped trees on the UR5e arm and the floating end effector",
+        "",
+        f"`{command}` on {summary['machine']['cores']} cores, seeds {summary['seeds']}; mean time of the "
+        "successes in simulated seconds; x real time is simulated over wall-clock seconds of the episodes.",
+        "",
+        "| tree | embodiment | success | mean time [s] | x real time |",
+        "|---|---|---|---|---|",
+    ]
+    for row in summary["runs"]:
+        mean = f"{row['mean_time_s']:.2f}" if row["mean_time_s"] is not None else "-"
+        rate = f"{row['successes']}/{row['episodes']} ({100 * row['success_rate']:.0f} %)"
+        lines.append(f"| {row['tree']} | {row['embodiment']} | {rate} | {mean} | {row['x_real_time']:.1f} |")
+    lines += ["", "Most frequent failure reasons:", ""]
+    for row in summary["runs"]:
+        for reason, count in row["failures"].items():
+            lines.append(f"- {row['tree']} on {row['embodiment']}: {count} x `{reason}`")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes", type=int, default=100)
+    parser.add_argument("--seed", type=int, default=0, help="first seed")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--trees", nargs="*", default=list(TREES), choices=TREES)
+    parser.add_argument("--out", help="JSON path (default benchmarks/results/embodiments.json)")
+    parser.add_argument("--table", default=str(TABLE), help="markdown table path ('' for none)")
+    args = parser.parse_args(argv)
+    seeds = list(range(args.seed, args.seed + args.episodes))
+    runs = []
+    with episode_progress(console(stderr=True)) as progress:
+        task = progress.add_task("run", total=len(seeds) * len(args.trees) * len(KINDS), ok=0)
+        successes = 0
+
+        def advance(result: EpisodeResult) -> None:
+            nonlocal successes
+            successes += result.success
+            progress.update(task, advance=1, ok=successes)
+
+        for tree in args.trees:
+            for kind in KINDS:
+                request = RunRequest(str(ROOT / "trees" / f"{tree}.yaml"), cell_params={"embodiment.kind": kind})
+                batch = run_batch(request, seeds, workers=args.workers, on_result=advance)
+                runs.append({"tree": tree, "embodiment": kind, **summarise(batch.episodes)})
+    summary = {"seeds": f"{seeds[0]}-{seeds[-1]}", "machine": machine(), "runs": runs}
+    path = write_result("embodiments", summary, args.out)
+    given = sys.argv[1:] if argv is None else argv
+    command = " ".join(["python -m benchmarks.embodiments", *given])
+    if args.table:
+        Path(args.table).write_text(markdown(summary, command))
+    print(markdown(summary, command))
+    print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
