@@ -18,12 +18,14 @@ LIMIT_MARGIN = math.radians(0.5)  # a joint this close to an end of its range is
 REACH = abs(ur5e.A[1]) + abs(ur5e.A[2]) + ur5e.D[3] + ur5e.D[4]
 
 
-def joint_limit(q: np.ndarray, low: np.ndarray, high: np.ndarray, names: tuple[str, ...]) -> str | None:
+def joint_limit(
+    q: np.ndarray, low: np.ndarray, high: np.ndarray, names: tuple[str, ...], arm: str = "arm"
+) -> str | None:
     for name, angle, lo, hi in zip(names, q.tolist(), low.tolist(), high.tolist(), strict=True):
         if angle <= lo + LIMIT_MARGIN or angle >= hi - LIMIT_MARGIN:
             end = "lower" if angle <= lo + LIMIT_MARGIN else "upper"
             return (
-                f"arm: joint {name} at its {end} limit ({math.degrees(angle):.1f} deg, "
+                f"{arm}: joint {name} at its {end} limit ({math.degrees(angle):.1f} deg, "
                 f"range {math.degrees(lo):.0f} to {math.degrees(hi):.0f} deg)"
             )
     return None
@@ -41,17 +43,18 @@ def singular_configuration(q: np.ndarray) -> str:
     return "shoulder singularity (wrist centre over the base axis)"
 
 
-def singularity(jac: np.ndarray, q: np.ndarray, bound: float) -> str | None:
+def singularity(jac: np.ndarray, q: np.ndarray, bound: float, arm: str = "arm") -> str | None:
     w = abs(float(np.linalg.det(jac)))
     if w >= bound:
         return None
-    return f"arm: {singular_configuration(q)}: manipulability {w:.2e} below {bound:.2e}"
+    return f"{arm}: {singular_configuration(q)}: manipulability {w:.2e} below {bound:.2e}"
 
 
-def reach(target: np.ndarray, target_z: np.ndarray, tool: float, shoulder: np.ndarray) -> str | None:
-    """A tcp target at `target` with its +z `target_z`, the flange `tool` m up that axis."""
-    wrist = target + (tool + ur5e.D[5]) * target_z
+def reach(wrist: np.ndarray, shoulder: np.ndarray, arm: str = "arm") -> str | None:
+    """`wrist`: where the target puts the wrist-2 centre."""
     distance = float(np.linalg.norm(wrist - shoulder))
     if distance <= REACH:
         return None
-    return f"arm: reach limit: target's wrist centre {distance:.3f} m from the shoulder, beyond the {REACH:.3f} m reach"
+    return (
+        f"{arm}: reach limit: target's wrist centre {distance:.3f} m from the shoulder, beyond the {REACH:.3f} m reach"
+    )

@@ -112,8 +112,9 @@ SCHEMA: dict[str, Field | Section] = {
             "kind": Field(
                 str,
                 default="floating",
-                choices=("floating", "ur5e"),
-                doc="floating: a compliant floating end effector; ur5e: a UR5e arm under Cartesian impedance",
+                choices=("floating", "ur5e", "dual_ur5e"),
+                doc="floating: a compliant floating end effector; ur5e: a UR5e arm under Cartesian impedance; "
+                "dual_ur5e: and a second UR5e holding the fixture (in place of fixture.mount)",
             ),
             "mass": Field(float, "mass", 2.0, (0.01, 100.0), "effective arm mass at the flange"),
             "inertia": Field(float, "inertia", 0.01, (1e-6, 10.0), "effective arm inertia at the flange"),
@@ -137,6 +138,20 @@ SCHEMA: dict[str, Field | Section] = {
                 1e-3,
                 (0.0, 1.0),
                 "ur5e: |det J| (m^3) of the tcp's Jacobian below which the episode ends at a singularity",
+            ),
+            "holder_base": Field(
+                list, "length", [1.0, 0.0, 0.0], (-5.0, 5.0), "dual_ur5e: the holding arm's base in world", length=3
+            ),
+            "holder_base_yaw": Field(float, "angle", 0.0, (-7.0, 7.0), "dual_ur5e: its turn about the vertical"),
+            "holder_stiffness": Field(
+                float, "stiffness", 1000.0, (500.0, 1000.0), "dual_ur5e: the holder's position gain k_p (001 eq. 15)"
+            ),
+            "holder_rot_stiffness": Field(
+                float, "rotational_stiffness", 50.0, (0.1, 1e4), "dual_ur5e: the holder's orientation gain"
+            ),
+            "holder_damping": Field(float, "damping", 150.0, (0.0, 1e4), "dual_ur5e: the holder's damping"),
+            "holder_rot_damping": Field(
+                float, "rotational_damping", 5.0, (0.0, 1e3), "dual_ur5e: the holder's angular damping"
             ),
         },
         "how the peg is moved",
@@ -410,6 +425,10 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             base=tuple(arm["base"]),
             base_yaw=arm["base_yaw"],
             min_manipulability=arm["min_manipulability"],
+            holder_base=tuple(arm["holder_base"]),
+            holder_base_yaw=arm["holder_base_yaw"],
+            holder_stiffness=(arm["holder_stiffness"], arm["holder_rot_stiffness"]),
+            holder_damping=(arm["holder_damping"], arm["holder_rot_damping"]),
         ),
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),

@@ -55,7 +55,7 @@ class PegConfig:
 
 @dataclass(frozen=True)
 class EmbodimentConfig:
-    kind: str  # "floating" | "ur5e"
+    kind: str  # "floating" | "ur5e" | "dual_ur5e"
     mass: float  # effective moving mass of the arm at the flange
     inertia: float
     servo_stiffness: tuple[float, float]  # twist-mode tracking servo, linear and angular
@@ -65,6 +65,10 @@ class EmbodimentConfig:
     base: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ur5e: the arm's base (DH frame 0) in world
     base_yaw: float = 0.0  # and its turn about the vertical
     min_manipulability: float = 1e-3  # ur5e: |det J| below this ends the episode (a singularity), m^3
+    holder_base: tuple[float, float, float] = (1.0, 0.0, 0.0)  # dual_ur5e: the holding arm's base in world
+    holder_base_yaw: float = 0.0
+    holder_stiffness: tuple[float, float] = (1000.0, 50.0)  # 001 eq. 15 k_p (N/m, 500-1000), and N m/rad
+    holder_damping: tuple[float, float] = (150.0, 5.0)  # N s/m, N m s/rad
 
 
 @dataclass(frozen=True)

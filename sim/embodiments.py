@@ -3,7 +3,9 @@ and the driver that turns arm commands into actuation in an episode.
 
 - `floating`: the compliant floating end effector (`sim.embodiment`), on MuJoCo actuators;
 - `ur5e`: a UR5e (`sim.ur5e`) under Cartesian impedance recomputed every physics step
-  (`sim.joint_arm`).
+  (`sim.joint_arm`);
+- `dual_ur5e`: the same, and a second UR5e holding the fixture (`sim.holder`, built by
+  `sim.world` with the fixture it holds).
 
 Every kind mounts its tool through `sim.tool`.
 """
@@ -13,6 +15,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from pegbt.sim import ur5e
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver, ArmHandles, add_floating_arm
 from pegbt.sim.handles import FloatingIds, Ids
@@ -33,4 +36,5 @@ def add_embodiment(spec: mujoco.MjSpec, cell: CellConfig) -> tuple[ArmHandles | 
 def make_driver(model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, cell: CellConfig) -> ArmDriver | JointArmDriver:
     if isinstance(ids.arm, FloatingIds):
         return ArmDriver(model, data, ids.arm, cell.embodiment)
-    return JointArmDriver(model, data, ids.tcp, ids.arm, cell.embodiment, cell.peg.grasp_length)
+    wrist = np.array([0.0, 0.0, cell.peg.grasp_length + ur5e.D[5]])  # up the peg to the flange, then the wrist
+    return JointArmDriver(model, data, ids.tcp, ids.arm, cell.embodiment, wrist)

@@ -21,6 +21,7 @@ from pegbt.sim.arm import SimArm
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiments import make_driver
 from pegbt.sim.handles import Ids
+from pegbt.sim.holder import Holder
 from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.perception import SimHoleEstimate, perceive
 from pegbt.sim.physics import FAULTS, Physics, SimClock
@@ -38,16 +39,22 @@ class MujocoEpisode:
         self.data = mujoco.MjData(self.model)
         self.clock = SimClock(self.data)
         self._driver = make_driver(self.model, self.data, ids, config)
-        controller = self._driver if isinstance(self._driver, JointArmDriver) else None
-        self.physics = Physics(self.model, self.data, config, controller)
+        self.holder = Holder(self.model, self.data, ids.holder, config) if ids.holder is not None else None
+        controllers = [self._driver] if isinstance(self._driver, JointArmDriver) else []
+        if self.holder is not None:
+            controllers.append(self.holder.driver)
+        self.physics = Physics(self.model, self.data, config, controllers)
         self.task = InsertionTask(self.model, self.data, ids, self.physics, config)
         rng = streams(seed)
         self._arm: SimArm | None = None
 
         randomise_world(self.model, ids, config, rng["hole"], rng["friction"])
+        if self.holder is not None:
+            self.holder.place(ids.fixture)
         mujoco.mj_forward(self.model, self.data)
         hole = self.task.true_hole_pose()
-        follows = config.perception.follows_mount and config.fixture.mount == "compliant"
+        moves = config.fixture.mount == "compliant" or self.holder is not None
+        follows = config.perception.follows_mount and moves
         perception = SimHoleEstimate(
             perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if follows else None
         )

@@ -33,6 +33,7 @@ Polygon = list[np.ndarray]  # convex, counter-clockwise, in the fixture's top-fa
 class FixtureHandles:
     body: mujoco.MjsBody
     holes: tuple[mujoco.MjsSite, ...]  # each hole's `hole` frame, in the order of FixtureConfig.holes
+    free: mujoco.MjsJoint | None = None  # a held fixture's free joint
 
 
 @dataclass(frozen=True)
@@ -174,13 +175,18 @@ def fixture_boxes(fixture: FixtureConfig) -> list[Box]:
     return boxes
 
 
-def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -> FixtureHandles:
+def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray, held: bool = False) -> FixtureHandles:
     """Add the fixture at its configured position and the given orientation. A compliant mount
     is three slides and three hinges with springs at the fixture's base: a second arm holding
-    it. Each hole gets a site `hole<i>` in the `hole` frame (docs/design.md, "Frames, units,
-    signs")."""
+    it. `held`: a real second arm holds it (`sim.holder`): the fixture is free, its weight
+    carried by that arm, its mount springs unused. Each hole gets a site `hole<i>` in the `hole`
+    frame (docs/design.md, "Frames, units, signs")."""
     body = spec.worldbody.add_body(name="fixture", pos=list(fixture.position), quat=list(quat))
-    if fixture.mount == "compliant":
+    free = None
+    if held:
+        body.gravcomp = 1.0  # the holding arm's gravity compensation carries its payload
+        free = body.add_freejoint(name="fixture_free")
+    elif fixture.mount == "compliant":
         body.gravcomp = 1.0  # the holding arm carries the fixture's weight
         lin_k, rot_k = fixture.mount_stiffness
         lin_d, rot_d = fixture.mount_damping
@@ -200,6 +206,7 @@ def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -
                 stiffness=rot_k,
                 damping=rot_d,
             )
+    if held or fixture.mount == "compliant":
         depth = max(h.depth for h in fixture.holes) + fixture.floor
         inertia = fixture.mass * (fixture.size_x**2 + fixture.size_y**2 + depth**2) / 12
         body.mass, body.ipos, body.inertia = fixture.mass, [0, 0, -depth / 2], [inertia] * 3
@@ -225,7 +232,7 @@ def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray) -
         body.add_site(name=f"hole{i}", pos=[hole.x, hole.y, 0.0], size=[0.002, 0, 0], rgba=[0, 0.6, 0, 0.3])
         for i, hole in enumerate(fixture.holes)
     )
-    return FixtureHandles(body, holes)
+    return FixtureHandles(body, holes, free)
 
 
 def _frustum(spec: mujoco.MjSpec, name: str, peg: PegConfig) -> None:

@@ -44,6 +44,17 @@ class JointArmIds:
 
 
 @dataclass(frozen=True, eq=False)
+class HolderIds:
+    """The arm holding the fixture (`sim.holder`)."""
+
+    arm: JointArmIds
+    grasp: int  # site at its flange
+    free_qpos: int  # the fixture's free joint: 7 qpos
+    free_dof: int  # and 6 dofs
+    weld: int  # the equality between the flange and the fixture
+
+
+@dataclass(frozen=True, eq=False)
 class Ids:
     tcp: int  # site: the `tcp` frame
     wrist: int  # site: the force/torque sensor's frame
@@ -54,6 +65,7 @@ class Ids:
     force: int  # sensordata address of the wrist force (3 values)
     torque: int  # and torque
     arm: FloatingIds | JointArmIds  # the embodiment's own
+    holder: HolderIds | None = None  # dual_ur5e: the arm holding the fixture
 
 
 def _id(element: mujoco.MjsElement) -> int:
@@ -110,6 +122,18 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
         force=int(model.sensor_adr[_id(tool.force)]),
         torque=int(model.sensor_adr[_id(tool.torque)]),
         arm=joint_arm_ids(model, arm) if isinstance(arm, JointArmHandles) else _floating_ids(model, arm),
+        holder=_holder_ids(model, handles) if handles.holder is not None else None,
+    )
+
+
+def _holder_ids(model: mujoco.MjModel, handles: CellHandles) -> HolderIds:
+    holder, free = handles.holder, _id(handles.fixture.free)
+    return HolderIds(
+        arm=joint_arm_ids(model, holder.arm),
+        grasp=_id(holder.grasp),
+        free_qpos=int(model.jnt_qposadr[free]),
+        free_dof=int(model.jnt_dofadr[free]),
+        weld=_id(holder.weld),
     )
 
 

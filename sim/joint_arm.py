@@ -19,6 +19,8 @@ the target and v_d = 0. The Coriolis term is left out: the trees move slowly.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 
@@ -39,12 +41,15 @@ class JointArmDriver:
         self,
         model: mujoco.MjModel,
         data: mujoco.MjData,
-        tcp: int,
+        site: int,
         arm: JointArmIds,
         config: EmbodimentConfig,
-        tool_length: float,
+        wrist_in_site: np.ndarray,
+        name: str = "arm",
     ) -> None:
-        self.model, self.data, self._tcp, self._arm = model, data, tcp, arm
+        """`site`: the frame it is commanded at (the tcp); `wrist_in_site`: the wrist-2 centre
+        in that frame, for the reach; `name`: how its faults begin."""
+        self.model, self.data, self._tcp, self._arm = model, data, site, arm
         self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
         self.jac = np.zeros((6, 6))  # the tcp's Jacobian at the last step
         self._quat, self._error_local = np.empty(4), np.empty(3)
@@ -55,7 +60,8 @@ class JointArmDriver:
         self._servo_d = np.array([lin_d] * 3 + [rot_d] * 3)
         self._low, self._high = model.jnt_range[model.dof_jntid[arm.dofs]].T.copy()
         self._min_manipulability = config.min_manipulability
-        self._tool = tool_length
+        self._wrist_in_site = np.asarray(wrist_in_site, float)
+        self.name = name
         base = Pose(model.body_pos[arm.base].copy(), model.body_quat[arm.base].copy())  # a child of the world
         self._shoulder = base.transform_point(np.array([0.0, 0.0, ur5e.D[0]]))
         # the command in force
@@ -75,19 +81,21 @@ class JointArmDriver:
 
     def place(self, pose: Pose) -> None:
         """Put the arm at rest where its tcp is at `pose` (damped least squares from the home
-        posture turned towards the pose) and servo it there."""
+        postures, each turned towards the pose, the first that converges) and servo it there."""
         a = self._arm
-        home = np.array(ur5e.HOME)
         base = Pose(self.model.body_pos[a.base].copy(), self.model.body_quat[a.base].copy())
         local = base.inverse().transform_point(pose.position)
-        home[0] = np.arctan2(local[1], local[0]) - np.arctan2(-ur5e.D[3], ur5e.A[1] + ur5e.A[2])
-        result = solve_ik(self.model, self.data, self._tcp, a.qpos, a.dofs, pose, home)
+        turn = np.arctan2(local[1], local[0]) - np.arctan2(-ur5e.D[3], ur5e.A[1] + ur5e.A[2])
+        for home in ur5e.HOMES:
+            seed = np.array(home)
+            seed[0] = math.remainder(turn, 2 * math.pi)  # the base joint's middle, far from its limits
+            result = solve_ik(self.model, self.data, self._tcp, a.qpos, a.dofs, pose, seed)
+            if result.converged:
+                break
         self.start_fault = None
         if not result.converged:
-            self.start_fault = (
-                f"arm: reach limit: no joint solution for the start pose ({result.position_error * 1e3:.1f} mm, "
-                f"{np.degrees(result.angle_error):.1f} deg short)"
-            )
+            short = f"{result.position_error * 1e3:.1f} mm, {np.degrees(result.angle_error):.1f} deg short"
+            self.start_fault = f"{self.name}: reach limit: no joint solution for the start pose ({short})"
         self.data.qvel[a.dofs] = 0.0
         self._hold_at(site_pose(self.data, self._tcp) if not result.converged else pose)
 
@@ -161,10 +169,11 @@ class JointArmDriver:
             return self.start_fault
         a = self._arm
         q = self.data.qpos[a.qpos]
-        target_z = np.empty(9)
-        mujoco.mju_quat2Mat(target_z, self.target_quat)
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, self.target_quat)
+        wrist = self.target + rot.reshape(3, 3) @ self._wrist_in_site
         return (
-            arm_limits.joint_limit(q, self._low, self._high, ur5e.JOINTS)
-            or arm_limits.singularity(self.jac, q, self._min_manipulability)
-            or arm_limits.reach(self.target, target_z[2::3], self._tool, self._shoulder)
+            arm_limits.joint_limit(q, self._low, self._high, ur5e.JOINTS, self.name)
+            or arm_limits.singularity(self.jac, q, self._min_manipulability, self.name)
+            or arm_limits.reach(wrist, self._shoulder, self.name)
         )

@@ -3,15 +3,16 @@
 state, a MuJoCo warning or a contact deeper than the cell's bound sets a reason that ends the
 episode instead of raising (docs/design.md, "Cells").
 
-An embodiment whose torques are Python's (`sim.joint_arm`) is a `StepController`: then each
-physics step is `mj_step1`, the controller's `before_step` on the state just computed, then
+An embodiment whose torques are Python's (`sim.joint_arm`) gives `StepController`s: then each
+physics step is `mj_step1`, each controller's `before_step` on the state just computed, then
 `mj_step2`, in this episode alone (no global mujoco callback, which every episode in the process
-would share); its `fault` (a joint, singularity or reach limit) ends the episode as a physics
+would share); their `fault` (a joint, singularity or reach limit) ends the episode as a physics
 fault does."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Protocol
 
 import mujoco
@@ -48,9 +49,9 @@ class Physics:
     """Steps the episode and remembers the first fault; after one, the world stands still."""
 
     def __init__(
-        self, model: mujoco.MjModel, data: mujoco.MjData, config: CellConfig, controller: StepController | None = None
+        self, model: mujoco.MjModel, data: mujoco.MjData, config: CellConfig, controllers: Sequence[StepController] = ()
     ) -> None:
-        self.model, self.data, self.controller = model, data, controller
+        self.model, self.data, self.controllers = model, data, tuple(controllers)
         self._qpos, self._qvel, self._warnings = data.qpos, data.qvel, data.warning  # views, never reallocated
         self.nstep = max(1, round(config.control_period / config.physics.timestep))
         self.penetration_limit = config.physics.penetration_limit
@@ -60,11 +61,12 @@ class Physics:
 
     def step(self) -> None:
         """Advance by one control period, then look for a fault."""
-        m, d, controller = self.model, self.data, self.controller
-        if controller is not None:
+        m, d, controllers = self.model, self.data, self.controllers
+        if controllers:
             for _ in range(self.nstep):
                 mujoco.mj_step1(m, d)
-                controller.before_step()
+                for controller in controllers:
+                    controller.before_step()
                 mujoco.mj_step2(m, d)
                 if self.monitor_substeps:
                     self.penetration()
@@ -100,4 +102,8 @@ class Physics:
         depth, limit = self.penetration(), self.penetration_limit
         if depth > limit:
             return f"physics: penetration {depth * 1e3:.3f} mm beyond the {limit * 1e3:.3f} mm bound"
-        return self.controller.fault() if self.controller is not None else None
+        for controller in self.controllers:
+            fault = controller.fault()
+            if fault is not None:
+                return fault
+        return None

@@ -14,6 +14,7 @@ from pegbt.sim.embodiment import ArmHandles
 from pegbt.sim.embodiments import add_embodiment
 from pegbt.sim.fixtures import FixtureHandles, add_fixture
 from pegbt.sim.handles import Ids, resolve_ids
+from pegbt.sim.holder import HolderHandles, add_holder
 from pegbt.sim.tool import ToolHandles
 from pegbt.sim.ur5e import JointArmHandles
 
@@ -34,6 +35,7 @@ class CellHandles:
     fixture: FixtureHandles
     arm: ArmHandles | JointArmHandles  # as `embodiment.kind` says
     tool: ToolHandles  # the peg it carries, with the wrist sensor
+    holder: HolderHandles | None = None  # dual_ur5e: the arm holding the fixture
 
 
 def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
@@ -62,10 +64,12 @@ def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     main.margin = phys.margin
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture
-    fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
+    held = cell.embodiment.kind == "dual_ur5e"
+    fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw), held)
     arm, tool = add_embodiment(spec, cell)
+    holder = add_holder(spec, cell, fixture) if held else None
     spec.worldbody.add_light(name="key", pos=[0.3, -0.3, 0.8], dir=[-0.3, 0.3, -0.8])
-    return spec, CellHandles(fixture, arm, tool)
+    return spec, CellHandles(fixture, arm, tool, holder)
 
 
 def build_model(cell: CellConfig) -> tuple[mujoco.MjModel, Ids]:

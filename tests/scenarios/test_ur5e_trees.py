@@ -42,3 +42,8 @@ def test_a_hole_perceived_beyond_the_reach_fails_naming_the_limit(pegbt_run, tmp
     assert_status(result, "FAILURE")
     assert result.reason.startswith("arm: ")
     assert "reach limit" in result.reason or "elbow singularity" in result.reason
+
+
+def test_perturbation_tree_inserts_into_the_part_the_second_arm_holds(pegbt_run):
+    result = pegbt_run(str(TREES / "perturbation_insertion.yaml"), seed=0, cell_params={"embodiment.kind": "dual_ur5e"})
+    assert_status(result, "SUCCESS")
