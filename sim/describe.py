@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.sim.cellfile import load_cell_config
-from pegbt.sim.config import CellConfig, HoleConfig, Range
+from pegbt.sim.config import CellConfig, EmbodimentConfig, HoleConfig, Range
 
 
 def _mm(value: float) -> str:
@@ -57,11 +57,7 @@ def describe_config(c: CellConfig) -> str:
             f"{peg.mass * 1e3:g} g, grasped {_mm(peg.grasp_length)} up{key}",
         ),
         ("clearance", f"{_mm(c.target_hole.size - peg.size)} on the {'diameter' if peg.shape == 'round' else 'side'}"),
-        (
-            "embodiment",
-            f"{c.embodiment.kind} end effector, {c.embodiment.mass:g} kg, "
-            f"servo {c.embodiment.servo_stiffness[0]:g} N/m",
-        ),
+        ("embodiment", _embodiment(c.embodiment)),
         ("F/T sensor", f"noise {ft.noise[0]:g} N / {ft.noise[1]:g} N m, {ft.rate:g} Hz, filter {ft.filter}, {bias}"),
         (
             "perception",
@@ -89,6 +85,18 @@ def describe_config(c: CellConfig) -> str:
     ]
     lines = [f"cell {c.name}: {c.doc}", *(f"  {label:<12}{text}" for label, text in rows)]
     return "\n".join(lines)
+
+
+def _embodiment(arm: EmbodimentConfig) -> str:
+    servo = f"servo {arm.servo_stiffness[0]:g} N/m"
+    if arm.kind == "floating":
+        return f"floating end effector, {arm.mass:g} kg, {servo}"
+    base = ", ".join(_mm(v) for v in arm.base)
+    text = f"UR5e arm, base at ({base}), Cartesian impedance every physics step, {servo}"
+    if arm.kind == "dual_ur5e":
+        holder = ", ".join(_mm(v) for v in arm.holder_base)
+        text += f"; a second UR5e at ({holder}) holds the fixture, k_p {arm.holder_stiffness[0]:g} N/m (001 eq. 15)"
+    return text
 
 
 def describe_cell(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> str:

@@ -30,15 +30,16 @@ def _flat(vector: np.ndarray) -> np.ndarray:
 
 
 def _scene(
-    cell: MujocoCell, episode: MujocoEpisode, width: int, height: int
+    cell: MujocoCell, episode: MujocoEpisode, width: int, height: int, distance: float | None = None
 ) -> tuple[np.ndarray, Projection, np.ndarray, np.ndarray]:
     """The rendered pixels, the camera's projection of world points onto them, and the
-    directions in the table plane that point right in the picture and towards the camera."""
+    directions in the table plane that point right in the picture and towards the camera.
+    The camera looks at the hole from `distance` (default: three plates away)."""
     model, data = episode.model, episode.data  # the episode's own copy, its fixture where it drew it
     hole = episode.task.true_hole_pose()
     camera = mujoco.MjvCamera()
     camera.lookat[:] = hole.position + np.array([0.0, 0.0, 0.01])
-    camera.distance = 3.0 * max(cell.config.fixture.size_x, cell.config.fixture.size_y, 0.08)
+    camera.distance = distance or 3.0 * max(cell.config.fixture.size_x, cell.config.fixture.size_y, 0.08)
     camera.azimuth, camera.elevation = 135.0, -30.0
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
@@ -76,10 +77,17 @@ def _scale_length(plate: float) -> float:
     return next((length for length in (0.005, 0.01, 0.02, 0.05) if length >= plate / 4), 0.1)
 
 
-def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height: int = 480, seed: int = 0) -> Path:
+def render_cell(
+    cell: MujocoCell,
+    out_path: str | Path,
+    width: int = 640,
+    height: int = 480,
+    seed: int = 0,
+    distance: float | None = None,
+) -> Path:
     episode = cell.episode(seed)
     try:
-        pixels, project, right, front = _scene(cell, episode, width, height)
+        pixels, project, right, front = _scene(cell, episode, width, height, distance)
         true_hole = episode.task.true_hole_pose()
         perceived = episode.capabilities["perception"].perceived_hole_pose()
     finally:

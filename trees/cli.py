@@ -159,6 +159,17 @@ def _pixels(text: str) -> int:
     return value
 
 
+def _camera_distance(text: str) -> float:
+    """A camera distance in m, above 1 cm and at most 20 m."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a distance in m, got {text!r}") from None
+    if not 0.01 <= value <= 20.0:
+        raise argparse.ArgumentTypeError(f"a camera distance from 0.01 to 20 m, got {value:g}")
+    return value
+
+
 def _image_out(path: str) -> Path:
     """Refuse an image path before the work: a place `_check_outputs` refuses, or an extension
     matplotlib cannot write."""
@@ -188,7 +199,7 @@ def cmd_cell_render(args: argparse.Namespace) -> int:
 
     path = _image_out(args.out)
     cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
-    out = _saving(path, lambda: render_cell(cell, path, args.width, args.height, args.seed))
+    out = _saving(path, lambda: render_cell(cell, path, args.width, args.height, args.seed, args.distance))
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -596,6 +607,12 @@ def build_parser() -> argparse.ArgumentParser:
     cell_render.add_argument("--width", type=_pixels, default=640, help=f"pixels, at most {MAX_PIXELS}")
     cell_render.add_argument("--height", type=_pixels, default=480, help=f"pixels, at most {MAX_PIXELS}")
     cell_render.add_argument("--seed", type=seed, default=0, help="the episode whose start is shown")
+    cell_render.add_argument(
+        "--distance",
+        type=_camera_distance,
+        metavar="M",
+        help="camera distance from the hole in m (default: 3 plates; 2 shows an arm)",
+    )
     add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import matplotlib.image
 import numpy as np
+import pytest
 
 from pegbt.trees.cli import main
 
@@ -54,3 +55,15 @@ def test_cell_render_marks_the_true_and_perceived_holes_and_captions_the_cell(tm
     assert near(TRUE) > 30 and near(PERCEIVED) > 30  # both outlines, and their legend entries
     caption = pixels[-15:, :300]  # the caption's light box along the bottom edge
     assert caption.mean() > 0.5  # black background there without it
+
+
+def test_cell_render_from_afar_shows_the_arm_and_refuses_a_bad_distance(tmp_path, capsys) -> None:
+    near, far = tmp_path / "near.png", tmp_path / "far.png"
+    arm = ["--cell-param", "embodiment.kind=ur5e", "--width", "96", "--height", "72"]
+    assert main(["cell", "render", "round_hole", "--out", str(near), *arm]) == 0
+    assert main(["cell", "render", "round_hole", "--out", str(far), "--distance", "1.6", *arm]) == 0
+    assert np.abs(matplotlib.image.imread(near) - matplotlib.image.imread(far)).mean() > 0.02
+    with pytest.raises(SystemExit) as exit_:
+        main(["cell", "render", "round_hole", "--out", str(near), "--distance", "-1"])
+    assert exit_.value.code == 2
+    assert "a camera distance from 0.01 to 20 m, got -1" in capsys.readouterr().err
