@@ -1,6 +1,7 @@
 """The shipped trees on the UR5e arm against the floating end effector: success rate, mean
 simulated time of the successes, the failure reasons, and the throughput (x real time: simulated
-seconds per wall-clock second of the whole batch) of each embodiment.
+seconds per wall-clock second of the whole batch) of each embodiment; and the cost of one
+physics step on each embodiment, with the Python controller's share on the arms.
 
     python -m benchmarks.embodiments [--episodes 100] [--seed 0] [--workers 2]
 
@@ -14,11 +15,16 @@ from __future__ import annotations
 import argparse
 import statistics
 import sys
+import time
 from collections import Counter
 from pathlib import Path
 from typing import Any
 
+import mujoco
+import numpy as np
+
 from benchmarks._common import machine, write_result
+from pegbt.sim import load_cell
 from pegbt.trees.batch import RunRequest, run_batch
 from pegbt.trees.console import console, episode_progress
 from pegbt.trees.result import EpisodeResult
@@ -27,6 +33,33 @@ ROOT = Path(__file__).resolve().parents[1]
 TABLE = ROOT / "docs" / "embodiments_table.md"
 TREES = ("round_hole_insertion", "cranfield_insertion", "perturbation_insertion", "lock_insertion")
 KINDS = ("floating", "ur5e")
+
+
+def step_cost(kind: str, steps: int = 4000) -> dict[str, float]:
+    """Microseconds per physics step of the round_hole cell holding still at its start (no
+    contact), the whole step and, on the arms, the controllers' `before_step` alone."""
+    episode = load_cell("round_hole", {"embodiment.kind": kind}).episode(0)
+    model, data, controllers = episode.model, episode.data, episode.physics.controllers
+    episode.capabilities["arm"].hold()
+    controller_time = 0.0
+    start = time.perf_counter()
+    for _ in range(steps):
+        if not controllers:
+            mujoco.mj_step(model, data)
+            continue
+        mujoco.mj_step1(model, data)
+        before = time.perf_counter()
+        for controller in controllers:
+            controller.before_step()
+        controller_time += time.perf_counter() - before
+        mujoco.mj_step2(model, data)
+    total = time.perf_counter() - start
+    assert np.isfinite(data.qpos).all()
+    return {
+        "step_us": 1e6 * total / steps,
+        "controller_us": 1e6 * controller_time / steps,
+        "x_real_time": steps * model.opt.timestep / total,
+    }
 
 
 def summarise(episodes: list[EpisodeResult]) -> dict[str, Any]:
@@ -59,6 +92,15 @@ def markdown(summary: dict[str, Any], command: str) -> str:
         mean = f"{row['mean_time_s']:.2f}" if row["mean_time_s"] is not None else "-"
         rate = f"{row['successes']}/{row['episodes']} ({100 * row['success_rate']:.0f} %)"
         lines.append(f"| {row['tree']} | {row['embodiment']} | {rate} | {mean} | {row['x_real_time']:.1f} |")
+    lines += [
+        "",
+        "Cost of one physics step (1 ms) on the round_hole cell holding still, no contact, one process:",
+        "",
+        "| embodiment | step [us] | of which Python controller [us] | x real time |",
+        "|---|---|---|---|",
+    ]
+    for kind, cost in summary["step_cost"].items():
+        lines.append(f"| {kind} | {cost['step_us']:.1f} | {cost['controller_us']:.1f} | {cost['x_real_time']:.1f} |")
     lines += ["", "Most frequent failure reasons:", ""]
     for row in summary["runs"]:
         for reason, count in row["failures"].items():
@@ -91,7 +133,8 @@ def main(argv: list[str] | None = None) -> int:
                 request = RunRequest(str(ROOT / "trees" / f"{tree}.yaml"), cell_params={"embodiment.kind": kind})
                 batch = run_batch(request, seeds, workers=args.workers, on_result=advance)
                 runs.append({"tree": tree, "embodiment": kind, **summarise(batch.episodes)})
-    summary = {"seeds": f"{seeds[0]}-{seeds[-1]}", "machine": machine(), "runs": runs}
+    costs = {kind: step_cost(kind) for kind in (*KINDS, "dual_ur5e")}
+    summary = {"seeds": f"{seeds[0]}-{seeds[-1]}", "machine": machine(), "runs": runs, "step_cost": costs}
     path = write_result("embodiments", summary, args.out)
     given = sys.argv[1:] if argv is None else argv
     command = " ".join(["python -m benchmarks.embodiments", *given])

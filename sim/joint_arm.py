@@ -50,8 +50,21 @@ class JointArmDriver:
         """`site`: the frame it is commanded at (the tcp); `wrist_in_site`: the wrist-2 centre
         in that frame, for the reach; `name`: how its faults begin."""
         self.model, self.data, self._tcp, self._arm = model, data, site, arm
-        self._jacp, self._jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
-        self.jac = np.zeros((6, 6))  # the tcp's Jacobian at the last step
+        first, count = int(arm.dofs[0]), len(arm.dofs)
+        if list(arm.dofs) != list(range(first, first + count)) or list(arm.motors) != list(
+            range(int(arm.motors[0]), int(arm.motors[0]) + count)
+        ):
+            raise ValueError(f"the arm's dofs {list(arm.dofs)} or motors {list(arm.motors)} are not consecutive")
+        dofs, motors = slice(first, first + count), slice(int(arm.motors[0]), int(arm.motors[0]) + count)
+        # views into arrays MuJoCo fills in place and never reallocates: every step reads them
+        # without indexing anew (the step's Python cost is the point, see docs/design.md)
+        self._full_jac = np.zeros((6, model.nv))
+        self._jacp, self._jacr = self._full_jac[:3], self._full_jac[3:]
+        self.jac = self._full_jac[:, dofs]  # the tcp's Jacobian at the last step
+        self._qvel, self._ctrl = data.qvel[dofs], data.ctrl[motors]
+        self._site_pos, self._site_mat = data.site_xpos[site], data.site_xmat[site]
+        self._site_rot = self._site_mat.reshape(3, 3)
+        self._rows = np.zeros((2, 6))  # the pose error and the twist, world
         self._quat, self._error_local = np.empty(4), np.empty(3)
         self._h = float(model.opt.timestep)
         lin_k, rot_k = config.servo_stiffness
@@ -71,7 +84,9 @@ class JointArmDriver:
         self._wrench = _NO_WRENCH
         self._twist = np.zeros(6)  # in the command's frame
         self._twist_world = np.zeros(6)
-        self._turn = np.array([1.0, 0.0, 0.0, 0.0])  # the setpoint's turn per step in twist mode
+        self._bias = np.zeros(6)  # wrench + D twist: the command's part that does not change within it
+        self._step = np.zeros(3)  # the setpoint's move per step in twist mode
+        self._turn = np.array([1.0, 0.0, 0.0, 0.0])  # and its turn
         self.target = np.zeros(3)
         self.target_quat = np.array([1.0, 0.0, 0.0, 0.0])
         self.twist_mode = True
@@ -103,8 +118,10 @@ class JointArmDriver:
         self._set_frame(np.eye(3))
         self.target, self.target_quat = pose.position.copy(), pose.quaternion / np.linalg.norm(pose.quaternion)
         self._k, self._d, self._wrench = self._servo_k, self._servo_d, _NO_WRENCH
-        self._twist[:] = 0.0
-        self._twist_world[:] = 0.0
+        self._twist = np.zeros(6)
+        self._twist_world = np.zeros(6)
+        self._bias = np.zeros(6)
+        self._step = np.zeros(3)
         self._turn = np.array([1.0, 0.0, 0.0, 0.0])
         self.twist_mode = True
 
@@ -121,6 +138,8 @@ class JointArmDriver:
         self._k, self._d, self._wrench = self._servo_k, self._servo_d, _NO_WRENCH
         self._twist = np.asarray(twist, float).copy()
         self._twist_world = self._axes6 @ self._twist
+        self._bias = self._d * self._twist
+        self._step = self._twist_world[:3] * self._h
         turn = np.array([1.0, 0.0, 0.0, 0.0])
         mujoco.mju_quatIntegrate(turn, self._twist_world[3:], self._h)  # exp(w h), w in world
         self._turn = turn
@@ -136,30 +155,25 @@ class JointArmDriver:
         self._wrench = np.asarray(wrench, float).copy()
         self._twist = np.zeros(6)
         self._twist_world = np.zeros(6)
+        self._bias = self._wrench
         self.twist_mode = False
 
     # --- every physics step ---------------------------------------------------------------
 
     def before_step(self) -> None:
         """The torques for this step, from the kinematics `mj_step1` has just computed."""
-        m, d, a = self.model, self.data, self._arm
         if self.twist_mode:  # the setpoint moves on by one step of the commanded twist
-            self.target += self._twist_world[:3] * self._h
+            self.target += self._step
             mujoco.mju_mulQuat(self.target_quat, self._turn, self.target_quat)
-        mujoco.mj_jacSite(m, d, self._jacp, self._jacr, self._tcp)
-        jac = self.jac
-        jac[:3] = self._jacp[:, a.dofs]
-        jac[3:] = self._jacr[:, a.dofs]
-        velocity = jac @ d.qvel[a.dofs]
-        rot = d.site_xmat[self._tcp]
-        mujoco.mju_mat2Quat(self._quat, rot)
+        mujoco.mj_jacSite(self.model, self.data, self._jacp, self._jacr, self._tcp)
+        rows = self._rows  # [e; v], world
+        np.subtract(self.target, self._site_pos, out=rows[0, :3])
+        mujoco.mju_mat2Quat(self._quat, self._site_mat)
         mujoco.mju_subQuat(self._error_local, self.target_quat, self._quat)  # in the tcp's frame
-        error = np.empty(6)
-        error[:3] = self.target - d.site_xpos[self._tcp]
-        error[3:] = rot.reshape(3, 3) @ self._error_local
-        axes6 = self._axes6
-        local = self._wrench + self._k * (axes6.T @ error) + self._d * (self._twist - axes6.T @ velocity)
-        d.ctrl[a.motors] = jac.T @ (axes6 @ local)
+        np.matmul(self._site_rot, self._error_local, out=rows[0, 3:])
+        np.matmul(self.jac, self._qvel, out=rows[1])
+        local = rows @ self._axes6  # both in the command's frame
+        self._ctrl[:] = self.jac.T @ (self._axes6 @ (self._bias + self._k * local[0] - self._d * local[1]))
 
     # --- limits, once per control period --------------------------------------------------
 
