@@ -6,7 +6,8 @@ physics step on each embodiment, with the Python controller's share on the arms.
     python -m benchmarks.embodiments [--episodes 100] [--seed 0] [--workers 2]
 
 Each tree runs on its own cell, with `embodiment.kind` set by `--cell-param` (the arm's default
-base at the world origin reaches every shipped fixture). Writes
+base at the world origin reaches every shipped fixture); dual_ur5e on the two cells whose part a
+second arm holds in the papers. Writes
 benchmarks/results/embodiments.json and docs/embodiments_table.md.
 """
 
@@ -31,8 +32,15 @@ from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLE = ROOT / "docs" / "embodiments_table.md"
-TREES = ("round_hole_insertion", "cranfield_insertion", "perturbation_insertion", "lock_insertion")
-KINDS = ("floating", "ur5e")
+KINDS = ("floating", "ur5e", "dual_ur5e")
+# each tree on its own cell; dual_ur5e where the paper's part sits in a second arm's hold (the
+# cells with a compliant mount: 001's keyhole, 004's lock)
+TREES = {
+    "round_hole_insertion": ("floating", "ur5e"),
+    "cranfield_insertion": ("floating", "ur5e"),
+    "perturbation_insertion": KINDS,
+    "lock_insertion": KINDS,
+}
 
 
 def step_cost(kind: str, steps: int = 4000) -> dict[str, float]:
@@ -113,14 +121,15 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=0, help="first seed")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--trees", nargs="*", default=list(TREES), choices=TREES)
+    parser.add_argument("--trees", nargs="*", default=list(TREES), choices=list(TREES))
     parser.add_argument("--out", help="JSON path (default benchmarks/results/embodiments.json)")
     parser.add_argument("--table", default=str(TABLE), help="markdown table path ('' for none)")
     args = parser.parse_args(argv)
     seeds = list(range(args.seed, args.seed + args.episodes))
     runs = []
     with episode_progress(console(stderr=True)) as progress:
-        task = progress.add_task("run", total=len(seeds) * len(args.trees) * len(KINDS), ok=0)
+        total = len(seeds) * sum(len(TREES[tree]) for tree in args.trees)
+        task = progress.add_task("run", total=total, ok=0)
         successes = 0
 
         def advance(result: EpisodeResult) -> None:
@@ -129,11 +138,11 @@ def main(argv: list[str] | None = None) -> int:
             progress.update(task, advance=1, ok=successes)
 
         for tree in args.trees:
-            for kind in KINDS:
+            for kind in TREES[tree]:
                 request = RunRequest(str(ROOT / "trees" / f"{tree}.yaml"), cell_params={"embodiment.kind": kind})
                 batch = run_batch(request, seeds, workers=args.workers, on_result=advance)
                 runs.append({"tree": tree, "embodiment": kind, **summarise(batch.episodes)})
-    costs = {kind: step_cost(kind) for kind in (*KINDS, "dual_ur5e")}
+    costs = {kind: step_cost(kind) for kind in KINDS}
     summary = {"seeds": f"{seeds[0]}-{seeds[-1]}", "machine": machine(), "runs": runs, "step_cost": costs}
     path = write_result("embodiments", summary, args.out)
     given = sys.argv[1:] if argv is None else argv
