@@ -17,7 +17,6 @@ import argparse
 import statistics
 import sys
 import time
-from collections import Counter
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +27,7 @@ from benchmarks._common import machine, write_result
 from pegbt.sim import load_cell
 from pegbt.trees.batch import RunRequest, run_batch
 from pegbt.trees.console import console, episode_progress
+from pegbt.trees.failures import group_failures
 from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -73,7 +73,7 @@ def step_cost(kind: str, steps: int = 4000) -> dict[str, float]:
 def summarise(episodes: list[EpisodeResult]) -> dict[str, Any]:
     successes = [e for e in episodes if e.success]
     sim, wall = sum(e.sim_time_s for e in episodes), sum(e.wall_time_s for e in episodes)
-    reasons = Counter(e.reason for e in episodes if not e.success)
+    groups = group_failures(e.reason for e in episodes if not e.success)  # numbers elided as `pegbt run` does
     return {
         "episodes": len(episodes),
         "successes": len(successes),
@@ -82,7 +82,7 @@ def summarise(episodes: list[EpisodeResult]) -> dict[str, Any]:
         "sim_time_s": sim,
         "wall_time_s": wall,
         "x_real_time": sim / wall if wall > 0 else None,
-        "failures": dict(reasons.most_common(5)),
+        "failures": {f"{g.node}: {g.reason}" if g.node else g.reason: g.episodes for g in groups[:5]},
     }
 
 
