@@ -35,10 +35,11 @@ def look_at(position: np.ndarray, target: np.ndarray) -> np.ndarray:
     return quat
 
 
-def add_camera(spec: mujoco.MjSpec, camera: CameraConfig, peg_body: mujoco.MjsBody) -> mujoco.MjsCamera:
-    """Add `camera` to the spec: on the world body, or on the peg's body (whose frame is `tcp`)
-    for a wrist camera; the offscreen buffer is made large enough for its resolution."""
-    parent = peg_body if camera.mount == "wrist" else spec.worldbody
+def add_camera(spec: mujoco.MjSpec, camera: CameraConfig, tcp_body: mujoco.MjsBody) -> mujoco.MjsCamera:
+    """Add `camera` to the spec: on the world body, or for a wrist camera on the body whose frame
+    is `tcp` (the rigid peg's, or the end effector a hand's grasp frame sits on); the offscreen
+    buffer is made large enough for its resolution."""
+    parent = tcp_body if camera.mount == "wrist" else spec.worldbody
     position = np.asarray(camera.position, dtype=float)
     quat = look_at(position, np.asarray(camera.target, dtype=float))
     element = parent.add_camera(name=camera.name, pos=list(position), quat=list(quat), fovy=math.degrees(camera.fovy))

@@ -128,7 +128,13 @@ SCHEMA: dict[str, Field | Section] = {
     ),
     "embodiment": Section(
         {
-            "kind": Field(str, default="floating", choices=("floating",), doc="a compliant floating end effector"),
+            "kind": Field(
+                str,
+                default="floating",
+                choices=("floating", "ur5e", "dual_ur5e"),
+                doc="floating: a compliant floating end effector; ur5e: a UR5e arm under Cartesian impedance; "
+                "dual_ur5e: and a second UR5e holding the fixture (in place of fixture.mount)",
+            ),
             "mass": Field(float, "mass", 2.0, (0.01, 100.0), "effective arm mass at the flange"),
             "inertia": Field(float, "inertia", 0.01, (1e-6, 10.0), "effective arm inertia at the flange"),
             "servo_stiffness": Field(float, "stiffness", 2.0e4, (1.0, 1e8), "twist-mode tracking servo"),
@@ -140,6 +146,31 @@ SCHEMA: dict[str, Field | Section] = {
             "max_force": Field(float, "force", 200.0, (1.0, 1e5), "actuator saturation (torques: a tenth, in N m)"),
             "wrist_range": Field(
                 float, "angle", 6.283185307179586, (0.0, 20.0), "largest turn about the peg axis from the start"
+            ),
+            "base": Field(
+                list, "length", [0.0, 0.0, 0.0], (-5.0, 5.0), "ur5e: the arm's base (DH frame 0) in world", length=3
+            ),
+            "base_yaw": Field(float, "angle", 0.0, (-7.0, 7.0), "ur5e: the base's turn about the vertical"),
+            "min_manipulability": Field(
+                float,
+                "dimensionless",
+                1e-3,
+                (0.0, 1.0),
+                "ur5e: |det J| (m^3) of the tcp's Jacobian below which the episode ends at a singularity",
+            ),
+            "holder_base": Field(
+                list, "length", [1.0, 0.0, 0.0], (-5.0, 5.0), "dual_ur5e: the holding arm's base in world", length=3
+            ),
+            "holder_base_yaw": Field(float, "angle", 0.0, (-7.0, 7.0), "dual_ur5e: its turn about the vertical"),
+            "holder_stiffness": Field(
+                float, "stiffness", 1000.0, (500.0, 1000.0), "dual_ur5e: the holder's position gain k_p (001 eq. 15)"
+            ),
+            "holder_rot_stiffness": Field(
+                float, "rotational_stiffness", 50.0, (0.1, 1e4), "dual_ur5e: the holder's orientation gain"
+            ),
+            "holder_damping": Field(float, "damping", 150.0, (0.0, 1e4), "dual_ur5e: the holder's damping"),
+            "holder_rot_damping": Field(
+                float, "rotational_damping", 5.0, (0.0, 1e3), "dual_ur5e: the holder's angular damping"
             ),
         },
         "how the peg is moved",
@@ -386,6 +417,9 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
         )
     if hand["kind"] != "none" and max(abs(t) for t in v["random"]["peg_tilt"]) > 0:
         refuse("random.peg_tilt", "a hand cell's peg stands upright on the table: peg_tilt must be 0")
+    if hand["kind"] != "none" and v["embodiment"]["kind"] != "floating":
+        # sim.tool mounts a hand on the floating end effector only so far (README, "Arm embodiments")
+        refuse("embodiment.kind", f"a hand mounts on the floating end effector only, not on {v['embodiment']['kind']}")
     if v["success"]["depth"] > hole["depth"]:
         depth, bore = v["success"]["depth"] * 1e3, hole["depth"] * 1e3
         refuse("success.depth", f"success depth {depth:g} mm is deeper than the {bore:g} mm hole")
@@ -394,6 +428,10 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
     for name in ("peg_tilt", "hole_tilt"):
         if max(abs(t) for t in v["random"][name]) > math.pi:
             refuse(f"random.{name}", f"{name}: a tilt lies within 180 deg")
+    if v["embodiment"]["kind"] != "floating" and v["physics"]["integrator"] == "rk4":
+        # sim.physics steps a jointed arm as mj_step1, its torques, mj_step2: MuJoCo has no such split for RK4
+        where = "physics.integrator" if "integrator" in node.value.get("physics", node).value else "embodiment.kind"
+        refuse(where, f"embodiment {v['embodiment']['kind']} computes torques every step: not with the rk4 integrator")
 
 
 def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[HoleConfig, ...]:
@@ -516,6 +554,13 @@ def _config(
             servo_damping=(arm["servo_damping"], arm["servo_rot_damping"]),
             max_force=arm["max_force"],
             wrist_range=arm["wrist_range"],
+            base=tuple(arm["base"]),
+            base_yaw=arm["base_yaw"],
+            min_manipulability=arm["min_manipulability"],
+            holder_base=tuple(arm["holder_base"]),
+            holder_base_yaw=arm["holder_base_yaw"],
+            holder_stiffness=(arm["holder_stiffness"], arm["holder_rot_stiffness"]),
+            holder_damping=(arm["holder_damping"], arm["holder_rot_damping"]),
         ),
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),

@@ -55,13 +55,20 @@ class PegConfig:
 
 @dataclass(frozen=True)
 class EmbodimentConfig:
-    kind: str  # "floating"
+    kind: str  # "floating" | "ur5e" | "dual_ur5e"
     mass: float  # effective moving mass of the arm at the flange
     inertia: float
     servo_stiffness: tuple[float, float]  # twist-mode tracking servo, linear and angular
     servo_damping: tuple[float, float]
     max_force: float  # actuator saturation, N (and N m for torques / 10)
     wrist_range: float = 6.283185307179586  # rad (360 deg): largest turn about the peg axis from the start
+    base: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ur5e: the arm's base (DH frame 0) in world
+    base_yaw: float = 0.0  # and its turn about the vertical
+    min_manipulability: float = 1e-3  # ur5e: |det J| below this ends the episode (a singularity), m^3
+    holder_base: tuple[float, float, float] = (1.0, 0.0, 0.0)  # dual_ur5e: the holding arm's base in world
+    holder_base_yaw: float = 0.0
+    holder_stiffness: tuple[float, float] = (1000.0, 50.0)  # 001 eq. 15 k_p (N/m, 500-1000), and N m/rad
+    holder_damping: tuple[float, float] = (150.0, 5.0)  # N s/m, N m s/rad
 
 
 @dataclass(frozen=True)

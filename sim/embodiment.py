@@ -30,11 +30,10 @@ import numpy as np
 from pegbt.core.pose import Pose, quat_mul, rotvec_to_quat
 from pegbt.core.vectors import norm
 from pegbt.sim.config import EmbodimentConfig, HandConfig, PegConfig
-from pegbt.sim.fixtures import PegHandles, add_free_peg, add_peg
-from pegbt.sim.hand import HandHandles, add_hand
+from pegbt.sim.tool import ToolHandles, mount_hand, mount_peg
 
 if TYPE_CHECKING:
-    from pegbt.sim.handles import Ids
+    from pegbt.sim.handles import FloatingIds
 
 AXES = ("x", "y", "z", "rx", "ry", "rz")
 _UNIT_GAIN = np.ones(6)  # the drives' gain in wrench mode: the command is the wrench itself
@@ -48,23 +47,14 @@ class ArmHandles:
     setpoint: mujoco.MjsBody  # mocap
     servos: tuple[mujoco.MjsActuator, ...]  # in AXES order
     drives: tuple[mujoco.MjsActuator, ...]
-    force: mujoco.MjsSensor  # the wrist force/torque sensor, at the peg's wrist site
-    torque: mujoco.MjsSensor
-    peg: PegHandles
-    tcp: mujoco.MjsSite  # what the actuators move: the peg's tip, or a hand's grasp frame
-    wrist: mujoco.MjsSite  # the sensor's site: the peg's wrist, or the hand's flange
-    payload: mujoco.MjsBody  # what the sensor carries: the peg, or the palm with its fingers
-    hand: HandHandles | None = None
 
 
 def add_floating_arm(
     spec: mujoco.MjSpec, arm: EmbodimentConfig, peg: PegConfig, hand: HandConfig | None = None
-) -> ArmHandles:
-    """Add the end-effector body (its frame is the tcp frame) carrying the peg
-    (`sim.fixtures.add_peg`), the setpoint mocap body, the actuators and the wrist force/torque
-    sensors. With a hand, the end effector carries the hand (`sim.hand.add_hand`) with its
-    flange `peg.grasp` above the tcp, the tcp is the grasp frame (docs/design.md, "Decisions":
-    where the hand's grasp puts the peg's tip), and the peg is a free body the fingers hold."""
+) -> tuple[ArmHandles, ToolHandles]:
+    """Add the end-effector body (its frame is the tcp frame) carrying the tool with the wrist
+    force/torque sensor (`sim.tool`: the peg, or with `hand` the hand holding a free peg), the
+    setpoint mocap body and the actuators, which move the tool's tcp."""
     ee = spec.worldbody.add_body(name="ee")
     ee.gravcomp = 1.0  # the arm's own weight is the arm controller's business, not the sensor's
     slides = tuple(
@@ -77,15 +67,7 @@ def add_floating_arm(
 
     setpoint = spec.worldbody.add_body(name="setpoint", mocap=True)
     setpoint_site = setpoint.add_site(name="setpoint", size=[0.001, 0, 0], group=4)
-    if hand is None:
-        carried = add_peg(spec, ee, peg)
-        tcp_site, wrist_site, payload = carried.tcp, carried.wrist, carried.body
-        hand_handles = None
-    else:
-        hand_handles = add_hand(spec, ee, hand, [0.0, 0.0, peg.grasp_length])
-        tcp_site = ee.add_site(name="grasp", size=[0.002, 0, 0])
-        wrist_site, payload = hand_handles.flange, hand_handles.palm
-        carried = add_free_peg(spec, peg)
+    tool = mount_peg(spec, ee, peg, outward=False) if hand is None else mount_hand(spec, ee, peg, hand)
 
     servos, drives = [], []
     for k, axis in enumerate(AXES):
@@ -94,7 +76,7 @@ def add_floating_arm(
         limit = arm.max_force if k < 3 else arm.max_force / 10
         common = dict(
             trntype=mujoco.mjtTrn.mjTRN_SITE,
-            target=tcp_site.name,
+            target=tool.tcp.name,
             refsite=setpoint_site.name,
             gear=gear,
             forcelimited=True,
@@ -117,32 +99,15 @@ def add_floating_arm(
                 **common,
             )
         )
-    site = mujoco.mjtObj.mjOBJ_SITE
-    wrist = wrist_site.name
-    force = spec.add_sensor(name="wrist_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=site, objname=wrist)
-    torque = spec.add_sensor(name="wrist_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=site, objname=wrist)
-    return ArmHandles(
-        slides,
-        ball,
-        setpoint,
-        tuple(servos),
-        tuple(drives),
-        force,
-        torque,
-        carried,
-        tcp_site,
-        wrist_site,
-        payload,
-        hand_handles,
-    )
+    return ArmHandles(slides, ball, setpoint, tuple(servos), tuple(drives)), tool
 
 
 class ArmDriver:
     """Turns one arm command into actuator parameters, once per control period, in one
     episode's own model and data."""
 
-    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, arm: EmbodimentConfig) -> None:
-        self.model, self.data = model, data
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ids: FloatingIds, arm: EmbodimentConfig) -> None:
+        self.model, self.data, self._ids = model, data, ids
         self.servo, self.drive, self.servo_act, self.mocap = ids.servo, ids.drive, ids.servo_act, ids.setpoint
         lin_k, rot_k = arm.servo_stiffness
         lin_d, rot_d = arm.servo_damping
@@ -206,6 +171,15 @@ class ArmDriver:
         (`SimArm.turn_tcp`), the gears following so that commands keep their frame."""
         pose = self.fold_setpoint() if self.twist_mode else self.setpoint()
         self._place(Pose(pose.position, quat_mul(pose.quaternion, turn)), self.axes)
+
+    def place(self, pose: Pose) -> None:
+        """Teleport the end effector (at rest) to `pose` and servo it there."""
+        d = self.data
+        q, v = self._ids.ee_qpos, self._ids.ee_dof  # the three slides, then the ball joint
+        d.qpos[q : q + 3] = pose.position
+        d.qpos[q + 3 : q + 7] = pose.quaternion / np.linalg.norm(pose.quaternion)
+        d.qvel[v : v + 6] = 0.0
+        self.servo_to(pose)
 
     def servo_to(self, pose: Pose) -> None:
         """Servo to a fixed pose (the start of an episode)."""

@@ -21,9 +21,11 @@ from pegbt.core.pose import Pose, quat_from_axis_angle
 from pegbt.sim.arm import SimArm
 from pegbt.sim.camera import SimCamera
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import ArmDriver
+from pegbt.sim.embodiments import make_driver
 from pegbt.sim.hand_driver import SimHand
 from pegbt.sim.handles import Ids
+from pegbt.sim.holder import Holder
+from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.perception import LocatedHoleEstimate, SimHoleEstimate, perceive
 from pegbt.sim.physics import FAULTS, Physics, SimClock
 from pegbt.sim.randomise import randomise_world, start_pose, streams
@@ -39,16 +41,23 @@ class MujocoEpisode:
         self.model = copy.copy(model)  # a deep copy (0.2 ms): the cell's model never changes
         self.data = mujoco.MjData(self.model)
         self.clock = SimClock(self.data)
-        self.physics = Physics(self.model, self.data, config)
+        self._driver = make_driver(self.model, self.data, ids, config)
+        self.holder = Holder(self.model, self.data, ids.holder, config) if ids.holder is not None else None
+        controllers = [self._driver] if isinstance(self._driver, JointArmDriver) else []
+        if self.holder is not None:
+            controllers.append(self.holder.driver)
+        self.physics = Physics(self.model, self.data, config, controllers)
         self.task = InsertionTask(self.model, self.data, ids, self.physics, config)
         rng = streams(seed)
         self._arm: SimArm | None = None
 
         randomise_world(self.model, ids, config, rng["hole"], rng["friction"])
-        self._driver = ArmDriver(self.model, self.data, ids, config.embodiment)
+        if self.holder is not None:
+            self.holder.place(ids.fixture)
         mujoco.mj_forward(self.model, self.data)
         hole = self.task.true_hole_pose()
-        follows = config.perception.follows_mount and config.fixture.mount == "compliant"
+        moves = config.fixture.mount == "compliant" or self.holder is not None
+        follows = config.perception.follows_mount and moves
         perception: SimHoleEstimate | LocatedHoleEstimate = SimHoleEstimate(
             perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if follows else None
         )
@@ -90,13 +99,8 @@ class MujocoEpisode:
 
     def set_tcp_pose(self, pose: Pose) -> None:
         """Teleport the peg (at rest) and servo it there."""
-        d = self.data
-        q, v = self._ids.ee_qpos, self._ids.ee_dof  # the three slides, then the ball joint
-        d.qpos[q : q + 3] = pose.position
-        d.qpos[q + 3 : q + 7] = pose.quaternion / np.linalg.norm(pose.quaternion)
-        d.qvel[v : v + 6] = 0.0
-        self._driver.servo_to(pose)
-        mujoco.mj_forward(self.model, d)
+        self._driver.place(pose)
+        mujoco.mj_forward(self.model, self.data)
         if self._arm is not None:  # none yet while the episode is being made
             self._arm.forget_pose()
 

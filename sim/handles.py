@@ -14,8 +14,10 @@ import numpy as np
 
 from pegbt.core.pose import Pose
 from pegbt.sim.hand_driver import HandIds
+from pegbt.sim.ur5e import JointArmHandles
 
 if TYPE_CHECKING:
+    from pegbt.sim.embodiment import ArmHandles
     from pegbt.sim.hand import HandHandles
     from pegbt.sim.world import CellHandles
 
@@ -28,6 +30,40 @@ def _frozen(values: list[int] | list[float], dtype: type = int) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
+class FloatingIds:
+    """The floating end effector's (`sim.embodiment`)."""
+
+    setpoint: int  # mocap index of the servos' setpoint
+    ee_qpos: int  # the end effector's three slides then its ball joint: 7 qpos from here
+    ee_dof: int  # and 6 dofs
+    servo: np.ndarray  # actuators, in `sim.embodiment.AXES` order
+    drive: np.ndarray
+    servo_act: np.ndarray  # the servos' activations
+
+
+@dataclass(frozen=True, eq=False)
+class JointArmIds:
+    """A jointed arm's (`sim.ur5e`), its joints in order."""
+
+    base: int  # body
+    flange: int  # body
+    qpos: np.ndarray  # each joint's qpos address
+    dofs: np.ndarray  # and dof
+    motors: np.ndarray  # actuators
+
+
+@dataclass(frozen=True, eq=False)
+class HolderIds:
+    """The arm holding the fixture (`sim.holder`)."""
+
+    arm: JointArmIds
+    grasp: int  # site at its flange
+    free_qpos: int  # the fixture's free joint: 7 qpos
+    free_dof: int  # and 6 dofs
+    weld: int  # the equality between the flange and the fixture
+
+
+@dataclass(frozen=True, eq=False)
 class Ids:
     tcp: int  # site: the `tcp` frame
     wrist: int  # site: the force/torque sensor's frame
@@ -35,14 +71,10 @@ class Ids:
     peg: int  # body
     fixture: int  # body
     peg_geoms: np.ndarray  # the peg's geoms
-    setpoint: int  # mocap index of the servos' setpoint
-    ee_qpos: int  # the end effector's three slides then its ball joint: 7 qpos from here
-    ee_dof: int  # and 6 dofs
-    servo: np.ndarray  # actuators, in `sim.embodiment.AXES` order
-    drive: np.ndarray
-    servo_act: np.ndarray  # the servos' activations
     force: int  # sensordata address of the wrist force (3 values)
     torque: int  # and torque
+    arm: FloatingIds | JointArmIds  # the embodiment's own
+    holder: HolderIds | None = None  # dual_ur5e: the arm holding the fixture
     peg_tip: int = -1  # site: the peg's own tip frame (the truth); `tcp` itself on a rigid grasp
     payload: int = -1  # body: what the wrist sensor carries, its subtree's weight compensated
     peg_qpos: int = -1  # a free peg's joint: 7 qpos from here (-1: fixed to the flange)
@@ -57,37 +89,67 @@ def _id(element: mujoco.MjsElement) -> int:
     return element.id
 
 
-def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
-    """The ids of `handles` in `model`, compiled from their spec just now."""
-    arm, peg = handles.arm, handles.arm.peg
+def _floating_ids(model: mujoco.MjModel, arm: ArmHandles) -> FloatingIds:
     slides, ball = [_id(j) for j in arm.slides], _id(arm.ball)
     qpos = [int(model.jnt_qposadr[j]) for j in (*slides, ball)]
     if qpos != [qpos[0], qpos[0] + 1, qpos[0] + 2, qpos[0] + 3]:
         raise ValueError(f"the end effector's joints are not consecutive in qpos: {qpos}")
     servo = [_id(a) for a in arm.servos]
-    peg_body = _id(peg.body)
-    free = peg.body.first_joint() if arm.hand is not None else None
-    return Ids(
-        tcp=_id(arm.tcp),
-        wrist=_id(arm.wrist),
-        hole=_id(handles.fixture.holes[0]),
-        peg=peg_body,
-        fixture=_id(handles.fixture.body),
-        peg_geoms=_frozen(list(np.flatnonzero(model.geom_bodyid == peg_body))),
+    return FloatingIds(
         setpoint=int(model.body_mocapid[_id(arm.setpoint)]),
         ee_qpos=qpos[0],
         ee_dof=int(model.jnt_dofadr[slides[0]]),
         servo=_frozen(servo),
         drive=_frozen([_id(a) for a in arm.drives]),
         servo_act=_frozen([int(model.actuator_actadr[i]) for i in servo]),
-        force=int(model.sensor_adr[_id(arm.force)]),
-        torque=int(model.sensor_adr[_id(arm.torque)]),
+    )
+
+
+def joint_arm_ids(model: mujoco.MjModel, arm: JointArmHandles) -> JointArmIds:
+    joints = [_id(j) for j in arm.joints]
+    return JointArmIds(
+        base=_id(arm.base),
+        flange=_id(arm.flange),
+        qpos=_frozen([int(model.jnt_qposadr[j]) for j in joints]),
+        dofs=_frozen([int(model.jnt_dofadr[j]) for j in joints]),
+        motors=_frozen([_id(a) for a in arm.motors]),
+    )
+
+
+def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
+    """The ids of `handles` in `model`, compiled from their spec just now."""
+    tool, peg = handles.tool, handles.tool.peg
+    peg_body = _id(peg.body)
+    free = peg.body.first_joint() if tool.hand is not None else None
+    arm = handles.arm
+    return Ids(
+        tcp=_id(tool.tcp),
+        wrist=_id(tool.wrist),
+        hole=_id(handles.fixture.holes[0]),
+        peg=peg_body,
+        fixture=_id(handles.fixture.body),
+        peg_geoms=_frozen(list(np.flatnonzero(model.geom_bodyid == peg_body))),
+        force=int(model.sensor_adr[_id(tool.force)]),
+        torque=int(model.sensor_adr[_id(tool.torque)]),
+        arm=joint_arm_ids(model, arm) if isinstance(arm, JointArmHandles) else _floating_ids(model, arm),
+        holder=_holder_ids(model, handles) if handles.holder is not None else None,
         peg_tip=_id(peg.tcp),
-        payload=_id(arm.payload),
+        payload=_id(tool.payload),
         peg_qpos=-1 if free is None else int(model.jnt_qposadr[_id(free)]),
         peg_dof=-1 if free is None else int(model.jnt_dofadr[_id(free)]),
-        hand=None if arm.hand is None else _hand_ids(model, arm.hand),
+        hand=None if tool.hand is None else _hand_ids(model, tool.hand),
         cameras=_frozen([_id(c) for c in handles.cameras]),
+    )
+
+
+def _holder_ids(model: mujoco.MjModel, handles: CellHandles) -> HolderIds:
+    holder, free = handles.holder, _id(handles.fixture.free)
+    return HolderIds(
+        arm=joint_arm_ids(model, holder.arm),
+        grasp=_id(holder.grasp),
+        free_qpos=int(model.jnt_qposadr[free]),
+        free_dof=int(model.jnt_dofadr[free]),
+        weld=_id(holder.weld),
     )
 
 

@@ -30,17 +30,19 @@ def _flat(vector: np.ndarray) -> np.ndarray:
 
 
 def _scene(
-    cell: MujocoCell, episode: MujocoEpisode, width: int, height: int
+    cell: MujocoCell, episode: MujocoEpisode, width: int, height: int, distance: float | None = None
 ) -> tuple[np.ndarray, Projection, np.ndarray, np.ndarray]:
     """The rendered pixels, the camera's projection of world points onto them, and the
-    directions in the table plane that point right in the picture and towards the camera."""
+    directions in the table plane that point right in the picture and towards the camera.
+    The camera looks at the hole from `distance` (default: three plates away)."""
     model, data = episode.model, episode.data  # the episode's own copy, its fixture where it drew it
     hole = episode.task.true_hole_pose()
     camera = mujoco.MjvCamera()
     camera.lookat[:] = hole.position + np.array([0.0, 0.0, 0.01])
-    camera.distance = 3.0 * max(cell.config.fixture.size_x, cell.config.fixture.size_y, 0.08)
+    camera.distance = distance or 3.0 * max(cell.config.fixture.size_x, cell.config.fixture.size_y, 0.08)
     hand = cell.config.hand
-    if hand is not None:  # the peg stands on the table beside the fixture: frame both, the hand above
+    # a hand cell's peg stands on the table beside the fixture: frame both, the hand above
+    if hand is not None and distance is None:
         stand = np.asarray(hand.peg_stand, float)
         camera.lookat[:] = (hole.position + stand) / 2.0 + np.array([0.0, 0.0, 0.04])
         camera.distance = 1.5 * float(np.linalg.norm(hole.position - stand)) + camera.distance / 2.0
@@ -81,10 +83,17 @@ def _scale_length(plate: float) -> float:
     return next((length for length in (0.005, 0.01, 0.02, 0.05) if length >= plate / 4), 0.1)
 
 
-def render_cell(cell: MujocoCell, out_path: str | Path, width: int = 640, height: int = 480, seed: int = 0) -> Path:
+def render_cell(
+    cell: MujocoCell,
+    out_path: str | Path,
+    width: int = 640,
+    height: int = 480,
+    seed: int = 0,
+    distance: float | None = None,
+) -> Path:
     episode = cell.episode(seed)
     try:
-        pixels, project, right, front = _scene(cell, episode, width, height)
+        pixels, project, right, front = _scene(cell, episode, width, height, distance)
         true_hole = episode.task.true_hole_pose()
         try:
             perceived: Pose | None = episode.capabilities["perception"].perceived_hole_pose()

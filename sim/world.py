@@ -11,9 +11,13 @@ import numpy as np
 from pegbt.core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
 from pegbt.sim.camera import add_camera
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import ArmHandles, add_floating_arm
+from pegbt.sim.embodiment import ArmHandles
+from pegbt.sim.embodiments import add_embodiment
 from pegbt.sim.fixtures import FixtureHandles, add_fixture, add_table
 from pegbt.sim.handles import Ids, resolve_ids
+from pegbt.sim.holder import HolderHandles, add_holder
+from pegbt.sim.tool import ToolHandles
+from pegbt.sim.ur5e import JointArmHandles
 
 INTEGRATORS = {
     "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
@@ -30,7 +34,9 @@ class CellHandles:
     """What `build_spec` created, as spec elements."""
 
     fixture: FixtureHandles
-    arm: ArmHandles  # with the peg it carries
+    arm: ArmHandles | JointArmHandles  # as `embodiment.kind` says
+    tool: ToolHandles  # the peg it carries or the hand holding it, with the wrist sensor
+    holder: HolderHandles | None = None  # dual_ur5e: the arm holding the fixture
     table: mujoco.MjsGeom | None = None  # where a hand cell's peg stands
     cameras: tuple[mujoco.MjsCamera, ...] = ()  # sensors.cameras, in the file's order
 
@@ -44,6 +50,7 @@ def fixture_quat(tilt: float, direction: float, yaw: float) -> np.ndarray:
 def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     spec = mujoco.MjSpec()
     spec.modelname = cell.name
+    spec.compiler.degree = False  # joint ranges (sim.ur5e) are in radians, as everything in pegbt
     opt, phys = spec.option, cell.physics
     opt.timestep = phys.timestep
     opt.integrator = INTEGRATORS[phys.integrator]
@@ -60,12 +67,14 @@ def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     main.margin = phys.margin
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture
-    fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw))
-    arm = add_floating_arm(spec, cell.embodiment, cell.peg, cell.hand)
+    held = cell.embodiment.kind == "dual_ur5e"
+    fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw), held)
+    arm, tool = add_embodiment(spec, cell)
+    holder = add_holder(spec, cell, fixture) if held else None
     table = None if cell.hand is None else add_table(spec, cell.hand)
     spec.worldbody.add_light(name="key", pos=[0.3, -0.3, 0.8], dir=[-0.3, 0.3, -0.8])
-    cameras = tuple(add_camera(spec, camera, arm.peg.body) for camera in cell.cameras)
-    return spec, CellHandles(fixture, arm, table, cameras)
+    cameras = tuple(add_camera(spec, camera, tool.tcp.parent) for camera in cell.cameras)
+    return spec, CellHandles(fixture, arm, tool, holder, table, cameras)
 
 
 def build_model(cell: CellConfig) -> tuple[mujoco.MjModel, Ids]:

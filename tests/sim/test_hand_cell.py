@@ -31,6 +31,7 @@ def test_a_hand_section_gives_the_hand_capability() -> None:
     [
         ({"peg.grasp": "65 mm"}, "grasp 65 mm puts the palm into the peg: a hand needs 72 mm or more"),
         ({"random.peg_tilt": ["0 deg", "5 deg"]}, "a hand cell's peg stands upright on the table: peg_tilt must be 0"),
+        ({"embodiment.kind": "ur5e"}, "a hand mounts on the floating end effector only, not on ur5e"),
     ],
 )
 def test_hand_cell_files_are_checked(override, message) -> None:
@@ -99,5 +100,5 @@ def test_an_in_hand_turn_turns_the_grasp_frame_and_not_the_arm(cell, tmp_path, m
     after = turned.capabilities["arm"].tcp_pose()
     assert math.isclose(turn_about_axis(start.quaternion, after.quaternion), math.radians(40.0), abs_tol=1e-3)
     assert np.allclose(after.position, twin.capabilities["arm"].tcp_pose().position, atol=1e-6)
-    q = turned._ids.ee_qpos
+    q = turned._ids.arm.ee_qpos
     assert np.allclose(turned.data.qpos[q : q + 7], twin.data.qpos[q : q + 7], atol=1e-6)
