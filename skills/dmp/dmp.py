@@ -22,6 +22,7 @@ import numpy as np
 ALPHA_Z = 48.0  # 003: alpha_z = 4 beta_z makes eq. 3-4 critically damped
 BETA_Z = ALPHA_Z / 4.0
 ALPHA_X = 2.0  # the phase at the demonstration's end is exp(-2)
+AMPLITUDE_FLOOR = 1e-6  # a demonstrated g - y_0 below this is no amplitude to scale by
 RIDGE = 1e-8  # a whisker of regularisation keeps kernels with no sample under them at zero
 
 
@@ -105,11 +106,21 @@ class DMP:
         """f(x), eq. 6."""
         return (self.phase.features(x) @ self.weights)[0]
 
-    def rollout(self, start: np.ndarray | None = None, goal: np.ndarray | None = None) -> DMPState:
-        """A fresh integration from `start` (default the demonstration's) towards `goal`."""
+    def rollout(
+        self, start: np.ndarray | None = None, goal: np.ndarray | None = None, scaled: np.ndarray | None = None
+    ) -> DMPState:
+        """A fresh integration from `start` (default the demonstration's) towards `goal`. The
+        degrees of freedom marked in `scaled` take the forcing term times (g - y_0) as 000 eq. 10
+        writes it: learnt as the demonstration's, it is stretched by the ratio of the new
+        amplitude to the demonstrated one (a dof the demonstration did not move keeps it as is)."""
         y0 = self.start if start is None else np.asarray(start, float)
         g = self.goal if goal is None else np.asarray(goal, float)
-        return DMPState(self, y0.copy(), np.zeros_like(y0), 1.0, g.copy())
+        scale = np.ones_like(y0)
+        if scaled is not None:
+            demonstrated = self.goal - self.start
+            moved = np.asarray(scaled, bool) & (np.abs(demonstrated) > AMPLITUDE_FLOOR)
+            scale[moved] = (g - y0)[moved] / demonstrated[moved]
+        return DMPState(self, y0.copy(), np.zeros_like(y0), 1.0, g.copy(), scale=scale)
 
 
 @dataclass
@@ -122,17 +133,23 @@ class DMPState:
     x: float
     goal: np.ndarray
     time: float = field(default=0.0)
+    scale: np.ndarray | float = 1.0  # the forcing term's amplitude ratio per dof (`DMP.rollout`)
 
     @property
     def velocity(self) -> np.ndarray:
         return self.z / self.dmp.phase.tau
 
-    def step(self, dt: float, error: float = 0.0, stopping_gain: float = 0.0) -> np.ndarray:
+    def step(
+        self, dt: float, error: float = 0.0, stopping_gain: float = 0.0, coupling: np.ndarray | float = 0.0
+    ) -> np.ndarray:
         """Advance by dt (semi-implicit Euler); the combined error e slows the phase and, with
-        it, the whole movement, since time enters eq. 3-4 only through the phase (eq. 15)."""
+        it, the whole movement, since time enters eq. 3-4 only through the phase (eq. 15).
+        `coupling` is an external term added to tau dz/dt: 000's sensory feedback F_ext, T_ext
+        (000 eq. 35, 37)."""
         d, tau = self.dmp, self.dmp.phase.tau
         slow = 1.0 + stopping_gain * error
-        dz = (d.alpha_z * (d.beta_z * (self.goal - self.y) - self.z) + d.forcing(self.x)) / (tau * slow)
+        drive = d.alpha_z * (d.beta_z * (self.goal - self.y) - self.z) + self.scale * d.forcing(self.x) + coupling
+        dz = drive / (tau * slow)
         self.z = self.z + dt * dz
         self.y = self.y + dt * self.z / (tau * slow)
         self.x = self.x + dt * d.phase.rate(self.x, error, stopping_gain)
