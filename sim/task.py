@@ -71,6 +71,21 @@ class InsertionTask:
         s = self._config.success
         return self.insertion_depth() >= s.depth and self.axis_angle() <= s.angle
 
+    def tip_in_mouth(self) -> bool:
+        """000's three-point contact as ground truth (sec. 2.1): the lowest point of the tip
+        face's rim below the hole entry and inside the bore, and the peg touching the fixture."""
+        d, ids = self._data, self._ids
+        hole, tcp = self.true_hole_pose(), site_pose(d, ids.tcp)
+        axis = tcp.z_axis
+        down = -hole.z_axis - (-hole.z_axis @ axis) * axis  # towards the lowest rim point, in the tip face
+        size = float(np.linalg.norm(down))
+        lowest = tcp.position + (self._config.peg.size / 2 * down / size if size > 1e-12 else 0.0)
+        local = hole.rotation.T @ (lowest - hole.position)
+        inside = float(np.hypot(local[0], local[1])) < self._config.target_hole.size / 2
+        peg = set(ids.peg_geoms.tolist())
+        touching = any({d.contact[i].geom1, d.contact[i].geom2} & peg for i in range(d.ncon))
+        return local[2] < 0.0 and inside and touching
+
     def peg_reach(self) -> float:
         """`sim.fixtures.peg_reach` of this cell's peg: for placing a tilted peg clear of a face."""
         return peg_reach(self._config.peg)

@@ -31,6 +31,7 @@ LEAF_MODULES = tuple(
         "perturbation",
         "pressing",
         "demonstration",
+        "assembly_angle",
     )
 )
 
