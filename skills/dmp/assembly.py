@@ -22,7 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pegbt.core.pose import quat_conj, quat_mul, quat_to_matrix
 from pegbt.skills.assembly_angle import HALF_PI, AssemblyAngle
+from pegbt.skills.dmp.demonstration import Demonstration
 from pegbt.skills.dmp.dmp import DMP, DMPState
 
 C_FLOOR = math.radians(0.5)  # below this tilt the lean direction, and so xi_b, is noise: it is held
@@ -76,6 +78,15 @@ def demonstrated_states(positions: np.ndarray, axes: np.ndarray) -> np.ndarray:
     return np.array(rows)
 
 
+def in_hole_frame(demo: Demonstration) -> tuple[np.ndarray, np.ndarray]:
+    """The tip positions and tcp orientations (unit quaternions) of a demonstration in the hole
+    frame it was recorded against (000 sec. 3.1: movement in the hole frame)."""
+    hole = demo.part_pose
+    positions = (demo.positions - hole.position) @ hole.rotation
+    back = quat_conj(hole.quaternion)
+    return positions, np.array([quat_mul(back, q) for q in demo.quaternions])
+
+
 @dataclass
 class AssemblyDMP:
     """The position DMPs, c's DMP and b's DC-DMP of one demonstration, on one phase."""
@@ -83,6 +94,11 @@ class AssemblyDMP:
     dmp: DMP  # 5 dof: x, y, z, c, xi_b
     side: float  # the sign of cos a along the demonstration (its side of the hole's yz plane)
     lean: np.ndarray  # its starting axis, which `Mirror.onto` mirrors a new start towards
+
+    @classmethod
+    def of_demonstration(cls, demo: Demonstration, kernels: int = 40) -> AssemblyDMP:
+        positions, quaternions = in_hole_frame(demo)
+        return cls.fit(demo.times, positions, np.array([quat_to_matrix(q)[:, 2] for q in quaternions]), kernels)
 
     @classmethod
     def fit(cls, times: np.ndarray, positions: np.ndarray, axes: np.ndarray, kernels: int = 40) -> AssemblyDMP:

@@ -5,6 +5,8 @@ table of samples. The format is documented in docs/lfd.md, "The demonstration fi
   (`position` in m and unit `quaternion` w-x-y-z, in world: the hole frame the demonstration
   was recorded against), `rate` (samples per second), `units` and `frames` of the columns,
   `columns` (the names of the table's columns, in order), `source` (who demonstrated);
+- `task` (optional): the task parameters the demonstration was done for, name -> number (000
+  sec. 3.2.3: its initial assembly-angle, which a new task is compared with);
 - `samples`: a (T, len(columns)) float64 table, one row per sample, times from 0 increasing.
 
 The tcp pose (position, unit quaternion), twist and acceleration in world, and the wrench the
@@ -14,8 +16,10 @@ wrist convention, docs/design.md "Frames, units, signs")."""
 from __future__ import annotations
 
 import json
+import math
 import zipfile
-from dataclasses import dataclass
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -60,6 +64,7 @@ class Demonstration:
     cell: str
     rate: float
     source: str = ""
+    task: Mapping[str, float] = field(default_factory=dict)  # its task parameters (000 sec. 3.2.3)
 
     @property
     def duration(self) -> float:
@@ -85,6 +90,7 @@ class Demonstration:
             "frames": FRAMES,
             "columns": list(COLUMNS),
             "source": self.source,
+            "task": dict(self.task),
         }
 
     def save(self, path: str | Path) -> None:
@@ -173,6 +179,11 @@ def load_demonstration(path: str | Path) -> Demonstration:
     rate = header.get("rate")
     if not isinstance(rate, int | float) or isinstance(rate, bool) or rate <= 0:
         raise _fail(path, "header 'rate' is not a positive number of samples per second")
+    task = header.get("task", {})
+    if not isinstance(task, dict) or not all(
+        isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) for v in task.values()
+    ):
+        raise _fail(path, "header 'task' is not a mapping of names to finite numbers")
     return Demonstration(
         times=times,
         positions=table[:, 1:4],
@@ -184,4 +195,17 @@ def load_demonstration(path: str | Path) -> Demonstration:
         cell=str(header.get("cell", "")),
         rate=float(rate),
         source=str(header.get("source", "")),
+        task={str(k): float(v) for k, v in task.items()},
     )
+
+
+def load_demonstration_set(folder: str | Path) -> list[Demonstration]:
+    """Every demonstration (`*.npz`) in `folder`, by file name; each checked as
+    `load_demonstration` does. Raises DemonstrationError naming the folder when it holds none."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise _fail(folder, "not a folder of demonstrations")
+    files = sorted(folder.glob("*.npz"))
+    if not files:
+        raise _fail(folder, "holds no demonstration (*.npz)")
+    return [load_demonstration(f) for f in files]

@@ -40,10 +40,14 @@ TEACHER = "teacher"  # `pegbt demo record teacher`: the guided tree with this te
 class Recorder(Observer):
     """Samples, once per control period (the rate a leaf sees the sensor at), the tcp pose and
     twist from the arm, the acceleration by differentiation, and the wrench from the wrist
-    (003 eq. 1-2), with the part's true pose (what the demonstration was done against)."""
+    (003 eq. 1-2), with the part's true pose (what the demonstration was done against). With a
+    `teacher` that says where its skill starts (`recording_from`, a time) and for which task
+    parameters (`task`), the demonstration is that part of the episode (000's start from a
+    three-point contact), with them. `every` > 1 keeps one sample in so many periods: a
+    tracker slower than the control rate (000's NDI device)."""
 
-    def __init__(self, source: str) -> None:
-        self.source = source
+    def __init__(self, source: str, teacher: Observer | None = None, every: int = 1) -> None:
+        self.source, self.teacher, self.every = source, teacher, every
         self.demonstration: Demonstration | None = None
         self.inserted = False
 
@@ -65,7 +69,10 @@ class Recorder(Observer):
 
     def episode_ended(self, run: Run, result: EpisodeResult) -> None:
         self.inserted = bool(run.episode.task.inserted())
-        table = np.array(self.rows)
+        table = np.array(self.rows[:: self.every])
+        start = getattr(self.teacher, "recording_from", None)
+        if start is not None:
+            table = table[table[:, 0] >= start]
         times = table[:, 0] - table[0, 0]
         self.demonstration = Demonstration(
             times=times,
@@ -76,8 +83,9 @@ class Recorder(Observer):
             wrenches=table[:, 14:20],
             part_pose=run.episode.task.true_hole_pose(),
             cell=run.cell.name,
-            rate=1.0 / run.episode.control_period,
+            rate=1.0 / (run.episode.control_period * self.every),
             source=f"{self.source}, seed {run.seed}",
+            task=dict(getattr(self.teacher, "task", {})),
         )
 
 
@@ -207,9 +215,9 @@ class Teacher(Observer):
         return "the teacher let go: demonstration done" if self.done else None
 
 
-def record(cell: Cell, tree: TreeSpec, seed: int, teacher: Teacher | None, source: str) -> Recorder:
+def record(cell: Cell, tree: TreeSpec, seed: int, teacher: Observer | None, source: str, every: int = 1) -> Recorder:
     """Run `tree` for one episode on `cell`, with the teacher guiding the peg when given, and
     return the recorder: its demonstration, and whether the peg ended inserted (the task's word)."""
-    recorder = Recorder(source)
+    recorder = Recorder(source, teacher, every)
     run_episode(tree, cell, seed, observers=[*([teacher] if teacher else []), recorder])
     return recorder
