@@ -18,6 +18,7 @@ from pegbt.sim.config import (
     FixtureConfig,
     ForceSensorConfig,
     HoleConfig,
+    PegCompliance,
     PegConfig,
     PerceptionConfig,
     PhysicsConfig,
@@ -103,6 +104,24 @@ SCHEMA: dict[str, Field | Section] = {
             "key_height": _length(0.0, "how far the tab stands out of the peg"),
             "mass": Field(float, "mass", 0.09, (1e-3, 10.0), "payload mass the wrist sensor carries"),
             "grasp": _length(0.06, "from the tip up to the wrist flange (the sensor)", 1e-3, 1.0),
+            "compliance": Section(
+                {
+                    "kind": Field(
+                        str,
+                        default="rigid",
+                        choices=("rigid", "sleeve"),
+                        doc="sleeve: a soft layer over a rigid core (000's silicone peg)",
+                    ),
+                    "stiffness": _range(
+                        "stiffness", [1.0e4, 1.0e4], "the sleeve's contact stiffness (the model: their geometric mean)"
+                    ),
+                    "damping_ratio": Field(float, "dimensionless", 1.0, (0.05, 10.0), "of the sleeve's contacts"),
+                    "thickness": _length(
+                        0.002, "how far a contact may press into the sleeve before it reaches the core", 0.0, 0.02
+                    ),
+                },
+                "how the peg yields in contact (000: aluminium, or silicone over a 3D-printed core)",
+            ),
         },
         "the part the robot holds (rigid grasp)",
         required=True,
@@ -316,6 +335,14 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
         refuse("success.depth", f"success depth {depth:g} mm is deeper than the {bore:g} mm hole")
     if v["random"]["friction"][0] < 0:
         refuse("random.friction", f"friction: {v['random']['friction'][0]:g} is negative")
+    sleeve = peg["compliance"]
+    if sleeve["kind"] == "sleeve":
+        low, high = sleeve["stiffness"]
+        if not 0 < low <= high:
+            message = f"stiffness: [{low:g}, {high:g}] N/m is not an ordered range of positive values"
+            refuse("peg.compliance.stiffness", message)
+        if 2 * sleeve["thickness"] >= peg["size"]:
+            refuse("peg.compliance.thickness", f"a {sleeve['thickness'] * 1e3:g} mm sleeve leaves the peg no core")
     for name in ("peg_tilt", "hole_tilt"):
         if max(abs(t) for t in v["random"][name]) > math.pi:
             refuse(f"random.{name}", f"{name}: a tilt lies within 180 deg")
@@ -378,6 +405,12 @@ def _config(v: dict[str, Any], holes: tuple[HoleConfig, ...], source: str) -> Ce
             key_height=peg["key_height"],
             mass=peg["mass"],
             grasp_length=peg["grasp"],
+            compliance=PegCompliance(
+                kind=peg["compliance"]["kind"],
+                stiffness=tuple(peg["compliance"]["stiffness"]),
+                damping_ratio=peg["compliance"]["damping_ratio"],
+                thickness=peg["compliance"]["thickness"],
+            ),
         ),
         embodiment=EmbodimentConfig(
             kind=arm["kind"],

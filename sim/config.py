@@ -41,6 +41,17 @@ class FixtureConfig:
 
 
 @dataclass(frozen=True)
+class PegCompliance:
+    """A soft sleeve over a rigid core (000's silicone peg): its contacts yield with the declared
+    stiffness, modelled as a soft contact layer (solref as stiffness and damping, `sim.fixtures`)."""
+
+    kind: str = "rigid"  # "rigid" | "sleeve"
+    stiffness: tuple[float, float] = (0.0, 0.0)  # N/m: the sleeve's contact stiffness lies in [low, high]
+    damping_ratio: float = 1.0
+    thickness: float = 0.0  # m: how far a contact may press in before it reaches the core
+
+
+@dataclass(frozen=True)
 class PegConfig:
     shape: str  # "round" | "square"
     size: float  # diameter or side
@@ -51,6 +62,7 @@ class PegConfig:
     key_height: float  # radial protrusion beyond the peg surface
     mass: float
     grasp_length: float  # from the tip up to the wrist flange
+    compliance: PegCompliance = field(default_factory=PegCompliance)
 
 
 @dataclass(frozen=True)

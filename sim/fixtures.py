@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from pegbt.sim.config import FixtureConfig, HoleConfig, PegConfig
+from pegbt.sim.config import FixtureConfig, HoleConfig, PegCompliance, PegConfig
 
 WALL = 0.006  # m of material between a bore (or its key slot) and its cell's edge
 SEAM = 1.02  # pieces span this much more than their share of the circle: seams hide in the neighbour
@@ -247,6 +247,24 @@ def peg_reach(peg: PegConfig) -> float:
     return peg.size / 2 * (1.0 if peg.shape == "round" else math.sqrt(2)) + peg.key_height
 
 
+SLEEVE_MASS = 4.0  # kg: measured: a tilted peg's rim pressed on a face yields at the declared stiffness
+SLEEVE_IMPEDANCE = 0.9
+
+
+def _soften(geom: mujoco.MjsGeom, sleeve: PegCompliance) -> None:
+    """A soft contact layer (000's silicone sleeve): MuJoCo's solref in its direct form
+    (-stiffness, -damping), an acceleration per metre of penetration, set from the declared
+    stiffness (the geometric mean of its range) through the mass a contact moves; a constant
+    impedance (solimp dmin = dmax) keeps it linear. The peg's geoms take priority, so every
+    contact of the peg uses them (docs/design.md, "Decisions": the soft peg)."""
+    softness = (1.0 - SLEEVE_IMPEDANCE) / SLEEVE_IMPEDANCE  # MuJoCo's regularisation per unit impedance
+    stiffness = math.sqrt(sleeve.stiffness[0] * sleeve.stiffness[1]) * softness / SLEEVE_MASS
+    damping = 2.0 * sleeve.damping_ratio * math.sqrt(stiffness)
+    geom.solref = [-stiffness, -damping]
+    geom.solimp = [SLEEVE_IMPEDANCE, SLEEVE_IMPEDANCE, 0.001, 0.5, 2.0]
+    geom.priority = 1
+
+
 def add_peg(spec: mujoco.MjSpec, parent: mujoco.MjsBody, peg: PegConfig) -> PegHandles:
     """The peg as a body whose frame is `tcp`: origin at the tip, +z up the peg. Its wrist
     site, where the force/torque sensor sits, is at the grasp."""
@@ -269,6 +287,9 @@ def add_peg(spec: mujoco.MjSpec, parent: mujoco.MjsBody, peg: PegConfig) -> PegH
             pos=[(outer + inner) / 2, 0, peg.chamfer + (peg.key_length - peg.chamfer) / 2],
             rgba=[0.8, 0.1, 0.1, 1],
         )
+    if peg.compliance.kind == "sleeve":
+        for geom in body.geoms:
+            _soften(geom, peg.compliance)
     r2 = (peg.size / 2) ** 2
     body.mass = peg.mass
     body.ipos = [0, 0, peg.length / 2]

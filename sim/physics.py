@@ -34,7 +34,8 @@ class Physics:
         self.model, self.data = model, data
         self._qpos, self._qvel, self._warnings = data.qpos, data.qvel, data.warning  # views, never reallocated
         self.nstep = max(1, round(config.control_period / config.physics.timestep))
-        self.penetration_limit = config.physics.penetration_limit
+        # a soft sleeve is meant to be pressed into: beyond it a contact reaches the core
+        self.penetration_limit = config.physics.penetration_limit + config.peg.compliance.thickness
         self.monitor_substeps = False  # step one physics step at a time to see transient depths
         self.max_penetration = 0.0  # deepest contact seen, m
         self.fault: str | None = None  # why the physics cannot go on: `physics: ...`
