@@ -231,7 +231,7 @@ class GeneraliseInsertion(Skill):
             doc="Cartesian impedance tracking the reference, in the perceived hole frame",
         ),
         "damping": Field(
-            list, DAMPING, default=[120.0, 120.0, 150.0, 0.8, 0.8, 0.8], length=6, doc="in the perceived hole frame"
+            list, DAMPING, default=[120.0, 120.0, 300.0, 1.5, 1.5, 1.5], length=6, doc="in the perceived hole frame"
         ),
     }
     writes = ("phase", "demonstration_used")
@@ -249,8 +249,13 @@ class GeneraliseInsertion(Skill):
         query = np.array([start.a, start.b, start.c])
         chosen = closest(demos.tasks, query)  # sec. 3.2.1: the closest demonstration is learnt
         primitive = AssemblyDMP.of_demonstration(demos.demonstrations[chosen], a["kernels"])
-        goal = np.array([0.0, 0.0, -(a["depth"] + a["overshoot"])])
-        self.rollout = primitive.rollout(self.mirror(local.position), start, goal)
+        # the contact has located the hole better than vision did (000 sec. 2.1): across the
+        # axis the goal is the centre it implies, the tip less the chosen demonstration's offset
+        # from its own (true) hole centre at the same contact; along it, the perceived depth
+        tip = self.mirror(local.position)
+        centre = tip[:2] - primitive.dmp.start[:2]
+        goal = np.array([*centre, -(a["depth"] + a["overshoot"])])
+        self.rollout = primitive.rollout(tip, start, goal)
         self.model = demos.profiles
         self.weights = (
             self.model.weights(query)
