@@ -61,7 +61,8 @@ def test_the_generalised_insertion_goes_home_from_tilts_in_and_beyond_the_demons
     """Demonstrated from 30-40 deg; 20 and 50 deg lie outside (000 sec. 4.2.2)."""
     result = pegbt_run(TREE, seed=seed, cell_params={"random.peg_tilt": [tilt, tilt]})
     assert result.status == "SUCCESS", result.reason
-    assert [s.status for s in result.stages_of("/assembly/tilted/*")] == ["SUCCESS", "SUCCESS"]
+    stages = ["/assembly/tilted/ThreePointContact", "/assembly/tilted/generalise/GeneraliseInsertion"]
+    assert [result.stages_of(path)[0].status for path in stages] == ["SUCCESS", "SUCCESS"]
     assert not result.stages_of("/assembly/recover")  # no exception strategy was needed
     assert result.peak_force_n is not None and result.peak_force_n < 50.0
 

@@ -9,12 +9,15 @@ params:
   stopping_gain: 0.1
   mu: 0.7
 root:
-  skill: GeneraliseInsertion
-  with:
-    demos: "${demos}"
-    depth: "${depth}"
-    force_compliance: "${force_compliance}"
-    torque_compliance: "${torque_compliance}"
-    stopping_gain: "${stopping_gain}"
-    mu: "${mu}"
-  timeout: "12 s"
+  sequence:
+    - skill: GeneraliseInsertion
+      with:
+        demos: "${demos}"
+        depth: "${depth}"
+        force_compliance: "${force_compliance}"
+        torque_compliance: "${torque_compliance}"
+        stopping_gain: "${stopping_gain}"
+        mu: "${mu}"
+      timeout: "12 s"
+    - condition: Inserted
+      with: {depth: "${depth}"}
