@@ -30,6 +30,15 @@ def add_demo(subparsers: Any) -> None:
     rec.add_argument("--param", action="append", metavar="NAME=VALUE", help="a tree param (with a tree)")
     add_cell_params(rec)
     rec.set_defaults(func=record_command)
+    tilted = actions.add_parser(
+        "record-set", help="record 000's demonstration set: the tilted teacher, one demonstration per seed"
+    )
+    tilted.add_argument("--cell", default="round_hole", help="a cell name or file (default round_hole)")
+    tilted.add_argument("--seed", type=seed, default=0, metavar="S", help="the first seed")
+    tilted.add_argument("--count", type=positive_int, default=50, metavar="N", help="demonstrations (000: 50)")
+    tilted.add_argument("-o", "--out", required=True, metavar="FOLDER", help="written as demo_<seed>.npz")
+    add_cell_params(tilted)
+    tilted.set_defaults(func=record_set_command)
     show = actions.add_parser("show", help="plot a demonstration's pose and wrench")
     show.add_argument("demo", metavar="DEMO.npz")
     show.add_argument("--out", required=True, metavar="FILE.png", help="the image; its extension gives the format")
@@ -89,6 +98,20 @@ def record_command(args: argparse.Namespace) -> int:
     demo.save(args.out)
     print(f"wrote {args.out}: {len(demo.times)} samples at {demo.rate:g} Hz, {demo.duration:.2f} s, {demo.source}")
     return 0
+
+
+def record_set_command(args: argparse.Namespace) -> int:
+    """Record `--count` tilted demonstrations into a folder; exit 1 if none ended inserted."""
+    from pegbt.sim import load_cell
+    from pegbt.trees.learning.lfd.tilted import record_set
+
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise InputError([Diagnostic(args.out, 0, 0, "not a folder")])
+    cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
+    written = record_set(cell, range(args.seed, args.seed + args.count), out)
+    print(f"wrote {len(written)} of {args.count} demonstrations to {out} (the others did not end inserted)")
+    return 0 if written else 1
 
 
 def show_command(args: argparse.Namespace) -> int:
