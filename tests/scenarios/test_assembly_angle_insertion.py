@@ -85,3 +85,16 @@ def test_the_demonstrator_records_the_skill_from_the_three_point_contact(tmp_pat
     assert abs(first.c - demo.task["c0"]) < math.radians(3)  # it starts tilted, at the contact
     assert positions[0, 2] > -0.005 and positions[-1, 2] < -0.038  # from the mouth to the bottom
     assert demo.rate == 25.0
+
+
+def test_a_bad_demonstration_set_is_refused_where_the_tree_names_it(tmp_path: Path, capsys) -> None:
+    from pegbt.trees.cli import main
+
+    (tmp_path / "empty").mkdir()
+    assert main(["validate", TREE, "--param", f"demos={tmp_path / 'empty'}"]) == 2
+    message = capsys.readouterr().err
+    assert "generalise.yaml:15:16: GeneraliseInsertion: demos:" in message
+    assert message.rstrip().endswith("empty: holds no demonstration (*.npz)")
+    stray = tmp_path / "stray.npz"
+    stray.write_text("x")
+    assert main(["demo", "record-set", "--count", "1", "-o", str(stray)]) == 2
