@@ -35,7 +35,9 @@ class Physics:
         self._qpos, self._qvel, self._warnings = data.qpos, data.qvel, data.warning  # views, never reallocated
         self.nstep = max(1, round(config.control_period / config.physics.timestep))
         # a soft sleeve is meant to be pressed into: beyond it a contact reaches the core
-        self.penetration_limit = config.physics.penetration_limit + config.peg.compliance.thickness
+        sleeve = config.peg.compliance
+        allowance = sleeve.thickness if sleeve.kind == "sleeve" else 0.0
+        self.penetration_limit = config.physics.penetration_limit + allowance
         self.monitor_substeps = False  # step one physics step at a time to see transient depths
         self.max_penetration = 0.0  # deepest contact seen, m
         self.fault: str | None = None  # why the physics cannot go on: `physics: ...`

@@ -49,6 +49,8 @@ def test_pressing_through_the_sleeve_into_the_core_is_a_fault(tmp_path: Path, mo
     limit = config.physics.penetration_limit + config.peg.compliance.thickness
     assert episode.physics.penetration_limit == pytest.approx(limit)
     assert episode.physics.fault is not None and episode.physics.fault.startswith("physics: penetration")
+    rigid = load_cell("round_hole").episode(0).physics  # a rigid peg keeps the cell's own bound
+    assert rigid.penetration_limit == pytest.approx(load_cell_config("round_hole").physics.penetration_limit)
 
 
 def test_a_sleeve_needs_a_core_and_an_ordered_stiffness() -> None:
