@@ -54,7 +54,10 @@ class Physics:
         self.model, self.data, self.controllers = model, data, tuple(controllers)
         self._qpos, self._qvel, self._warnings = data.qpos, data.qvel, data.warning  # views, never reallocated
         self.nstep = max(1, round(config.control_period / config.physics.timestep))
-        self.penetration_limit = config.physics.penetration_limit
+        # a soft sleeve is meant to be pressed into: beyond it a contact reaches the core
+        sleeve = config.peg.compliance
+        allowance = sleeve.thickness if sleeve.kind == "sleeve" else 0.0
+        self.penetration_limit = config.physics.penetration_limit + allowance
         self.monitor_substeps = False  # step one physics step at a time to see transient depths
         self.max_penetration = 0.0  # deepest contact seen, m
         self.fault: str | None = None  # why the physics cannot go on: `physics: ...`

@@ -34,6 +34,7 @@ LEAF_MODULES = tuple(
         "hand",
         "vision",
         "adjustment",
+        "assembly_angle",
     )
 )
 
