@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import os
 import platform
+import sys
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -24,3 +26,30 @@ def write_result(name: str, data: dict[str, Any], out: str | None = None) -> Pat
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps({"benchmark": name, "machine": machine(), **data}, indent=2) + "\n")
     return path
+
+
+def publish(
+    name: str,
+    summary: dict[str, Any],
+    markdown: Callable[[dict[str, Any], str], str],
+    argv: Sequence[str] | None,
+    out: str | None = None,
+    table: str = "",
+) -> Path:
+    """Write the JSON result, then the markdown (to `table` unless it is empty, and to stdout),
+    which quotes the command line that made it."""
+    path = write_result(name, summary, out)
+    given = sys.argv[1:] if argv is None else list(argv)
+    text = markdown(summary, " ".join([f"python -m benchmarks.{name}", *given]))
+    if table:
+        Path(table).write_text(text)
+    print(text)
+    print(f"wrote {path}")
+    return path
+
+
+def failure_lines(failures: Sequence[dict[str, Any]]) -> list[str]:
+    """A markdown list of the failed episodes: seed, reason, and when it ended."""
+    if not failures:
+        return ["Failures: none."]
+    return ["Failures:", *(f"- seed {f['seed']}: {f['reason']} (after {f['sim_time_s']:.2f} s)" for f in failures)]

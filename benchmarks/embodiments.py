@@ -23,7 +23,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from benchmarks._common import machine, write_result
+from benchmarks._common import machine, publish
 from pegbt.sim import load_cell
 from pegbt.trees.batch import RunRequest, run_batch
 from pegbt.trees.console import console, episode_progress
@@ -144,13 +144,7 @@ def main(argv: list[str] | None = None) -> int:
                 runs.append({"tree": tree, "embodiment": kind, **summarise(batch.episodes)})
     costs = {kind: step_cost(kind) for kind in KINDS}
     summary = {"seeds": f"{seeds[0]}-{seeds[-1]}", "machine": machine(), "runs": runs, "step_cost": costs}
-    path = write_result("embodiments", summary, args.out)
-    given = sys.argv[1:] if argv is None else argv
-    command = " ".join(["python -m benchmarks.embodiments", *given])
-    if args.table:
-        Path(args.table).write_text(markdown(summary, command))
-    print(markdown(summary, command))
-    print(f"wrote {path}")
+    publish("embodiments", summary, markdown, argv, args.out, args.table)
     return 0
 
 

@@ -21,13 +21,12 @@ import argparse
 import math
 import multiprocessing
 import statistics
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-from benchmarks._common import machine, write_result
+from benchmarks._common import failure_lines, machine, publish
 from benchmarks.grasp_slip import GraspSlip
 from benchmarks.perturbation_insertion import PAPER, table_i_case
 from pegbt.trees.result import EpisodeResult
@@ -149,8 +148,7 @@ def markdown(summary: dict[str, Any], command: str) -> str:
         f"Real-time factor {summary['real_time_factor']:.2f} (simulated over wall time, per worker); mean wall "
         f"time per episode {_s(summary['mean_wall_time_s'])}.",
         "",
-        "Failures:" if summary["failures"] else "Failures: none.",
-        *(f"- seed {f['seed']}: {f['reason']} (after {f['sim_time_s']:.2f} s)" for f in summary["failures"]),
+        *failure_lines(summary["failures"]),
     ]
     return "\n".join(lines) + "\n"
 
@@ -186,13 +184,7 @@ def main(argv: list[str] | None = None) -> int:
         "wall_s": time.monotonic() - started,
         **summarise(runs),
     }
-    path = write_result("keyhole_hand", summary, args.out)
-    given = sys.argv[1:] if argv is None else argv
-    command = " ".join(["python -m benchmarks.keyhole_hand", *given])
-    if args.table:
-        Path(args.table).write_text(markdown(summary, command))
-    print(markdown(summary, command))
-    print(f"wrote {path}")
+    publish("keyhole_hand", summary, markdown, argv, args.out, args.table)
     return 0
 
 

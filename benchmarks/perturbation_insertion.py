@@ -11,12 +11,11 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Protocol
 
-from benchmarks._common import machine, write_result
+from benchmarks._common import failure_lines, machine, publish
 from pegbt.trees.batch import RunRequest, run_batch
 from pegbt.trees.result import EpisodeResult
 
@@ -112,8 +111,7 @@ def markdown(summary: dict[str, Any], command: str) -> str:
         f"{summary['peak_force_n']['mean']:.1f} N, max {summary['peak_force_n']['max']:.1f} N. "
         f"Mean time over all episodes, failures included: {_s(summary['mean_time_all_s'])}.",
         "",
-        "Failures:" if summary["failures"] else "Failures: none.",
-        *(f"- seed {f['seed']}: {f['reason']} (after {f['sim_time_s']:.2f} s)" for f in summary["failures"]),
+        *failure_lines(summary["failures"]),
     ]
     return "\n".join(lines) + "\n"
 
@@ -137,13 +135,7 @@ def main(argv: list[str] | None = None) -> int:
         "machine": machine(),
         **summarise(batch.episodes),
     }
-    path = write_result("perturbation_insertion", summary, args.out)
-    given = sys.argv[1:] if argv is None else argv
-    command = " ".join(["python -m benchmarks.perturbation_insertion", *given])
-    if args.table:
-        Path(args.table).write_text(markdown(summary, command))
-    print(markdown(summary, command))
-    print(f"wrote {path}")
+    publish("perturbation_insertion", summary, markdown, argv, args.out, args.table)
     return 0
 
 
