@@ -12,6 +12,7 @@ params:
                                      # the peg is further than this from vertical (the lock: up to 35 deg, 004
   max_axis_tilt: "50 deg"            # sec. 4) or than this from the perceived hole axis (S1 starts it up to
                                      # 35 deg off; 40 deg tripped on transients of case 2, seeds 0-99: 92 %)
+  key_yaw_gain: "2 Hz"               # the key tab kept on the perceived slot (the slot leaves about 1.3 deg)
   success_depth: "22 mm"             # what the final check asks, as the inclined_lock cell's task does
   tdx: [-0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1, -0.1, -0.5, -0.5]   # 004 Table 4 t_dx per class, N m
   tdy: [-0.1, -0.5, -0.5, -0.5, -0.5, -0.1, 0.1, 0.5, 0.5, 0.5, 0.5, 0.1]   # 004 Table 4 t_dy per class, N m
@@ -30,6 +31,7 @@ root:
             wrench: ["0 N", "0 N", "10 N", "0 N m", "0 N m", "0 N m"]
             force_tolerance: "1.5 N"
             settle: "0.1 s"
+            key_yaw_gain: "${key_yaw_gain}"
           timeout: "4 s"
         - fallback:                       # Align not converging in time -> back off, retry
             - skill: Align                # S3 (C3: the tip drops into the bore)
@@ -50,6 +52,7 @@ root:
                 centring_gain: "2 Hz"                # the spiral stays around the perceived hole position
                 max_tilt: "${max_tilt}"
                 max_axis_tilt: "${max_axis_tilt}"
+                key_yaw_gain: "${key_yaw_gain}"
               timeout: "${align_time}"
             - sequence:
                 - skill: BackOff
@@ -70,6 +73,7 @@ root:
             tdx: "${tdx}"
             tdy: "${tdy}"
             drop_to_insert: "7 mm"
+            key_yaw_gain: "${key_yaw_gain}"
           timeout: "4 s"
         - skill: Insertion                # S5 (C5: insertion depth reached)
           name: S5_Insertion
@@ -81,6 +85,7 @@ root:
             tdx: "${tdx}"
             tdy: "${tdy}"
             depth: "${depth}"
+            key_yaw_gain: "${key_yaw_gain}"
           timeout: "5 s"
       name: contact_to_insertion
       retry: 3

@@ -25,7 +25,7 @@ from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
-from pegbt.skills.geometry import insertion_depth, tilt
+from pegbt.skills.geometry import axial_error, insertion_depth, tilt, upright
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
 
@@ -90,6 +90,19 @@ LOST = {
     ),
 }
 
+KEY_YAW = {
+    "key_yaw_gain": Field(
+        float,
+        "frequency",
+        default=0.0,
+        range=(0.0, 50.0),
+        doc="V_d about the peg axis (eq. 9): this rate times the key's turn from the perceived slot, "
+        "measured as if the peg were tilted onto the perceived hole axis. Turns about changing axes "
+        "(S1 to vertical, then Table 4's torques) add several degrees of key yaw, and the slot leaves "
+        "about 1.3 deg; 0: none",
+    ),
+}
+
 CLASSIFIED = {
     "model": Field(
         str, default="contact_state_1dcnn_gru.pt", doc="contact-state model: a path or a file in skills/models"
@@ -136,6 +149,13 @@ class AdmittanceState(Skill):
     def desired_velocity(self) -> np.ndarray | None:
         return None
 
+    def key_yaw_rate(self) -> float:
+        """Angular V_d about the tcp z axis that turns the key tab onto the perceived slot. A turn
+        about the peg's own axis changes the axial error of the peg tilted onto the hole axis by
+        exactly that turn, so the error can be taken out at any tilt."""
+        tcp, hole = self.arm.tcp_pose(), self.perception.perceived_hole_pose()
+        return -self.args["key_yaw_gain"] * axial_error(Pose(tcp.position, upright(tcp, hole)), hole)
+
     def contact_lost(self, wrench: np.ndarray) -> bool:
         """Axial force below `lost_force` for `lost_time` while the tip did not go `lost_travel`
         deeper: the peg has lifted off or slipped away, not dropped into the bore."""
@@ -165,7 +185,11 @@ class AdmittanceState(Skill):
         torques = self.torque_setpoint()
         if torques is not None:
             desired[3:5] = torques
-        velocity = self.controller.step(wrench, desired, self.desired_velocity())
+        desired_velocity = self.desired_velocity()
+        if self.args.get("key_yaw_gain", 0.0) > 0:
+            desired_velocity = np.zeros(6) if desired_velocity is None else desired_velocity
+            desired_velocity[5] += self.key_yaw_rate()
+        velocity = self.controller.step(wrench, desired, desired_velocity)
         self.arm.command_twist(velocity, "tcp")
         return Status.RUNNING
 
@@ -195,11 +219,13 @@ class Contact(AdmittanceState):
 
     params = {
         **_gains("S2"),
+        **KEY_YAW,
         "force_tolerance": Field(float, "force", default=1.5, range=(0.0, 50.0), doc="C2: |F_z - F_dz| within this"),
         "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="C2: for this long"),
     }
     reads = ()
     writes = ("contact_point", "ft_window", "align_tries")
+    needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S2"
 
     def initialise(self) -> None:
@@ -226,6 +252,7 @@ class Align(ClassifiedState):
         **_gains("S3"),
         **CLASSIFIED,
         **LOST,
+        **KEY_YAW,
         "drop_to_fit": Field(float, "length", default=0.002, range=(0.0, 0.1), doc="C3: dh that starts Fit"),
         "search_pitch": Field(float, "length", default=0.0005, range=(1e-5, 0.01), doc="spiral pitch of V_d"),
         "search_speed": Field(float, "velocity", default=0.005, range=(0.0, 0.1), doc="spiral speed; 0: none"),
@@ -363,8 +390,10 @@ class Fit(ClassifiedState):
         **_gains("S4"),
         **CLASSIFIED,
         **LOST,
+        **KEY_YAW,
         "drop_to_insert": Field(float, "length", default=0.007, range=(0.0, 0.1), doc="C4: dh that starts Insertion"),
     }
+    needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S4"
 
     def done(self, wrench: np.ndarray) -> bool:
@@ -379,6 +408,7 @@ class Insertion(ClassifiedState):
         **_gains("S5"),
         **CLASSIFIED,
         **LOST,
+        **KEY_YAW,
         "depth": Field(
             float, "length", default=0.022, range=(0.0, 0.5), doc="C5: tip depth below the perceived hole entry"
         ),
