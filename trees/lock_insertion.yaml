@@ -33,60 +33,68 @@ root:
             settle: "0.1 s"
             key_yaw_gain: "${key_yaw_gain}"
           timeout: "4 s"
-        - fallback:                       # Align not converging in time -> back off, retry
-            - skill: Align                # S3 (C3: the tip drops into the bore)
-              name: S3_Align
-              with:
-                inertia: [50, 50, 50, 0.08, 0.08, 0.5]
-                damping: [1000, 1000, 1000, 1.6, 1.6, 10]
-                wrench: ["0 N", "0 N", "10 N", "0 N m", "0 N m", "0 N m"]
-                model: "${model}"
-                tdx: "${tdx}"
-                tdy: "${tdy}"
-                drop_to_fit: "2 mm"
-                slide_speed: "2 mm/s"             # C3 counts no drop while the tip slides down the plate
-                search_pitch: "1 mm"
-                search_speed: "8 mm/s"
-                search_radius: "4 mm"             # 3.9 mm reached in 6 s; later tries starting 3.5 mm out
-                                                  # (retry_radius) lost more to the time limit than they found
-                centring_gain: "2 Hz"                # the spiral stays around the perceived hole position
-                max_tilt: "${max_tilt}"
-                max_axis_tilt: "${max_axis_tilt}"
-                key_yaw_gain: "${key_yaw_gain}"
-              timeout: "${align_time}"
+        - fallback:                       # C5 already holds: a retry's Contact let the peg run down the bore
+            - condition: DepthAtLeast
+              name: C5_reached
+              with: {depth: "${depth}"}
             - sequence:
-                - skill: BackOff
-                  with: {distance: "3 mm", speed: "10 mm/s", upright_after_runaway: true}
-                  timeout: "2 s"                  # turning 40 deg back upright at 5 Hz takes about 0.75 s
-                - skill: Fail
-                  with: {reason: "Align did not converge: backed off to retry"}
-              name: back_off
-          name: align
-          retry: 3
-        - skill: Fit                      # S4 (C4: deeper in)
-          name: S4_Fit
-          with:
-            inertia: [50, 50, 50, 0.1, 0.1, 0.5]
-            damping: [1000, 1000, 1000, 2, 2, 10]
-            wrench: ["0 N", "0 N", "12 N", "0 N m", "0 N m", "0 N m"]
-            model: "${model}"
-            tdx: "${tdx}"
-            tdy: "${tdy}"
-            drop_to_insert: "7 mm"
-            key_yaw_gain: "${key_yaw_gain}"
-          timeout: "4 s"
-        - skill: Insertion                # S5 (C5: insertion depth reached)
-          name: S5_Insertion
-          with:
-            inertia: [50, 50, 50, 0.5, 0.5, 0.5]
-            damping: [1000, 1000, 1000, 10, 10, 10]
-            wrench: ["0 N", "0 N", "20 N", "0 N m", "0 N m", "0 N m"]
-            model: "${model}"
-            tdx: "${tdx}"
-            tdy: "${tdy}"
-            depth: "${depth}"
-            key_yaw_gain: "${key_yaw_gain}"
-          timeout: "5 s"
+                - fallback:                       # Align not converging in time -> back off, retry
+                    - skill: Align                # S3 (C3: the tip drops into the bore)
+                      name: S3_Align
+                      with:
+                        inertia: [50, 50, 50, 0.08, 0.08, 0.5]
+                        damping: [1000, 1000, 1000, 1.6, 1.6, 10]
+                        wrench: ["0 N", "0 N", "10 N", "0 N m", "0 N m", "0 N m"]
+                        model: "${model}"
+                        tdx: "${tdx}"
+                        tdy: "${tdy}"
+                        drop_to_fit: "2 mm"
+                        slide_speed: "2 mm/s"             # C3 counts no drop while the tip slides down the plate
+                        max_drop_tilt: "20 deg"           # nor while the peg is this far off the perceived axis
+                        search_pitch: "1 mm"
+                        search_speed: "8 mm/s"
+                        search_radius: "4 mm"             # 3.9 mm reached in 6 s; later tries starting 3.5 mm out
+                                                          # (retry_radius) lost more to the time limit than they found
+                        centring_gain: "2 Hz"                # the spiral stays around the perceived hole position
+                        max_tilt: "${max_tilt}"
+                        max_axis_tilt: "${max_axis_tilt}"
+                        key_yaw_gain: "${key_yaw_gain}"
+                      timeout: "${align_time}"
+                    - sequence:
+                        - skill: BackOff
+                          with: {distance: "3 mm", speed: "10 mm/s", upright_after_runaway: true}
+                          timeout: "2 s"                  # turning 40 deg back upright at 5 Hz takes about 0.75 s
+                        - skill: Fail
+                          with: {reason: "Align did not converge: backed off to retry"}
+                      name: back_off
+                  name: align
+                  retry: 3
+                - skill: Fit                      # S4 (C4: deeper in)
+                  name: S4_Fit
+                  with:
+                    inertia: [50, 50, 50, 0.1, 0.1, 0.5]
+                    damping: [1000, 1000, 1000, 2, 2, 10]
+                    wrench: ["0 N", "0 N", "12 N", "0 N m", "0 N m", "0 N m"]
+                    model: "${model}"
+                    tdx: "${tdx}"
+                    tdy: "${tdy}"
+                    drop_to_insert: "7 mm"
+                    key_yaw_gain: "${key_yaw_gain}"
+                  timeout: "4 s"
+                - skill: Insertion                # S5 (C5: insertion depth reached)
+                  name: S5_Insertion
+                  with:
+                    inertia: [50, 50, 50, 0.5, 0.5, 0.5]
+                    damping: [1000, 1000, 1000, 10, 10, 10]
+                    wrench: ["0 N", "0 N", "20 N", "0 N m", "0 N m", "0 N m"]
+                    model: "${model}"
+                    tdx: "${tdx}"
+                    tdy: "${tdy}"
+                    depth: "${depth}"
+                    key_yaw_gain: "${key_yaw_gain}"
+                  timeout: "5 s"
+              name: align_to_insertion
+          name: to_depth
       name: contact_to_insertion
       retry: 3
     - skill: Complete                     # S6: F_d = 0, at rest in the bore

@@ -291,6 +291,15 @@ class Align(ClassifiedState):
             "contact point moves with it, so that C3 counts the drop into the bore and not the slide "
             "down the inclined plate",
         ),
+        "max_drop_tilt": Field(
+            float,
+            "angle",
+            default=math.pi,
+            range=(0.0, math.pi),
+            doc="C3 counts no drop while the peg axis is further than this from the perceived hole "
+            "axis: tilted 24-33 deg, the tip's edge dips 2 mm into the bore's mouth (case 2, seeds "
+            "0-29: 10 of 30 episodes), and from there Fit times out or Insertion jams; pi: any tilt",
+        ),
         "max_tilt": Field(
             float,
             "angle",
@@ -322,6 +331,7 @@ class Align(ClassifiedState):
         a = self.args
         self.spiral = ArchimedeanSpiral(a["search_pitch"], max(a["search_speed"], 1e-9), a["search_radius"])
         self.start_from_axis: float | None = None  # the peg's tilt from the perceived axis at the first tick
+        self.landed = False
         self.write("runaway", False)  # read by the back-off: turn upright only after a runaway
         tries = int(self.read("align_tries", 0) or 0)
         self.write("align_tries", tries + 1)
@@ -346,15 +356,17 @@ class Align(ClassifiedState):
                 f"{math.degrees(from_axis):.1f} deg from the perceived hole axis (limits "
                 f"{math.degrees(self.args['max_tilt']):.0f}, {math.degrees(self.args['max_axis_tilt']):.0f} deg)"
             )
-        self.follow_slide()
+        self.follow_slide(from_axis)
         return super().update()
 
-    def follow_slide(self) -> None:
-        """Move the contact point with the tip while the tip slides across the plate."""
+    def follow_slide(self, from_axis: float) -> None:
+        """Move the contact point with the tip while the tip slides across the plate, or while
+        the peg is still too far off the perceived hole axis for a drop to be into the bore."""
         if self.contact_point is None:
             return
         tcp = self.arm.tcp_pose()
-        if sliding(self.arm.tcp_twist()[:3], tcp.z_axis, self.args["slide_speed"]):
+        steep = from_axis > self.args["max_drop_tilt"]
+        if steep or sliding(self.arm.tcp_twist()[:3], tcp.z_axis, self.args["slide_speed"]):
             self.contact_point = tcp.position.copy()
 
     def desired_velocity(self) -> np.ndarray | None:
@@ -376,6 +388,13 @@ class Align(ClassifiedState):
         return velocity
 
     def done(self, wrench: np.ndarray) -> bool:
+        if not self.landed:
+            if wrench[2] < self.args["lost_force"]:
+                return False
+            # C3 counts from where this try first presses on the part: after a back-off the tip
+            # comes down elsewhere on the inclined plate, often below the point C2 found
+            self.landed = True
+            self.contact_point = self.arm.tcp_pose().position.copy()
         if self.drop() < self.args["drop_to_fit"]:
             return False
         self.write("contact_point", self.contact_point)

@@ -24,6 +24,13 @@ CASE2 = {
     "random.hole_tilt": [0, 0],
     "random.hole_tilt_direction": [0, 0],
 }
+# case 4, (alpha, beta) = (25, 8) deg: on seed 88 Fit times out with the key just entering the bore
+CASE4 = {
+    "fixture.tilt": "26.170228207242307 deg",
+    "fixture.tilt_direction": "-71.60556017860105 deg",
+    "random.hole_tilt": [0, 0],
+    "random.hole_tilt_direction": [0, 0],
+}
 STATES = ["*/S1_Approach", "*/S2_Contact", "*/S3_Align", "*/S4_Fit", "*/S5_Insertion", "*/S6_Complete"]
 
 
@@ -55,7 +62,8 @@ def test_when_align_always_fails_the_tree_backs_off_retries_and_fails_as_the_yam
     assert len(result.stages_of("*/S2_Contact")) == 3
     assert (
         result.reason
-        == "/lock_insertion/contact_to_insertion/align/back_off/Fail: Align did not converge: backed off to retry"
+        == "/lock_insertion/contact_to_insertion/to_depth/align_to_insertion/align/back_off/Fail: "
+        "Align did not converge: backed off to retry"
     )
     assert_never_reached(result, "*/S4_Fit")
 
@@ -95,3 +103,28 @@ def test_a_runaway_tilt_fails_align_at_once_and_its_back_off_turns_the_peg_uprig
     retry = result.stages_of("*/S3_Align")[1]
     assert retry.end_s is not None and retry.end_s > retry.start_s  # not failed on its first tick
     assert not (result.reason or "").startswith("/lock_insertion/Inserted")  # never pushed across the base
+
+
+def test_the_key_yaw_servo_turns_the_tab_onto_the_slot_so_that_align_finds_the_bore(pegbt_run) -> None:
+    """Case 2, seed 6: S1's turn to vertical and Align's turns about changing axes leave the key
+    about 4 deg off the slot, which leaves 1.3 deg. Without the yaw servo (`key_yaw_gain: 0`) the
+    tip sits centred and lined up on the bore's mouth and the first Align times out; with it the
+    first Align drops into the bore and the episode goes in without a retry."""
+    result = pegbt_run(TREE, seed=6, cell_params=CASE2)
+    assert_status(result, "SUCCESS")
+    assert [stage.status for stage in result.stages_of("*/S3_Align")] == ["SUCCESS"]
+    unturned = pegbt_run(TREE, seed=6, cell_params=CASE2, params={"key_yaw_gain": "0 Hz"})
+    first = unturned.stages_of("*/S3_Align")[0]
+    assert first.status == "FAILURE" and first.reason.startswith("timeout")
+
+
+def test_a_retry_whose_contact_runs_the_peg_down_the_bore_goes_on_to_complete(pegbt_run) -> None:
+    """Case 4, seed 88: Fit times out just as the key enters the bore; the retry's Contact lets
+    the peg run down to the bottom. C5 already holds there, so the tree goes on to S6 instead of
+    aligning again from a contact point at the bottom of the bore, where C3 can never hold."""
+    result = pegbt_run(TREE, seed=88, cell_params=CASE4)
+    assert_status(result, "SUCCESS")
+    assert [stage.status for stage in result.stages_of("*/S4_Fit")] == ["FAILURE"]
+    assert len(result.stages_of("*/S2_Contact")) == 2
+    assert len(result.stages_of("*/S3_Align")) == 1
+    assert_visited(result, ["*/C5_reached", "*/S6_Complete", "*/Inserted"])

@@ -71,3 +71,21 @@ def test_the_tree_protocol_records_what_the_lock_trees_own_states_meet() -> None
     assert states[4:] in ([], ["S5_Insertion"])  # S5 may start in the tick Fit ends, then the episode does
     assert len(recorder.windows) == len(recorder.labels) > 10
     assert all(w.shape == (25, 6) for w in recorder.windows)
+
+
+def test_table_2s_random_split_is_004s_70_30_of_the_recordings_and_the_seed_split_keeps_seeds_apart() -> None:
+    """004 sec. 4.1 splits its recordings 70/30 at random: every window lands on exactly one
+    side, the same seed splits the same way; the held-out protocol never shares a seed."""
+    from benchmarks.contact_state import random_split
+    from pegbt.trees.learning.contact_state.train import TrainSettings, held_out_seeds, training_seeds
+
+    x = np.arange(1000 * 2, dtype=float).reshape(1000, 1, 2)
+    y = np.arange(1000) % 12
+    (x_train, y_train), (x_test, y_test) = random_split(x, y, seed=0)
+    assert (len(y_train), len(y_test)) == (700, 300)
+    seen = np.concatenate([x_train[:, 0, 0], x_test[:, 0, 0]])
+    assert sorted(seen.tolist()) == x[:, 0, 0].tolist()
+    assert np.array_equal(random_split(x, y, seed=0)[1][0], x_test)
+    assert not np.array_equal(random_split(x, y, seed=1)[1][0], x_test)
+    settings = TrainSettings(fig3_episodes=240)
+    assert not set(training_seeds(settings, "fig3")) & set(held_out_seeds(60))
