@@ -167,9 +167,10 @@ class AdmittanceState(Skill):
             return False
         if not self.touched:
             return False  # after a back-off the state first has to come down onto the part again
+        tcp = self.arm.tcp_pose()
         if self.low.since is None:
-            self.drop_when_low = self.drop()
-        elif self.drop() - self.drop_when_low >= self.args["lost_travel"]:
+            self.tip_when_low = tcp.position.copy()
+        elif (self.tip_when_low - tcp.position) @ tcp.z_axis >= self.args["lost_travel"]:
             self.low.reset()  # moving freely deeper into the bore
             return False
         return self.low.update(True, self.now) > self.args["lost_time"]

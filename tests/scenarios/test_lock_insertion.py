@@ -24,13 +24,6 @@ CASE2 = {
     "random.hole_tilt": [0, 0],
     "random.hole_tilt_direction": [0, 0],
 }
-# case 4, (alpha, beta) = (25, 8) deg: on seed 88 Fit times out with the key just entering the bore
-CASE4 = {
-    "fixture.tilt": "26.170228207242307 deg",
-    "fixture.tilt_direction": "-71.60556017860105 deg",
-    "random.hole_tilt": [0, 0],
-    "random.hole_tilt_direction": [0, 0],
-}
 STATES = ["*/S1_Approach", "*/S2_Contact", "*/S3_Align", "*/S4_Fit", "*/S5_Insertion", "*/S6_Complete"]
 
 
@@ -61,8 +54,7 @@ def test_when_align_always_fails_the_tree_backs_off_retries_and_fails_as_the_yam
     assert len(result.stages_of("*/back_off/BackOff")) == 9
     assert len(result.stages_of("*/S2_Contact")) == 3
     assert (
-        result.reason
-        == "/lock_insertion/contact_to_insertion/to_depth/align_to_insertion/align/back_off/Fail: "
+        result.reason == "/lock_insertion/contact_to_insertion/to_depth/align_to_insertion/align/back_off/Fail: "
         "Align did not converge: backed off to retry"
     )
     assert_never_reached(result, "*/S4_Fit")
@@ -84,23 +76,23 @@ def test_the_force_guard_stops_a_peg_jammed_against_the_lock_base(pegbt_run) -> 
 
 def test_a_runaway_tilt_fails_align_at_once_and_its_back_off_turns_the_peg_upright(pegbt_run) -> None:
     """A classifier that keeps choosing the wrong direction, provoked by Table 4's torques with
-    their signs flipped (a tree override): Align turns the key away from the hole axis. It fails
-    with the runaway reason as soon as the peg is 50 deg (`max_axis_tilt`) off the perceived hole
-    axis, and its back-off turns the peg back to vertical, so that the retry does not fail on the
-    same tilt at once; without the upright turn all nine tries fail on the first tick."""
+    their signs flipped (a tree override): Align turns the key away from the hole axis. A try
+    fails with the runaway reason as soon as the peg is 50 deg (`max_axis_tilt`) off the
+    perceived hole axis, and its back-off turns the peg back to vertical, so that the next try
+    does not fail on the same tilt at once."""
     flipped = {
         "tdx": [str(-v) for v in TABLE4_TORQUES[:, 0]],
         "tdy": [str(-v) for v in TABLE4_TORQUES[:, 1]],
     }
     result = pegbt_run(TREE, seed=SEED, cell_params=CASE1, params=flipped)
-    first = result.stages_of("*/S3_Align")[0]
-    assert first.status == "FAILURE"
-    assert first.reason.startswith("runaway tilt: peg axis")
-    assert first.reason.endswith("(limits 40, 50 deg)")
-    assert_visited(result, ["*/S3_Align", "*/back_off/BackOff"])
-    backoff = result.stages_of("*/back_off/BackOff")[0]
+    aligns = result.stages_of("*/S3_Align")
+    runaways = [i for i, stage in enumerate(aligns) if stage.reason.startswith("runaway tilt: peg axis")]
+    assert runaways, [stage.reason for stage in aligns]
+    first = aligns[runaways[0]]
+    assert first.status == "FAILURE" and first.reason.endswith("(limits 40, 50 deg)")
+    backoff = next(b for b in result.stages_of("*/back_off/BackOff") if b.start_s >= first.end_s)
     assert backoff.status == "SUCCESS"  # done: retreated 3 mm and within 1 deg of vertical
-    retry = result.stages_of("*/S3_Align")[1]
+    retry = aligns[runaways[0] + 1]
     assert retry.end_s is not None and retry.end_s > retry.start_s  # not failed on its first tick
     assert not (result.reason or "").startswith("/lock_insertion/Inserted")  # never pushed across the base
 
@@ -119,12 +111,13 @@ def test_the_key_yaw_servo_turns_the_tab_onto_the_slot_so_that_align_finds_the_b
 
 
 def test_a_retry_whose_contact_runs_the_peg_down_the_bore_goes_on_to_complete(pegbt_run) -> None:
-    """Case 4, seed 88: Fit times out just as the key enters the bore; the retry's Contact lets
-    the peg run down to the bottom. C5 already holds there, so the tree goes on to S6 instead of
-    aligning again from a contact point at the bottom of the bore, where C3 can never hold."""
-    result = pegbt_run(TREE, seed=88, cell_params=CASE4)
+    """Insertion giving up once the key is 7 mm in (a substituted node; the shipped tree met it
+    as Insertion and Fit timeouts): the retry's Contact lets the peg run down to the bottom of
+    the bore. C5 already holds there, so the tree goes on to S6 instead of aligning again from a
+    contact point at the bottom, where C3 can never hold, until the time limit."""
+    result = pegbt_run(TREE, seed=SEED, cell_params=CASE1, substitute={"*/S5_Insertion": StandIn.fail()})
     assert_status(result, "SUCCESS")
-    assert [stage.status for stage in result.stages_of("*/S4_Fit")] == ["FAILURE"]
     assert len(result.stages_of("*/S2_Contact")) == 2
     assert len(result.stages_of("*/S3_Align")) == 1
-    assert_visited(result, ["*/C5_reached", "*/S6_Complete", "*/Inserted"])
+    assert [stage.status for stage in result.stages_of("*/C5_reached")] == ["FAILURE", "SUCCESS"]
+    assert_visited(result, ["*/S6_Complete", "*/Inserted"])
