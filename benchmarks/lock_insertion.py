@@ -2,19 +2,21 @@
 the four lock poses (alpha, beta) of Table 5 and on random inclinations up to 35 deg. Per case:
 success rate, mean time, time per state, peak force, and why each failure failed.
 
-    python -m benchmarks.lock_insertion [--episodes 100] [--blocks dev,fresh] [--seed S] [--workers 2]
-                                        [--param NAME=VALUE] [--out FILE]
+    python -m benchmarks.lock_insertion [--episodes 100] [--blocks dev,fresh] [--fresh-index K] [--seed S]
+                                        [--workers 2] [--param NAME=VALUE] [--out FILE]
 
 Two seed blocks (issue 14), each `--episodes` seeds per case:
 - `dev`: seeds 0-99, the development block the tree was tuned on;
 - `fresh`: a block fixed by a rule chosen before looking, so that nobody can have tuned on it:
   it starts at 1000 x the month and day (MMDD) of the measuring run, e.g. seeds 1216000-1216099
   on 16 December. A run on another day measures another fresh block; the JSON names the date.
-Develop on `--blocks dev`; the README and docs quote `fresh`. `--seed S` measures one block
-starting at S instead (`custom`).
+Develop on `--blocks dev`; the README and docs quote `fresh`. Once a day's fresh block has been
+looked at, the next measurement takes the next block by the same rule: `--fresh-index 1` makes
+1216100-1216199 the fresh block on 16 December, and `--blocks dev,previous,fresh` measures
+1216000-1216099 again beside it. `--seed S` measures one block starting at S instead (`custom`).
 
 `--param` overrides a tree parameter, e.g. `--param model=my_model.pt` to measure your own
-classifier. The markdown table is written only for the shipped tree on both blocks.
+classifier. The markdown table is written only for the shipped tree with dev and fresh measured.
 """
 
 from __future__ import annotations
@@ -49,10 +51,11 @@ def tilt_of(alpha_deg: float, beta_deg: float) -> tuple[float, float]:
     return math.degrees(math.acos(axis[2])), math.degrees(math.atan2(axis[1], axis[0]))
 
 
-def fresh_seed(day: datetime.date) -> int:
+def fresh_seed(day: datetime.date, index: int = 0, episodes: int = 100) -> int:
     """The first seed of the fresh block measured on `day`: 1000 x MMDD (issue 14's fixed rule;
-    MMDD <= 1231, so the block never reaches the 1,000,000+ seeds the classifier is tested on)."""
-    return 1000 * int(day.strftime("%m%d"))
+    MMDD <= 1231, so the block never reaches the 1,000,000+ seeds the classifier is tested on),
+    and after `index` blocks of that day have been looked at, the next one along."""
+    return 1000 * int(day.strftime("%m%d")) + index * episodes
 
 
 def case_cell_params(case: str) -> dict[str, object]:
@@ -118,7 +121,16 @@ def markdown(blocks: dict[str, dict[str, Any]]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100, help="episodes per case and block (004: 100)")
-    parser.add_argument("--blocks", default="dev,fresh", help="seed blocks: dev (0-...), fresh (1000 x MMDD)")
+    parser.add_argument(
+        "--blocks", default="dev,fresh", help="seed blocks: dev (0-...), fresh (1000 x MMDD), previous (see below)"
+    )
+    parser.add_argument(
+        "--fresh-index",
+        type=int,
+        default=0,
+        help="blocks of the day already looked at: fresh is the next one, 1000 x MMDD + index x episodes; "
+        "`previous`, the one before it, is measured again for continuity",
+    )
     parser.add_argument("--seed", type=int, default=None, help="one custom block instead: episode i has seed S+i")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--cases", default=",".join([*TABLE5, "random"]))
@@ -128,13 +140,15 @@ def main() -> None:
     params = dict(parse_assignment(text, "--param") for text in args.param)
     cases = args.cases.split(",")
     today = datetime.date.today()
-    starts = {"dev": 0, "fresh": fresh_seed(today)}
+    starts = {"dev": 0, "fresh": fresh_seed(today, args.fresh_index, args.episodes)}
+    if args.fresh_index > 0:
+        starts["previous"] = fresh_seed(today, args.fresh_index - 1, args.episodes)
     if args.seed is not None:
         starts = {"custom": args.seed}
     else:
         unknown = set(args.blocks.split(",")) - set(starts)
         if unknown:
-            parser.error(f"unknown block(s) {sorted(unknown)}: dev, fresh")
+            parser.error(f"unknown block(s) {sorted(unknown)}: {', '.join(starts)}")
         starts = {name: starts[name] for name in args.blocks.split(",")}
     blocks: dict[str, dict[str, Any]] = {}
     for name, start in starts.items():
@@ -142,20 +156,24 @@ def main() -> None:
         for case, r in results.items():
             print(name, case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
         blocks[name] = {"seeds": [start, start + args.episodes - 1], "cases": results}
-    blocks_rule = "dev: seeds 0..; fresh: 1000 x MMDD of the measuring run (issue 14)"
+    blocks_rule = (
+        "dev: seeds 0..; fresh: 1000 x MMDD of the measuring run + fresh_index x episodes, the day's "
+        "blocks already looked at; previous: the block before it (issue 14)"
+    )
     path = write_result(
         "lock_insertion",
         {
             "episodes_per_case": args.episodes,
             "date": today.isoformat(),
             "blocks_rule": blocks_rule,
+            "fresh_index": args.fresh_index,
             "params": params,
             "blocks": blocks,
         },
         args.out,
     )
     print(f"wrote {path}")
-    if not params and list(blocks) == ["dev", "fresh"] and args.episodes == 100 and args.out is None:
+    if not params and {"dev", "fresh"} <= set(blocks) and args.episodes == 100 and args.out is None:
         table = Path(__file__).resolve().parents[1] / "docs" / "lock_insertion_table5.md"
         table.write_text(markdown(blocks))
         print(f"wrote {table}")
