@@ -2,8 +2,8 @@
 1DCNN-LSTM and a linear SVM, all trained on the same windows, measured two ways (issue 14):
 
 - `random`, 004's own protocol (sec. 4.1): the windows of the `fig3` recordings pooled and split
-  at random, 70 % to train on and 30 % to test on, so that windows of one episode, which overlap
-  by 24 of their 25 readings, fall on both sides;
+  at random, 70 % to train on and 30 % to test on, so that windows of one episode, taken every
+  4 ticks and so sharing 21 of their 25 readings with the next, fall on both sides;
 - `seed`, held out by episode seed: trained on every window of the training seeds, tested on the
   windows of seeds 1,000,000 on that no training ever sees, under both data protocols.
 
