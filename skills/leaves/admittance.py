@@ -25,7 +25,7 @@ from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
-from pegbt.skills.geometry import insertion_depth, tilt
+from pegbt.skills.geometry import axial_error, insertion_depth, tilt, upright
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
 
@@ -90,6 +90,19 @@ LOST = {
     ),
 }
 
+KEY_YAW = {
+    "key_yaw_gain": Field(
+        float,
+        "frequency",
+        default=0.0,
+        range=(0.0, 50.0),
+        doc="V_d about the peg axis (eq. 9): this rate times the key's turn from the perceived slot, "
+        "measured as if the peg were tilted onto the perceived hole axis. Turns about changing axes "
+        "(S1 to vertical, then Table 4's torques) add several degrees of key yaw, and the slot leaves "
+        "about 1.3 deg; 0: none",
+    ),
+}
+
 CLASSIFIED = {
     "model": Field(
         str, default="contact_state_1dcnn_gru.pt", doc="contact-state model: a path or a file in skills/models"
@@ -136,6 +149,13 @@ class AdmittanceState(Skill):
     def desired_velocity(self) -> np.ndarray | None:
         return None
 
+    def key_yaw_rate(self) -> float:
+        """Angular V_d about the tcp z axis that turns the key tab onto the perceived slot. A turn
+        about the peg's own axis changes the axial error of the peg tilted onto the hole axis by
+        exactly that turn, so the error can be taken out at any tilt."""
+        tcp, hole = self.arm.tcp_pose(), self.perception.perceived_hole_pose()
+        return -self.args["key_yaw_gain"] * axial_error(Pose(tcp.position, upright(tcp, hole)), hole)
+
     def contact_lost(self, wrench: np.ndarray) -> bool:
         """Axial force below `lost_force` for `lost_time` while the tip did not go `lost_travel`
         deeper: the peg has lifted off or slipped away, not dropped into the bore."""
@@ -147,9 +167,10 @@ class AdmittanceState(Skill):
             return False
         if not self.touched:
             return False  # after a back-off the state first has to come down onto the part again
+        tcp = self.arm.tcp_pose()
         if self.low.since is None:
-            self.drop_when_low = self.drop()
-        elif self.drop() - self.drop_when_low >= self.args["lost_travel"]:
+            self.tip_when_low = tcp.position.copy()
+        elif (self.tip_when_low - tcp.position) @ tcp.z_axis >= self.args["lost_travel"]:
             self.low.reset()  # moving freely deeper into the bore
             return False
         return self.low.update(True, self.now) > self.args["lost_time"]
@@ -165,7 +186,11 @@ class AdmittanceState(Skill):
         torques = self.torque_setpoint()
         if torques is not None:
             desired[3:5] = torques
-        velocity = self.controller.step(wrench, desired, self.desired_velocity())
+        desired_velocity = self.desired_velocity()
+        if self.args.get("key_yaw_gain", 0.0) > 0:
+            desired_velocity = np.zeros(6) if desired_velocity is None else desired_velocity
+            desired_velocity[5] += self.key_yaw_rate()
+        velocity = self.controller.step(wrench, desired, desired_velocity)
         self.arm.command_twist(velocity, "tcp")
         return Status.RUNNING
 
@@ -195,11 +220,13 @@ class Contact(AdmittanceState):
 
     params = {
         **_gains("S2"),
+        **KEY_YAW,
         "force_tolerance": Field(float, "force", default=1.5, range=(0.0, 50.0), doc="C2: |F_z - F_dz| within this"),
         "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="C2: for this long"),
     }
     reads = ()
     writes = ("contact_point", "ft_window", "align_tries")
+    needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S2"
 
     def initialise(self) -> None:
@@ -226,6 +253,7 @@ class Align(ClassifiedState):
         **_gains("S3"),
         **CLASSIFIED,
         **LOST,
+        **KEY_YAW,
         "drop_to_fit": Field(float, "length", default=0.002, range=(0.0, 0.1), doc="C3: dh that starts Fit"),
         "search_pitch": Field(float, "length", default=0.0005, range=(1e-5, 0.01), doc="spiral pitch of V_d"),
         "search_speed": Field(float, "velocity", default=0.005, range=(0.0, 0.1), doc="spiral speed; 0: none"),
@@ -264,6 +292,15 @@ class Align(ClassifiedState):
             "contact point moves with it, so that C3 counts the drop into the bore and not the slide "
             "down the inclined plate",
         ),
+        "max_drop_tilt": Field(
+            float,
+            "angle",
+            default=math.pi,
+            range=(0.0, math.pi),
+            doc="C3 counts no drop while the peg axis is further than this from the perceived hole "
+            "axis: tilted 24-33 deg, the tip's edge dips 2 mm into the bore's mouth (case 2, seeds "
+            "0-29: 10 of 30 episodes), and from there Fit times out or Insertion jams; pi: any tilt",
+        ),
         "max_tilt": Field(
             float,
             "angle",
@@ -295,6 +332,7 @@ class Align(ClassifiedState):
         a = self.args
         self.spiral = ArchimedeanSpiral(a["search_pitch"], max(a["search_speed"], 1e-9), a["search_radius"])
         self.start_from_axis: float | None = None  # the peg's tilt from the perceived axis at the first tick
+        self.landed = False
         self.write("runaway", False)  # read by the back-off: turn upright only after a runaway
         tries = int(self.read("align_tries", 0) or 0)
         self.write("align_tries", tries + 1)
@@ -319,15 +357,17 @@ class Align(ClassifiedState):
                 f"{math.degrees(from_axis):.1f} deg from the perceived hole axis (limits "
                 f"{math.degrees(self.args['max_tilt']):.0f}, {math.degrees(self.args['max_axis_tilt']):.0f} deg)"
             )
-        self.follow_slide()
+        self.follow_slide(from_axis)
         return super().update()
 
-    def follow_slide(self) -> None:
-        """Move the contact point with the tip while the tip slides across the plate."""
+    def follow_slide(self, from_axis: float) -> None:
+        """Move the contact point with the tip while the tip slides across the plate, or while
+        the peg is still too far off the perceived hole axis for a drop to be into the bore."""
         if self.contact_point is None:
             return
         tcp = self.arm.tcp_pose()
-        if sliding(self.arm.tcp_twist()[:3], tcp.z_axis, self.args["slide_speed"]):
+        steep = from_axis > self.args["max_drop_tilt"]
+        if steep or sliding(self.arm.tcp_twist()[:3], tcp.z_axis, self.args["slide_speed"]):
             self.contact_point = tcp.position.copy()
 
     def desired_velocity(self) -> np.ndarray | None:
@@ -349,6 +389,13 @@ class Align(ClassifiedState):
         return velocity
 
     def done(self, wrench: np.ndarray) -> bool:
+        if not self.landed:
+            if wrench[2] < self.args["lost_force"]:
+                return False
+            # C3 counts from where this try first presses on the part: after a back-off the tip
+            # comes down elsewhere on the inclined plate, often below the point C2 found
+            self.landed = True
+            self.contact_point = self.arm.tcp_pose().position.copy()
         if self.drop() < self.args["drop_to_fit"]:
             return False
         self.write("contact_point", self.contact_point)
@@ -363,8 +410,10 @@ class Fit(ClassifiedState):
         **_gains("S4"),
         **CLASSIFIED,
         **LOST,
+        **KEY_YAW,
         "drop_to_insert": Field(float, "length", default=0.007, range=(0.0, 0.1), doc="C4: dh that starts Insertion"),
     }
+    needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S4"
 
     def done(self, wrench: np.ndarray) -> bool:
@@ -379,6 +428,7 @@ class Insertion(ClassifiedState):
         **_gains("S5"),
         **CLASSIFIED,
         **LOST,
+        **KEY_YAW,
         "depth": Field(
             float, "length", default=0.022, range=(0.0, 0.5), doc="C5: tip depth below the perceived hole entry"
         ),
