@@ -150,9 +150,10 @@ SCHEMA: dict[str, Field | Section] = {
             "kind": Field(
                 str,
                 default="floating",
-                choices=("floating", "ur5e", "dual_ur5e"),
+                choices=("floating", "ur5e", "dual_ur5e", "dual_arm_hands"),
                 doc="floating: a compliant floating end effector; ur5e: a UR5e arm under Cartesian impedance; "
-                "dual_ur5e: and a second UR5e holding the fixture (in place of fixture.mount)",
+                "dual_ur5e: and a second UR5e holding the fixture (in place of fixture.mount); "
+                "dual_arm_hands: dual_ur5e with the hand on the first arm (001 Fig. 1)",
             ),
             "mass": Field(float, "mass", 2.0, (0.01, 100.0), "effective arm mass at the flange"),
             "inertia": Field(float, "inertia", 0.01, (1e-6, 10.0), "effective arm inertia at the flange"),
@@ -436,9 +437,10 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
         )
     if hand["kind"] != "none" and max(abs(t) for t in v["random"]["peg_tilt"]) > 0:
         refuse("random.peg_tilt", "a hand cell's peg stands upright on the table: peg_tilt must be 0")
-    if hand["kind"] != "none" and v["embodiment"]["kind"] != "floating":
-        # sim.tool mounts a hand on the floating end effector only so far (README, "Arm embodiments")
-        refuse("embodiment.kind", f"a hand mounts on the floating end effector only, not on {v['embodiment']['kind']}")
+    if hand["kind"] != "none" and v["embodiment"]["kind"] == "dual_ur5e":
+        refuse("embodiment.kind", "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e")
+    if hand["kind"] == "none" and v["embodiment"]["kind"] == "dual_arm_hands":
+        refuse("embodiment.kind", "embodiment dual_arm_hands needs a hand: hand.kind four_finger")
     if v["success"]["depth"] > hole["depth"]:
         depth, bore = v["success"]["depth"] * 1e3, hole["depth"] * 1e3
         refuse("success.depth", f"success depth {depth:g} mm is deeper than the {bore:g} mm hole")

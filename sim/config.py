@@ -67,7 +67,7 @@ class PegConfig:
 
 @dataclass(frozen=True)
 class EmbodimentConfig:
-    kind: str  # "floating" | "ur5e" | "dual_ur5e"
+    kind: str  # "floating" | "ur5e" | "dual_ur5e" | "dual_arm_hands"
     mass: float  # effective moving mass of the arm at the flange
     inertia: float
     servo_stiffness: tuple[float, float]  # twist-mode tracking servo, linear and angular
@@ -81,6 +81,11 @@ class EmbodimentConfig:
     holder_base_yaw: float = 0.0
     holder_stiffness: tuple[float, float] = (1000.0, 50.0)  # 001 eq. 15 k_p (N/m, 500-1000), and N m/rad
     holder_damping: tuple[float, float] = (150.0, 5.0)  # N s/m, N m s/rad
+
+    @property
+    def holds_fixture(self) -> bool:
+        """A second UR5e holds the fixture (`sim.holder`)."""
+        return self.kind in ("dual_ur5e", "dual_arm_hands")
 
 
 @dataclass(frozen=True)

@@ -105,7 +105,7 @@ def _embodiment(arm: EmbodimentConfig) -> str:
         return f"floating end effector, {arm.mass:g} kg, {servo}"
     base = ", ".join(_mm(v) for v in arm.base)
     text = f"UR5e arm, base at ({base}), Cartesian impedance every physics step, {servo}"
-    if arm.kind == "dual_ur5e":
+    if arm.holds_fixture:
         holder = ", ".join(_mm(v) for v in arm.holder_base)
         text += f"; a second UR5e at ({holder}) holds the fixture, k_p {arm.holder_stiffness[0]:g} N/m (001 eq. 15)"
     return text

@@ -5,7 +5,9 @@ and the driver that turns arm commands into actuation in an episode.
 - `ur5e`: a UR5e (`sim.ur5e`) under Cartesian impedance recomputed every physics step
   (`sim.joint_arm`);
 - `dual_ur5e`: the same, and a second UR5e holding the fixture (`sim.holder`, built by
-  `sim.world` with the fixture it holds).
+  `sim.world` with the fixture it holds);
+- `dual_arm_hands`: `dual_ur5e` with 001's hand on the first arm's flange (001 Fig. 1: one
+  arm holds the hole part, the other's hand the peg).
 
 Every kind mounts its tool through `sim.tool`.
 """
@@ -20,7 +22,7 @@ from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver, ArmHandles, add_floating_arm
 from pegbt.sim.handles import FloatingIds, Ids
 from pegbt.sim.joint_arm import JointArmDriver
-from pegbt.sim.tool import ToolHandles, mount_peg
+from pegbt.sim.tool import ToolHandles, mount_hand, mount_peg
 from pegbt.sim.ur5e import JointArmHandles, add_ur5e
 
 
@@ -31,6 +33,8 @@ def add_embodiment(spec: mujoco.MjSpec, cell: CellConfig) -> tuple[ArmHandles | 
     if arm.kind == "floating":
         return add_floating_arm(spec, arm, cell.peg, cell.hand)
     handles = add_ur5e(spec, "arm_", np.asarray(arm.base), arm.base_yaw)
+    if cell.hand is not None:
+        return handles, mount_hand(spec, handles.flange, cell.peg, cell.hand, outward=True)
     return handles, mount_peg(spec, handles.flange, cell.peg, outward=True)
 
 

@@ -46,12 +46,20 @@ def mount_peg(spec: mujoco.MjSpec, flange: mujoco.MjsBody, peg: PegConfig, outwa
     return ToolHandles(handles, *add_wrist_sensor(spec, handles.wrist), handles.tcp, handles.wrist, handles.body)
 
 
-def mount_hand(spec: mujoco.MjSpec, flange: mujoco.MjsBody, peg: PegConfig, hand: HandConfig) -> ToolHandles:
-    """001's hand (`sim.hand.add_hand`) on a flange whose frame is the tcp frame (the floating
-    end effector's), its palm `peg.grasp` above the tcp; the tcp is the grasp frame, where the
-    grasp puts the peg's tip (docs/design.md, "Decisions"), and the peg a free body the fingers
-    hold. The sensor sits at the hand's flange and carries the palm with its fingers."""
-    fingers = add_hand(spec, flange, hand, [0.0, 0.0, peg.grasp_length])
-    grasp = flange.add_site(name="grasp", size=[0.002, 0, 0])
+def mount_hand(
+    spec: mujoco.MjSpec, flange: mujoco.MjsBody, peg: PegConfig, hand: HandConfig, outward: bool = False
+) -> ToolHandles:
+    """001's hand (`sim.hand.add_hand`) on a flange, its palm `peg.grasp` above the tcp; the
+    tcp is the grasp frame, where the grasp puts the peg's tip (docs/design.md, "Decisions"),
+    and the peg a free body the fingers hold. The sensor sits at the hand's flange and carries
+    the palm with its fingers. `outward`: the flange's +z points out of the flange (a UR5e's),
+    so the grasp frame sits `peg.grasp` out along it, turned to face back, as `mount_peg` hangs
+    the peg; else the flange frame is the tcp frame (the floating end effector's)."""
+    carrier = flange
+    if outward:  # a massless body fixed to the flange: the grasp frame, its +z back at the flange
+        carrier = flange.add_body(name="grasp_frame", pos=[0.0, 0.0, peg.grasp_length])
+        carrier.quat = quat_from_axis_angle(np.array([1.0, 0.0, 0.0]), math.pi).tolist()
+    fingers = add_hand(spec, carrier, hand, [0.0, 0.0, peg.grasp_length])
+    grasp = carrier.add_site(name="grasp", size=[0.002, 0, 0])
     free = add_free_peg(spec, peg)
     return ToolHandles(free, *add_wrist_sensor(spec, fingers.flange), grasp, fingers.flange, fingers.palm, fingers)

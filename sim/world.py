@@ -36,7 +36,7 @@ class CellHandles:
     fixture: FixtureHandles
     arm: ArmHandles | JointArmHandles  # as `embodiment.kind` says
     tool: ToolHandles  # the peg it carries or the hand holding it, with the wrist sensor
-    holder: HolderHandles | None = None  # dual_ur5e: the arm holding the fixture
+    holder: HolderHandles | None = None  # dual_ur5e, dual_arm_hands: the arm holding the fixture
     table: mujoco.MjsGeom | None = None  # where a hand cell's peg stands
     cameras: tuple[mujoco.MjsCamera, ...] = ()  # sensors.cameras, in the file's order
 
@@ -67,7 +67,7 @@ def build_spec(cell: CellConfig) -> tuple[mujoco.MjSpec, CellHandles]:
     main.margin = phys.margin
     main.condim = 4  # torsional friction keeps a peg pressed on a face from spinning freely
     fx = cell.fixture
-    held = cell.embodiment.kind == "dual_ur5e"
+    held = cell.embodiment.holds_fixture
     fixture = add_fixture(spec, fx, fixture_quat(fx.tilt, fx.tilt_direction, fx.yaw), held)
     arm, tool = add_embodiment(spec, cell)
     holder = add_holder(spec, cell, fixture) if held else None

@@ -31,7 +31,7 @@ def test_a_hand_section_gives_the_hand_capability() -> None:
     [
         ({"peg.grasp": "65 mm"}, "grasp 65 mm puts the palm into the peg: a hand needs 72 mm or more"),
         ({"random.peg_tilt": ["0 deg", "5 deg"]}, "a hand cell's peg stands upright on the table: peg_tilt must be 0"),
-        ({"embodiment.kind": "ur5e"}, "a hand mounts on the floating end effector only, not on ur5e"),
+        ({"embodiment.kind": "dual_ur5e"}, "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e"),
     ],
 )
 def test_hand_cell_files_are_checked(override, message) -> None:
