@@ -7,8 +7,9 @@ time, the reorientations, and grasp stability from ground truth (`benchmarks.gra
 peg's true turn against the hand's measured one in each in-hand rotation, and its slip in the
 palm under the secure grasp through lift, approach and insertion.
 
-The dual-arm cell of issue 17 part A is not on this branch: the hole is on the keyhole cell's
-compliant mount (a second arm's grasp as a spring) and the hand rides the floating end effector.
+Here the hole is on the keyhole cell's compliant mount (a second arm's grasp as a spring) and the
+hand rides the floating end effector; `benchmarks.dual_arm_keyhole` runs the same Table I on
+001's dual-arm cell.
 
     python -m benchmarks.keyhole_hand [--episodes 100] [--workers 2] [--seed 0]
 
@@ -23,6 +24,8 @@ import multiprocessing
 import statistics
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -32,9 +35,6 @@ from benchmarks.perturbation_insertion import PAPER, table_i_case
 from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
-TREE = ROOT / "trees" / "perturbation_insertion_hand.yaml"
-CELL = "keyhole_hand"
-TABLE = ROOT / "docs" / "keyhole_hand_results.md"
 CELL_PARAMS = {"random.peg_axial": ["0 deg", "180 deg"]}  # 001: 0-180 deg, stated here as in the issue
 ASSEMBLY = "*/held/sequence/assembly"  # the move over the hole and the four stages, retried when jammed
 APPROACHING = ASSEMBLY + "/stages/Approaching"
@@ -42,11 +42,33 @@ REORIENTATION = "*/reorientation/reorientation/InHandReorient"
 PAPER_WHOLE_S = 52.0  # 001 sec. V.B: the whole procedure, reorientation included
 
 
-def _episode(seed: int) -> dict[str, Any]:
+@dataclass(frozen=True)
+class TableI:
+    """One hand cell's Table I: the benchmark's name (its JSON and its command), the tree, the
+    cell, the markdown table, and what the table's caption says the hand rides on."""
+
+    name: str
+    tree: Path
+    cell: str
+    table: Path
+    embodiment: str
+
+
+KEYHOLE_HAND = TableI(
+    "keyhole_hand",
+    ROOT / "trees" / "perturbation_insertion_hand.yaml",
+    "keyhole_hand",
+    ROOT / "docs" / "keyhole_hand_results.md",
+    "the hand on the floating end effector, the hole on the compliant mount (the dual-arm cell: "
+    "`benchmarks.dual_arm_keyhole`)",
+)
+
+
+def _episode(bench: TableI, seed: int) -> dict[str, Any]:
     from pegbt.trees.testing import run_tree  # in the worker
 
     slip = GraspSlip()
-    result = run_tree(TREE, CELL, seed, cell_params=CELL_PARAMS, observers=[slip])
+    result = run_tree(bench.tree, bench.cell, seed, cell_params=CELL_PARAMS, observers=[slip])
     return {"result": result, "rotations": slip.of("rotation"), "holds": slip.of("hold")}
 
 
@@ -111,11 +133,11 @@ def _n(spread: dict[str, float | None], unit: str) -> str:
     return f"mean {spread['mean']:.2f} {unit}, max {spread['max']:.2f} {unit}"
 
 
-def markdown(summary: dict[str, Any], command: str) -> str:
+def markdown(summary: dict[str, Any], command: str, bench: TableI = KEYHOLE_HAND) -> str:
     lines = [
-        "<!-- written by benchmarks/keyhole_hand.py: do not edit -->",
+        f"<!-- written by benchmarks/{bench.name}.py: do not edit -->",
         f"`{command}` on {summary['machine']['cores']} cores, seeds {summary['seeds']}, simulated time; "
-        "the hand on the floating end effector (the dual-arm cell is issue 17 part A).",
+        f"{bench.embodiment}.",
         "",
         "| case | stages | successes | mean assembly time | paper 001 Table I |",
         "|---|---|---|---|---|",
@@ -153,15 +175,15 @@ def markdown(summary: dict[str, Any], command: str) -> str:
     return "\n".join(lines) + "\n"
 
 
-def main(argv: list[str] | None = None) -> int:
+def main(argv: list[str] | None = None, bench: TableI = KEYHOLE_HAND, doc: str | None = __doc__) -> int:
     from pegbt.trees.console import console, episode_progress
 
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(doc or "").splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)
     parser.add_argument("--seed", type=int, default=0, help="first seed")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--out", help="JSON path (default benchmarks/results/keyhole_hand.json)")
-    parser.add_argument("--table", default=str(TABLE), help="markdown table path ('' for none)")
+    parser.add_argument("--out", help=f"JSON path (default benchmarks/results/{bench.name}.json)")
+    parser.add_argument("--table", default=str(bench.table), help="markdown table path ('' for none)")
     args = parser.parse_args(argv)
     seeds = list(range(args.seed, args.seed + args.episodes))
     started = time.monotonic()
@@ -171,20 +193,20 @@ def main(argv: list[str] | None = None) -> int:
         episode_progress(console(stderr=True)) as progress,
     ):
         task = progress.add_task("run", total=len(seeds), ok=0)
-        for future in as_completed([pool.submit(_episode, seed) for seed in seeds]):
+        for future in as_completed([pool.submit(_episode, bench, seed) for seed in seeds]):
             runs.append(future.result())
             progress.update(task, advance=1, ok=sum(r["result"].success for r in runs))
     runs.sort(key=lambda r: r["result"].seed)
     summary = {
-        "tree": str(TREE.relative_to(ROOT)),
-        "cell": CELL,
+        "tree": str(bench.tree.relative_to(ROOT)),
+        "cell": bench.cell,
         "cell_params": CELL_PARAMS,
         "seeds": f"{seeds[0]}-{seeds[-1]}",
         "machine": machine(),
         "wall_s": time.monotonic() - started,
         **summarise(runs),
     }
-    publish("keyhole_hand", summary, markdown, argv, args.out, args.table)
+    publish(bench.name, summary, partial(markdown, bench=bench), argv, args.out, args.table)
     return 0
 
 

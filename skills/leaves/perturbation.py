@@ -96,6 +96,11 @@ class PerturbationStage(Skill):
         self.started = self.now
 
     def update(self) -> Status:
+        # A held or compliantly mounted part moves under the push, perception following it: the
+        # depth and the frame are the hole's now. Against the hole where the stage began, a
+        # part yielding a centimetre to the push (001 eq. 15's holder at 1000 N/m) reads as the
+        # tip going in and passes a key tab still resting on the face.
+        self.hole = self.perception.perceived_hole_pose()
         if self.done():
             return Status.SUCCESS
         w = self.perturbation.wrench(self.now - self.started)
