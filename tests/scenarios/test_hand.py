@@ -38,10 +38,11 @@ class PegAway(Observer):
         ep.data.qpos[ep._ids.peg_qpos] += 0.1
 
 
+@pytest.mark.parametrize("kind", ["floating", "ur5e"])  # the hand on the floating end effector, on a UR5e's flange
 @pytest.mark.parametrize("seed", [0, 1])
-def test_a_grasp_holds_through_a_rotation_and_a_lift(pegbt_run, seed: int) -> None:
+def test_a_grasp_holds_through_a_rotation_and_a_lift(pegbt_run, seed: int, kind: str) -> None:
     slip, height = GraspSlip(), PegHeight()
-    result = pegbt_run(TREE, seed=seed, observers=[slip, height])
+    result = pegbt_run(TREE, seed=seed, cell_params={"embodiment.kind": kind}, observers=[slip, height])
     assert result.tree_status == "SUCCESS", result.reason  # the task judges an insertion, not made here
     (rotation,) = slip.of("rotation")
     (hold,) = slip.of("hold")
