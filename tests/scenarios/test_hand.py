@@ -78,7 +78,7 @@ def test_a_keyhole_at_150_deg_needs_two_reorientations_and_ends_inserted(pegbt_r
     # the secure grasp through lift, approach and insertion: the tip stays within 3 mm of where
     # the grasp put it; the fingers yield to the rub about the peg axis (0.6 N m on 3000 N/m
     # fingertips) by some degrees, most while the tab is caught in the slot (here 2.0 mm and
-    # 3.6 deg; 5.0 deg on average, 15 deg at most over the benchmark's fresh 100 episodes),
+    # 3.6 deg; 4.9 deg on average, 11 deg at most over the benchmark's fresh 100 episodes),
     # never by a slip out of the grasp
     (hold,) = slip.of("hold")
     assert hold.displacement < 3e-3
