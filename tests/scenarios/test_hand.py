@@ -38,10 +38,11 @@ class PegAway(Observer):
         ep.data.qpos[ep._ids.peg_qpos] += 0.1
 
 
+@pytest.mark.parametrize("kind", ["floating", "ur5e"])  # the hand on the floating end effector, on a UR5e's flange
 @pytest.mark.parametrize("seed", [0, 1])
-def test_a_grasp_holds_through_a_rotation_and_a_lift(pegbt_run, seed: int) -> None:
+def test_a_grasp_holds_through_a_rotation_and_a_lift(pegbt_run, seed: int, kind: str) -> None:
     slip, height = GraspSlip(), PegHeight()
-    result = pegbt_run(TREE, seed=seed, observers=[slip, height])
+    result = pegbt_run(TREE, seed=seed, cell_params={"embodiment.kind": kind}, observers=[slip, height])
     assert result.tree_status == "SUCCESS", result.reason  # the task judges an insertion, not made here
     (rotation,) = slip.of("rotation")
     (hold,) = slip.of("hold")
@@ -77,7 +78,7 @@ def test_a_keyhole_at_150_deg_needs_two_reorientations_and_ends_inserted(pegbt_r
     # the secure grasp through lift, approach and insertion: the tip stays within 3 mm of where
     # the grasp put it; the fingers yield to the rub about the peg axis (0.6 N m on 3000 N/m
     # fingertips) by some degrees, most while the tab is caught in the slot (here 2.0 mm and
-    # 3.6 deg; 5.0 deg on average, 15 deg at most over the benchmark's fresh 100 episodes),
+    # 3.6 deg; 4.9 deg on average, 11 deg at most over the benchmark's fresh 100 episodes),
     # never by a slip out of the grasp
     (hold,) = slip.of("hold")
     assert hold.displacement < 3e-3
