@@ -168,7 +168,7 @@ def vision(cell: str, episodes: int, seed: int) -> dict[str, Any]:
 
 
 def framework(cell: str, episodes: int, seed: int) -> dict[str, Any]:
-    request = RunRequest(FRAMEWORK, params={"depth": CELLS[cell][0], "diameter": CELLS[cell][1]}, cell=cell)
+    request = RunRequest(FRAMEWORK, params={"depth": CELLS[cell][0], "diameter_range": CELLS[cell][1]}, cell=cell)
     batch = run_batch(request, range(seed, seed + episodes), workers=2)
     return {
         "episodes": len(batch.episodes),

@@ -1,6 +1,8 @@
-"""The `arm` capability of a MuJoCo episode: the CartesianArm protocol over the floating end
-effector (`sim.embodiment.ArmDriver`), with the wrist's range about the peg axis
-(`sim.wrist.WristLimit`). It reads the tcp and sets actuators, nothing else of the world."""
+"""The `arm` capability of a MuJoCo episode: the CartesianArm protocol over the embodiment's
+driver (the floating end effector's `sim.embodiment.ArmDriver` or a UR5e's
+`sim.joint_arm.JointArmDriver`), with the wrist's range about the peg axis
+(`sim.wrist.WristLimit`). It reads the tcp and commands the driver; `turn_tcp` alone also turns
+the tcp site in the episode's own model (an in-hand rotation)."""
 
 from __future__ import annotations
 
@@ -11,6 +13,7 @@ from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver
 from pegbt.sim.handles import Ids, site_pose
+from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.wrist import WristLimit
 
 Frame = str | Pose  # `world`, `tcp`, or a frame given by its world pose
@@ -21,7 +24,12 @@ class SimArm:
     is made, which is the episode's start."""
 
     def __init__(
-        self, model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, driver: ArmDriver, config: CellConfig
+        self,
+        model: mujoco.MjModel,
+        data: mujoco.MjData,
+        ids: Ids,
+        driver: ArmDriver | JointArmDriver,
+        config: CellConfig,
     ) -> None:
         self._model, self._data, self._tcp, self._driver = model, data, ids.tcp, driver
         self._pose: Pose | None = None  # the tcp pose at `_pose_time`: leaves ask for it several times a tick

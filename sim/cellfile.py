@@ -58,7 +58,8 @@ CAMERA = {
         str,
         default="fixed",
         choices=("fixed", "wrist"),
-        doc="fixed: position and target in world; wrist: in the tcp frame, moving with the peg",
+        doc="fixed: position and target in world; wrist: in the frame of the body the tcp sits on "
+        "(the peg, or the hand's carrier), moving with it",
     ),
     "position": Field(list, "length", REQUIRED, (-5.0, 5.0), "where the camera is", length=3),
     "target": Field(list, "length", REQUIRED, (-5.0, 5.0), "a point on its optical axis", length=3),
@@ -454,6 +455,10 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
             refuse("peg.compliance.stiffness", message)
         if 2 * sleeve["thickness"] >= peg["size"]:
             refuse("peg.compliance.thickness", f"a {sleeve['thickness'] * 1e3:g} mm sleeve leaves the peg no core")
+        if v["hand"]["kind"] != "none":  # both set geom priority 1: MuJoCo would mix the two contacts
+            refuse(
+                "peg.compliance.kind", "a sleeved peg in a hand: the fingertips' and the sleeve's contacts would mix"
+            )
     for name in ("peg_tilt", "hole_tilt"):
         if max(abs(t) for t in v["random"][name]) > math.pi:
             refuse(f"random.{name}", f"{name}: a tilt lies within 180 deg")

@@ -15,8 +15,9 @@ setpoint's frame, projected on the gear):
 The gears hold the axes of the frame a command names, so stiffness and damping are diagonal in
 that frame whatever the setpoint's orientation: sum_k K_k f_k f_k^T = R K R^T.
 
-`add_floating_arm` returns handles, the spec elements it created: with `sim.fixtures`, this is
-the only module that spells an element's name; `sim.handles` turns the handles into ids.
+`add_floating_arm` returns handles, the spec elements it created: the builders (this module,
+`sim.fixtures`, `sim.tool`, `sim.hand`, `sim.ur5e`, `sim.holder`, `sim.camera`) alone spell
+element names; `sim.handles` turns the handles into ids.
 """
 
 from __future__ import annotations

@@ -28,7 +28,7 @@ from pegbt.sim.ur5e import JointArmHandles, add_ur5e
 
 def add_embodiment(spec: mujoco.MjSpec, cell: CellConfig) -> tuple[ArmHandles | JointArmHandles, ToolHandles]:
     """The arm that carries the tool, and the tool with its wrist sensor on the arm's flange: the
-    peg, or (floating only, so far) a hand holding a free peg."""
+    peg, or a hand holding a free peg."""
     arm = cell.embodiment
     if arm.kind == "floating":
         return add_floating_arm(spec, arm, cell.peg, cell.hand)

@@ -98,7 +98,8 @@ class MujocoEpisode:
     # --- setting up episodes and tests -----------------------------------------------------
 
     def set_tcp_pose(self, pose: Pose) -> None:
-        """Teleport the peg (at rest) and servo it there."""
+        """Teleport the tcp (at rest: the peg, or the hand on a hand cell) to `pose` and servo it
+        there."""
         self._driver.place(pose)
         mujoco.mj_forward(self.model, self.data)
         if self._arm is not None:  # none yet while the episode is being made

@@ -184,7 +184,7 @@ def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray, h
     body = spec.worldbody.add_body(name="fixture", pos=list(fixture.position), quat=list(quat))
     free = None
     if held:
-        body.gravcomp = 1.0  # the holding arm's gravity compensation carries its payload
+        body.gravcomp = 1.0  # the part's weight cancelled: the holder's eq. 15 law sees only the push
         free = body.add_freejoint(name="fixture_free")
     elif fixture.mount == "compliant":
         body.gravcomp = 1.0  # the holding arm carries the fixture's weight

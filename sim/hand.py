@@ -1,6 +1,6 @@
 """A four-finger torque-controlled hand, built procedurally with MjSpec (001 sec. V.A: four
 4-DoF torque-controllable fingers), and added to whatever body carries it: the floating end
-effector today, an arm's flange later (`add_hand(spec, parent, hand)`).
+effector or a UR5e's flange, through `sim.tool.mount_hand` (`add_hand(spec, parent, hand)`).
 
 The palm frame has +z along the held peg's axis away from its tip (as `tcp`), so the fingers
 hang along -z from the palm's underside. The fingers sit evenly round the palm's axis; each has

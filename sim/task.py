@@ -90,7 +90,7 @@ class InsertionTask:
         """000's three-point contact as ground truth (sec. 2.1): the lowest point of the tip
         face's rim below the hole entry and inside the bore, and the peg touching the fixture."""
         d, ids = self._data, self._ids
-        hole, tcp = self.true_hole_pose(), site_pose(d, ids.tcp)
+        hole, tcp = self.true_hole_pose(), site_pose(d, ids.peg_tip)
         axis = tcp.z_axis
         down = -hole.z_axis - (-hole.z_axis @ axis) * axis  # towards the lowest rim point, in the tip face
         size = float(np.linalg.norm(down))

@@ -6,7 +6,7 @@ doc: >-
   home; a spiral search (exceptions/) when the adjustments give up.
 cell: ../sim/cells/large_hole.yaml
 params:
-  diameter: ["30 mm", "46 mm"]  # the hole sizes LocateHole looks for (38 mm here; 15-25 mm for large_hole_small)
+  diameter_range: ["30 mm", "46 mm"]  # the hole sizes LocateHole looks for (38 mm here; 15-25 mm for large_hole_small)
   learn: false                  # true: each success adds its corrected samples to the model (002 eq. 8-10)
   depth: "39 mm"                # 1 mm past the cell's 38 mm success depth (bore 40 mm)
   force_limit: "80 N"
@@ -16,7 +16,7 @@ root:
       with: {offset: ["0 mm", "80 mm", "60 mm"], tolerance: "2 mm", angle_tolerance: "2 deg", max_speed: "100 mm/s"}
       timeout: "3 s"
     - skill: LocateHole             # 002 sec. 2: detection, Hough circle, PCA of local normals
-      with: {diameter: "${diameter}"}
+      with: {diameter_range: "${diameter_range}"}
     - skill: ApproachHole           # above the located hole, along its normal
       with: {height: "8 mm", tolerance: "0.3 mm", angle_tolerance: "0.5 deg", max_speed: "100 mm/s"}
       timeout: "4 s"

@@ -17,6 +17,7 @@ from py_trees.common import Status
 
 from pegbt.core.fields import Field
 from pegbt.core.pose import Pose
+from pegbt.core.units import UnitError
 from pegbt.core.vectors import rotate6
 from pegbt.skills.base import Skill
 from pegbt.skills.bls.adjustment import apply, corrected_samples, start_pose
@@ -49,8 +50,21 @@ def load_model(name: str) -> AdjustmentModel:
 
     path = resolve(name)
     if not path.exists():
-        raise FileNotFoundError(f"no adjustment model at {path}; train one with `python -m pegbt.trees.learning.bls`")
+        raise FileNotFoundError(f"no adjustment model at {path}; {TRAIN_HINT}")
     return BroadLearningSystem.load(path)
+
+
+TRAIN_HINT = "train one with `python -m pegbt.trees.learning.bls`"
+
+
+def _existing_model(name: str) -> str:
+    """The `model` field's parser: a missing file is a load-time error at the parameter (the
+    model itself loads at the first contact, numpy only)."""
+    from pegbt.skills.contact_state.classifier import resolve
+
+    if not resolve(name).exists():
+        raise UnitError(f"no adjustment model at {resolve(name)}; {TRAIN_HINT}")
+    return name
 
 
 @register
@@ -114,7 +128,9 @@ class AdjustByContact(Skill):
             "from the perceived axis: the peg has left the hole (002's DNNs)",
         ),
         "learn": Field(bool, default=False, doc="add each success's corrected samples to the model (eq. 8-10)"),
-        "model": Field(str, default=DEFAULT_MODEL, doc="adjustment model: a path or a file in skills/models"),
+        "model": Field(
+            str, default=DEFAULT_MODEL, doc="adjustment model: a path or a file in skills/models", parse=_existing_model
+        ),
         "save": Field(str, default="", doc="write the model here after each learning step ('': do not)"),
         "gain": Field(float, "frequency", default=8.0, range=(0.1, 100.0), doc="servo gain of the moves"),
         "max_speed": Field(float, "velocity", default=0.03, range=(1e-4, 1.0), doc="linear speed limit of the moves"),

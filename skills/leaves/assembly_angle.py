@@ -209,7 +209,9 @@ class GeneraliseInsertion(Skill):
         "overshoot": Field(
             float, "length", default=0.002, range=(0.0, 0.05), doc="the DMP's goal lies this far past `depth`"
         ),
-        "angle_tolerance": Field(float, "angle", default=0.03, range=(1e-4, 0.5), doc="axes aligned within this"),
+        "max_tilt": Field(
+            float, "angle", default=0.03, range=(1e-4, 0.5), doc="done with the axes aligned within this"
+        ),
         "kernels": Field(int, default=40, range=(2, 1000), doc="N: kernels per degree of freedom (eq. 13-14)"),
         "mu": Field(float, "dimensionless", default=0.7, range=(0.0, 1.0), doc="eq. 33: similarity against accuracy"),
         "force_compliance": Field(
@@ -268,7 +270,7 @@ class GeneraliseInsertion(Skill):
 
     def update(self) -> Status:
         a, tcp = self.args, self.arm.tcp_pose()
-        if insertion_depth(tcp, self.hole) >= a["depth"] and tilt(tcp, self.hole) <= a["angle_tolerance"]:
+        if insertion_depth(tcp, self.hole) >= a["depth"] and tilt(tcp, self.hole) <= a["max_tilt"]:
             self.arm.hold()
             return Status.SUCCESS
         x = self.rollout.x

@@ -8,6 +8,7 @@ import math
 from py_trees.common import Status
 
 from pegbt.core.fields import Field
+from pegbt.core.units import UnitError
 from pegbt.skills.base import Skill
 from pegbt.skills.capabilities import HoleReport
 from pegbt.skills.registry import register
@@ -15,6 +16,14 @@ from pegbt.skills.registry import register
 HOLE_ESTIMATE = "hole_estimate"  # blackboard: the located hole frame (a Pose, world)
 HOLE_CONFIDENCE = "hole_confidence"  # and its confidence in [0, 1]
 HOLE_DIAMETER = "hole_diameter"  # and its measured diameter (m)
+
+
+def _increasing(bounds: list[float]) -> list[float]:
+    """`diameter_range`'s parser: [low, high] with low below high, checked when the tree loads."""
+    low, high = bounds
+    if low >= high:
+        raise UnitError(f"diameter_range: low {low * 1e3:g} mm is not below high {high * 1e3:g} mm")
+    return bounds
 
 
 @register
@@ -26,8 +35,14 @@ class LocateHole(Skill):
 
     paper = "002 sec. 2, Fig. 2"
     params = {
-        "diameter": Field(
-            list, "length", default=[0.01, 0.06], range=(1e-3, 1.0), doc="hole diameters sought [low, high]", length=2
+        "diameter_range": Field(
+            list,
+            "length",
+            default=[0.01, 0.06],
+            range=(1e-3, 1.0),
+            doc="hole diameters sought [low, high]",
+            length=2,
+            parse=_increasing,
         ),
         "min_confidence": Field(
             float,
@@ -45,9 +60,7 @@ class LocateHole(Skill):
     def update(self) -> Status:
         from pegbt.skills.vision.locate import NotFound, locate_hole  # OpenCV only once a camera looks
 
-        low, high = self.args["diameter"]
-        if low >= high:
-            return self.fail(f"diameter: low {low * 1e3:g} mm is not below high {high * 1e3:g} mm")
+        low, high = self.args["diameter_range"]
         frame = self.capability("camera").frame()
         try:
             location = locate_hole(frame, (low, high))

@@ -8,10 +8,13 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 
+from pegbt.core.diagnostics import InputError
 from pegbt.core.pose import Pose
 from pegbt.skills.leaves.adjustment import load_model
 from pegbt.trees.learning.bls.data import EXACT_PERCEPTION
+from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer, Run
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.testing import FinalBlackboard, assert_status, assert_visited
@@ -78,3 +81,20 @@ def test_learning_from_a_success_reduces_the_adjustments_of_the_same_start(pegbt
     assert counts[0] == 4 and max(counts[1:]) <= 2
     # eq. 8: every success adds one corrected sample per contact that failed before it
     assert learning.samples == fixed.samples + sum(counts)
+
+
+def test_bad_leaf_parameters_are_load_errors_at_the_parameter(tmp_path) -> None:
+    """A diameter range upside down and a model file that is not there are refused when the tree
+    loads, where the file wrote them, not when the leaf first ticks."""
+    tree = tmp_path / "bad.yaml"
+    tree.write_text(
+        "pegbt: 1\nname: bad\nroot:\n  sequence:\n"
+        '    - skill: LocateHole\n      with: {diameter_range: ["40 mm", "30 mm"]}\n'
+        "    - skill: AdjustByContact\n      with: {model: no_such_model.npz}\n"
+    )
+    with pytest.raises(InputError) as caught:
+        load_tree(tree)
+    found = {(d.line, d.message.split(":")[0]) for d in caught.value.diagnostics}
+    messages = " | ".join(d.message for d in caught.value.diagnostics)
+    assert "low 40 mm is not below high 30 mm" in messages and "no adjustment model at" in messages
+    assert {line for line, _ in found} == {6, 8}

@@ -31,6 +31,7 @@ def test_a_hand_section_gives_the_hand_capability() -> None:
     [
         ({"peg.grasp": "65 mm"}, "grasp 65 mm puts the palm into the peg: a hand needs 72 mm or more"),
         ({"random.peg_tilt": ["0 deg", "5 deg"]}, "a hand cell's peg stands upright on the table: peg_tilt must be 0"),
+        ({"peg.compliance.kind": "sleeve"}, "a sleeved peg in a hand"),
         ({"embodiment.kind": "dual_ur5e"}, "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e"),
     ],
 )
