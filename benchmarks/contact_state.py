@@ -14,7 +14,8 @@ process, one after another, so its train time is its own (other processes on the
 share the cores: the JSON records the load).
 
     python -m benchmarks.contact_state [--protocol fig3|tree|both] [--split random|seed|both]
-                                       [--fig3-episodes 240] [--epochs 15] [--out FILE]
+                                       [--fig3-episodes 240] [--epochs 15] [--methods 1dcnn-gru,svm]
+                                       [--out FILE]
 """
 
 from __future__ import annotations
@@ -45,11 +46,15 @@ def random_split(x: np.ndarray, y: np.ndarray, seed: int) -> tuple[tuple[np.ndar
 
 
 def train_and_test(
-    x: np.ndarray, y: np.ndarray, tests: dict[str, tuple[np.ndarray, np.ndarray]], settings: TrainSettings
+    x: np.ndarray,
+    y: np.ndarray,
+    tests: dict[str, tuple[np.ndarray, np.ndarray]],
+    settings: TrainSettings,
+    methods: tuple[str, ...] = tuple(ARCHITECTURES),
 ) -> dict[str, dict[str, Any]]:
-    """Every method of Table 2 trained on (x, y), one at a time, and tested on each test set."""
+    """The methods of Table 2 trained on (x, y), one at a time, and tested on each test set."""
     rows: dict[str, dict[str, Any]] = {}
-    for arch in ARCHITECTURES:
+    for arch in methods:
         started = time.perf_counter()
         net, mean, std, train_loss = fit(arch, x, y, settings)
         rows[arch] = {"train_loss": train_loss, "train_s": round(time.perf_counter() - started, 1)}
@@ -81,7 +86,7 @@ def markdown(protocol: str, results: dict[str, dict[str, Any]]) -> str:
         "| " + " | ".join(head) + " |",
         "|" + "---|" * len(head),
     ]
-    for arch in ARCHITECTURES:
+    for arch in next(iter(results.values()))["methods"]:
         row = [arch]
         if "random" in results:
             r = results["random"]["methods"][arch]
@@ -107,8 +112,15 @@ def main() -> None:
     parser.add_argument("--fig3-episodes", type=int, default=240, help="training episodes, fig3")
     parser.add_argument("--test-episodes", type=int, default=60, help="held-out episodes per protocol")
     parser.add_argument("--epochs", type=int, default=15)
+    parser.add_argument(
+        "--methods", default=",".join(ARCHITECTURES), help="comma-separated methods of Table 2 (default: all)"
+    )
     parser.add_argument("--out", default=None)
     args = parser.parse_args()
+    methods = tuple(args.methods.split(","))
+    unknown = set(methods) - set(ARCHITECTURES)
+    if unknown:
+        parser.error(f"unknown method(s) {sorted(unknown)}: {', '.join(ARCHITECTURES)}")
     if args.protocol != "fig3" and args.split != "seed":
         parser.error("004's random 70/30 split is of the fig3 recordings: use --protocol fig3 or --split seed")
     from pegbt.sim import load_cell
@@ -127,12 +139,12 @@ def main() -> None:
     for split in SPLITS[args.split]:
         if split == "random":
             (x_train, y_train), test = random_split(x, y, settings.seed)
-            methods = train_and_test(x_train, y_train, {"random": test}, settings)
-            results[split] = {"train_windows": len(y_train), "test_windows": len(test[1]), "methods": methods}
+            rows = train_and_test(x_train, y_train, {"random": test}, settings, methods)
+            results[split] = {"train_windows": len(y_train), "test_windows": len(test[1]), "methods": rows}
         else:
-            methods = train_and_test(x, y, held_out, settings)
+            rows = train_and_test(x, y, held_out, settings, methods)
             tests = {name: len(windows[1]) for name, windows in held_out.items()}
-            results[split] = {"train_windows": len(y), "test_windows": tests, "methods": methods}
+            results[split] = {"train_windows": len(y), "test_windows": tests, "methods": rows}
     path = write_result(
         f"contact_state_{args.protocol}",
         {
@@ -143,7 +155,8 @@ def main() -> None:
         },
         args.out,
     )
-    table = Path(__file__).resolve().parents[1] / "docs" / f"contact_state_table2_{args.protocol}.md"
+    subset = "" if set(methods) == set(ARCHITECTURES) else "_" + "_".join(methods)  # beside the full table
+    table = Path(__file__).resolve().parents[1] / "docs" / f"contact_state_table2_{args.protocol}{subset}.md"
     if args.out is None:
         table.write_text(markdown(args.protocol, results))
     print(f"wrote {path}" + ("" if args.out else f" and {table}"))

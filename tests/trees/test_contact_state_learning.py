@@ -89,3 +89,14 @@ def test_table_2s_random_split_is_004s_70_30_of_the_recordings_and_the_seed_spli
     assert not np.array_equal(random_split(x, y, seed=1)[1][0], x_test)
     settings = TrainSettings(fig3_episodes=240)
     assert not set(training_seeds(settings, "fig3")) & set(held_out_seeds(60))
+
+
+def test_table_2_trained_on_some_methods_lists_exactly_those_in_the_order_trained() -> None:
+    """`--methods` trains a subset (the full budget without the slowest network): the table shows
+    those rows, in the order they were trained, and no row for a method that never trained."""
+    from benchmarks.contact_state import markdown
+
+    row = {"train_s": 1.0, "random": {"accuracy": 0.5}}
+    results = {"random": {"train_windows": 7, "test_windows": 3, "methods": {"svm": row, "1dcnn-gru": row}}}
+    lines = [line for line in markdown("fig3", results).splitlines() if line.startswith("| ") and "%" in line]
+    assert [line.split(" | ")[0] for line in lines] == ["| svm", "| 1dcnn-gru"]
