@@ -92,7 +92,6 @@ class PerturbationStage(Skill):
         tcp = self.arm.tcp_pose()
         centre = self.hole.position if self.hold_perceived_centre else tcp.position
         self.target = Pose(centre, upright(tcp, self.hole))
-        self.target_in_hole = self.target.relative_to(self.hole)  # held with the part when it moves
         self.perturbation = self.pattern()
         self.started = self.now
 
@@ -100,12 +99,10 @@ class PerturbationStage(Skill):
         # A held or compliantly mounted part moves under the push, perception following it: the
         # depth and the frame are the hole's now. Against the hole where the stage began, a
         # part yielding a centimetre to the push (001 eq. 15's holder at 1000 N/m) reads as the
-        # tip going in and passes a key tab still resting on the face; and the held target,
-        # left where the part was, would pull the peg off the part it pushes.
-        hole = self.perception.perceived_hole_pose()
-        if hole is not self.hole:  # the estimate follows a part that moved: so does the held target
-            self.hole = hole
-            self.target = hole.compose(self.target_in_hole)
+        # tip going in and passes a key tab still resting on the face. The held target stays
+        # where the stage set it: making it follow the part was measured and not kept (README,
+        # "Arm embodiments").
+        self.hole = self.perception.perceived_hole_pose()
         if self.done():
             return Status.SUCCESS
         w = self.perturbation.wrench(self.now - self.started)
