@@ -1,45 +1,22 @@
-"""001's hand on a UR5e's flange and 001's dual-arm cell (`embodiment.kind: dual_arm_hands`): an
-in-hand turn turns the grasp frame without moving the arm's joints; on the dual-arm cell a
-keyhole at 150 deg needs two reorientations and ends inserted, the perturbation push moving the
-part the holding arm keeps under 001 eq. 15."""
+"""001's dual-arm cell (`embodiment.kind: dual_arm_hands`): a keyhole at 150 deg needs two
+reorientations and ends inserted, the perturbation push moving the part the holding arm keeps
+under 001 eq. 15. The in-hand turn on a UR5e's flange is tested beside the floating one, in
+tests/sim/test_hand_cell.py."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 from pegbt.core.diagnostics import InputError
-from pegbt.sim import load_cell
 from pegbt.sim.cellfile import CELLS_DIR, load_cell_config
-from pegbt.sim.wrist import turn_about_axis
 from pegbt.trees.observers import Observer
 from pegbt.trees.testing import assert_status, assert_visited
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
 REORIENT = "*/reorientation/reorientation/InHandReorient"
-
-
-def test_an_in_hand_turn_on_the_arm_turns_the_grasp_frame_and_not_the_joints(tmp_path, monkeypatch) -> None:
-    """As on the floating end effector (tests/sim/test_hand_cell.py): with and without a reported
-    40 deg turn, the tcp reads the turn and the arm's joints stay where the untouched twin has them."""
-    monkeypatch.chdir(tmp_path)
-    cell = load_cell("keyhole_hand", {"embodiment.kind": "ur5e"})
-    turned, twin = cell.episode(3), cell.episode(3)
-    start = turned.capabilities["arm"].tcp_pose()
-    turned.capabilities["hand"].object_turned(math.radians(40.0))
-    for ep in (turned, twin):
-        ep.capabilities["arm"].hold()
-        for _ in range(25):
-            ep.advance()
-    after = turned.capabilities["arm"].tcp_pose()
-    assert math.isclose(turn_about_axis(start.quaternion, after.quaternion), math.radians(40.0), abs_tol=1e-3)
-    assert np.allclose(after.position, twin.capabilities["arm"].tcp_pose().position, atol=1e-6)
-    joints = turned._ids.arm.qpos
-    assert np.allclose(turned.data.qpos[joints], twin.data.qpos[joints], atol=1e-6)
 
 
 @pytest.mark.parametrize(

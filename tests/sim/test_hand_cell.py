@@ -87,10 +87,19 @@ def test_gravity_torques_hold_the_fingers_still(cell, tmp_path, monkeypatch) -> 
     assert free > 5 * held
 
 
-def test_an_in_hand_turn_turns_the_grasp_frame_and_not_the_arm(cell, tmp_path, monkeypatch) -> None:
-    """The same episode with and without a reported 40 deg turn: the tcp reads the turn, the
-    palm and every joint of the arm stay where the untouched twin has them."""
+def _arm_joints(episode) -> np.ndarray:
+    """The qpos addresses of what carries the hand: the floating end effector's slides and ball,
+    or a UR5e's six joints."""
+    arm = episode._ids.arm
+    return np.arange(arm.ee_qpos, arm.ee_qpos + 7) if hasattr(arm, "ee_qpos") else np.asarray(arm.qpos)
+
+
+@pytest.mark.parametrize("kind", ["floating", "ur5e"])
+def test_an_in_hand_turn_turns_the_grasp_frame_and_not_the_arm(kind, tmp_path, monkeypatch) -> None:
+    """The same episode with and without a reported 40 deg turn: the tcp reads the turn, and every
+    joint of what carries the hand (end effector or arm) stays where the untouched twin has it."""
     monkeypatch.chdir(tmp_path)
+    cell = load_cell("keyhole_hand", {"embodiment.kind": kind})
     turned, twin = cell.episode(3), cell.episode(3)
     start = turned.capabilities["arm"].tcp_pose()
     turned.capabilities["hand"].object_turned(math.radians(40.0))
@@ -101,5 +110,5 @@ def test_an_in_hand_turn_turns_the_grasp_frame_and_not_the_arm(cell, tmp_path, m
     after = turned.capabilities["arm"].tcp_pose()
     assert math.isclose(turn_about_axis(start.quaternion, after.quaternion), math.radians(40.0), abs_tol=1e-3)
     assert np.allclose(after.position, twin.capabilities["arm"].tcp_pose().position, atol=1e-6)
-    q = turned._ids.arm.ee_qpos
-    assert np.allclose(turned.data.qpos[q : q + 7], twin.data.qpos[q : q + 7], atol=1e-6)
+    joints = _arm_joints(turned)
+    assert np.allclose(turned.data.qpos[joints], twin.data.qpos[joints], atol=1e-6)
