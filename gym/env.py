@@ -198,9 +198,9 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
             return None
         if self._episode is None:
             raise RuntimeError("call reset() before render()")
-        from pegbt.sim.render import _scene  # matplotlib and the renderer load only when asked
+        from pegbt.sim.render import scene_view  # matplotlib and the renderer load only when asked
 
-        return _scene(self.cell, self._episode.inner, self.width, self.height)[0]
+        return scene_view(self.cell, self._episode.inner, self.width, self.height).pixels
 
     def close(self) -> None:
         self._end()

@@ -28,6 +28,8 @@ def load_cell(ref: str | Path, overrides: Mapping[str, Any] | None = None) -> Mu
 def cell_capabilities(config: CellConfig) -> frozenset[str]:
     """The capabilities (`pegbt.skills.capabilities.CAPABILITIES`) a MuJoCo cell built from
     `config` provides, known from the cell file alone: `pegbt validate --cell` checks a tree
-    against them without importing mujoco."""
+    against them without importing mujoco. A camera-perception cell (`sensors.perception.kind:
+    camera`) has a hole estimate only once a leaf that provides it (`LocateHole`) is in the tree."""
     extra = ({"hand"} if config.hand is not None else set()) | ({"camera"} if config.cameras else set())
-    return frozenset({"arm", "wrist", "perception"} | extra)
+    estimate = {"perception"} if config.perception.kind != "camera" else set()
+    return frozenset({"arm", "wrist"} | estimate | extra)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -29,12 +30,22 @@ def _flat(vector: np.ndarray) -> np.ndarray:
     return flat / np.linalg.norm(flat)
 
 
-def _scene(
+class SceneView(NamedTuple):
+    """A rendered view of an episode: its pixels, the camera's projection of world points onto
+    them, and the directions in the table plane that point right in the picture and towards
+    the camera."""
+
+    pixels: np.ndarray  # (height, width, 3) uint8
+    project: Projection
+    right: np.ndarray
+    front: np.ndarray
+
+
+def scene_view(
     cell: MujocoCell, episode: MujocoEpisode, width: int, height: int, distance: float | None = None
-) -> tuple[np.ndarray, Projection, np.ndarray, np.ndarray]:
-    """The rendered pixels, the camera's projection of world points onto them, and the
-    directions in the table plane that point right in the picture and towards the camera.
-    The camera looks at the hole from `distance` (default: three plates away)."""
+) -> SceneView:
+    """The episode now, seen by the camera `pegbt cell render` uses: it looks at the hole from
+    `distance` (default: three plates away), or frames a hand cell's peg stand and hole."""
     model, data = episode.model, episode.data  # the episode's own copy, its fixture where it drew it
     hole = episode.task.true_hole_pose()
     camera = mujoco.MjvCamera()
@@ -68,7 +79,7 @@ def _scene(
         y = (relative @ up) / (depth * half_height)
         return np.column_stack([(x + 1.0) * width / 2.0, (1.0 - y) * height / 2.0])
 
-    return pixels, project, _flat(right), _flat(-forward)
+    return SceneView(pixels, project, _flat(right), _flat(-forward))
 
 
 def _outline(pose: Pose, radius: float, points: int = 64) -> np.ndarray:
@@ -93,7 +104,7 @@ def render_cell(
 ) -> Path:
     episode = cell.episode(seed)
     try:
-        pixels, project, right, front = _scene(cell, episode, width, height, distance)
+        pixels, project, right, front = scene_view(cell, episode, width, height, distance)
         true_hole = episode.task.true_hole_pose()
         try:
             perceived: Pose | None = episode.capabilities["perception"].perceived_hole_pose()

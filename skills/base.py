@@ -97,6 +97,9 @@ class Skill(py_trees.behaviour.Behaviour):
     writes: ClassVar[tuple[str, ...]] = ()
     defaults: ClassVar[Mapping[str, Any]] = {}  # read keys with a default need no writer
     needs: ClassVar[frozenset[str]] = frozenset()  # capabilities (pegbt.skills.capabilities.CAPABILITIES)
+    # capabilities this leaf establishes in the episode for the leaves after it, where a cell
+    # offers them only once a leaf has run (LocateHole: a camera cell's hole estimate)
+    provides: ClassVar[frozenset[str]] = frozenset()
     paper: ClassVar[str] = ""  # where the leaf comes from, shown by `pegbt skills` ("004 Fig. 4, S3")
     # never RUNNING: decides in the tick it starts (the validator's reactive-composite check)
     finishes_at_once: ClassVar[bool] = False

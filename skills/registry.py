@@ -50,6 +50,13 @@ def register(cls: S) -> S:
     return cls
 
 
+def leaves_providing(capability: str) -> list[type[Skill]]:
+    """The leaves marked so far (those of imported modules) that provide `capability`
+    (`Skill.provides`): what a diagnostic suggests putting in a tree."""
+    found = {cls for classes in _marked.values() for cls in classes if capability in cls.provides}
+    return sorted(found, key=lambda cls: cls.__name__)
+
+
 class SkillRegistry:
     """Leaf classes by the name tree files use (skills and conditions share one namespace)."""
 

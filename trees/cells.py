@@ -11,6 +11,7 @@ from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.skills.capabilities import CAPABILITIES
+from pegbt.skills.registry import leaves_providing
 from pegbt.trees.build import Substitutions, substituted
 from pegbt.trees.cell import Cell
 from pegbt.trees.clock import ClockCell
@@ -56,10 +57,13 @@ def check_capabilities(
     tree: TreeSpec, cell_name: str, available: AbstractSet[str], substitutions: Substitutions = ()
 ) -> None:
     """Raise InputError, one diagnostic per leaf, when leaves of `tree` need capabilities
-    outside `available`. Leaves inside a substituted node need nothing: their stand-ins never
-    touch the cell, so logic tests run physics trees on the clock cell."""
+    outside `available` and outside what the tree's own leaves provide (`Skill.provides`).
+    Leaves inside a substituted node need and provide nothing: their stand-ins never touch the
+    cell, so logic tests run physics trees on the clock cell."""
+    leaves = [n for n in tree.root.walk() if n.leaf is not None and not substituted(n.path, substitutions)]
+    provided = frozenset().union(*(n.leaf.provides for n in leaves if n.leaf is not None))
     problems = []
-    for node, missing in tree.unmet_needs(available):
+    for node, missing in tree.unmet_needs(available | provided):
         if substituted(node.path, substitutions):
             continue
         assert node.leaf is not None
@@ -69,6 +73,14 @@ def check_capabilities(
         else:
             lacks = f"lacks {join_words(capability_words(missing))}"
         message = f"{node.leaf.__name__} needs {needed}, but cell '{cell_name}' {lacks}"
+        providers = [  # only those that could run on this cell
+            cls.__name__
+            for capability in sorted(missing)
+            for cls in leaves_providing(capability)
+            if cls.needs - cls.provides <= available
+        ]
+        if providers:
+            message += f"; {' or '.join(providers)} provides it: put one in the tree before this leaf"
         problems.append(Diagnostic(node.file, node.line, node.col, message))
     if problems:
         raise InputError(problems)

@@ -32,12 +32,13 @@ def family_of(cls: type[Skill]) -> str:
 
 
 def facts_of(cls: type[Skill]) -> dict[str, str]:
-    """Family, paper, needs and blackboard keys, those the leaf has."""
+    """Family, paper, needs, provides and blackboard keys, those the leaf has."""
     defaults = ", ".join(f"{key}={value!r}" for key, value in cls.defaults.items())
     facts = {
         "family": family_of(cls),
         "paper": cls.paper,
         "needs": join_words(capability_words(cls.needs)) if cls.needs else "",
+        "provides": join_words(capability_words(cls.provides)) if cls.provides else "",
         "reads": ", ".join(cls.reads),
         "writes": ", ".join(cls.writes),
         "blackboard defaults": defaults,

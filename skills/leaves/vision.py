@@ -55,6 +55,7 @@ class LocateHole(Skill):
     }
     writes = (HOLE_ESTIMATE, HOLE_CONFIDENCE, HOLE_DIAMETER)
     needs = frozenset({"camera", "perception"})
+    provides = frozenset({"perception"})  # on a `sensors.perception.kind: camera` cell, the estimate is this leaf's
     finishes_at_once = True
 
     def update(self) -> Status:

@@ -211,6 +211,19 @@ def test_run_refuses_a_tree_the_cell_cannot_serve_before_any_episode(registry, t
     assert "NeedsTheWorld needs a Cartesian arm" in capsys.readouterr().err
 
 
+def test_validate_refuses_a_camera_cell_tree_that_never_locates_the_hole(capsys) -> None:
+    """A camera-perception cell has a hole estimate only once LocateHole has run: a tree
+    without it is refused at validate, naming the leaf that provides it."""
+    assert main(["validate", PHYSICS, "--cell", "large_hole"]) == 2
+    first = capsys.readouterr().err.splitlines()[0]
+    assert first.startswith(f"{PHYSICS}:12:7: ApproachHole needs")
+    assert first.endswith(
+        "lacks a hole estimate (perception); LocateHole provides it: put one in the tree before this leaf"
+    )
+    vision = str(ROOT / "trees" / "vision_adjust_insertion.yaml")
+    assert main(["validate", vision, "--cell", "large_hole"]) == 0
+
+
 def test_skills_shows_family_paper_needs_and_keys(registry, capsys) -> None:
     assert main(["skills"], registry=registry.with_skills(NeedsTheWorld)) == 0
     listing = capsys.readouterr().out
