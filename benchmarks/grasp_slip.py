@@ -1,7 +1,9 @@
 """Grasp stability on a hand cell, measured from ground truth by an observer (observers may read
 the task: docs/design.md, "Observers"): how far the peg slips and turns in the palm while a
 `SecureGrasp` holds it, and how far the peg's true turn in the hand differs from the turn the
-fingers measured (001 eq. 11) during each `InHandRotate`."""
+fingers measured (001 eq. 11) during each `InHandRotate`; on a cell whose holding arm grasps
+the part with a second hand, how far the part slips and turns in that hand (its hole frame in
+the left palm) while a left `SecureGrasp` holds it: through the lift, and through the assembly."""
 
 from __future__ import annotations
 
@@ -22,7 +24,7 @@ class Slip:
     """One leaf's run: the peg's largest displacement (m) and turn (rad) in the palm from where
     it was when the leaf started; for a rotation, also the true turn and the measured one."""
 
-    kind: str  # "rotation" | "hold"
+    kind: str  # "rotation" | "hold" (the peg in the right hand) | "part" (the part in the left)
     start: float
     displacement: float = 0.0
     turn: float = 0.0
@@ -52,14 +54,16 @@ class GraspSlip(Observer):
             node = node.decorated
         if not isinstance(node, (InHandRotate, SecureGrasp)):
             return
-        start = self._task.peg_in_hand()
+        left = node.args.get("hand") == "left"
+        start = self._task.part_in_hand() if left else self._task.peg_in_hand()
         if start is not None:
-            kind = "rotation" if isinstance(node, InHandRotate) else "hold"
+            kind = "part" if left else "rotation" if isinstance(node, InHandRotate) else "hold"
             self._open[path] = (Slip(kind, now), start, node)
 
     def advanced(self, run) -> None:
-        now = self._task.peg_in_hand()
+        peg, part = self._task.peg_in_hand(), self._task.part_in_hand()
         for slip, start, _ in self._open.values():
+            now = part if slip.kind == "part" else peg
             moved = float(((now.position - start.position) ** 2).sum() ** 0.5)
             turn = turn_about_axis(start.quaternion, now.quaternion)
             slip.displacement = max(slip.displacement, moved)

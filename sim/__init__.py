@@ -30,4 +30,6 @@ def cell_capabilities(config: CellConfig) -> frozenset[str]:
     `config` provides, known from the cell file alone: `pegbt validate --cell` checks a tree
     against them without importing mujoco."""
     extra = ({"hand"} if config.hand is not None else set()) | ({"camera"} if config.cameras else set())
+    if config.embodiment.holds_fixture:
+        extra |= {"holding_arm", "left_hand"} if config.embodiment.holder_has_hand else {"holding_arm"}
     return frozenset({"arm", "wrist", "perception"} | extra)

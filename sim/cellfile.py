@@ -5,7 +5,7 @@ files, and `--cell-param a.b=VALUE` overrides. Imports no mujoco: `pegbt validat
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +30,7 @@ from pegbt.sim.config import (
 )
 
 CELLS_DIR = Path(__file__).parent / "cells"
+HANDLE_REACH = 0.0345  # m: PreShape's fingertips 34 mm below the palm, which rests 0.5 mm under the handle
 FORMAT = 1
 
 
@@ -109,6 +110,18 @@ SCHEMA: dict[str, Field | Section] = {
                 float, "rotational_damping", 0.5, (0.0, 1e4), "angular damper of a compliant mount"
             ),
             "mass": Field(float, "mass", 0.5, (0.01, 100.0), "fixture mass (moves only when compliant)"),
+            "handle": Section(
+                {
+                    "size": _length(
+                        0.0, "diameter of a handle under the part, coaxial with the hole; 0: none", 0.0, 0.1
+                    ),
+                    "length": _length(0.045, "how far the handle reaches below the part", 0.005, 0.3),
+                    "stand_drop": _length(
+                        0.06, "a hand-held part starts on its stand this far below its assembly pose", 0.0, 1.0
+                    ),
+                },
+                "what a holding arm's hand grasps (embodiment.holder_grip hand, 001 Fig. 1)",
+            ),
         },
         "the part with the hole",
         required=True,
@@ -192,6 +205,13 @@ SCHEMA: dict[str, Field | Section] = {
             "holder_damping": Field(float, "damping", 150.0, (0.0, 1e4), "dual_ur5e: the holder's damping"),
             "holder_rot_damping": Field(
                 float, "rotational_damping", 5.0, (0.0, 1e3), "dual_ur5e: the holder's angular damping"
+            ),
+            "holder_grip": Field(
+                str,
+                default="weld",
+                choices=("weld", "hand"),
+                doc="dual_arm_hands: weld, the part welded to the holder's flange from the start; hand, a second "
+                "hand on it grasps the part's handle on its stand and lifts it (001 Fig. 1)",
             ),
         },
         "how the peg is moved",
@@ -442,6 +462,8 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
         refuse("embodiment.kind", "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e")
     if hand["kind"] == "none" and v["embodiment"]["kind"] == "dual_arm_hands":
         refuse("embodiment.kind", "embodiment dual_arm_hands needs a hand: hand.kind four_finger")
+    if v["embodiment"]["holder_grip"] == "hand":
+        _check_handle(v, refuse)
     if v["success"]["depth"] > hole["depth"]:
         depth, bore = v["success"]["depth"] * 1e3, hole["depth"] * 1e3
         refuse("success.depth", f"success depth {depth:g} mm is deeper than the {bore:g} mm hole")
@@ -466,6 +488,23 @@ def _check_fit(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> None:
         # sim.physics steps a jointed arm as mj_step1, its torques, mj_step2: MuJoCo has no such split for RK4
         where = "physics.integrator" if "integrator" in node.value.get("physics", node).value else "embodiment.kind"
         refuse(where, f"embodiment {v['embodiment']['kind']} computes torques every step: not with the rk4 integrator")
+
+
+def _check_handle(v: dict[str, Any], refuse: Callable[[str, str], None]) -> None:
+    """A holding hand needs the hand cell, and a handle its fingers reach round below the part
+    (they close `PreShape`'s default 34 mm below the palm, which rests on the handle's end)."""
+    if v["embodiment"]["kind"] != "dual_arm_hands":
+        refuse("embodiment.holder_grip", f"holder_grip hand is for dual_arm_hands, not {v['embodiment']['kind']}")
+        return
+    handle, hand = v["fixture"]["handle"], v["hand"]
+    if handle["size"] <= 0:
+        refuse("fixture.handle.size", "holder_grip hand: the part needs a handle for the hand (fixture.handle.size)")
+    elif handle["length"] < HANDLE_REACH + hand["tip_radius"]:
+        room = (HANDLE_REACH + hand["tip_radius"]) * 1e3
+        refuse(
+            "fixture.handle.length",
+            f"a {handle['length'] * 1e3:g} mm handle is too short for the fingers: {room:g} mm or more",
+        )
 
 
 def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[HoleConfig, ...]:
@@ -568,6 +607,9 @@ def _config(
             mount_stiffness=(fx["mount_stiffness"], fx["mount_rot_stiffness"]),
             mount_damping=(fx["mount_damping"], fx["mount_rot_damping"]),
             mass=fx["mass"],
+            handle_size=fx["handle"]["size"],
+            handle_length=fx["handle"]["length"],
+            stand_drop=fx["handle"]["stand_drop"],
         ),
         peg=PegConfig(
             shape=peg["shape"],
@@ -601,6 +643,7 @@ def _config(
             holder_base_yaw=arm["holder_base_yaw"],
             holder_stiffness=(arm["holder_stiffness"], arm["holder_rot_stiffness"]),
             holder_damping=(arm["holder_damping"], arm["holder_rot_damping"]),
+            holder_grip=arm["holder_grip"],
         ),
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),

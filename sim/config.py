@@ -38,6 +38,11 @@ class FixtureConfig:
     mount_stiffness: tuple[float, float]  # N/m, N m/rad (a second arm holding it: 001, 004)
     mount_damping: tuple[float, float]
     mass: float
+    # a handle under the part, coaxial with the hole, for a hand to hold it by (001 Fig. 1's left
+    # hand): its diameter (0: none) and length
+    handle_size: float = 0.0
+    handle_length: float = 0.0
+    stand_drop: float = 0.0  # a hand-held part starts on its stand this far below its assembly pose
 
 
 @dataclass(frozen=True)
@@ -81,11 +86,17 @@ class EmbodimentConfig:
     holder_base_yaw: float = 0.0
     holder_stiffness: tuple[float, float] = (1000.0, 50.0)  # 001 eq. 15 k_p (N/m, 500-1000), and N m/rad
     holder_damping: tuple[float, float] = (150.0, 5.0)  # N s/m, N m s/rad
+    holder_grip: str = "weld"  # "weld": welded at its flange | "hand": a second hand grasps the part's handle
 
     @property
     def holds_fixture(self) -> bool:
         """A second UR5e holds the fixture (`sim.holder`)."""
         return self.kind in ("dual_ur5e", "dual_arm_hands")
+
+    @property
+    def holder_has_hand(self) -> bool:
+        """The holding arm carries a second hand, which grasps and lifts the part (001 Fig. 1)."""
+        return self.holds_fixture and self.holder_grip == "hand"
 
 
 @dataclass(frozen=True)

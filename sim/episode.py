@@ -58,8 +58,11 @@ class MujocoEpisode:
         hole = self.task.true_hole_pose()
         moves = config.fixture.mount == "compliant" or self.holder is not None
         follows = config.perception.follows_mount and moves
+        following = self.task.true_hole_pose
+        if follows and ids.holder is not None and ids.holder.hand is not None:
+            following = self.holder.follows_grasp(hole)  # the part in the hand: as the holder reports it
         perception: SimHoleEstimate | LocatedHoleEstimate = SimHoleEstimate(
-            perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if follows else None
+            perceive(config.perception, hole, rng["perception"]), following if follows else None
         )
         if config.perception.kind == "camera":  # the error model's draw is still taken: seeds stay as they were
             perception = LocatedHoleEstimate()
@@ -74,6 +77,10 @@ class MujocoEpisode:
         self.capabilities = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
         if ids.hand is not None:
             self.capabilities["hand"] = SimHand(self.model, self.data, ids.hand, self._turn_tcp)
+        if self.holder is not None:
+            self.capabilities["holding_arm"] = self.holder
+            if ids.holder.hand is not None:
+                self.capabilities["left_hand"] = SimHand(self.model, self.data, ids.holder.hand, self.holder.turn_grasp)
         self._cameras = [
             SimCamera(self.model, self.data, int(camera_id), camera, self.clock, rng["camera"])
             for camera_id, camera in zip(ids.cameras, config.cameras, strict=True)

@@ -25,6 +25,7 @@ SEAM = 1.02  # pieces span this much more than their share of the circle: seams 
 SLIVER = 1e-9  # m^2: a piece the slot leaves with less plan area is dropped (no hull for a flat one)
 FIXTURE_RGBA = (0.62, 0.64, 0.68, 1.0)
 PEG_RGBA = (0.85, 0.45, 0.15, 1.0)
+STAND_RAIL = (0.03, 0.003, 0.01)  # m, half sizes: a rail under each of a hand-held part's two edges
 
 Polygon = list[np.ndarray]  # convex, counter-clockwise, in the fixture's top-face plane
 
@@ -228,6 +229,14 @@ def add_fixture(spec: mujoco.MjSpec, fixture: FixtureConfig, quat: np.ndarray, h
             meshname=f"fixture_piece{i}_mesh",
             rgba=list(FIXTURE_RGBA),
         )
+    if fixture.handle_size > 0:  # coaxial with the hole, below the floor
+        body.add_geom(
+            name="fixture_handle",
+            type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+            pos=[0.0, 0.0, -part_thickness(fixture) - fixture.handle_length / 2],
+            size=[fixture.handle_size / 2, fixture.handle_length / 2, 0],
+            rgba=list(FIXTURE_RGBA),
+        )
     holes = tuple(
         body.add_site(name=f"hole{i}", pos=[hole.x, hole.y, 0.0], size=[0.002, 0, 0], rgba=[0, 0.6, 0, 0.3])
         for i, hole in enumerate(fixture.holes)
@@ -317,6 +326,29 @@ def add_free_peg(spec: mujoco.MjSpec, peg: PegConfig) -> PegHandles:
 
 
 TABLE_THICKNESS = 0.02
+
+
+def part_thickness(fixture: FixtureConfig) -> float:
+    """From the top face down to the plate's underside."""
+    return max(h.depth for h in fixture.holes) + fixture.floor
+
+
+def add_part_stand(spec: mujoco.MjSpec, fixture: FixtureConfig) -> tuple[mujoco.MjsGeom, ...]:
+    """Two static rails under the plate's -y and +y edges, `stand_drop` below its assembly
+    pose, on which a hand-held part starts: the hand reaches its handle from below between
+    them, and lifts the part straight up (001 Fig. 1: the left hand grasps and lifts the part)."""
+    x, y, z = fixture.position
+    top = z - fixture.stand_drop - part_thickness(fixture)
+    return tuple(
+        spec.worldbody.add_geom(
+            name=f"part_stand{i}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[STAND_RAIL[0], STAND_RAIL[1], STAND_RAIL[2]],
+            pos=[x, y + side * (fixture.size_y / 2 - STAND_RAIL[1]), top - STAND_RAIL[2]],
+            rgba=[0.55, 0.45, 0.35, 1.0],
+        )
+        for i, side in enumerate((-1.0, 1.0))
+    )
 
 
 def add_table(spec: mujoco.MjSpec, hand: HandConfig) -> mujoco.MjsGeom:

@@ -51,26 +51,30 @@ def finger_bases(hand: HandConfig) -> list[np.ndarray]:
     ]
 
 
-def add_hand(spec: mujoco.MjSpec, parent: mujoco.MjsBody, hand: HandConfig, pos: list[float]) -> HandHandles:
+def add_hand(
+    spec: mujoco.MjSpec, parent: mujoco.MjsBody, hand: HandConfig, pos: list[float], prefix: str = ""
+) -> HandHandles:
     """Add the palm as a child of `parent` at `pos` (the palm frame's axes are the parent's),
-    its four fingers, their motors and the flange site."""
+    its four fingers, their motors and the flange site; every name begins with `prefix`, so
+    that two hands (001's two arms) live in one model."""
     spec.compiler.degree = False  # the limits below are radians (MjSpec's default is degrees)
-    palm = parent.add_body(name="palm", pos=pos)
+    palm = parent.add_body(name=f"{prefix}palm", pos=pos)
     palm.gravcomp = 1.0  # the carrier's controller holds the palm; the fingers' weight is eq. 12's tau_g
     half = hand.base_radius + 0.01
     palm.add_geom(
-        name="palm",
+        name=f"{prefix}palm",
         type=mujoco.mjtGeom.mjGEOM_BOX,
         size=[half, half, hand.palm_thickness / 2],
         pos=[0, 0, -hand.palm_thickness / 2],
         mass=hand.palm_mass,
         rgba=list(PALM_RGBA),
     )
-    flange = palm.add_site(name="flange", size=[0.004, 0, 0])
+    flange = palm.add_site(name=f"{prefix}flange", size=[0.004, 0, 0])
     joints, links, tips, tip_geoms, motors = [], [], [], [], []
     lengths = hand.link_lengths
     link_mass = hand.finger_mass / (len(lengths) + 1)  # the abduction link, the three phalanges
-    for name, base in zip(FINGERS, finger_bases(hand), strict=True):
+    for finger, base in zip(FINGERS, finger_bases(hand), strict=True):
+        name = prefix + finger
         radial = np.array([base[0], base[1], 0.0]) / hand.base_radius
         tangential = np.cross([0.0, 0.0, 1.0], radial)
         body = palm.add_body(name=f"{name}_base", pos=base.tolist())

@@ -57,10 +57,11 @@ class HolderIds:
     """The arm holding the fixture (`sim.holder`)."""
 
     arm: JointArmIds
-    grasp: int  # site at its flange
+    grasp: int  # site at its flange, or its hand's grasp frame
     free_qpos: int  # the fixture's free joint: 7 qpos
     free_dof: int  # and 6 dofs
-    weld: int  # the equality between the flange and the fixture
+    weld: int  # the equality between the flange and the fixture (-1: its hand holds it)
+    hand: HandIds | None = None  # embodiment.holder_grip hand: the second hand, on its flange
 
 
 @dataclass(frozen=True, eq=False)
@@ -149,7 +150,8 @@ def _holder_ids(model: mujoco.MjModel, handles: CellHandles) -> HolderIds:
         grasp=_id(holder.grasp),
         free_qpos=int(model.jnt_qposadr[free]),
         free_dof=int(model.jnt_dofadr[free]),
-        weld=_id(holder.weld),
+        weld=-1 if holder.weld is None else _id(holder.weld),
+        hand=None if holder.hand is None else _hand_ids(model, holder.hand),
     )
 
 

@@ -82,6 +82,17 @@ class InsertionTask:
         palm = Pose(d.xpos[ids.hand.palm].copy(), d.xquat[ids.hand.palm].copy())
         return site_pose(d, ids.peg_tip).relative_to(palm)
 
+    def part_in_hand(self) -> Pose | None:
+        """The hole frame in the holding hand's palm frame, where a second hand holds the part
+        (`embodiment.holder_grip: hand`; None otherwise): how far the part has slipped or turned
+        in that grasp."""
+        holder = self._ids.holder
+        if holder is None or holder.hand is None:
+            return None
+        d = self._data
+        palm = Pose(d.xpos[holder.hand.palm].copy(), d.xquat[holder.hand.palm].copy())
+        return self.true_hole_pose().relative_to(palm)
+
     def inserted(self) -> bool:
         s = self._config.success
         return self.insertion_depth() >= s.depth and self.axis_angle() <= s.angle

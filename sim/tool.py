@@ -52,14 +52,23 @@ def mount_hand(
     """001's hand (`sim.hand.add_hand`) on a flange, its palm `peg.grasp` above the tcp; the
     tcp is the grasp frame, where the grasp puts the peg's tip (docs/design.md, "Decisions"),
     and the peg a free body the fingers hold. The sensor sits at the hand's flange and carries
-    the palm with its fingers. `outward`: the flange's +z points out of the flange (a UR5e's),
-    so the grasp frame sits `peg.grasp` out along it, turned to face back, as `mount_peg` hangs
-    the peg; else the flange frame is the tcp frame (the floating end effector's)."""
-    carrier = flange
-    if outward:  # a massless body fixed to the flange: the grasp frame, its +z back at the flange
-        carrier = flange.add_body(name="grasp_frame", pos=[0.0, 0.0, peg.grasp_length])
-        carrier.quat = quat_from_axis_angle(np.array([1.0, 0.0, 0.0]), math.pi).tolist()
-    fingers = add_hand(spec, carrier, hand, [0.0, 0.0, peg.grasp_length])
-    grasp = carrier.add_site(name="grasp", size=[0.002, 0, 0])
+    the palm with its fingers. `outward`: see `mount_fingers`."""
+    fingers, grasp = mount_fingers(spec, flange, peg.grasp_length, hand, outward)
     free = add_free_peg(spec, peg)
     return ToolHandles(free, *add_wrist_sensor(spec, fingers.flange), grasp, fingers.flange, fingers.palm, fingers)
+
+
+def mount_fingers(
+    spec: mujoco.MjSpec, flange: mujoco.MjsBody, grasp_length: float, hand: HandConfig, outward: bool, prefix: str = ""
+) -> tuple[HandHandles, mujoco.MjsSite]:
+    """The hand on a flange and its `grasp` site, `grasp_length` below the palm: what the
+    fingers close round (the peg's tip, a part's handle). `outward`: the flange's +z points out
+    of the flange (a UR5e's), so the grasp frame sits `grasp_length` out along it, turned to face
+    back, as `mount_peg` hangs the peg; else the flange frame is the tcp frame (the floating end
+    effector's). `prefix` names a second hand's elements apart (001's holding arm: `left_`)."""
+    carrier = flange
+    if outward:  # a massless body fixed to the flange: the grasp frame, its +z back at the flange
+        carrier = flange.add_body(name=f"{prefix}grasp_frame", pos=[0.0, 0.0, grasp_length])
+        carrier.quat = quat_from_axis_angle(np.array([1.0, 0.0, 0.0]), math.pi).tolist()
+    fingers = add_hand(spec, carrier, hand, [0.0, 0.0, grasp_length], prefix)
+    return fingers, carrier.add_site(name=f"{prefix}grasp", size=[0.002, 0, 0])

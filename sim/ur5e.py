@@ -44,8 +44,13 @@ ARMATURE = 0.1  # kg m^2: a rotor's inertia times the square of a ~100:1 reducti
 JOINT_DAMPING = 0.5  # N m s/rad: the drives' viscous friction, small
 # Shoulder above the base, elbow up, forearm level, wrist down: the tool points at the table.
 HOME = (0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, -math.pi / 2, 0.0)
-# The seeds of the start's inverse kinematics, in turn: the tool down, then the tool level.
-HOMES = (HOME, (0.0, -math.pi / 2, math.pi / 2, 0.0, math.pi / 2, 0.0))
+# The seeds of the start's inverse kinematics, in turn: the tool down, then the tool level, then
+# the tool up (a holding hand under the part, `sim.holder`).
+HOMES = (
+    HOME,
+    (0.0, -math.pi / 2, math.pi / 2, 0.0, math.pi / 2, 0.0),
+    (0.0, -math.pi / 2, math.pi / 2, -math.pi / 2, math.pi / 2, 0.0),
+)
 LINK_RGBA = (0.55, 0.6, 0.7, 1.0)
 
 

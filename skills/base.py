@@ -152,6 +152,12 @@ class Skill(py_trees.behaviour.Behaviour):
     def keys_written(cls, params: Mapping[str, Any]) -> set[str]:
         return set(cls.writes)
 
+    @classmethod
+    def needed(cls, params: Mapping[str, Any]) -> frozenset[str]:
+        """The capabilities a node of this leaf uses with these params: `needs`; override where
+        a parameter picks the capability (a hand leaf's `hand: left`)."""
+        return cls.needs
+
     def reset(self) -> None:
         """Set up state kept across ticks, which `initialise()` cannot hold for a condition (a
         condition is initialised on every tick). Called once at construction, and by a guard on
@@ -160,7 +166,7 @@ class Skill(py_trees.behaviour.Behaviour):
     def capability(self, name: str) -> Any:
         """The provider of a declared capability; the runner refuses, before anything ticks, a
         cell that lacks one a leaf of the tree needs."""
-        assert name in self.needs, f"{type(self).__name__} uses '{name}' without declaring it in `needs`"
+        assert name in self.needed(self.args), f"{type(self).__name__} uses '{name}' without declaring it in `needs`"
         return self.ctx.capabilities[name]
 
     @property

@@ -191,11 +191,31 @@ class Hand(Protocol):
         ...
 
 
+@runtime_checkable
+class HoldingArm(Protocol):
+    """The arm that holds the part with the hole as a compliant fixture (001 sec. IV: task-space
+    position control with a medium gain, eq. 15)."""
+
+    def tcp_pose(self) -> Pose:
+        """Where it grips the part (its grasp frame), world."""
+        ...
+
+    def held_target(self) -> Pose:
+        """The pose its eq. 15 law regulates the grasp frame to now."""
+        ...
+
+    def hold_at(self, target: Pose) -> None:
+        """Regulate the grasp frame to `target` under eq. 15 until the next command."""
+        ...
+
+
 CAPABILITIES: dict[str, tuple[type, str]] = {
     "arm": (CartesianArm, "a Cartesian arm"),
     "wrist": (WristSensor, "a wrist force/torque sensor"),
     "perception": (HoleEstimate, "a hole estimate (perception)"),
     "camera": (Camera, "an RGB-D camera"),
     "hand": (Hand, "a dexterous hand"),
+    "holding_arm": (HoldingArm, "an arm holding the part (001 eq. 15)"),
+    "left_hand": (Hand, "a second hand, on the holding arm"),
 }
 """Capability name -> (protocol, what it is, in words for diagnostics)."""

@@ -35,6 +35,7 @@ LEAF_MODULES = tuple(
         "vision",
         "adjustment",
         "assembly_angle",
+        "holding",
     )
 )
 

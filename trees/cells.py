@@ -63,8 +63,9 @@ def check_capabilities(
         if substituted(node.path, substitutions):
             continue
         assert node.leaf is not None
-        needed = join_words(capability_words(node.leaf.needs))
-        if missing == node.leaf.needs:
+        needs = node.leaf.needed(node.params)
+        needed = join_words(capability_words(needs))
+        if missing == needs:
             lacks = "has none of them" if len(missing) > 1 else "has none"
         else:
             lacks = f"lacks {join_words(capability_words(missing))}"

@@ -130,7 +130,7 @@ class TreeSpec:
         """Each leaf (guards included) that needs capabilities outside `available`, with those
         it lacks: what a cell must provide before the tree may tick on it."""
         return [
-            (n, n.leaf.needs - available)
+            (n, n.leaf.needed(n.params) - available)
             for n in self.root.walk()
-            if n.leaf is not None and not n.leaf.needs <= available
+            if n.leaf is not None and not n.leaf.needed(n.params) <= available
         ]

@@ -4,10 +4,11 @@ doc: Paper 001's whole cell (Fig. 1) - one UR5e holds the keyhole part under med
 fixture:
   kind: keyhole
   hole: {shape: round, size: "20.5 mm", depth: "30 mm", key_width: "6.5 mm", key_depth: "4.5 mm"}
-  size: ["70 mm", "70 mm"]
+  size: ["100 mm", "100 mm"]  # wider than the left hand's palm (84 mm): the stand's rails lie outside it
   ring_boxes: 32
-  position: ["500 mm", "0 mm", "100 mm"]
-  mass: "0.3 kg"          # carried by the holding arm: the part is free, welded to its flange
+  position: ["500 mm", "0 mm", "100 mm"]   # the assembly pose, where the left hand lifts the part to
+  mass: "0.3 kg"          # carried by the left hand: the part is free
+  handle: {size: "20 mm", length: "45 mm", stand_drop: "60 mm"}  # the peg's diameter: the hand is sized for it
 peg:
   size: "20 mm"
   length: "60 mm"
@@ -21,6 +22,7 @@ embodiment:
   kind: dual_arm_hands    # the hand on the UR5e at the origin; the holder at holder_base grips the part's +x face
   wrist_range: "30 deg"   # 001 sec. II: the wrist alone cannot take back 0-180 deg
   holder_stiffness: "1000 N/m"  # 001 eq. 15's k_p, the top of the paper's 500-1000 N/m
+  holder_grip: hand       # 001's left hand on the holder grasps the part's handle on its stand and lifts it
 hand:
   kind: four_finger
   peg_stand: ["350 mm", "0 mm", "100 mm"]

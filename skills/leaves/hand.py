@@ -13,6 +13,8 @@ outlasts the leaf that closed it (the arm's last command does not: docs/design.m
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 from py_trees.common import Status
@@ -39,20 +41,39 @@ PALM_AXIS = np.array([0.0, 0.0, 1.0])  # z_c: the palm's z, the held peg's axis
 FINGER_STIFFNESS = Field(
     float, "stiffness", default=300.0, range=(1.0, 1e5), doc="001 eq. 12 and 15 k_p at each fingertip"
 )
+HAND_SIDE = Field(
+    str,
+    default="right",
+    choices=("right", "left"),
+    doc="which hand: right holds the peg (capability hand), left the holding arm's (left_hand)",
+)
+HAND_CAPABILITY = {"right": "hand", "left": "left_hand"}
 GRASP_FORCE = Field(
     float, "force", default=20.0, range=(0.0, 200.0), doc="001 eq. 6 f_grasp: the fingertip forces' magnitudes summed"
 )
 
 
 class HandSkill(Skill):
-    """A leaf commanding the hand's joint torques through one of 001's control laws."""
+    """A leaf commanding the hand's joint torques through one of 001's control laws. Every hand
+    leaf takes `hand`: `right`, the hand that holds the peg (capability `hand`), or `left`, the
+    holding arm's (capability `left_hand`, 001 Fig. 1)."""
 
     needs = frozenset({"hand"})
     paper = "001 sec. III.C, eq. 12-15"
 
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        cls.params = {**cls.params, "hand": HAND_SIDE}
+
+    @classmethod
+    def needed(cls, params: Mapping[str, Any]) -> frozenset[str]:
+        if params.get("hand", HAND_SIDE.default) == "left":
+            return cls.needs - {"hand"} | {"left_hand"}
+        return cls.needs
+
     @property
     def hand(self) -> Hand:
-        return self.capability("hand")
+        return self.capability(HAND_CAPABILITY[self.args.get("hand", HAND_SIDE.default)])
 
     def gains(self) -> FingerGains:
         return FingerGains(self.args.get("finger_stiffness", FINGER_STIFFNESS.default))
