@@ -69,7 +69,7 @@ def _episode(bench: TableI, seed: int) -> dict[str, Any]:
 
     slip = GraspSlip()
     result = run_tree(bench.tree, bench.cell, seed, cell_params=CELL_PARAMS, observers=[slip])
-    return {"result": result, "rotations": slip.of("rotation"), "holds": slip.of("hold")}
+    return {"result": result, "rotations": slip.of("rotation"), "holds": slip.of("hold"), "parts": slip.of("part")}
 
 
 def assembly_time(result: EpisodeResult) -> float | None:
@@ -100,6 +100,8 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     reorientations = [len(e.stages_of(REORIENTATION)) for e in episodes]
     rotations = [s for r in runs for s in r["rotations"]]
     holds = [s for r in runs for s in r["holds"]]
+    lifts = [s for r in runs for s in r["parts"][:1]]  # the left hand's grasp through the lift
+    held = [s for r in runs for s in r["parts"][1:]]  # and through the assembly
     return {
         "episodes": len(episodes),
         "success_rate": len(successes) / len(episodes) if episodes else 0.0,
@@ -115,6 +117,10 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
         "rotation_slip_mm": _spread([s.displacement * 1e3 for s in rotations]),
         "hold_slip_mm": _spread([s.displacement * 1e3 for s in holds]),
         "hold_turn_deg": _spread([math.degrees(s.turn) for s in holds]),
+        "part_lift_slip_mm": _spread([s.displacement * 1e3 for s in lifts]),
+        "part_lift_turn_deg": _spread([math.degrees(s.turn) for s in lifts]),
+        "part_hold_slip_mm": _spread([s.displacement * 1e3 for s in held]),
+        "part_hold_turn_deg": _spread([math.degrees(s.turn) for s in held]),
         "mean_wall_time_s": _mean([e.wall_time_s for e in episodes]),
         "real_time_factor": sum(e.sim_time_s for e in episodes) / max(sum(e.wall_time_s for e in episodes), 1e-9),
         "failures": [
@@ -131,6 +137,18 @@ def _n(spread: dict[str, float | None], unit: str) -> str:
     if spread["mean"] is None:
         return "-"
     return f"mean {spread['mean']:.2f} {unit}, max {spread['max']:.2f} {unit}"
+
+
+def _part_rows(summary: dict[str, Any]) -> list[str]:
+    """The part in the holding arm's hand, where a second hand holds it (none on a one-hand cell)."""
+    if summary["part_lift_slip_mm"]["mean"] is None:
+        return []
+    return [
+        f"| left hand, lift: hole frame's displacement in the palm | {_n(summary['part_lift_slip_mm'], 'mm')} |",
+        f"| left hand, lift: turn about the hole axis | {_n(summary['part_lift_turn_deg'], 'deg')} |",
+        f"| left hand, assembly: hole frame's displacement in the palm | {_n(summary['part_hold_slip_mm'], 'mm')} |",
+        f"| left hand, assembly: turn about the hole axis | {_n(summary['part_hold_turn_deg'], 'deg')} |",
+    ]
 
 
 def markdown(summary: dict[str, Any], command: str, bench: TableI = KEYHOLE_HAND) -> str:
@@ -166,6 +184,7 @@ def markdown(summary: dict[str, Any], command: str, bench: TableI = KEYHOLE_HAND
         f"| in-hand rotation: tip displacement in the palm | {_n(summary['rotation_slip_mm'], 'mm')} |",
         f"| secure grasp (lift, approach, insertion): tip displacement | {_n(summary['hold_slip_mm'], 'mm')} |",
         f"| secure grasp: turn about the peg axis in the palm | {_n(summary['hold_turn_deg'], 'deg')} |",
+        *_part_rows(summary),
         "",
         f"Real-time factor {summary['real_time_factor']:.2f} (simulated over wall time, per worker); mean wall "
         f"time per episode {_s(summary['mean_wall_time_s'])}.",
