@@ -108,6 +108,8 @@ def _embodiment(arm: EmbodimentConfig) -> str:
     if arm.holds_fixture:
         holder = ", ".join(_mm(v) for v in arm.holder_base)
         text += f"; a second UR5e at ({holder}) holds the fixture, k_p {arm.holder_stiffness[0]:g} N/m (001 eq. 15)"
+        if arm.holder_has_hand:
+            text += ", with a second hand that grasps the part's handle on its stand and lifts it"
     return text
 
 

@@ -58,11 +58,8 @@ class MujocoEpisode:
         hole = self.task.true_hole_pose()
         moves = config.fixture.mount == "compliant" or self.holder is not None
         follows = config.perception.follows_mount and moves
-        following = self.task.true_hole_pose
-        if follows and ids.holder is not None and ids.holder.hand is not None:
-            following = self.holder.follows_grasp(hole)  # the part in the hand: as the holder reports it
         perception: SimHoleEstimate | LocatedHoleEstimate = SimHoleEstimate(
-            perceive(config.perception, hole, rng["perception"]), following if follows else None
+            perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if follows else None
         )
         if config.perception.kind == "camera":  # the error model's draw is still taken: seeds stay as they were
             perception = LocatedHoleEstimate()

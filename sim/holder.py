@@ -16,7 +16,6 @@ the part with the hole)."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -159,13 +158,6 @@ class Holder:
         """The pose the holder regulates to now."""
         assert self._target is not None  # set by `place`
         return self._target
-
-    def follows_grasp(self, pose: Pose) -> Callable[[], Pose]:
-        """`pose` (world, at the start) as the holder's kinematics report it from now on: fixed
-        in its grasp frame where `place` put that frame on the handle, as a held part is while it
-        does not slip (slip goes unseen, as on a real arm)."""
-        relative = self.held_target().inverse().compose(pose)
-        return lambda: self.tcp_pose().compose(relative)
 
     def turn_grasp(self, angle: float) -> None:
         """The hand measured the held part turning in its grasp by `angle` about the grasp

@@ -62,7 +62,7 @@ def test_a_keyhole_at_150_deg_needs_two_reorientations_and_ends_inserted_on_the_
     the stages push the part, which yields to the holding arm's 1000 N/m (001 eq. 15) through
     the hand's grasp: the 10 N push takes it about 10 mm down. The part's hole frame stays in the
     left palm within 1.5 mm and 1 deg through the lift (measured 0.6 mm, 0.0 deg) and within 6 mm
-    and 5 deg through the stages (measured 4.2 mm, 3.3 deg)."""
+    and 5 deg through the stages (measured 3.8 mm, 3.3 deg)."""
     sag, slip = PartSag(), GraspSlip()
     result = pegbt_run(
         str(TREES / "dual_arm_keyhole.yaml"),
