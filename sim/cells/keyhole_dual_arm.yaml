@@ -1,6 +1,6 @@
 pegcell: 1
 name: keyhole_dual_arm
-doc: Paper 001's whole cell (Fig. 1) - one UR5e holds the keyhole part under medium-gain position control (001 eq. 15), the other carries the four-finger hand that grasps the peg standing on the table with an axial error of 0-180 deg, reorients it in the hand and inserts it.
+doc: Paper 001's whole cell (Fig. 1) - one UR5e's four-finger hand (the left) grasps the keyhole part by its handle on its stand, lifts it and holds it under medium-gain position control (001 eq. 15); the other UR5e's hand (the right) grasps the peg standing on the table with an axial error of 0-180 deg, reorients it in the hand and inserts it.
 fixture:
   kind: keyhole
   hole: {shape: round, size: "20.5 mm", depth: "30 mm", key_width: "6.5 mm", key_depth: "4.5 mm"}

@@ -97,7 +97,9 @@ def test_left_hand_leaves_on_a_cell_without_a_second_hand_are_refused_where_they
     assert (
         f"{lift}:20:11: LiftPart needs an arm holding the part (001 eq. 15), but cell 'keyhole_hand' has none"
     ) in errors
-    assert f"{tree}:14:11: SecureGrasp needs a second hand, on the holding arm, but cell 'keyhole_hand' has none" in errors
+    assert (
+        f"{tree}:14:11: SecureGrasp needs a second hand, on the holding arm, but cell 'keyhole_hand' has none" in errors
+    )
     assert not any("InHandReorient needs" in e for e in errors)  # the right hand's leaves are served
     assert main(["run", tree, "--cell", "keyhole_hand", "--quiet"]) == 2
 
