@@ -31,5 +31,7 @@ def cell_capabilities(config: CellConfig) -> frozenset[str]:
     against them without importing mujoco. A camera-perception cell (`sensors.perception.kind:
     camera`) has a hole estimate only once a leaf that provides it (`LocateHole`) is in the tree."""
     extra = ({"hand"} if config.hand is not None else set()) | ({"camera"} if config.cameras else set())
+    if config.embodiment.holds_fixture:
+        extra |= {"holding_arm", "left_hand"} if config.embodiment.holder_has_hand else {"holding_arm"}
     estimate = {"perception"} if config.perception.kind != "camera" else set()
     return frozenset({"arm", "wrist"} | estimate | extra)

@@ -74,6 +74,10 @@ class MujocoEpisode:
         self.capabilities = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
         if ids.hand is not None:
             self.capabilities["hand"] = SimHand(self.model, self.data, ids.hand, self._turn_tcp)
+        if self.holder is not None:
+            self.capabilities["holding_arm"] = self.holder
+            if ids.holder.hand is not None:
+                self.capabilities["left_hand"] = SimHand(self.model, self.data, ids.holder.hand, self.holder.turn_grasp)
         self._cameras = [
             SimCamera(self.model, self.data, int(camera_id), camera, self.clock, rng["camera"])
             for camera_id, camera in zip(ids.cameras, config.cameras, strict=True)
