@@ -96,7 +96,39 @@ def test_table_2_trained_on_some_methods_lists_exactly_those_in_the_order_traine
     those rows, in the order they were trained, and no row for a method that never trained."""
     from benchmarks.contact_state import markdown
 
-    row = {"train_s": 1.0, "random": {"accuracy": 0.5}}
-    results = {"random": {"train_windows": 7, "test_windows": 3, "methods": {"svm": row, "1dcnn-gru": row}}}
+    row = {"train_s": 1.0, "train_accuracy": 0.9, "random": {"accuracy": 0.5}}
+    settings = {"fig3_episodes": 3, "epochs": 2, "test_episodes": 2}
+    results = {
+        "random": {
+            "train_windows": 7,
+            "test_windows": 3,
+            "methods": {"svm": row, "1dcnn-gru": row},
+            "settings": settings,
+            "ended": "2026-12-16 12:00 UTC",
+            "load_average_at_end": [1.0, 1.0, 1.0],
+        }
+    }
     lines = [line for line in markdown("fig3", results).splitlines() if line.startswith("| ") and "%" in line]
     assert [line.split(" | ")[0] for line in lines] == ["| svm", "| 1dcnn-gru"]
+
+
+def test_table_2s_noted_windows_are_the_generators_own_with_the_geometry_of_each() -> None:
+    """The benchmark's windows carry their episode, order, tilt and direction error without
+    changing a reading: the same windows as `generate`, each inside the fig3 protocol's bounds."""
+    import math
+
+    from benchmarks._contact_state_windows import generate_noted
+    from pegbt.sim import load_cell
+    from pegbt.trees.learning.contact_state.data import GeneratorSettings, generate
+
+    cell, settings = load_cell("inclined_lock"), GeneratorSettings(protocol="fig3")
+    seeds = range(5, 7)
+    x, y = generate(cell, seeds, settings)
+    noted = generate_noted(cell, seeds, settings)
+    assert np.array_equal(noted["x"], x) and np.array_equal(noted["y"], y) and len(y) > 10
+    assert sorted(set(noted["seed"].tolist())) == [5, 6]
+    first = noted["seed"] == 5
+    assert noted["order"][first].tolist() == list(range(int(first.sum())))
+    assert (noted["tilt"] >= settings.label_below).all() and (noted["tilt"] <= math.radians(35)).all()
+    assert (noted["off"] <= settings.direction_tolerance + 1e-9).all()
+    assert noted["align_readings"].max() == 25 and (noted["align_readings"] >= 1).all()

@@ -181,19 +181,26 @@ def _stood_in(tree: TreeSpec, protocol: str) -> dict[str, StandIn]:
 
 
 def episode_windows(
-    tree: TreeSpec, cell: Cell, seed: int, settings: GeneratorSettings
+    tree: TreeSpec,
+    cell: Cell,
+    seed: int,
+    settings: GeneratorSettings,
+    follower: Callable[[WindowRecorder], Observer] | None = None,
 ) -> tuple[list[np.ndarray], list[int]]:
-    """Windows (25 x 6 each) and labels from one episode of the tree on the cell."""
+    """Windows (25 x 6 each) and labels from one episode of the tree on the cell. `follower`
+    builds an observer on the recorder that sees each tick after it (a benchmark noting where
+    each window was taken); the windows are the same with or without it."""
     fixed_class = seed % N_CLASSES if settings.protocol == "fig3" else None
     rng = np.random.default_rng([seed, 4])
     oracle = ContactStateOracle(rng, settings, fixed_class)
     recorder = WindowRecorder(rng, settings, fixed_class)
+    followers = () if follower is None else (follower(recorder),)
     run_episode(
         tree,
         cell,
         seed,
         tuple(_stood_in(tree, settings.protocol).items()),
-        observers=(oracle, recorder),
+        observers=(oracle, recorder, *followers),
         models={ROLE: oracle},
     )
     return recorder.windows, recorder.labels

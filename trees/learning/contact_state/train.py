@@ -85,14 +85,21 @@ def fit(
     return net, mean.astype(np.float32), std.astype(np.float32), loss_value
 
 
+def logits(net: Any, mean: np.ndarray, std: np.ndarray, x: np.ndarray) -> Any:
+    """The network's class scores (a torch tensor) for raw windows, normalised as in training."""
+    import torch
+
+    with torch.no_grad():
+        return net(torch.from_numpy(((x - mean) / std).astype(np.float32)))
+
+
 def evaluate(net: Any, mean: np.ndarray, std: np.ndarray, x: np.ndarray, y: np.ndarray) -> dict[str, Any]:
     """Accuracy, cross-entropy and confusion matrix on windows (the metrics of 004 Table 2)."""
     import torch
 
-    with torch.no_grad():
-        logits = net(torch.from_numpy(((x - mean) / std).astype(np.float32)))
-        loss = float(torch.nn.functional.cross_entropy(logits, torch.from_numpy(y)))
-        predicted = logits.argmax(1).numpy()
+    scores = logits(net, mean, std, x)
+    loss = float(torch.nn.functional.cross_entropy(scores, torch.from_numpy(y)))
+    predicted = scores.argmax(1).numpy()
     confusion = np.zeros((N_CLASSES, N_CLASSES), int)
     np.add.at(confusion, (y, predicted), 1)
     # a neighbouring class still turns the peg within 45 deg of the right way
