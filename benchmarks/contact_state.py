@@ -58,6 +58,7 @@ from pegbt.trees.learning.contact_state.train import (
 TRAIN_SHARE = 0.7  # 004 sec. 4.1: 70 % of the recordings to train on, 30 % to test on
 SPLITS = {"random": ("random",), "seed": ("seed",), "both": ("random", "seed")}
 DOCS = Path(__file__).resolve().parents[1] / "docs"
+TABLE_START, TABLE_END = "<!-- table written by benchmarks/contact_state.py -->", "<!-- end of table -->"
 # where the misread fig3 windows are: tilt from the hole axis (deg), angle off the class's turn
 # direction (deg; fig3 keeps windows within 8), order of the window in its episode
 BINS: dict[str, tuple[float, ...]] = {
@@ -326,8 +327,17 @@ def write_table(protocol: str, args: argparse.Namespace) -> None:
     methods = args.methods.split(",")
     subset_name = "" if set(methods) == set(ARCHITECTURES) else "_" + "_".join(methods)  # beside the full table
     table = DOCS / f"contact_state_table2_{protocol}{subset_name}.md"
-    table.write_text(markdown(protocol, results))
+    table.write_text(with_table(table.read_text() if table.exists() else "", markdown(protocol, results)))
     print(f"wrote {table}")
+
+
+def with_table(document: str, table: str) -> str:
+    """`document` with the part between the table markers replaced by `table` (the analysis
+    around it is written by hand and stays); the table alone when there are no markers."""
+    if TABLE_START not in document or TABLE_END not in document:
+        return f"{TABLE_START}\n{table}{TABLE_END}\n"
+    before, rest = document.split(TABLE_START, 1)
+    return f"{before}{TABLE_START}\n{table}{TABLE_END}{rest.split(TABLE_END, 1)[1]}"
 
 
 if __name__ == "__main__":

@@ -132,3 +132,12 @@ def test_table_2s_noted_windows_are_the_generators_own_with_the_geometry_of_each
     assert (noted["tilt"] >= settings.label_below).all() and (noted["tilt"] <= math.radians(35)).all()
     assert (noted["off"] <= settings.direction_tolerance + 1e-9).all()
     assert noted["align_readings"].max() == 25 and (noted["align_readings"] >= 1).all()
+
+
+def test_table_2s_docs_keep_the_analysis_round_the_table_the_benchmark_rewrites() -> None:
+    from benchmarks.contact_state import TABLE_END, TABLE_START, with_table
+
+    document = f"# Analysis\n\nby hand\n\n{TABLE_START}\nold table\n{TABLE_END}\n\nmore by hand\n"
+    rewritten = with_table(document, "new table\n")
+    assert rewritten == f"# Analysis\n\nby hand\n\n{TABLE_START}\nnew table\n{TABLE_END}\n\nmore by hand\n"
+    assert with_table("", "t\n") == f"{TABLE_START}\nt\n{TABLE_END}\n"
