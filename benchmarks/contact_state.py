@@ -139,6 +139,12 @@ def percent(value: float | None) -> str:
     return "-" if value is None else f"{value * 100:.2f} %"
 
 
+def train_time(row: dict[str, Any]) -> str:
+    """Seconds, with the 1-minute load average when the fit ended (the box is shared)."""
+    load = row.get("load_average")
+    return f"{row['train_s']}" + ("" if load is None else f" (load {load[0]:.1f})")
+
+
 def table2(results: dict[str, dict[str, Any]]) -> list[str]:
     """Table 2 with one column group per split."""
     head = ["method"]
@@ -158,14 +164,12 @@ def table2(results: dict[str, dict[str, Any]]) -> list[str]:
         row = [arch]
         if "random" in results:
             r = results["random"]["methods"].get(arch)
-            row += (
-                [percent(r["random"]["accuracy"]), percent(r["train_accuracy"]), str(r["train_s"])] if r else ["-"] * 3
-            )
+            row += [percent(r["random"]["accuracy"]), percent(r["train_accuracy"]), train_time(r)] if r else ["-"] * 3
         if "seed" in results:
             r = results["seed"]["methods"].get(arch)
             if r:
                 row += [percent(r["fig3"]["accuracy"]), percent(r["tree"]["accuracy"])]
-                row += [percent(r["tree"]["within_one_class"]), percent(r["train_accuracy"]), str(r["train_s"])]
+                row += [percent(r["tree"]["within_one_class"]), percent(r["train_accuracy"]), train_time(r)]
             else:
                 row += ["-"] * 5
         lines.append("| " + " | ".join(row) + " |")
