@@ -24,7 +24,13 @@ the docs table shows every split whose JSON is there for the same settings.
 
     python -m benchmarks.contact_state [--protocol fig3|tree|both] [--split random|seed|both]
                                        [--fig3-episodes 720] [--test-episodes 120] [--epochs 30]
-                                       [--methods 1dcnn-gru,svm] [--out-dir DIR]
+                                       [--methods 1dcnn-gru,svm] [--windows all|align]
+                                       [--out-dir DIR] [--table-only]
+
+`--windows align` keeps only the `fig3` windows made wholly of Align's readings, in training and
+in the `fig3` tests alike (004 sec. 3.3 records the peg turned from alpha = theta to 0; the
+first windows here still hold S2's readings, see docs/contact_state_table2_fig3.md); its JSON
+goes to `--out-dir`, never over the table's.
 """
 
 from __future__ import annotations
@@ -55,6 +61,7 @@ from pegbt.trees.learning.contact_state.train import (
     training_seeds,
 )
 
+WINDOW = 25  # readings in a window (004 Table 1)
 TRAIN_SHARE = 0.7  # 004 sec. 4.1: 70 % of the recordings to train on, 30 % to test on
 SPLITS = {"random": ("random",), "seed": ("seed",), "both": ("random", "seed")}
 DOCS = Path(__file__).resolve().parents[1] / "docs"
@@ -266,6 +273,12 @@ def main() -> None:
     parser.add_argument(
         "--methods", default=",".join(ARCHITECTURES), help="comma-separated methods of Table 2 (default: all)"
     )
+    parser.add_argument(
+        "--windows",
+        choices=("all", "align"),
+        default="all",
+        help="fig3 windows: all, or only those made wholly of Align's readings (004's traversal, no S2 readings)",
+    )
     parser.add_argument("--out-dir", default=None, help="JSON here, no docs table (default: results, docs)")
     parser.add_argument("--table-only", action="store_true", help="write the docs table from the JSON there is")
     args = parser.parse_args()
@@ -273,6 +286,8 @@ def main() -> None:
     unknown = set(methods) - set(ARCHITECTURES)
     if unknown:
         parser.error(f"unknown method(s) {sorted(unknown)}: {', '.join(ARCHITECTURES)}")
+    if args.windows != "all" and (args.protocol != "fig3" or args.out_dir is None):
+        parser.error("--windows align is a variant of the fig3 protocol: --protocol fig3 with --out-dir")
     if args.protocol != "fig3" and args.split != "seed":
         parser.error("004's random 70/30 split is of the fig3 recordings: use --protocol fig3 or --split seed")
     if args.table_only:
@@ -289,6 +304,8 @@ def main() -> None:
         epochs=args.epochs,
     )
     train, held_out, generation = noted_data(settings)
+    if args.windows == "align":
+        train, held_out["fig3"] = (subset(w, w["align_readings"] == WINDOW) for w in (train, held_out["fig3"]))
     out_dir = Path(args.out_dir) if args.out_dir else RESULTS
     for split in SPLITS[args.split]:
         if split == "random":
