@@ -189,9 +189,15 @@ SCHEMA: dict[str, Field | Section] = {
             "holder_rot_stiffness": Field(
                 float, "rotational_stiffness", 50.0, (0.1, 1e4), "dual_ur5e: the holder's orientation gain"
             ),
-            "holder_damping": Field(float, "damping", 150.0, (0.0, 1e4), "dual_ur5e: the holder's damping"),
+            "holder_damping": Field(float, "damping", 1000.0, (0.0, 1e4), "dual_ur5e: the holder's damping"),
             "holder_rot_damping": Field(
                 float, "rotational_damping", 5.0, (0.0, 1e3), "dual_ur5e: the holder's angular damping"
+            ),
+            "inertia_shaping": Field(
+                bool,
+                default=True,
+                doc="ur5e and the dual kinds: the peg arm's tcp renders the floating effector's mass and inertia "
+                "(mass, inertia above) from the wrist force/torque sensor; false: the arm's own",
             ),
         },
         "how the peg is moved",
@@ -601,6 +607,7 @@ def _config(
             holder_base_yaw=arm["holder_base_yaw"],
             holder_stiffness=(arm["holder_stiffness"], arm["holder_rot_stiffness"]),
             holder_damping=(arm["holder_damping"], arm["holder_rot_damping"]),
+            inertia_shaping=arm["inertia_shaping"],
         ),
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),

@@ -3,7 +3,8 @@ and the driver that turns arm commands into actuation in an episode.
 
 - `floating`: the compliant floating end effector (`sim.embodiment`), on MuJoCo actuators;
 - `ur5e`: a UR5e (`sim.ur5e`) under Cartesian impedance recomputed every physics step
-  (`sim.joint_arm`);
+  (`sim.joint_arm`), its tcp rendering the floating effector's inertia (`sim.inertia_shaping`,
+  unless `embodiment.inertia_shaping: false`);
 - `dual_ur5e`: the same, and a second UR5e holding the fixture (`sim.holder`, built by
   `sim.world` with the fixture it holds);
 - `dual_arm_hands`: `dual_ur5e` with 001's hand on the first arm's flange (001 Fig. 1: one
@@ -21,6 +22,7 @@ from pegbt.sim import ur5e
 from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver, ArmHandles, add_floating_arm
 from pegbt.sim.handles import FloatingIds, Ids
+from pegbt.sim.inertia_shaping import InertiaShaping
 from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.tool import ToolHandles, mount_hand, mount_peg
 from pegbt.sim.ur5e import JointArmHandles, add_ur5e
@@ -42,4 +44,9 @@ def make_driver(model: mujoco.MjModel, data: mujoco.MjData, ids: Ids, cell: Cell
     if isinstance(ids.arm, FloatingIds):
         return ArmDriver(model, data, ids.arm, cell.embodiment)
     wrist = np.array([0.0, 0.0, cell.peg.grasp_length + ur5e.D[5]])  # up the peg to the flange, then the wrist
-    return JointArmDriver(model, data, ids.tcp, ids.arm, cell.embodiment, wrist)
+    shaping = None
+    if cell.embodiment.inertia_shaping:
+        period = max(1, round(cell.control_period / cell.physics.timestep))
+        sensors, hand = (ids.force, ids.torque), ids.hand is not None
+        shaping = InertiaShaping(model, data, cell, ids.tcp, ids.wrist, ids.payload, sensors, period, hand)
+    return JointArmDriver(model, data, ids.tcp, ids.arm, cell.embodiment, wrist, shaping=shaping)

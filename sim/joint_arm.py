@@ -29,6 +29,7 @@ from pegbt.sim import arm_limits, ur5e
 from pegbt.sim.config import EmbodimentConfig
 from pegbt.sim.handles import JointArmIds, site_pose
 from pegbt.sim.ik import solve_ik
+from pegbt.sim.inertia_shaping import InertiaShaping
 
 _NO_WRENCH = np.zeros(6)
 _NO_WRENCH.setflags(write=False)
@@ -46,10 +47,13 @@ class JointArmDriver:
         config: EmbodimentConfig,
         wrist_in_site: np.ndarray,
         name: str = "arm",
+        shaping: InertiaShaping | None = None,
     ) -> None:
         """`site`: the frame it is commanded at (the tcp); `wrist_in_site`: the wrist-2 centre
-        in that frame, for the reach; `name`: how its faults begin."""
+        in that frame, for the reach; `name`: how its faults begin; `shaping`: the inertia the
+        tcp renders (`sim.inertia_shaping`), None for the arm's own."""
         self.model, self.data, self._tcp, self._arm = model, data, site, arm
+        self._shaping = shaping
         first, count = int(arm.dofs[0]), len(arm.dofs)
         if list(arm.dofs) != list(range(first, first + count)) or list(arm.motors) != list(
             range(int(arm.motors[0]), int(arm.motors[0]) + count)
@@ -112,6 +116,8 @@ class JointArmDriver:
             short = f"{result.position_error * 1e3:.1f} mm, {np.degrees(result.angle_error):.1f} deg short"
             self.start_fault = f"{self.name}: reach limit: no joint solution for the start pose ({short})"
         self.data.qvel[a.dofs] = 0.0
+        if self._shaping is not None:
+            self._shaping.reset()
         self._hold_at(site_pose(self.data, self._tcp) if not result.converged else pose)
 
     def _hold_at(self, pose: Pose) -> None:
@@ -179,7 +185,10 @@ class JointArmDriver:
         np.matmul(self._site_rot, self._error_local, out=rows[0, 3:])
         np.matmul(self.jac, self._qvel, out=rows[1])
         local = rows @ self._axes6  # both in the command's frame
-        self._ctrl[:] = self.jac.T @ (self._axes6 @ (self._bias + self._k * local[0] - self._d * local[1]))
+        wrench = self._axes6 @ (self._bias + self._k * local[0] - self._d * local[1])
+        if self._shaping is not None:
+            wrench = self._shaping.wrench(wrench, self._full_jac)
+        self._ctrl[:] = self.jac.T @ wrench
 
     # --- limits, once per control period --------------------------------------------------
 
