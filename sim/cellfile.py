@@ -189,7 +189,7 @@ SCHEMA: dict[str, Field | Section] = {
             "holder_rot_stiffness": Field(
                 float, "rotational_stiffness", 50.0, (0.1, 1e4), "dual_ur5e: the holder's orientation gain"
             ),
-            "holder_damping": Field(float, "damping", 1000.0, (0.0, 1e4), "dual_ur5e: the holder's damping"),
+            "holder_damping": Field(float, "damping", 150.0, (0.0, 1e4), "dual_ur5e: the holder's damping"),
             "holder_rot_damping": Field(
                 float, "rotational_damping", 5.0, (0.0, 1e3), "dual_ur5e: the holder's angular damping"
             ),

@@ -80,7 +80,7 @@ class EmbodimentConfig:
     holder_base: tuple[float, float, float] = (1.0, 0.0, 0.0)  # dual_ur5e: the holding arm's base in world
     holder_base_yaw: float = 0.0
     holder_stiffness: tuple[float, float] = (1000.0, 50.0)  # 001 eq. 15 k_p (N/m, 500-1000), and N m/rad
-    holder_damping: tuple[float, float] = (1000.0, 5.0)  # N s/m, N m s/rad
+    holder_damping: tuple[float, float] = (150.0, 5.0)  # N s/m, N m s/rad
     inertia_shaping: bool = True  # the peg arm renders `mass`, `inertia` at its tcp (`sim.inertia_shaping`)
 
     @property

@@ -47,3 +47,15 @@ def test_a_hole_perceived_beyond_the_reach_fails_naming_the_limit(pegbt_run, tmp
 def test_perturbation_tree_inserts_into_the_part_the_second_arm_holds(pegbt_run):
     result = pegbt_run(str(TREES / "perturbation_insertion.yaml"), seed=0, cell_params={"embodiment.kind": "dual_ur5e"})
     assert_status(result, "SUCCESS")
+
+
+def test_the_round_hole_tree_inserts_on_the_arm_within_its_force_guard(pegbt_run):
+    """Seed 3: with the floating effector's inertia rendered at the tcp the tree inserts, its
+    wrist force under the tree's 50 N guard; with the arm's own inertia the guard ends it."""
+    tree = str(TREES / "round_hole_insertion.yaml")
+    result = pegbt_run(tree, seed=3, cell_params=ARM)
+    assert_status(result, "SUCCESS")
+    assert result.peak_force_n < 50.0
+    heavy = pegbt_run(tree, seed=3, cell_params={**ARM, "embodiment.inertia_shaping": False})
+    assert_status(heavy, "FAILURE")
+    assert "guard 'ForceBelow'" in heavy.reason
