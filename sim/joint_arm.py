@@ -15,6 +15,10 @@ with K, D diagonal in the frame the command names, and g(q) from MuJoCo's gravit
 routed through the motors (`sim.ur5e`). In twist mode (speedL) the setpoint x_d moves at v_d
 within the period and K, D are the twist servo's, as on the floating arm; in wrench mode x_d is
 the target and v_d = 0. The Coriolis term is left out: the trees move slowly.
+
+With `shaping` (`sim.inertia_shaping`, the peg arm by default) the wrench above acts on the
+floating end effector's inertia instead of the arm's: tau = J^T (Lambda M_d^-1 (F + f) - f),
+f the wrist's filtered reading; the holder runs the plain law.
 """
 
 from __future__ import annotations
