@@ -213,6 +213,12 @@ SCHEMA: dict[str, Field | Section] = {
                 doc="dual_arm_hands: weld, the part welded to the holder's flange from the start; hand, a second "
                 "hand on it grasps the part's handle on its stand and lifts it (001 Fig. 1)",
             ),
+            "inertia_shaping": Field(
+                bool,
+                default=True,
+                doc="ur5e and the dual kinds: the peg arm's tcp renders the floating effector's mass and inertia "
+                "(mass, inertia above) from the wrist force/torque sensor; false: the arm's own",
+            ),
         },
         "how the peg is moved",
     ),
@@ -644,6 +650,7 @@ def _config(
             holder_stiffness=(arm["holder_stiffness"], arm["holder_rot_stiffness"]),
             holder_damping=(arm["holder_damping"], arm["holder_rot_damping"]),
             holder_grip=arm["holder_grip"],
+            inertia_shaping=arm["inertia_shaping"],
         ),
         force_sensor=ForceSensorConfig(
             bias=tuple(ft["bias"]),

@@ -87,6 +87,7 @@ class EmbodimentConfig:
     holder_stiffness: tuple[float, float] = (1000.0, 50.0)  # 001 eq. 15 k_p (N/m, 500-1000), and N m/rad
     holder_damping: tuple[float, float] = (150.0, 5.0)  # N s/m, N m s/rad
     holder_grip: str = "weld"  # "weld": welded at its flange | "hand": a second hand grasps the part's handle
+    inertia_shaping: bool = True  # the peg arm renders `mass`, `inertia` at its tcp (`sim.inertia_shaping`)
 
     @property
     def holds_fixture(self) -> bool:
