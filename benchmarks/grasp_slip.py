@@ -1,6 +1,6 @@
 """Grasp stability on a hand cell, measured from ground truth by an observer (observers may read
-the task: docs/design.md, "Observers"): how far the peg slips and turns in the palm while a
-`SecureGrasp` holds it, and how far the peg's true turn in the hand differs from the turn the
+the task: docs/design.md, "Observers"): how far the peg slips, turns and tilts in the palm
+while a `SecureGrasp` holds it, and how far the peg's true turn in the hand differs from the turn the
 fingers measured (001 eq. 11) during each `InHandRotate`."""
 
 from __future__ import annotations
@@ -13,19 +13,22 @@ from py_trees.common import Status
 
 from pegbt.core.pose import Pose
 from pegbt.sim.wrist import turn_about_axis
+from pegbt.skills.geometry import tilt
 from pegbt.skills.leaves.hand import InHandRotate, SecureGrasp
 from pegbt.trees.observers import Observer
 
 
 @dataclass
 class Slip:
-    """One leaf's run: the peg's largest displacement (m) and turn (rad) in the palm from where
-    it was when the leaf started; for a rotation, also the true turn and the measured one."""
+    """One leaf's run: the peg's largest displacement (m), turn (rad) and tilt (rad: its axis
+    away from where it pointed) in the palm from where it was when the leaf started; for a
+    rotation, also the true turn and the measured one."""
 
     kind: str  # "rotation" | "hold"
     start: float
     displacement: float = 0.0
     turn: float = 0.0
+    tilt: float = 0.0
     measured_turn: float = 0.0
     end: float = math.nan
 
@@ -63,6 +66,7 @@ class GraspSlip(Observer):
             moved = float(((now.position - start.position) ** 2).sum() ** 0.5)
             turn = turn_about_axis(start.quaternion, now.quaternion)
             slip.displacement = max(slip.displacement, moved)
+            slip.tilt = max(slip.tilt, tilt(now, start))
             slip.turn = turn if slip.kind == "rotation" else max(slip.turn, abs(turn))
 
     def status_changed(self, now: float, path: str, old: Status, new: Status, reason: str) -> None:

@@ -5,7 +5,8 @@ four perturbation stages, switched automatically. Per episode: success, the Tabl
 assembly time (the four stages, reorientation excluded, as 001 times it), the whole procedure's
 time, the reorientations, and grasp stability from ground truth (`benchmarks.grasp_slip`): the
 peg's true turn against the hand's measured one in each in-hand rotation, and its slip in the
-palm under the secure grasp through lift, approach and insertion.
+palm under the secure grasp through lift, approach and insertion (displacement, turn about its
+axis, tilt of its axis).
 
 Here the hole is on the keyhole cell's compliant mount (a second arm's grasp as a spring) and the
 hand rides the floating end effector; `benchmarks.dual_arm_keyhole` runs the same Table I on
@@ -115,6 +116,7 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
         "rotation_slip_mm": _spread([s.displacement * 1e3 for s in rotations]),
         "hold_slip_mm": _spread([s.displacement * 1e3 for s in holds]),
         "hold_turn_deg": _spread([math.degrees(s.turn) for s in holds]),
+        "hold_tilt_deg": _spread([math.degrees(s.tilt) for s in holds]),
         "mean_wall_time_s": _mean([e.wall_time_s for e in episodes]),
         "real_time_factor": sum(e.sim_time_s for e in episodes) / max(sum(e.wall_time_s for e in episodes), 1e-9),
         "failures": [
@@ -166,6 +168,7 @@ def markdown(summary: dict[str, Any], command: str, bench: TableI = KEYHOLE_HAND
         f"| in-hand rotation: tip displacement in the palm | {_n(summary['rotation_slip_mm'], 'mm')} |",
         f"| secure grasp (lift, approach, insertion): tip displacement | {_n(summary['hold_slip_mm'], 'mm')} |",
         f"| secure grasp: turn about the peg axis in the palm | {_n(summary['hold_turn_deg'], 'deg')} |",
+        f"| secure grasp: tilt of the peg axis in the palm | {_n(summary['hold_tilt_deg'], 'deg')} |",
         "",
         f"Real-time factor {summary['real_time_factor']:.2f} (simulated over wall time, per worker); mean wall "
         f"time per episode {_s(summary['mean_wall_time_s'])}.",
