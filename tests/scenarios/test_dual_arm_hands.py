@@ -5,11 +5,13 @@ tests/sim/test_hand_cell.py."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
 
+from benchmarks.grasp_slip import GraspSlip
 from pegbt.core.diagnostics import InputError
 from pegbt.sim.cellfile import CELLS_DIR, load_cell_config
 from pegbt.trees.observers import Observer
@@ -61,3 +63,15 @@ def test_a_keyhole_at_150_deg_needs_two_reorientations_and_ends_inserted_on_the_
     assert [s.status for s in result.stages_of(REORIENT)] == ["SUCCESS", "SUCCESS"]
     assert_visited(result, ["*/Release", "*/PreShape", "*/BlindGrasp", "*/held/SecureGrasp", "*/stages/Inserting"])
     assert sag.lowest[0] > 8e-3  # the push moved the holding arm, not a fixed part
+
+
+def test_the_secure_grasp_keeps_the_peg_on_the_palms_axis_through_a_jam(pegbt_run) -> None:
+    """Seed 16 tilts in the bore on its first attempt and jams, and the insertion's contact
+    moment bears on the grasp for seconds. With MuJoCo's default impratio (10) the peg crept
+    4.5 deg off the palm's axis there and the episode failed; the hand cells' impratio 100 keeps
+    it within about 2 deg, and the retry inserts."""
+    slip = GraspSlip()
+    result = pegbt_run(str(TREES / "dual_arm_keyhole.yaml"), seed=16, observers=[slip])
+    assert_status(result, "SUCCESS")
+    (hold,) = slip.of("hold")
+    assert math.degrees(hold.tilt) < 3.0
