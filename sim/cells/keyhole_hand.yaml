@@ -30,8 +30,6 @@ hand:
 sensors:
   perception:
     follows_mount: true   # the hole is in the other arm's hand: its kinematics report where it moved
-physics:
-  impratio: 100          # the fingertips' friction held stiff: at 10 a held peg creeps several degrees in the grasp under the insertion's contact moments
 random:
   peg_axial: ["0 deg", "180 deg"]
   hole_yaw: ["-30 deg", "30 deg"]
