@@ -108,3 +108,15 @@ def test_a_holding_hand_is_only_for_the_dual_arm_hand_cell() -> None:
     with pytest.raises(InputError) as info:
         load_cell_config(CELLS_DIR / "keyhole_dual_arm.yaml", {"embodiment.kind": "ur5e"})
     assert any("holder_grip hand is for dual_arm_hands, not ur5e" in d.message for d in info.value.diagnostics)
+
+
+def test_the_secure_grasp_keeps_the_peg_on_the_palms_axis_through_a_jam(pegbt_run) -> None:
+    """Seed 16 tilts in the bore on its first attempt and jams, and the insertion's contact
+    moment bears on the grasp for seconds. With MuJoCo's default impratio (10) the peg crept
+    4.5 deg off the palm's axis there and the episode failed; the hand cells' impratio 100 keeps
+    it within about 2 deg, and the retry inserts."""
+    slip = GraspSlip()
+    result = pegbt_run(str(TREES / "dual_arm_keyhole.yaml"), seed=16, observers=[slip])
+    assert_status(result, "SUCCESS")
+    (hold,) = slip.of("hold")
+    assert math.degrees(hold.tilt) < 3.0
