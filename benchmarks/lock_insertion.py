@@ -71,9 +71,17 @@ def case_cell_params(case: str) -> dict[str, object]:
 
 
 def run_case(
-    case: str, episodes: int, workers: int, params: dict[str, Any] | None = None, seed: int = 0
+    case: str,
+    episodes: int,
+    workers: int,
+    params: dict[str, Any] | None = None,
+    seed: int = 0,
+    cell_params: dict[str, Any] | None = None,
 ) -> dict[str, object]:
-    request = RunRequest(TREE, params=params or {}, cell="inclined_lock", cell_params=case_cell_params(case))
+    """One case of Table 5 over seeds seed..seed+episodes-1; `cell_params` adds to the case's own
+    (e.g. the F/T sensor's rate)."""
+    cell = {**case_cell_params(case), **(cell_params or {})}
+    request = RunRequest(TREE, params=params or {}, cell="inclined_lock", cell_params=cell)
     batch = run_batch(request, range(seed, seed + episodes), workers=workers)
     successes = [e for e in batch.episodes if e.success]
     per_state = {}

@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from pegbt.skills.contact_state.window import INPUTS
+
 MODELS = Path(__file__).resolve().parents[1] / "models"
 DEFAULT_MODEL = "contact_state_1dcnn_gru.pt"
 ROLE = "contact_state"  # the key under which a Context gives a model in place of the file (an oracle)
@@ -55,7 +57,7 @@ def _pool2(x: np.ndarray) -> np.ndarray:
 
 class GruForward:
     """The 1DCNN-GRU's forward pass (pegbt.skills.contact_state.networks, arch `1dcnn-gru`) in
-    numpy float32, from the network's state dict: conv 6->32, ReLU, max-pool, conv 32->64,
+    numpy float32, from the network's state dict: conv 6 (or 12) -> 32, ReLU, max-pool, conv 32->64,
     ReLU, max-pool (dropout is the identity in evaluation), a GRU of 128 over the 7 pooled
     steps from a zero state, and the dense layer on its last state. The GRU is torch's
     (gates r, z, n in that order in the stacked weights):
@@ -106,6 +108,8 @@ class ContactStateClassifier:
         self.mean = np.asarray(artefact["mean"], np.float32)
         self.std = np.asarray(artefact["std"], np.float32)
         self.length = int(artefact["window"])
+        self.inputs = str(artefact.get("inputs", "ft"))  # models from before the input study took F/T
+        self.channels = INPUTS[self.inputs]
         if self.arch == "1dcnn-gru":
             state = {name: value.detach().cpu().numpy() for name, value in artefact["state_dict"].items()}
             self._forward = GruForward(state)
@@ -115,7 +119,7 @@ class ContactStateClassifier:
         from pegbt.skills.contact_state.networks import build
 
         torch.set_num_threads(1)  # one window per tick: threads only contend with the workers
-        self.network = build(self.arch)
+        self.network = build(self.arch, channels=self.channels)
         self.network.load_state_dict(artefact["state_dict"])
         self.network.eval()
         self._forward = self._torch_forward
@@ -127,12 +131,13 @@ class ContactStateClassifier:
             return self.network(torch.from_numpy(x)).numpy()
 
     def logits(self, windows: np.ndarray) -> np.ndarray:
-        """Class scores (n, 12) for windows (n, length, 6) of compensated, mean-filtered wrenches."""
-        x = (np.asarray(windows, np.float32) - self.mean) / self.std
+        """Class scores (n, 12) for windows (n, length, channels) of compensated, mean-filtered
+        wrenches, then the tcp twist: the model takes the leading channels of its input."""
+        x = (np.asarray(windows, np.float32)[..., : self.channels] - self.mean) / self.std
         return self._forward(x)
 
     def predict_batch(self, windows: np.ndarray) -> np.ndarray:
-        """Class indices for windows (n, length, 6) of compensated, mean-filtered wrenches."""
+        """Class indices for windows (n, length, channels), as `logits` takes them."""
         return self.logits(windows).argmax(1)
 
     def predict(self, window: np.ndarray) -> int:

@@ -3,18 +3,25 @@ mean of the last few raw readings (004 sec. 3.3 filters the F/T data by a moving
 
 Both histories are fixed arrays kept oldest first, shifted by one row per reading: the mean is
 np.mean's arithmetic (the rows summed in the same order, then divided by their count), at a
-fraction of the cost of building a list of readings into an array every tick (issue 11)."""
+fraction of the cost of building a list of readings into an array every tick (issue 11).
+
+A reading is the wrist's F/T (Table 1's input) followed by the tcp twist at the same tick, which
+a model may take as well (issue 14's input study): `INPUTS` names how many leading channels of a
+row each input is."""
 
 from __future__ import annotations
 
 import numpy as np
 
+INPUTS = {"ft": 6, "ft_twist": 12}
+"""The classifier inputs: the leading channels of a window row each takes (F/T, then tcp twist)."""
+
 
 class WrenchWindow:
-    def __init__(self, length: int = 25, mean_of: int = 5) -> None:
+    def __init__(self, length: int = 25, mean_of: int = 5, channels: int = 6) -> None:
         self.length = length
-        self._raw = np.zeros((mean_of, 6))
-        self._filtered = np.zeros((length, 6))
+        self._raw = np.zeros((mean_of, channels))
+        self._filtered = np.zeros((length, channels))
         self._raw_count = 0
         self._count = 0
 
@@ -37,7 +44,7 @@ class WrenchWindow:
         return self._count == self.length
 
     def array(self) -> np.ndarray:
-        """(length, 6), oldest first."""
+        """(length, channels), oldest first."""
         return self._filtered[: self._count].copy()
 
     def clear(self) -> None:

@@ -22,7 +22,7 @@ from pegbt.core.pose import Pose
 from pegbt.core.vectors import clip_norm, norm, rotate6
 from pegbt.skills.base import Skill
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES
-from pegbt.skills.contact_state.window import WrenchWindow
+from pegbt.skills.contact_state.window import INPUTS, WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
 from pegbt.skills.geometry import axial_error, insertion_depth, tilt, upright
@@ -112,6 +112,11 @@ CLASSIFIED = {
 }
 
 
+def reading_window() -> WrenchWindow:
+    """The classifier's window of F/T and tcp twist: each model takes the channels of its input."""
+    return WrenchWindow(channels=INPUTS["ft_twist"])
+
+
 class AdmittanceState(Skill):
     """One state of 004 Fig. 4 under velocity admittance in the tcp frame. Subclasses name their
     exit condition (`done`) and may set the torques (`torque_setpoint`) or a desired velocity."""
@@ -124,14 +129,17 @@ class AdmittanceState(Skill):
     def initialise(self) -> None:
         a = self.args
         self.controller = Admittance(np.array(a["inertia"]), np.array(a["damping"]), self.arm.control_period)
-        tcp = self.arm.tcp_pose()
         # start from the current motion, in tcp: states switch without a jolt
-        self.controller.reset(rotate6(tcp.rotation.T, self.arm.tcp_twist()))
+        self.controller.reset(self.twist_in_tcp())
         self.started = self.now
         self.low = HeldFor()
         self.touched = False
-        self.window: WrenchWindow = self.read("ft_window", None) or WrenchWindow()
+        self.window: WrenchWindow = self.read("ft_window", None) or reading_window()
         self.contact_point = self.read("contact_point", None)
+
+    def twist_in_tcp(self) -> np.ndarray:
+        tcp = self.arm.tcp_pose()
+        return rotate6(tcp.rotation.T, self.arm.tcp_twist())
 
     def drop(self) -> float:
         """dh: travel of the tip along the peg axis since the contact point (004 Fig. 9, p_z^c)."""
@@ -177,7 +185,7 @@ class AdmittanceState(Skill):
 
     def update(self) -> Status:
         wrench = self.wrist.wrench()
-        self.window.push(wrench)
+        self.window.push(np.concatenate([wrench, self.twist_in_tcp()]))  # every input a model may take
         if self.done(wrench):
             return Status.SUCCESS
         if self.contact_lost(wrench):
@@ -231,7 +239,7 @@ class Contact(AdmittanceState):
 
     def initialise(self) -> None:
         super().initialise()
-        self.window = WrenchWindow()
+        self.window = reading_window()
         self.steady = HeldFor()
 
     def done(self, wrench: np.ndarray) -> bool:

@@ -45,6 +45,12 @@ def add(subparsers: Any) -> None:
         "--test-episodes", type=positive_int, default=120, metavar="N", help="held-out episodes per protocol"
     )
     contact.add_argument("--epochs", type=positive_int, default=30, metavar="N")
+    contact.add_argument(
+        "--inputs",
+        choices=["ft", "ft_twist"],
+        default="ft",
+        help="the window's channels: F/T (004 Table 1, the shipped model) or F/T and tcp twist (issue 14)",
+    )
     add_cell_params(contact)
     contact.set_defaults(func=train_contact_state_command)
 
@@ -64,6 +70,7 @@ def train_contact_state_command(args: argparse.Namespace) -> int:
         fig3_episodes=args.fig3_episodes,
         test_episodes=args.test_episodes,
         epochs=args.epochs,
+        inputs=args.inputs,
     )
     cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn())

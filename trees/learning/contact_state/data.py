@@ -40,6 +40,7 @@ from py_trees.common import Status
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.skills.contact_state.classifier import ROLE
 from pegbt.skills.contact_state.labels import N_CLASSES, correction_rotation, label_from_geometry, turn_direction
+from pegbt.skills.contact_state.window import INPUTS
 from pegbt.skills.leaves.admittance import AdmittanceState, Align, Fit
 from pegbt.skills.leaves.servo import ApproachHole
 from pegbt.trees.cell import Cell, Episode
@@ -70,6 +71,7 @@ class GeneratorSettings:
     explore_stretch: tuple[float, float] = (0.1, 0.5)  # s: length of one stretch of acting
     min_force: float = 2.0  # N of axial force: below it the peg is not pressing on the part
     stride: int = 4  # ticks between windows
+    inputs: str = "ft"  # the channels a window keeps (skills.contact_state.window.INPUTS): Table 1's F/T
 
 
 def hole_axis_in_tcp(episode: Episode) -> np.ndarray:
@@ -166,7 +168,7 @@ class WindowRecorder(Observer):
         if self.fixed_class is not None and off_class(hole_axis, self.fixed_class) > self.s.direction_tolerance:
             return
         if self.episode.capabilities["wrist"].wrench()[2] > self.s.min_force:
-            self.windows.append(state.window.array())
+            self.windows.append(state.window.array()[:, : INPUTS[self.s.inputs]])
             self.labels.append(label_from_geometry(hole_axis))
 
     def should_stop(self, run: Run) -> str | None:
@@ -183,7 +185,7 @@ def _stood_in(tree: TreeSpec, protocol: str) -> dict[str, StandIn]:
 def episode_windows(
     tree: TreeSpec, cell: Cell, seed: int, settings: GeneratorSettings
 ) -> tuple[list[np.ndarray], list[int]]:
-    """Windows (25 x 6 each) and labels from one episode of the tree on the cell."""
+    """Windows (25 x the input's channels each) and labels from one episode of the tree on the cell."""
     fixed_class = seed % N_CLASSES if settings.protocol == "fig3" else None
     rng = np.random.default_rng([seed, 4])
     oracle = ContactStateOracle(rng, settings, fixed_class)
@@ -205,12 +207,14 @@ def generate(
     settings: GeneratorSettings | None = None,
     on_episode: Callable[[], None] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Windows (n, 25, 6) and labels (n,) from one episode per seed (under `fig3` the class goes
+    """Windows (n, 25, channels of `inputs`) and labels (n,) from one episode per seed (under `fig3` the class goes
     round the 12 directions with the seed); the same seeds give the same data. `on_episode` is
     called after each episode (a progress bar)."""
     s = settings or GeneratorSettings()
     if s.protocol not in PROTOCOLS:
         raise ValueError(f"unknown protocol {s.protocol!r}; one of {', '.join(PROTOCOLS)}")
+    if s.inputs not in INPUTS:
+        raise ValueError(f"unknown inputs {s.inputs!r}; one of {', '.join(INPUTS)}")
     tree = load_tree(s.tree)
     xs: list[np.ndarray] = []
     ys: list[int] = []
@@ -221,5 +225,5 @@ def generate(
         if on_episode is not None:
             on_episode()
     if not xs:
-        return np.zeros((0, 25, 6), np.float32), np.zeros(0, np.int64)
+        return np.zeros((0, 25, INPUTS[s.inputs]), np.float32), np.zeros(0, np.int64)
     return np.array(xs, np.float32), np.array(ys, np.int64)

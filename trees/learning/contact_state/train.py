@@ -31,6 +31,7 @@ class TrainSettings:
     epochs: int = 30
     batch: int = 64
     lr: float = 2e-3
+    inputs: str = "ft"  # the window's channels (skills.contact_state.window.INPUTS): Table 1's F/T
 
 
 def episodes(settings: TrainSettings, protocol: str) -> int:
@@ -60,7 +61,7 @@ def fit(
     std = x.reshape(-1, x.shape[-1]).std(0) + 1e-6
     xt = torch.from_numpy(((x - mean) / std).astype(np.float32))
     yt = torch.from_numpy(y)
-    net = build(arch, N_CLASSES)
+    net = build(arch, N_CLASSES, channels=x.shape[-1])
     margin = arch in MARGIN_LOSS
     optimiser = torch.optim.Adam(net.parameters(), lr=settings.lr, weight_decay=1e-4 if margin else 0.0)
     schedule = torch.optim.lr_scheduler.CosineAnnealingLR(optimiser, settings.epochs)
@@ -136,7 +137,7 @@ def dataset(cell: Any, settings: TrainSettings, progress: Progress | None = None
         raise ValueError(f"protocols must be some of {', '.join(PROTOCOLS)}, not {sorted(unknown)}")
     train, held_out = [], {}
     for protocol in PROTOCOLS:
-        s = GeneratorSettings(protocol=protocol)
+        s = GeneratorSettings(protocol=protocol, inputs=settings.inputs)
         if protocol in settings.protocols:
             train.append(generate(cell, training_seeds(settings, protocol), s, lambda: tick("episode")))
         held_out[protocol] = generate(cell, held_out_seeds(settings.test_episodes), s, lambda: tick("episode"))
@@ -166,6 +167,6 @@ def train_contact_state(
         "generate_s": round(generated - started, 1),
         "train_s": round(trained - generated, 1),
     }
-    save(net, settings.arch, mean, std, out, {"seed": settings.seed})
+    save(net, settings.arch, mean, std, out, {"seed": settings.seed, "inputs": settings.inputs})
     out.with_suffix(".json").write_text(json.dumps(metrics, indent=2) + "\n")
     return metrics

@@ -1,0 +1,82 @@
+"""Shared by the contact-state studies of issue 14 (`contact_state_inputs`, `contact_state_rate`):
+windows of each data protocol kept apart, one 1DCNN-GRU trained and scored held out by seed
+(protocol (b) of Table 2), and the lock tree run with a trained model on some Table 5 cases.
+
+torch runs on one thread in these processes: the box has two cores, shared with the tree's
+workers and other sessions."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from benchmarks.lock_insertion import run_case
+from pegbt.trees.learning.contact_state.data import PROTOCOLS, GeneratorSettings, generate
+from pegbt.trees.learning.contact_state.train import (
+    TrainSettings,
+    evaluate,
+    fit,
+    held_out_seeds,
+    save,
+    training_seeds,
+)
+
+Windows = tuple[np.ndarray, np.ndarray]
+
+
+def one_thread() -> None:
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def protocol_windows(cell: Any, settings: TrainSettings) -> tuple[dict[str, Windows], dict[str, Windows]]:
+    """Training and held-out windows of every protocol, each protocol on its own, with the
+    channels of `settings.inputs`; training seeds 0.., held out 1,000,000.. (never trained on)."""
+    train, held_out = {}, {}
+    for protocol in PROTOCOLS:
+        s = GeneratorSettings(protocol=protocol, inputs=settings.inputs)
+        train[protocol] = generate(cell, training_seeds(settings, protocol), s)
+        held_out[protocol] = generate(cell, held_out_seeds(settings.test_episodes), s)
+    return train, held_out
+
+
+def pooled(windows: dict[str, Windows], protocols: tuple[str, ...], channels: int) -> Windows:
+    """The windows of `protocols` together, with their first `channels` channels."""
+    x = np.concatenate([windows[p][0][..., :channels] for p in protocols])
+    return x, np.concatenate([windows[p][1] for p in protocols])
+
+
+def train_and_score(
+    train: Windows, held_out: dict[str, Windows], settings: TrainSettings, out: Path | None = None
+) -> dict[str, Any]:
+    """A 1DCNN-GRU trained on `train`, its accuracy on each protocol's held-out windows (with
+    the same channels), and the model written to `out` if given (a file `--param model=` takes)."""
+    channels = train[0].shape[-1]
+    started = time.perf_counter()
+    net, mean, std, loss = fit("1dcnn-gru", *train, settings)
+    row: dict[str, Any] = {"train_windows": len(train[1]), "train_loss": loss}
+    row["train_s"] = round(time.perf_counter() - started, 1)
+    for protocol, (x, y) in held_out.items():
+        metrics = evaluate(net, mean, std, x[..., :channels], y)
+        metrics.pop("confusion")
+        row[protocol] = metrics
+    if out is not None:
+        save(net, "1dcnn-gru", mean, std, out, {"seed": settings.seed, "inputs": settings.inputs})
+        row["model"] = str(out)
+    return row
+
+
+def tree_success(
+    model: Path, cases: list[str], episodes: int, workers: int, cell_params: dict[str, Any] | None = None
+) -> dict[str, dict[str, Any]]:
+    """The lock tree with `model` deciding the torques, on dev seeds 0..episodes-1 of each case."""
+    results = {}
+    for case in cases:
+        r = run_case(case, episodes, workers, {"model": str(model)}, 0, cell_params)
+        results[case] = {k: r[k] for k in ("episodes", "success_rate", "mean_time_s", "peak_force_n", "failures")}
+        print(model.name, case, results[case], flush=True)
+    return results
