@@ -33,15 +33,25 @@ def one_thread() -> None:
     torch.set_num_threads(1)
 
 
+def training_windows(cell: Any, settings: TrainSettings) -> dict[str, Windows]:
+    """The windows of each protocol's training seeds (0..), with the channels of `settings.inputs`."""
+    return {
+        p: generate(cell, training_seeds(settings, p), GeneratorSettings(protocol=p, inputs=settings.inputs))
+        for p in PROTOCOLS
+    }
+
+
+def held_out_windows(cell: Any, settings: TrainSettings) -> dict[str, Windows]:
+    """The windows of each protocol's held-out seeds (1,000,000.., never trained on)."""
+    return {
+        p: generate(cell, held_out_seeds(settings.test_episodes), GeneratorSettings(protocol=p, inputs=settings.inputs))
+        for p in PROTOCOLS
+    }
+
+
 def protocol_windows(cell: Any, settings: TrainSettings) -> tuple[dict[str, Windows], dict[str, Windows]]:
-    """Training and held-out windows of every protocol, each protocol on its own, with the
-    channels of `settings.inputs`; training seeds 0.., held out 1,000,000.. (never trained on)."""
-    train, held_out = {}, {}
-    for protocol in PROTOCOLS:
-        s = GeneratorSettings(protocol=protocol, inputs=settings.inputs)
-        train[protocol] = generate(cell, training_seeds(settings, protocol), s)
-        held_out[protocol] = generate(cell, held_out_seeds(settings.test_episodes), s)
-    return train, held_out
+    """Training and held-out windows of every protocol, each protocol on its own."""
+    return training_windows(cell, settings), held_out_windows(cell, settings)
 
 
 def pooled(windows: dict[str, Windows], protocols: tuple[str, ...], channels: int) -> Windows:

@@ -7,8 +7,11 @@ Per rate: windows of both data protocols generated at that rate, a 1DCNN-GRU tra
 each; the shipped model (trained at the cell's 1000 Hz) scored on the same held-out windows; and
 the rate's own model deciding the torques of the lock tree on some Table 5 cases, dev seeds 0..,
 at that rate. The leaves read the sensor once per control period (8 ms, 125 Hz): at a rate above
-it every tick sees one fresh sample, below it a tick may see the last one again; the JSON says
-for each rate whether its windows are the very same as the first rate's.
+it every tick sees one fresh sample, below it a tick may see the last one again. Each rate's
+held-out windows are generated first; where they are the same bit for bit as an earlier rate's
+(every reading of every window alike, so the sensor gave the tree the same stream), the training
+windows, the model (same seed) and the tree's episodes would be too, and the rate takes that
+rate's results, named in `same_as` in the JSON, instead of running them again.
 
     python -m benchmarks.contact_state_rate [--rates 1000,500,250,125,62.5] [--episodes 100]
                                             [--fig3-episodes 120] [--test-episodes 30] [--epochs 15]
@@ -30,12 +33,28 @@ from typing import Any
 import numpy as np
 
 from benchmarks._common import write_result
-from benchmarks._contact_state_study import one_thread, pooled, protocol_windows, train_and_score, tree_success
+from benchmarks._contact_state_study import (
+    Windows,
+    held_out_windows,
+    one_thread,
+    pooled,
+    train_and_score,
+    training_windows,
+    tree_success,
+)
 from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, load
 from pegbt.trees.learning.contact_state.data import PROTOCOLS
 from pegbt.trees.learning.contact_state.train import TrainSettings
 
 RATE = "sensors.force_torque.rate"
+
+
+def same_windows(a: dict[str, Windows], b: dict[str, Windows]) -> bool:
+    """Every window and label of every protocol alike, bit for bit."""
+    return all(
+        a[p][0].shape == b[p][0].shape and np.array_equal(a[p][0], b[p][0]) and np.array_equal(a[p][1], b[p][1])
+        for p in PROTOCOLS
+    )
 
 
 def markdown(summary: dict[str, Any]) -> str:
@@ -46,7 +65,7 @@ def markdown(summary: dict[str, Any]) -> str:
         f"{s['epochs']} epochs; held out: {s['test_episodes']} episodes per protocol (seeds 1,000,000 on); "
         f"the tree: the rate's own model, dev seeds 0-{s['tree_episodes'] - 1}",
         "",
-        "| F/T rate (Hz) | windows as at the first rate | held out `fig3` | held out `tree` "
+        "| F/T rate (Hz) | model and tree | held out `fig3` | held out `tree` "
         "| shipped model: `fig3` | shipped model: `tree` | "
         + " | ".join(f"{case}: success | mean time (s)" for case in cases)
         + " |",
@@ -54,7 +73,7 @@ def markdown(summary: dict[str, Any]) -> str:
     ]
     for rate, r in summary["rates"].items():
         m, shipped = r["model"], r["shipped_model"]
-        row = [rate, "same" if r["same_windows_as_first"] else "different"]
+        row = [rate, f"as at {r['same_as']} Hz" if "same_as" in r else "measured"]
         row += [f"{m[p]['accuracy'] * 100:.2f} %" for p in ("fig3", "tree")]
         row += [f"{shipped[p] * 100:.2f} %" for p in ("fig3", "tree")]
         for case in cases:
@@ -88,26 +107,30 @@ def main() -> None:
     shipped = load(DEFAULT_MODEL)
     cases = [case for case in args.tree_cases.split(",") if case]
     results: dict[str, Any] = {}
-    first: dict[str, np.ndarray] | None = None
+    measured: dict[str, dict[str, Windows]] = {}  # held-out windows of the rates run in full
     with tempfile.TemporaryDirectory() as models:
         for rate in rates:
-            cell_params = {RATE: f"{rate} Hz"}
+            name, cell_params = f"{rate:g}", {RATE: f"{rate} Hz"}
+            cell = load_cell("inclined_lock", cell_params)
             started = time.perf_counter()
-            train, held_out = protocol_windows(load_cell("inclined_lock", cell_params), settings)
-            generation_s = round(time.perf_counter() - started, 1)
-            windows = {p: np.concatenate([train[p][0], held_out[p][0]]) for p in PROTOCOLS}
-            first = first or windows
-            same = all(first[p].shape == windows[p].shape and np.array_equal(first[p], windows[p]) for p in PROTOCOLS)
-            model = Path(models) / f"rate_{rate:g}.pt"
-            row = train_and_score(pooled(train, PROTOCOLS, 6), held_out, settings, model)
-            results[f"{rate:g}"] = {
-                "generation_s": generation_s,
-                "same_windows_as_first": same,
-                "model": row,
+            held_out = held_out_windows(cell, settings)
+            same_as = next((r for r, w in measured.items() if same_windows(w, held_out)), None)
+            row: dict[str, Any] = {
                 "shipped_model": {p: float((shipped.predict_batch(x) == y).mean()) for p, (x, y) in held_out.items()},
-                "tree": tree_success(model, cases, args.tree_episodes, args.workers, cell_params),
+                "held_out_windows": {p: len(y) for p, (_, y) in held_out.items()},
             }
-            print(f"{rate:g} Hz", results[f"{rate:g}"], flush=True)
+            if same_as is not None:
+                row.update({k: results[same_as][k] for k in ("model", "tree")}, same_as=same_as)
+                row["generation_s"] = round(time.perf_counter() - started, 1)
+            else:
+                train = training_windows(cell, settings)
+                row["generation_s"] = round(time.perf_counter() - started, 1)
+                model = Path(models) / f"rate_{name}.pt"
+                row["model"] = train_and_score(pooled(train, PROTOCOLS, 6), held_out, settings, model)
+                row["tree"] = tree_success(model, cases, args.tree_episodes, args.workers, cell_params)
+                measured[name] = held_out
+            results[name] = row
+            print(f"{name} Hz", row, flush=True)
     summary = {"settings": vars(args), "load_average_at_end": list(os.getloadavg()), "rates": results}
     path = write_result("contact_state_rate", summary, args.out)
     if args.out is None:
