@@ -160,9 +160,10 @@ def main() -> None:
         starts = {name: starts[name] for name in args.blocks.split(",")}
     blocks: dict[str, dict[str, Any]] = {}
     for name, start in starts.items():
-        results = {case: run_case(case, args.episodes, args.workers, params, start) for case in cases}
-        for case, r in results.items():
-            print(name, case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
+        results = {}
+        for case in cases:  # printed as each case ends: a run stopped early still tells its cases
+            r = results[case] = run_case(case, args.episodes, args.workers, params, start)
+            print(name, case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"], flush=True)
         blocks[name] = {"seeds": [start, start + args.episodes - 1], "cases": results}
     blocks_rule = (
         "dev: seeds 0..; fresh: 1000 x MMDD of the measuring run + fresh_index x episodes, the day's "
