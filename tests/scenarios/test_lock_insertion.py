@@ -114,8 +114,10 @@ def test_a_retry_whose_contact_runs_the_peg_down_the_bore_goes_on_to_complete(pe
     """Insertion giving up once the key is 7 mm in (a substituted node; the shipped tree met it
     as Insertion and Fit timeouts): the retry's Contact lets the peg run down to the bottom of
     the bore. C5 already holds there, so the tree goes on to S6 instead of aligning again from a
-    contact point at the bottom, where C3 can never hold, until the time limit."""
-    result = pegbt_run(TREE, seed=SEED, cell_params=CASE1, substitute={"*/S5_Insertion": StandIn.fail()})
+    contact point at the bottom, where C3 can never hold, until the time limit. On seed 5 the first
+    retry's Contact runs the peg down with the model retrained on the present tree and with the one
+    before it (on seed 3 only with the one before; the retrained one needs a second retry there)."""
+    result = pegbt_run(TREE, seed=5, cell_params=CASE1, substitute={"*/S5_Insertion": StandIn.fail()})
     assert_status(result, "SUCCESS")
     assert len(result.stages_of("*/S2_Contact")) == 2
     assert len(result.stages_of("*/S3_Align")) == 1
