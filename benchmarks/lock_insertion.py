@@ -71,9 +71,17 @@ def case_cell_params(case: str) -> dict[str, object]:
 
 
 def run_case(
-    case: str, episodes: int, workers: int, params: dict[str, Any] | None = None, seed: int = 0
+    case: str,
+    episodes: int,
+    workers: int,
+    params: dict[str, Any] | None = None,
+    seed: int = 0,
+    cell_params: dict[str, Any] | None = None,
 ) -> dict[str, object]:
-    request = RunRequest(TREE, params=params or {}, cell="inclined_lock", cell_params=case_cell_params(case))
+    """One case of Table 5 over seeds seed..seed+episodes-1; `cell_params` adds to the case's own
+    (e.g. the F/T sensor's rate)."""
+    cell = {**case_cell_params(case), **(cell_params or {})}
+    request = RunRequest(TREE, params=params or {}, cell="inclined_lock", cell_params=cell)
     batch = run_batch(request, range(seed, seed + episodes), workers=workers)
     successes = [e for e in batch.episodes if e.success]
     per_state = {}
@@ -152,9 +160,10 @@ def main() -> None:
         starts = {name: starts[name] for name in args.blocks.split(",")}
     blocks: dict[str, dict[str, Any]] = {}
     for name, start in starts.items():
-        results = {case: run_case(case, args.episodes, args.workers, params, start) for case in cases}
-        for case, r in results.items():
-            print(name, case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"])
+        results = {}
+        for case in cases:  # printed as each case ends: a run stopped early still tells its cases
+            r = results[case] = run_case(case, args.episodes, args.workers, params, start)
+            print(name, case, r["success_rate"], r["mean_time_s"], r["peak_force_n"], r["failures"], flush=True)
         blocks[name] = {"seeds": [start, start + args.episodes - 1], "cases": results}
     blocks_rule = (
         "dev: seeds 0..; fresh: 1000 x MMDD of the measuring run + fresh_index x episodes, the day's "
