@@ -7,6 +7,7 @@ workers and other sessions."""
 
 from __future__ import annotations
 
+import argparse
 import time
 from pathlib import Path
 from typing import Any
@@ -25,6 +26,21 @@ from pegbt.trees.learning.contact_state.train import (
 )
 
 Windows = tuple[np.ndarray, np.ndarray]
+
+
+def add_budget_arguments(
+    parser: argparse.ArgumentParser, episodes: int, fig3_episodes: int, test_episodes: int, tree_episodes: int
+) -> None:
+    """The options every study shares: its training budget, the Table 5 cases the tree runs
+    with each trained model, the workers and the output path; the defaults are the study's."""
+    parser.add_argument("--episodes", type=int, default=episodes, help="training episodes, tree")
+    parser.add_argument("--fig3-episodes", type=int, default=fig3_episodes, help="training episodes, fig3")
+    parser.add_argument("--test-episodes", type=int, default=test_episodes, help="held-out episodes per protocol")
+    parser.add_argument("--epochs", type=int, default=15)
+    parser.add_argument("--tree-cases", default="case2,case4", help="Table 5 cases the tree runs (empty: none)")
+    parser.add_argument("--tree-episodes", type=int, default=tree_episodes, help="dev seeds 0.. per case")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--out", default=None)
 
 
 def one_thread() -> None:

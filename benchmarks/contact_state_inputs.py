@@ -25,7 +25,14 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks._common import write_result
-from benchmarks._contact_state_study import one_thread, pooled, protocol_windows, train_and_score, tree_success
+from benchmarks._contact_state_study import (
+    add_budget_arguments,
+    one_thread,
+    pooled,
+    protocol_windows,
+    train_and_score,
+    tree_success,
+)
 from pegbt.skills.contact_state.window import INPUTS
 from pegbt.trees.learning.contact_state.train import TrainSettings
 
@@ -62,14 +69,7 @@ def markdown(summary: dict[str, Any]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--inputs", default="ft,ft_twist", help=f"comma-separated, of {', '.join(INPUTS)}")
-    parser.add_argument("--episodes", type=int, default=200, help="training episodes, tree")
-    parser.add_argument("--fig3-episodes", type=int, default=240, help="training episodes, fig3")
-    parser.add_argument("--test-episodes", type=int, default=60, help="held-out episodes per protocol")
-    parser.add_argument("--epochs", type=int, default=15)
-    parser.add_argument("--tree-cases", default="case2,case4", help="Table 5 cases the tree runs (empty: none)")
-    parser.add_argument("--tree-episodes", type=int, default=50, help="dev seeds 0.. per case")
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--out", default=None)
+    add_budget_arguments(parser, episodes=200, fig3_episodes=240, test_episodes=60, tree_episodes=50)
     args = parser.parse_args()
     inputs = args.inputs.split(",")
     unknown = set(inputs) - set(INPUTS)

@@ -35,6 +35,7 @@ import numpy as np
 from benchmarks._common import write_result
 from benchmarks._contact_state_study import (
     Windows,
+    add_budget_arguments,
     held_out_windows,
     one_thread,
     pooled,
@@ -85,14 +86,7 @@ def markdown(summary: dict[str, Any]) -> str:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rates", default="1000,500,250,125,62.5", help="comma-separated F/T rates, Hz")
-    parser.add_argument("--episodes", type=int, default=100, help="training episodes, tree")
-    parser.add_argument("--fig3-episodes", type=int, default=120, help="training episodes, fig3")
-    parser.add_argument("--test-episodes", type=int, default=30, help="held-out episodes per protocol")
-    parser.add_argument("--epochs", type=int, default=15)
-    parser.add_argument("--tree-cases", default="case2,case4", help="Table 5 cases the tree runs (empty: none)")
-    parser.add_argument("--tree-episodes", type=int, default=25, help="dev seeds 0.. per case")
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--out", default=None)
+    add_budget_arguments(parser, episodes=100, fig3_episodes=120, test_episodes=30, tree_episodes=25)
     args = parser.parse_args()
     rates = [float(rate) for rate in args.rates.split(",")]
     one_thread()
