@@ -19,6 +19,7 @@ root:
       timeout: "1 s"
     - include: reorient/in_hand.yaml
       with: {max_axial_error: "${rub_range}"}
+      remap: {slot_offset: slot_offset}  # the axial error is read against the slot the stages found (none yet: 0)
       name: reorientation
     - parallel:
         - skill: SecureGrasp   # 001 eq. 15 for the whole assembly

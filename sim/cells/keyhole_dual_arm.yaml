@@ -23,6 +23,7 @@ embodiment:
   wrist_range: "30 deg"   # 001 sec. II: the wrist alone cannot take back 0-180 deg
   holder_stiffness: "1000 N/m"  # 001 eq. 15's k_p, the top of the paper's 500-1000 N/m
   holder_grip: hand       # 001's left hand on the holder grasps the part's handle on its stand and lifts it
+  inertia_shaping: false  # the arm's own inertia: the tree inserts dev 0-99 94/100 so, 79/100 with the shaping
 hand:
   kind: four_finger
   peg_stand: ["350 mm", "0 mm", "100 mm"]
