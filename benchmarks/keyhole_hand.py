@@ -32,7 +32,7 @@ from typing import Any
 
 from benchmarks._common import failure_lines, machine, publish
 from benchmarks.grasp_slip import GraspSlip
-from benchmarks.perturbation_insertion import PAPER, table_i_case
+from benchmarks.perturbation_insertion import seconds, table_i_case, table_i_rows
 from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -131,10 +131,6 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def _s(value: float | None) -> str:
-    return "-" if value is None else f"{value:.2f} s"
-
-
 def _n(spread: dict[str, float | None], unit: str) -> str:
     if spread["mean"] is None:
         return "-"
@@ -159,25 +155,14 @@ def markdown(summary: dict[str, Any], command: str, bench: TableI = KEYHOLE_HAND
         f"`{command}` on {summary['machine']['cores']} cores, seeds {summary['seeds']}, simulated time; "
         f"{bench.embodiment}.",
         "",
-        "| case | stages | successes | mean assembly time | paper 001 Table I |",
-        "|---|---|---|---|---|",
+        *table_i_rows(summary, "mean assembly time", summary["mean_assembly_time_s"]),
     ]
-    names = {1: "all four", 2: "no aligning", 3: "no searching", 4: "neither"}
-    for case in (1, 2, 3, 4):
-        row = summary["table_i"][str(case)]
-        count, seconds = PAPER[case]
-        lines.append(
-            f"| {case} | {names[case]} | {row['successes']} | {_s(row['mean_time_s'])} | {count}, {seconds} s |"
-        )
-    n, ok = summary["episodes"], round(summary["success_rate"] * summary["episodes"])
-    count, seconds = PAPER["total"]
     histogram = ", ".join(f"{k}: {v}" for k, v in summary["reorientations"]["histogram"].items())
     lines += [
-        f"| total | | {ok}/{n} | {_s(summary['mean_assembly_time_s'])} | {count}/100, {seconds} s |",
         "",
         f"Whole procedure (grasp, reorientation, lift, approach, assembly), successes: "
-        f"{_s(summary['mean_whole_time_s'])} (paper 001: {PAPER_WHOLE_S:g} s); all episodes: "
-        f"{_s(summary['mean_time_all_s'])}.",
+        f"{seconds(summary['mean_whole_time_s'])} (paper 001: {PAPER_WHOLE_S:g} s); all episodes: "
+        f"{seconds(summary['mean_time_all_s'])}.",
         f"Reorientations per episode: mean {summary['reorientations']['mean']:.2f} (episodes by count: {histogram}).",
         "",
         "| grasp stability (ground truth) | |",
@@ -190,7 +175,7 @@ def markdown(summary: dict[str, Any], command: str, bench: TableI = KEYHOLE_HAND
         *_part_rows(summary),
         "",
         f"Real-time factor {summary['real_time_factor']:.2f} (simulated over wall time, per worker); mean wall "
-        f"time per episode {_s(summary['mean_wall_time_s'])}.",
+        f"time per episode {seconds(summary['mean_wall_time_s'])}.",
         "",
         *failure_lines(summary["failures"]),
     ]

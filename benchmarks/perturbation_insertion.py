@@ -78,38 +78,47 @@ def summarise(episodes: list[EpisodeResult]) -> dict[str, Any]:
     }
 
 
-def _s(value: float | None) -> str:
+def seconds(value: float | None) -> str:
     return "-" if value is None else f"{value:.2f} s"
 
 
-def markdown(summary: dict[str, Any], command: str) -> str:
+def table_i_rows(summary: dict[str, Any], time_heading: str, mean_time_s: float | None) -> list[str]:
+    """001 Table I as measured beside the paper's: the four cases (`summary["table_i"]`) and
+    the total, its mean time `mean_time_s`."""
     lines = [
-        "<!-- written by benchmarks/perturbation_insertion.py: do not edit -->",
-        f"`{command}` on {summary['machine']['cores']} cores, seeds {summary['seeds']}, simulated time.",
-        "",
-        "| case | stages | successes | mean time | paper 001 Table I |",
+        f"| case | stages | successes | {time_heading} | paper 001 Table I |",
         "|---|---|---|---|---|",
     ]
     names = {1: "all four", 2: "no aligning", 3: "no searching", 4: "neither"}
     for case in (1, 2, 3, 4):
         row = summary["table_i"][str(case)]
         count, time = PAPER[case]
-        lines.append(f"| {case} | {names[case]} | {row['successes']} | {_s(row['mean_time_s'])} | {count}, {time} s |")
+        lines.append(
+            f"| {case} | {names[case]} | {row['successes']} | {seconds(row['mean_time_s'])} | {count}, {time} s |"
+        )
     n, ok = summary["episodes"], round(summary["success_rate"] * summary["episodes"])
     count, time = PAPER["total"]
-    lines += [
-        f"| total | | {ok}/{n} | {_s(summary['mean_time_s'])} | {count}/100, {time} s |",
+    return [*lines, f"| total | | {ok}/{n} | {seconds(mean_time_s)} | {count}/100, {time} s |"]
+
+
+def markdown(summary: dict[str, Any], command: str) -> str:
+    n = summary["episodes"]
+    lines = [
+        "<!-- written by benchmarks/perturbation_insertion.py: do not edit -->",
+        f"`{command}` on {summary['machine']['cores']} cores, seeds {summary['seeds']}, simulated time.",
+        "",
+        *table_i_rows(summary, "mean time", summary["mean_time_s"]),
         "",
         "| stage | activations | mean time |",
         "|---|---|---|",
         *(
-            f"| {stage} | {row['activations']} | {_s(row['mean_s'])} |"
+            f"| {stage} | {row['activations']} | {seconds(row['mean_s'])} |"
             for stage, row in summary["time_per_stage"].items()
         ),
         "",
         f"Reoriented first: {summary['reoriented']} of {n}. Peak wrist force: mean "
         f"{summary['peak_force_n']['mean']:.1f} N, max {summary['peak_force_n']['max']:.1f} N. "
-        f"Mean time over all episodes, failures included: {_s(summary['mean_time_all_s'])}.",
+        f"Mean time over all episodes, failures included: {seconds(summary['mean_time_all_s'])}.",
         "",
         *failure_lines(summary["failures"]),
     ]

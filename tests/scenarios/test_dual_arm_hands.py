@@ -22,21 +22,6 @@ TREES = Path(__file__).resolve().parents[2] / "trees"
 REORIENT = "*/reorientation/reorientation/InHandReorient"
 
 
-@pytest.mark.parametrize(
-    ("override", "message"),
-    [
-        ({"hand.kind": "none", "peg.grasp": "50 mm"}, "embodiment dual_arm_hands needs a hand: hand.kind four_finger"),
-        ({"embodiment.kind": "dual_ur5e"}, "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e"),
-        ({"fixture.handle.size": "0 mm"}, "holder_grip hand: the part needs a handle for the hand"),
-        ({"fixture.handle.length": "30 mm"}, "a 30 mm handle is too short for the fingers: 40.5 mm or more"),
-    ],
-)
-def test_the_dual_arm_cell_file_is_checked(override, message) -> None:
-    with pytest.raises(InputError) as info:
-        load_cell_config(CELLS_DIR / "keyhole_dual_arm.yaml", override)
-    assert any(message in d.message for d in info.value.diagnostics), info.value.diagnostics
-
-
 @dataclass
 class PartSag(Observer):
     """How far the held part's hole went down from where the lift left it, at most."""

@@ -26,18 +26,41 @@ def test_a_hand_section_gives_the_hand_capability() -> None:
     assert "hand" not in cell_capabilities(load_cell_config("keyhole"))
 
 
+HAND, DUAL = "keyhole_hand", "keyhole_dual_arm"
+
+
 @pytest.mark.parametrize(
-    ("override", "message"),
+    ("cell_name", "override", "message"),
     [
-        ({"peg.grasp": "65 mm"}, "grasp 65 mm puts the palm into the peg: a hand needs 72 mm or more"),
-        ({"random.peg_tilt": ["0 deg", "5 deg"]}, "a hand cell's peg stands upright on the table: peg_tilt must be 0"),
-        ({"peg.compliance.kind": "sleeve"}, "a sleeved peg in a hand"),
-        ({"embodiment.kind": "dual_ur5e"}, "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e"),
+        (HAND, {"peg.grasp": "65 mm"}, "grasp 65 mm puts the palm into the peg: a hand needs 72 mm or more"),
+        (
+            HAND,
+            {"random.peg_tilt": ["0 deg", "5 deg"]},
+            "a hand cell's peg stands upright on the table: peg_tilt must be 0",
+        ),
+        (HAND, {"peg.compliance.kind": "sleeve"}, "a sleeved peg in a hand"),
+        (
+            HAND,
+            {"embodiment.kind": "dual_ur5e"},
+            "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e",
+        ),
+        (
+            DUAL,
+            {"hand.kind": "none", "peg.grasp": "50 mm"},
+            "embodiment dual_arm_hands needs a hand: hand.kind four_finger",
+        ),
+        (
+            DUAL,
+            {"embodiment.kind": "dual_ur5e"},
+            "a hand on a dual-arm cell is embodiment dual_arm_hands, not dual_ur5e",
+        ),
+        (DUAL, {"fixture.handle.size": "0 mm"}, "holder_grip hand: the part needs a handle for the hand"),
+        (DUAL, {"fixture.handle.length": "30 mm"}, "a 30 mm handle is too short for the fingers: 40.5 mm or more"),
     ],
 )
-def test_hand_cell_files_are_checked(override, message) -> None:
+def test_hand_cell_files_are_checked(cell_name, override, message) -> None:
     with pytest.raises(InputError) as info:
-        load_cell_config(CELLS_DIR / "keyhole_hand.yaml", override)
+        load_cell_config(CELLS_DIR / f"{cell_name}.yaml", override)
     assert any(message in d.message for d in info.value.diagnostics), info.value.diagnostics
 
 
