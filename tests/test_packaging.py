@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-LAYERS = ("core", "gym", "skills", "sim", "trees")
+LAYERS = ("core", "gym_env", "skills", "sim", "trees")
 SOURCES = [p for folder in (*LAYERS, "pegbt", "tests", "benchmarks") for p in (ROOT / folder).rglob("*.py")]
 
 
