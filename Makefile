@@ -1,17 +1,33 @@
-# Two commands do all the set-up: `make demo` and `make test`. Both create .venv when needed.
+# Two commands do all the set-up: `make demo` and `make test`. Both build .venv from the committed
+# lock (requirements.lock), so a fresh clone gets exactly the tested versions on any day.
 PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
+LOCK := requirements.lock
+# The venv is rebuilt from scratch when the lock changes (so nothing outside the lock survives),
+# and pegbt alone is reinstalled when pyproject.toml changes (entry points, package data).
+LOCKED := $(VENV)/.locked
 STAMP := $(VENV)/.pegbt-installed
+# The newest versions pyproject.toml allows, in a venv of their own (make test-latest)
+LATEST := .venv-latest
+# Where the CPU build of torch comes from when the lock is refreshed: this machine keeps the
+# wheel on disk; elsewhere give https://download.pytorch.org/whl/cpu/torch/ (README, "Environment").
+TORCH_WHEELS ?= /opt/wheels
+PIP := --quiet --disable-pip-version-check
 # headless rendering (software Mesa where there is no GPU)
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test lint
+.PHONY: demo test check lint typecheck lock test-latest
 
-$(STAMP): pyproject.toml
-	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev]'
-	@touch $(STAMP)
+$(LOCKED): $(LOCK)
+	rm -rf $(VENV)
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install $(PIP) --require-hashes -r $(LOCK)
+	@touch $@
+
+$(STAMP): $(LOCKED) pyproject.toml
+	$(BIN)/python -m pip install $(PIP) --no-deps --no-build-isolation -e .
+	@touch $@
 
 demo: $(STAMP)
 	$(BIN)/pegbt run trees/round_hole_insertion.yaml --episodes 10 --workers 2
@@ -20,4 +36,26 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)
-	$(BIN)/ruff check . && $(BIN)/ruff format --check .
+	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+
+typecheck: $(STAMP)
+	$(BIN)/mypy
+
+# what CI runs before the tests, in its order (pre-commit runs the same)
+check: lint typecheck
+
+# Refresh the lock to the newest versions pyproject.toml allows, for this machine's Python; then
+# `make test`, rerun the benchmarks and update the figures they quote (README, "Environment").
+lock: $(STAMP)
+	$(BIN)/uv pip compile pyproject.toml --extra dev --generate-hashes --upgrade \
+		--python-version 3.11 --find-links $(TORCH_WHEELS) --no-emit-find-links \
+		--custom-compile-command "make lock" -o $(LOCK)
+
+# The suite on the newest allowed versions, beside the locked venv: drift shows here first.
+test-latest:
+	rm -rf $(LATEST)
+	$(PYTHON) -m venv $(LATEST)
+	$(LATEST)/bin/python -m pip install $(PIP) --upgrade --upgrade-strategy eager -e '.[dev]'
+	@$(LATEST)/bin/python -m pip list --format=freeze | grep -iE '^(mujoco|numpy|torch|py[-_]trees)=='
+	$(LATEST)/bin/python -m pytest -q

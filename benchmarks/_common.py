@@ -10,14 +10,18 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from pegbt.trees.results_file import versions
+
 RESULTS = Path(__file__).parent / "results"
 
 
 def machine() -> dict[str, Any]:
+    """The machine and the versions that made a figure (a figure holds for them alone)."""
     return {
         "cpu": platform.processor() or platform.machine(),
         "cores": os.cpu_count(),
-        "python": platform.python_version(),
+        "load_average": list(os.getloadavg()),
+        "versions": versions(),
     }
 
 

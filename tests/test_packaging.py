@@ -55,6 +55,14 @@ def test_wheel_installs_only_the_namespace(wheel: Path) -> None:
     assert "pegbt/skills/models/contact_state_1dcnn_gru.pt" in names
 
 
+def test_the_version_has_one_source(wheel: Path) -> None:
+    """pyproject.toml reads the version from pegbt.__version__; the wheel's metadata carries it."""
+    import pegbt
+
+    assert wheel.name.startswith(f"pegbt-{pegbt.__version__}-")
+    assert "version =" not in (ROOT / "pyproject.toml").read_text().split("[project.optional-dependencies]")[0]
+
+
 def test_wheel_imports_and_runs_from_a_fresh_venv(wheel: Path, tmp_path: Path) -> None:
     """A fresh venv gets the wheel alone; the dependencies come from this environment through a
     .pth line (no download), whose own editable pegbt is then not importable ahead of it."""

@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import platform
 import sys
 from collections.abc import Sequence
 from dataclasses import asdict, fields
@@ -29,11 +30,12 @@ def partial_path(out: str | Path) -> Path:
     return Path(f"{out}.partial.jsonl")
 
 
-def _versions() -> dict[str, str]:
-    """pegbt and mujoco from their metadata (importing nothing); torch only when the run already
-    imported it, since importing it for this would cost seconds."""
-    found: dict[str, str] = {}
-    for name in ("pegbt", "mujoco"):
+def versions() -> dict[str, str]:
+    """What made a figure: Python, and pegbt, mujoco, numpy and py_trees from their metadata
+    (importing nothing; MuJoCo is bit-exact only within one release); torch only when the run
+    already imported it, since importing it for this would cost seconds."""
+    found = {"python": platform.python_version()}
+    for name in ("pegbt", "mujoco", "numpy", "py_trees"):
         with contextlib.suppress(PackageNotFoundError):
             found[name] = version(name)
     if "torch" in sys.modules:
@@ -72,7 +74,7 @@ def run_config(
         "backend": backend or {"name": "local"},
         **({"grid": grid} if grid else {}),
         "trace": str(Path(trace).resolve()) if trace else None,
-        "versions": _versions(),
+        "versions": versions(),
         "argv": list(argv),
     }
 
