@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import os
-import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -12,13 +10,13 @@ from typing import Any
 import yaml
 
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.files import read_text
 
 # Input limits (README, "Validation"): a file is refused before it can cost much time or memory.
 MAX_FILE_BYTES = 1_000_000  # per file, checked with os.stat before it is read
 MAX_VALUES = 100_000  # YAML values per file, aliases counted as often as they are used
 MAX_ALIASES = 100  # alias uses (`*name`) per file: "billion laughs" stops here or at MAX_VALUES
 MAX_YAML_DEPTH = 200  # nested YAML collections; deeper would exhaust PyYAML's (recursive) composer
-NOT_FOUND = "file not found"
 _STANDARD_TAG = "tag:yaml.org,2002:"
 
 
@@ -210,42 +208,8 @@ def load_value(text: str, where: str) -> Any:
             loader.dispose()
 
 
-_KINDS = ((stat.S_ISDIR, "a directory"), (stat.S_ISFIFO, "a FIFO"), (stat.S_ISSOCK, "a socket"))
-
-
-def unreadable(file: Path | str) -> str | None:
-    """Why `file` may not be read as an input file, or None. Checked with os.stat before any
-    open(), so that a FIFO or a device never blocks and a huge file is never read."""
-    try:
-        info = os.stat(file)
-    except FileNotFoundError:
-        return NOT_FOUND
-    except OSError as exc:
-        return f"cannot read file: {exc.strerror}"
-    if not stat.S_ISREG(info.st_mode):
-        kind = next((name for test, name in _KINDS if test(info.st_mode)), "a device or special file")
-        return f"not a regular file ({kind})"
-    if info.st_size > MAX_FILE_BYTES:
-        return f"file is {info.st_size:,} bytes, more than the limit of {MAX_FILE_BYTES:,}"
-    return None
-
-
 def load_file(file: Path | str, display_path: str | None = None) -> Node:
     """Read and parse a YAML file; errors name it `display_path` (default: as given)."""
     shown = display_path if display_path is not None else str(file)
-    problem = unreadable(file)
-    if problem is not None:
-        raise InputError([Diagnostic(shown, 1, 1, problem)])
-    try:
-        # O_NONBLOCK and fstat: a file swapped for a FIFO after os.stat still cannot block
-        fd = os.open(file, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
-        with open(fd, "rb") as stream:
-            if not stat.S_ISREG(os.fstat(fd).st_mode):
-                raise InputError([Diagnostic(shown, 1, 1, "not a regular file")])
-            data = stream.read(MAX_FILE_BYTES + 1)  # bounded even if the file grew since os.stat
-        if len(data) > MAX_FILE_BYTES:
-            raise InputError([Diagnostic(shown, 1, 1, f"file is more than the limit of {MAX_FILE_BYTES:,} bytes")])
-        text = data.decode("utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Diagnostic(shown, 1, 1, f"cannot read file: {exc}")]) from None
+    text = read_text(file, MAX_FILE_BYTES, shown, at=(1, 1))
     return load_text(text, shown)

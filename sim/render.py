@@ -15,6 +15,7 @@ from matplotlib import patheffects
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from pegbt.core.files import write_with
 from pegbt.core.pose import Pose
 from pegbt.sim.cell import MujocoCell
 from pegbt.sim.episode import MujocoEpisode
@@ -167,7 +168,4 @@ def render_cell(
         va="bottom",
         bbox={"facecolor": "white", "alpha": 0.75, "lw": 0},
     )
-    out = Path(out_path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=dpi)
-    return out
+    return write_with(out_path, lambda temporary: fig.savefig(temporary, dpi=dpi))

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import InputError
+from pegbt.core.files import MAX_RESULTS_BYTES, unreadable, write_atomically
 from pegbt.trees.batch import grid_points, point_key
 from pegbt.trees.failures import group_failures
 from pegbt.trees.result import EpisodeResult
@@ -64,6 +65,8 @@ Block = Heading | Paragraph | Table | Figure | Links
 def is_results_file(path: str | Path) -> bool:
     """Whether `path` holds a results file of `pegbt run --json` (whole, or its partial file)
     rather than a trace: a trace's first line is a record of its own, never the config."""
+    if unreadable(path, MAX_RESULTS_BYTES) is not None:  # a FIFO or a device is never opened
+        return False
     try:
         with open(path, encoding="utf-8") as file:
             first = file.readline(4096).strip()
@@ -89,9 +92,7 @@ def write_report(results: str | Path, out: str | Path, trace: str | Path | None 
     blocks = _blocks(config, episodes, source, out, trace or config.get("trace"))
     title = f"pegbt report: {Path(config['tree']['path']).name} on {Path(config['cell']['ref']).stem}"
     text = _html(title, blocks) if out.suffix.lower() == ".html" else _markdown(title, blocks)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(text, encoding="utf-8")
-    return out
+    return write_atomically(out, text)
 
 
 def _blocks(

@@ -25,11 +25,12 @@ import warnings
 from collections.abc import Callable, Sequence
 from importlib.metadata import entry_points
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any
 
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
+from pegbt.core.files import LockedFile, check_outputs, write_atomically
 
 if TYPE_CHECKING:
     from pegbt.skills.registry import SkillRegistry
@@ -45,20 +46,16 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
-def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: dict[str, list[Any]]) -> TextIO:
-    """The trace file, opened before the batch starts, with its header record (a sweep's grid:
-    its records name their combination by its place in it, `point`)."""
+def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: dict[str, list[Any]]) -> LockedFile:
+    """The trace file, created before the batch starts with its header record (a sweep's grid:
+    its records name their combination by its place in it, `point`), and locked for the run, so
+    that a second run on the same trace is refused instead of interleaving with this one."""
     from pegbt.trees.batch import open_request
 
     _, cell = open_request(request, registry)
-    try:
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        trace = open(path, "w", encoding="utf-8")  # noqa: SIM115 - closed once the batch ends
-    except OSError as exc:
-        raise InputError([Diagnostic(path, 0, 0, f"cannot write: {exc.strerror}")]) from None
     header = {"type": "run", "tree": request.tree_file, "cell": cell.name, **({"grid": grid} if grid else {})}
-    trace.write(json.dumps(header) + "\n")
-    return trace
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return LockedFile.replace(path, (json.dumps(header) + "\n").encode())
 
 
 def _episode_record(result: Any) -> dict[str, Any]:
@@ -69,14 +66,6 @@ def _episode_record(result: Any) -> dict[str, Any]:
         "type": "episode",
         **{key: written[key] for key in ("seed", "status", "reason", "tree_status", "sim_time_s")},
     }
-
-
-def _write(path: str, text: str) -> None:
-    try:
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
-        Path(path).write_text(text, encoding="utf-8")
-    except OSError as exc:
-        raise InputError([Diagnostic(path, 0, 0, f"cannot write: {exc.strerror}")]) from None
 
 
 # -- commands ---------------------------------------------------------------------------------
@@ -170,12 +159,12 @@ def _camera_distance(text: str) -> float:
     return value
 
 
-def _image_out(path: str) -> Path:
-    """Refuse an image path before the work: a place `_check_outputs` refuses, or an extension
+def _image_out(path: str, inputs: Sequence[str]) -> Path:
+    """Refuse an image path before the work: a place `check_outputs` refuses, or an extension
     matplotlib cannot write."""
     from matplotlib.backend_bases import FigureCanvasBase
 
-    _check_outputs({"--out": path}, [])
+    check_outputs({"--out": path}, inputs)
     kinds = FigureCanvasBase.get_supported_filetypes()
     extension = Path(path).suffix.lower().lstrip(".")
     if extension not in kinds:
@@ -184,22 +173,14 @@ def _image_out(path: str) -> Path:
     return Path(path)
 
 
-def _saving(path: Path, save: Callable[[], Path]) -> Path:
-    """Run `save`, turning what the file system says into a message."""
-    try:
-        return save()
-    except OSError as exc:
-        raise InputError([Diagnostic(str(path), 0, 0, f"cannot write: {exc.strerror or exc}")]) from None
-
-
 def cmd_cell_render(args: argparse.Namespace) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")  # headless: no display on a cell computer or in CI
     from pegbt.sim import load_cell
     from pegbt.sim.render import render_cell
 
-    path = _image_out(args.out)
+    path = _image_out(args.out, [])
     cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
-    out = _saving(path, lambda: render_cell(cell, path, args.width, args.height, args.seed, args.distance))
+    out = render_cell(cell, path, args.width, args.height, args.seed, args.distance)
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -211,16 +192,15 @@ def cmd_report(args: argparse.Namespace) -> int:
     from pegbt.trees.report import plot_trace
 
     if Path(args.out).suffix.lower() in REPORT_PAGES:
-        _check_outputs({"--out": args.out}, [Path(args.trace)])
-        path = Path(args.out)
-        out = _saving(path, lambda: write_report(args.trace, path, trace=args.with_trace))
+        check_outputs({"--out": args.out}, [args.trace, *([args.with_trace] if args.with_trace else [])])
+        out = write_report(args.trace, args.out, trace=args.with_trace)
         print(f"wrote {out}")
         return EXIT_OK
     if is_results_file(args.trace):
         message = f"a results file: its report is --out FILE{' or FILE'.join(REPORT_PAGES)}"
         raise InputError([Diagnostic(args.trace, 0, 0, message)])
-    path = _image_out(args.out)
-    out = _saving(path, lambda: plot_trace(args.trace, path, seed=args.seed, stages=args.stages))
+    path = _image_out(args.out, [args.trace])
+    out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages)
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -231,9 +211,10 @@ def cmd_show(args: argparse.Namespace) -> int:
 
     params = assignments(args.param, "--param")
     tree = load_tree(args.tree, params, registry=args.registry, include_path=args.include_path or ())
+    check_outputs({"--dot": args.dot}, tree.sources)
     print(render_paths(tree) if args.paths else render_text(tree))
     if args.dot:
-        _write(args.dot, render_dot(tree))
+        write_atomically(args.dot, render_dot(tree))
     return EXIT_OK
 
 
@@ -247,12 +228,9 @@ def cmd_export(args: argparse.Namespace) -> int:
     params = assignments(args.param, "--param")
     tree = load_tree(args.tree, params, registry=registry, include_path=args.include_path or ())
     out = Path(args.out)
-    _check_outputs({"-o": args.out, "the .btproj beside it": str(out.with_suffix(".btproj"))}, [Path(args.tree)])
-    try:
-        for path in write_btcpp(tree, out, registry.items()):
-            print(f"wrote {path}")
-    except OSError as exc:
-        raise InputError([Diagnostic(args.out, 0, 0, f"cannot write: {exc.strerror or exc}")]) from None
+    check_outputs({"-o": args.out, "the .btproj beside it": str(out.with_suffix(".btproj"))}, tree.sources)
+    for path in write_btcpp(tree, out, registry.items()):
+        print(f"wrote {path}")
     return EXIT_OK
 
 
@@ -274,9 +252,10 @@ def cmd_skills(args: argparse.Namespace) -> int:
 def cmd_schema(args: argparse.Namespace) -> int:
     from pegbt.trees.schema import tree_schema
 
+    check_outputs({"--out": args.out}, [])
     text = json.dumps(tree_schema(args.registry), indent=2) + "\n"
     if args.out:
-        _write(args.out, text)
+        write_atomically(args.out, text)
     else:
         sys.stdout.write(text)
     return EXIT_OK
@@ -311,35 +290,6 @@ class _Stop:
     @property
     def code(self) -> int:
         return 128 + (self.signum or signal.SIGINT)
-
-
-def _check_outputs(outputs: dict[str, str | None], inputs: Sequence[Path]) -> None:
-    """Refuse, before the first tick, every output path the run could not write or must not
-    overwrite: a directory, an unwritable folder, an input file, two outputs on one file. Finding
-    out after the batch threw its results away."""
-    problems: list[Diagnostic] = []
-    seen: dict[Path, str] = {}
-    protected = {path.resolve() for path in inputs}
-    for option, name in outputs.items():
-        if name is None:
-            continue
-        path = Path(name).resolve()
-        folder = next(p for p in (path.parent, *path.parent.parents) if p.exists())
-        if path.is_dir():
-            problems.append(Diagnostic(name, 0, 0, f"{option}: is a directory"))
-        elif path in protected:
-            problems.append(Diagnostic(name, 0, 0, f"{option}: is an input of the run; it would be overwritten"))
-        elif path in seen:
-            problems.append(Diagnostic(name, 0, 0, f"{option}: the same file as {seen[path]}"))
-        elif (
-            not folder.is_dir()
-            or not os.access(folder, os.W_OK | os.X_OK)
-            or (path.exists() and not os.access(path, os.W_OK))
-        ):
-            problems.append(Diagnostic(name, 0, 0, f"{option}: cannot write here ({folder} is not writable)"))
-        seen[path] = option
-    if problems:
-        raise InputError(problems)
 
 
 def _recorded_run(args: argparse.Namespace) -> tuple[Any, dict[str, Any], list[Any]]:
@@ -456,24 +406,28 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise InputError([Diagnostic("--grid", 0, 0, "a sweep needs at least one --grid PATH=[values]")])
     json_out = args.resume or args.json
     if json_out and not args.resume and partial_path(json_out).exists():  # never overwrite finished episodes
-        message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
-        raise InputError([Diagnostic(str(partial_path(json_out)), 0, 0, message)])
+        partial = partial_path(json_out)
+        if LockedFile.busy(partial):
+            message = "another pegbt run is writing these results now"
+        else:
+            message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
+        raise InputError([Diagnostic(str(partial), 0, 0, message)])
     tree, _ = open_request(request, args.registry)
     cell_ref = request.cell or tree.cell
     if grid:
         _check_grid(grid, cell_ref, request.cell_params)
     cell_path = cell_file(cell_ref)
     inputs = [
-        Path(request.tree_file),
+        *tree.sources,  # the tree and every file it includes
         *([cell_path] if cell_path else []),
-        *([Path(args.replay)] if args.replay else []),
+        *([args.replay] if args.replay else []),
     ]
     outputs = {
         "--json": json_out,
         "--trace": args.trace,
         "--json's partial file": json_out and str(partial_path(json_out)),
     }
-    _check_outputs(outputs, inputs)
+    check_outputs(outputs, inputs)
     points = grid_points(grid)
     backend = {"name": args.backend, **({"address": args.address} if args.address else {})}
     # Ray without --workers: every core of a local instance, or whatever the cluster at --address has
@@ -500,9 +454,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                 if trace is not None:  # streamed: a long batch never holds every sample in memory
                     # a sweep's seeds repeat once per combination: its records name theirs
                     tag = {"point": place[point_key(result.grid)]} if result.grid else {}
-                    trace.writelines(json.dumps(record | tag) + "\n" for record in result.trace)
-                    trace.write(json.dumps(_episode_record(result) | tag) + "\n")
-                    trace.flush()
+                    records = [*result.trace, _episode_record(result)]
+                    trace.append("".join(json.dumps(record | tag) + "\n" for record in records).encode())
                     result.trace = []
 
             try:

@@ -30,6 +30,7 @@ from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import Field
+from pegbt.core.files import write_with
 from pegbt.core.script import tokenize
 from pegbt.skills.base import Skill
 from pegbt.trees.spec import CONDITION_MODIFIERS, Modifier, NodeSpec, TreeSpec
@@ -422,7 +423,7 @@ def write_btcpp(tree: TreeSpec, out: str | Path, names: Iterable[tuple[str, type
     xml_path = Path(out)
     project_path = xml_path.with_suffix(".btproj")
     document = export_btcpp(tree, names)
-    xml_path.parent.mkdir(parents=True, exist_ok=True)
-    document.write(xml_path, encoding="UTF-8", xml_declaration=True)
-    project_file(document, xml_path.name).write(project_path, encoding="UTF-8", xml_declaration=True)
+    project = project_file(document, xml_path.name)
+    write_with(xml_path, lambda temporary: document.write(temporary, encoding="UTF-8", xml_declaration=True))
+    write_with(project_path, lambda temporary: project.write(temporary, encoding="UTF-8", xml_declaration=True))
     return xml_path, project_path

@@ -14,8 +14,9 @@ from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
 from pegbt.core.fields import Field, check_mapping
+from pegbt.core.files import NOT_FOUND, unreadable
 from pegbt.core.units import UnitError
-from pegbt.core.yamlnodes import NOT_FOUND, Node, from_plain, load_file, unreadable
+from pegbt.core.yamlnodes import MAX_FILE_BYTES, Node, from_plain, load_file
 from pegbt.skills.base import KeyMap
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.sources import sha256
@@ -431,7 +432,7 @@ class _Loader:
             names = " -> ".join(p.name for p in (*stack[stack.index(path) :], path))
             self.error(target, f"include cycle: {names}")
             return None
-        problem = unreadable(path)
+        problem = unreadable(path, MAX_FILE_BYTES)
         if problem == NOT_FOUND:
             self.error(target, f"include file not found: {shown_target}")
             return None

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.files import MAX_TRACE_BYTES, read_bytes, write_with
 
 
 @dataclass(frozen=True)
@@ -83,10 +84,9 @@ def read_episode(trace: str | Path, seed: int | None = None, point: int | None =
     seeds repeat, that of combination `point`, its place in the grid). A last line cut off
     mid-write (the run was killed) is dropped with a warning: the complete episodes before it
     still plot."""
+    data = read_bytes(trace, MAX_TRACE_BYTES)
     try:
-        text = Path(trace).read_text(encoding="utf-8")
-    except OSError as exc:
-        raise InputError([Diagnostic(str(trace), 0, 0, f"cannot read the trace: {exc.strerror}")]) from None
+        text = data.decode("utf-8")
     except UnicodeDecodeError as exc:
         message = f"not a trace (JSON Lines): binary content at byte {exc.start}"
         raise InputError([Diagnostic(str(trace), 0, 0, message)]) from None
@@ -181,11 +181,10 @@ def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stag
     import matplotlib.pyplot as plt
 
     fig = report_figure(trace, seed, stages)
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
-    return out
+    try:
+        return write_with(out, lambda temporary: fig.savefig(temporary, dpi=110))
+    finally:
+        plt.close(fig)
 
 
 def report_figure(

@@ -11,16 +11,16 @@ from __future__ import annotations
 
 import contextlib
 import json
-import os
 import platform
 import sys
 from collections.abc import Sequence
 from dataclasses import asdict, fields
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.files import MAX_RESULTS_BYTES, LockedFile, read_text, write_atomically
 from pegbt.trees.batch import RunRequest, episode_order, grid_points, point_key
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.sources import cell_file, sha256
@@ -112,10 +112,7 @@ def load_results(out: str | Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
     sweep's combination), sorted as the batch ran them."""
     partial = partial_path(out)
     source = partial if partial.exists() else Path(out)
-    try:
-        text = source.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError([Diagnostic(str(source), 0, 0, f"cannot read the results: {_why(exc)}")]) from None
+    text = read_text(source, MAX_RESULTS_BYTES)
     try:
         if source == partial:
             lines = text.splitlines()
@@ -137,49 +134,40 @@ def load_results(out: str | Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
     return config, sorted(episodes.values(), key=episode_order(points))
 
 
-def _why(exc: Exception) -> str:
-    return exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    """Write through a temporary file beside `path` and `os.replace`: a reader or a crash sees
-    the old file or the new one, never half of one."""
-    temporary = path.with_name(f".{path.name}.tmp")
-    with open(temporary, "w", encoding="utf-8") as file:
-        file.write(text)
-        file.flush()
-        os.fsync(file.fileno())
-    os.replace(temporary, path)
-
-
 class ResultsWriter:
     """Streams the episodes of a batch to `OUT.partial.jsonl` as they finish and writes OUT
     when it ends. `previous` are the episodes a `--resume` starts from: they go into the partial
-    file first, so that it alone always holds everything finished."""
+    file first, so that it alone always holds everything finished. The partial file is locked
+    for the run (`LockedFile`): a second run on the same OUT is refused, never mixed in."""
 
     def __init__(self, out: str | Path, config: dict[str, Any], previous: Sequence[EpisodeResult] = ()) -> None:
         self.out, self.partial = Path(out), partial_path(out)
-        try:
-            self.out.parent.mkdir(parents=True, exist_ok=True)
-            lines = [json.dumps({"type": "config", "config": config}, default=str)]
-            lines += [json.dumps({"type": "episode", "episode": e.to_json()}) for e in previous]
-            _write_atomically(self.partial, "".join(line + "\n" for line in lines))
-            self.file: TextIO = open(self.partial, "a", encoding="utf-8")  # noqa: SIM115 - closed by finish()
-        except OSError as exc:
-            raise InputError([Diagnostic(str(self.partial), 0, 0, f"cannot write: {_why(exc)}")]) from None
+        self.kept = len(previous)
+        lines = [json.dumps({"type": "config", "config": config}, default=str)]
+        lines += [json.dumps({"type": "episode", "episode": e.to_json()}) for e in previous]
+        first = "".join(line + "\n" for line in lines).encode()
+        self.out.parent.mkdir(parents=True, exist_ok=True)
+        # a resumed batch takes over its own partial file; a new one never replaces one
+        self.file = LockedFile.replace(self.partial, first) if previous else LockedFile.create(self.partial, first)
 
     def add(self, episode: EpisodeResult) -> None:
-        self.file.write(json.dumps({"type": "episode", "episode": episode.to_json()}) + "\n")
-        self.file.flush()
-        os.fsync(self.file.fileno())
+        """Keep one more finished episode; a full disk is one line naming the file and what it kept."""
+        try:
+            self.file.append((json.dumps({"type": "episode", "episode": episode.to_json()}) + "\n").encode())
+        except InputError as exc:
+            (problem,) = exc.diagnostics
+            kept = f"; it keeps the {self.kept} episodes finished before"
+            raise InputError([Diagnostic(problem.path, 0, 0, problem.message + kept)]) from None
+        self.kept += 1
 
     def finish(self, batch: BatchResult) -> None:
         """Write OUT whole, then drop the partial file, which OUT now supersedes."""
-        self.file.close()
         try:
-            _write_atomically(self.out, json.dumps(batch.to_json(), indent=2, default=str) + "\n")
-        except OSError as exc:
-            raise InputError(
-                [Diagnostic(str(self.out), 0, 0, f"cannot write: {_why(exc)}; the episodes are in {self.partial}")]
-            ) from None
-        self.partial.unlink(missing_ok=True)
+            write_atomically(self.out, json.dumps(batch.to_json(), indent=2, default=str) + "\n")
+        except InputError as exc:
+            self.file.close()
+            (problem,) = exc.diagnostics
+            message = f"{problem.message}; the {self.kept} episodes are in {self.partial}"
+            raise InputError([Diagnostic(problem.path, 0, 0, message)]) from None
+        self.partial.unlink(missing_ok=True)  # still locked: no other run takes the name meanwhile
+        self.file.close()

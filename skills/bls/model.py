@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from pegbt.core.files import write_with
+
 FORMAT = 1
 
 
@@ -106,26 +108,27 @@ class BroadLearningSystem:
         output weights and the inputs seen (P is rebuilt from them on loading, exactly)."""
         if self.inverse is None:
             raise RuntimeError("an untrained broad learning system has nothing to save")
-        out = Path(path)
-        out.parent.mkdir(parents=True, exist_ok=True)
         s = self.shape
-        with out.open("wb") as handle:
-            np.savez(
-                handle,
-                format=FORMAT,
-                shape=np.array([s.groups, s.features, s.enhancement]),
-                regularisation=s.regularisation,
-                sizes=np.array([self.inputs, self.outputs]),
-                feature_weights=self.feature_weights,
-                feature_biases=self.feature_biases,
-                enhancement_weights=self.enhancement_weights,
-                enhancement_biases=self.enhancement_biases,
-                mean=self.mean,
-                std=self.std,
-                weights=self.weights,
-                seen=self.seen,
-            )
-        return out
+
+        def savez(temporary: Path) -> None:  # through a temporary file: a failed write keeps the old model
+            with open(temporary, "wb") as handle:
+                np.savez(
+                    handle,
+                    format=FORMAT,
+                    shape=np.array([s.groups, s.features, s.enhancement]),
+                    regularisation=s.regularisation,
+                    sizes=np.array([self.inputs, self.outputs]),
+                    feature_weights=self.feature_weights,
+                    feature_biases=self.feature_biases,
+                    enhancement_weights=self.enhancement_weights,
+                    enhancement_biases=self.enhancement_biases,
+                    mean=self.mean,
+                    std=self.std,
+                    weights=self.weights,
+                    seen=self.seen,
+                )
+
+        return write_with(path, savez)
 
     @classmethod
     def load(cls, path: str | Path) -> BroadLearningSystem:

@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from pegbt.core.files import write_with
 from pegbt.core.pose import Pose
 
 FORMAT, VERSION = "pegbt-demonstration", 1
@@ -93,8 +94,15 @@ class Demonstration:
             "task": dict(self.task),
         }
 
-    def save(self, path: str | Path) -> None:
-        np.savez_compressed(path, header=np.array(json.dumps(self.header())), samples=self.table())
+    def save(self, path: str | Path) -> Path:
+        """Write the demonstration to `path` exactly (numpy would add `.npz` to a bare name),
+        through a temporary file, so that a failed write leaves any earlier file whole."""
+
+        def savez(temporary: Path) -> None:
+            with open(temporary, "wb") as file:
+                np.savez_compressed(file, header=np.array(json.dumps(self.header())), samples=self.table())
+
+        return write_with(path, savez)
 
 
 def _fail(path: Path, message: str) -> DemonstrationError:

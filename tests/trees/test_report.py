@@ -32,7 +32,7 @@ def test_a_physics_trace_plots_with_the_stages_shaded(tmp_path) -> None:
 
 def test_traces_it_cannot_plot_are_input_errors(tmp_path, capsys) -> None:
     assert main(["report", str(tmp_path / "missing.jsonl"), "--out", str(tmp_path / "x.png")]) == 2
-    assert "cannot read the trace" in capsys.readouterr().err
+    assert "missing.jsonl: file not found" in capsys.readouterr().err
     logic = tmp_path / "logic.jsonl"
     assert main(["run", str(ROOT / "examples" / "logic.yaml"), "--quiet", "--trace", str(logic)]) == 0
     assert main(["report", str(logic), "--out", str(tmp_path / "x.png")]) == 2

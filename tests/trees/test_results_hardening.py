@@ -132,8 +132,8 @@ def test_output_paths_are_checked_before_the_first_tick(tmp_path) -> None:
     tree.write_text("pegbt: 1\nname: t\nroot:\n  skill: Wait\n  with: {duration: 0.05 s}\n")
     before = tree.read_text()
     _message(_pegbt("run", str(tree), "--json", str(tmp_path)), 2, "is a directory")
-    _message(_pegbt("run", str(tree), "--json", str(tree)), 2, "is an input of the run")
-    _message(_pegbt("run", str(tree), "--trace", str(tree)), 2, "is an input of the run")
+    _message(_pegbt("run", str(tree), "--json", str(tree)), 2, "is an input of this command")
+    _message(_pegbt("run", str(tree), "--trace", str(tree)), 2, "is an input of this command")
     same = str(tmp_path / "r.json")
     _message(_pegbt("run", str(tree), "--json", same, "--trace", same), 2, "the same file as --json")
     under_a_file = str(tree / "r.json")  # a place nobody can write, root included

@@ -12,6 +12,7 @@ from typing import Any
 
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.files import check_outputs, write_with
 
 LFD_TREE = str(Path(__file__).resolve().parents[2] / "lfd_cranfield.yaml")
 
@@ -72,10 +73,11 @@ def _demonstration(path: str) -> Any:
         raise InputError([Diagnostic(str(exc.path), 0, 0, exc.problem)]) from None
 
 
-def _writable(path: str) -> None:
-    parent = Path(path).resolve().parent
-    if not parent.is_dir():
-        raise InputError([Diagnostic(path, 0, 0, f"cannot write: no folder {parent}")])
+def _inputs(*files: str | Path | None, cell: str | None = None) -> list[str | Path]:
+    """The files a command reads: those named, and the cell's file (a named cell's too)."""
+    from pegbt.trees.sources import cell_file
+
+    return [f for f in (*files, cell_file(cell) if cell else None) if f is not None]
 
 
 def record_command(args: argparse.Namespace) -> int:
@@ -84,10 +86,10 @@ def record_command(args: argparse.Namespace) -> int:
     from pegbt.trees.learning.lfd.demonstrate import GUIDED_TREE, TEACHER, Teacher, record
     from pegbt.trees.loader import load_tree
 
-    _writable(args.out)
+    by_hand = args.source == TEACHER
+    check_outputs({"-o": args.out}, _inputs(None if by_hand else args.source, cell=args.cell))
     params = assignments(args.param, "--param")
     cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
-    by_hand = args.source == TEACHER
     tree = load_tree(GUIDED_TREE if by_hand else args.source, params=params, registry=getattr(args, "registry", None))
     recorder = record(cell, tree, args.seed, Teacher() if by_hand else None, args.source)
     demo = recorder.demonstration
@@ -122,8 +124,8 @@ def show_command(args: argparse.Namespace) -> int:
     import matplotlib.pyplot as plt
     import numpy as np
 
+    check_outputs({"--out": args.out}, [args.demo])
     demo = _demonstration(args.demo)
-    _writable(args.out)
     local = np.array([demo.pose(i).relative_to(demo.part_pose).position for i in range(len(demo.times))])
     fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True, layout="constrained")
     panels = [
@@ -140,8 +142,10 @@ def show_command(args: argparse.Namespace) -> int:
     for ax in axes[1]:
         ax.set_xlabel("time [s]")
     fig.suptitle(f"{Path(args.demo).name}: {demo.source or 'demonstration'} on {demo.cell}, {demo.duration:.2f} s")
-    fig.savefig(args.out)
-    plt.close(fig)
+    try:
+        write_with(args.out, fig.savefig)
+    finally:
+        plt.close(fig)
     print(f"wrote {args.out}")
     return 0
 
@@ -149,19 +153,22 @@ def show_command(args: argparse.Namespace) -> int:
 def ilc_command(args: argparse.Namespace) -> int:
     """Run ILC over repeated executions on one part pose; write the last adapted trajectory and the plot."""
     from pegbt.sim import load_cell
+    from pegbt.skills.leaves.demonstration import resolve_demonstration
     from pegbt.trees.learning.lfd.ilc import learn, plot
+    from pegbt.trees.loader import load_tree
 
-    _writable(args.out)
     params = assignments(args.param, "--param")
-    cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
     start = args.demo or params.pop("demo", None)
+    tree = load_tree(args.tree, params=params)
     if start is None:
-        from pegbt.trees.loader import load_tree
-
-        start = load_tree(args.tree, params=params).params.get("demo")
+        start = tree.params.get("demo")
     if start is None:
         raise InputError([Diagnostic(args.tree, 0, 0, "the tree has no 'demo' param: give --demo")])
+    picture = args.plot or str(Path(args.out).with_suffix(".png"))
+    inputs = _inputs(*tree.sources, resolve_demonstration(str(start)), cell=args.cell)
+    check_outputs({"-o": args.out, "--plot" if args.plot else "the plot beside -o": picture}, inputs)
     demonstration = _demonstration(str(start))
+    cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
 
     def show(step: Any) -> None:
         error = "-" if step.wrench_error is None else f"{step.wrench_error:.2f} N"
@@ -174,7 +181,6 @@ def ilc_command(args: argparse.Namespace) -> int:
         print("no replay reached its end: nothing written")
         return 1
     adapted.save(args.out)
-    picture = args.plot or str(Path(args.out).with_suffix(".png"))
     plot(history, demonstration.duration, Path(picture), f"ILC on {cell.name}, seed {args.seed}")
     print(f"wrote {args.out} and {picture}")
     return 0

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from pegbt.core.files import write_with
 from pegbt.skills.dmp.demonstration import Demonstration
 from pegbt.trees.cell import Cell
 from pegbt.trees.loader import load_tree
@@ -100,5 +101,7 @@ def plot(history: list[Iteration], demonstration_time: float, out: Path, title: 
     time_axes.set(xlabel="iteration", ylabel="time [s]", title="replay time")
     time_axes.legend()
     fig.suptitle(title)
-    fig.savefig(out)
-    plt.close(fig)
+    try:
+        write_with(out, fig.savefig)
+    finally:
+        plt.close(fig)
