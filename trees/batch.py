@@ -14,7 +14,6 @@ a registry, each process builds `SkillRegistry.default()`."""
 from __future__ import annotations
 
 import contextlib
-import itertools
 import json
 import multiprocessing
 import os
@@ -22,15 +21,17 @@ import signal
 import threading
 import time
 from collections import OrderedDict, deque
-from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Protocol
 
+from pegbt.core.diagnostics import InputError
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cell import Cell
 from pegbt.trees.cells import check_cell, open_cell
+from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.loader import load_tree
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.runner import run_episode
@@ -65,16 +66,6 @@ class Job:
     seed: int
     point: Mapping[str, Any] = field(default_factory=dict)
     sources: Digests = ()  # the driver's files; a worker whose copies differ fails the episode
-
-
-def grid_points(grid: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
-    """Every combination of a sweep's grid (`{path: [values]}`), the last path varying fastest."""
-    return [dict(zip(grid, values, strict=True)) for values in itertools.product(*grid.values())] if grid else []
-
-
-def point_key(point: Mapping[str, Any]) -> str:
-    """A sweep combination as text: with the seed, what makes an episode of a sweep unique."""
-    return json.dumps(dict(point), sort_keys=True, default=str)
 
 
 _opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell, Digests]] = (
@@ -116,7 +107,11 @@ def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
     """One episode, in whichever process runs it; its result carries the sweep's combination.
     A worker whose tree or cell files are not the driver's (a Ray node's synced folder that lags,
     a file edited while the batch runs) fails the episode with the reason instead of ticking it."""
-    tree, cell, digests = _open(job.request, registry)
+    try:
+        tree, cell, digests = _open(job.request, registry)
+    except InputError as exc:  # a sweep's combination the cell refuses as a whole (each value alone passed)
+        what = "this combination" if job.point else "the tree and cell"
+        return failed(job, f"error: cannot open {what}: {'; '.join(d.message for d in exc.diagnostics)}")
     if job.sources and (difference := first_difference(job.sources, digests)) is not None:
         return failed(job, f"error: the worker's files are not the driver's: {difference}")
     result = run_episode(tree, cell, job.seed, trace=job.request.trace)
@@ -294,14 +289,14 @@ def open_backend(name: str, workers: int | None, registry: SkillRegistry | None,
 def sweep_jobs(
     request: RunRequest,
     seeds: Iterable[int],
-    points: Sequence[Mapping[str, Any]],
+    points: Grid | None,
     skip: Container[tuple[str, int]],
     sources: Digests = (),
 ) -> Iterator[Job]:
     """Every (combination, seed) not in `skip`, lazily: a batch without a grid is one
     combination, the empty one. The combinations come one after another, every seed of each (so
     a worker opens each cell once, and an interrupted sweep holds whole combinations)."""
-    for point in points or ({},):
+    for point in points if points else ({},):
         combined = replace(request, cell_params=request.cell_params | dict(point)) if point else request
         key = point_key(point)
         yield from (Job(combined, seed, point, sources) for seed in seeds if (key, seed) not in skip)
@@ -314,7 +309,7 @@ def run_batch(
     on_result: Callable[[EpisodeResult], None] | None = None,
     registry: SkillRegistry | None = None,
     *,
-    points: Sequence[Mapping[str, Any]] = (),
+    points: Grid | None = None,
     skip: Container[tuple[str, int]] = (),
     backend: str = "local",
     address: str | None = None,
@@ -349,10 +344,12 @@ def run_batch(
     return batch
 
 
-def episode_order(points: Sequence[Mapping[str, Any]]) -> Callable[[EpisodeResult], tuple[int, int]]:
+def episode_order(points: Grid | None) -> Callable[[EpisodeResult], tuple[int, int]]:
     """The sort key of a batch's episodes: the combination's place in the grid, then the seed."""
-    place = {point_key(point): index for index, point in enumerate(points)}
-    return lambda episode: (place.get(point_key(episode.grid), 0), episode.seed)
+    if points is None:
+        return lambda episode: (0, episode.seed)
+    grid = points
+    return lambda episode: (grid.place(episode.grid) or 0, episode.seed)
 
 
 def _in_backend(backend: Backend, jobs: Iterable[Job]) -> Iterator[EpisodeResult]:

@@ -21,8 +21,8 @@ from typing import Any
 
 from pegbt.core.diagnostics import InputError
 from pegbt.core.files import MAX_RESULTS_BYTES, unreadable, write_atomically
-from pegbt.trees.batch import grid_points, point_key
 from pegbt.trees.failures import group_failures
+from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.results_file import load_results, partial_path
 from pegbt.trees.summary import PointRow, point_rows, stage_rows, wilson
@@ -99,7 +99,7 @@ def _blocks(
     config: dict[str, Any], episodes: list[EpisodeResult], source: Path, out: Path, trace: str | Path | None
 ) -> list[Block]:
     grid = config.get("grid") or {}
-    expected = config["episodes"] * max(1, len(grid_points(grid)))
+    expected = config["episodes"] * max(1, len(Grid(grid)))
     n, successes = len(episodes), sum(e.success for e in episodes)
     low, high = wilson(successes, n)
     blocks: list[Block] = [Heading("Configuration", "configuration"), _configuration(config, source)]
@@ -282,12 +282,12 @@ def _episode_plots(
         return [Paragraph("No trace: `pegbt run --trace FILE` records one, for plots of single episodes.")]
     if not Path(trace).is_file():
         return [Paragraph(f"The trace {trace} is not there: no plots of single episodes.")]
-    place = {point_key(point): index for index, point in enumerate(grid_points(grid))}
+    points = Grid(grid)
     chosen = sorted(episodes, key=lambda e: e.success)[:EPISODE_PLOTS]  # failures first: stable, so in seed order
     folder = out.with_name(f"{out.stem}_episodes")
     links, missing = [], 0
     for episode in chosen:
-        point = place.get(point_key(episode.grid)) if episode.grid else None
+        point = points.place(episode.grid) if episode.grid else None
         try:
             fig = report_figure(trace, episode.seed, point=point)
         except InputError:  # not in the trace, or no samples there (the clock cell has no sensors)

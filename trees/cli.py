@@ -338,7 +338,7 @@ def _grid(texts: Sequence[str] | None) -> dict[str, list[Any]]:
 
 def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: dict[str, Any]) -> None:
     """Refuse, before anything runs, a swept path that is no cell parameter (with a
-    did-you-mean), one also given as --cell-param, and every combination the cell refuses (a
+    did-you-mean), one also given as --cell-param, and every value the cell refuses (a
     value out of range, a chamfer past the peg's radius), the cell's messages naming --grid."""
     from pegbt.core.diagnostics import did_you_mean
     from pegbt.core.fields import flatten
@@ -358,24 +358,27 @@ def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: d
             problems.append(Diagnostic(f"--grid {path}", 0, 0, "also given as --cell-param: one or the other"))
     if problems:
         raise InputError(problems)
-    from pegbt.trees.batch import grid_points
-
-    for point in grid_points(grid):
-        try:
-            cell_capabilities(cell_ref, cell_params | point)
-        except InputError as exc:
-            named = {f"--cell-param {path}": f"--grid {path}={point[path]}" for path in point}
-            raise InputError(
-                [Diagnostic(named.get(d.path, d.path), d.line, d.col, d.message) for d in exc.diagnostics]
-            ) from None
+    # Each value alone, against the base parameters: a sum of checks, not a product, so that the
+    # first episode of a large sweep starts at once; a combination the cell refuses only as a
+    # whole (a chamfer past the peg's radius) fails its own episodes with the cell's reason.
+    for path, values in grid.items():
+        for value in values:
+            try:
+                cell_capabilities(cell_ref, cell_params | {path: value})
+            except InputError as exc:
+                named = {f"--cell-param {path}": f"--grid {path}={value}"}
+                raise InputError(
+                    [Diagnostic(named.get(d.path, d.path), d.line, d.col, d.message) for d in exc.diagnostics]
+                ) from None
 
 
 def cmd_run(args: argparse.Namespace) -> int:
     """`pegbt run` and `pegbt sweep` (a run over a grid of cell parameters): one batch, on
     either backend, streamed into one results file."""
-    from pegbt.trees.batch import RunRequest, episode_order, grid_points, open_request, point_key, run_batch
+    from pegbt.trees.batch import RunRequest, episode_order, open_request, run_batch
     from pegbt.trees.console import console as output
     from pegbt.trees.console import episode_progress
+    from pegbt.trees.grid import Grid, point_key
     from pegbt.trees.results_file import ResultsWriter, partial_path, run_config
     from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
@@ -404,6 +407,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         grid = _grid(getattr(args, "grid", None))
         if args.command == "sweep" and not grid:
             raise InputError([Diagnostic("--grid", 0, 0, "a sweep needs at least one --grid PATH=[values]")])
+    points = Grid(grid) if grid else None  # lazy: never a list of every combination
+    if points is not None:
+        points.refuse_beyond()
     json_out = args.resume or args.json
     if json_out and not args.resume and partial_path(json_out).exists():  # never overwrite finished episodes
         partial = partial_path(json_out)
@@ -428,14 +434,12 @@ def cmd_run(args: argparse.Namespace) -> int:
         "--json's partial file": json_out and str(partial_path(json_out)),
     }
     check_outputs(outputs, inputs)
-    points = grid_points(grid)
     backend = {"name": args.backend, **({"address": args.address} if args.address else {})}
     # Ray without --workers: every core of a local instance, or whatever the cluster at --address has
     workers = args.workers or (1 if args.backend == "local" else None if args.address else os.cpu_count())
     config = run_config(
         request, cell_ref, first, count, workers, sys.argv, grid=grid, backend=backend, trace=args.trace
     )
-    place = {point_key(point): index for index, point in enumerate(points)}
     finished = {(point_key(e.grid), e.seed) for e in previous}
     console = output(stderr=True)
     successes = sum(e.success for e in previous)
@@ -443,7 +447,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         writer = ResultsWriter(json_out, config, previous) if json_out else None
         trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
         with episode_progress(console, disable=args.quiet) as progress:
-            task = progress.add_task("run", total=count * max(1, len(points)), completed=len(previous), ok=successes)
+            task = progress.add_task(
+                "run", total=count * max(1, len(points or ())), completed=len(previous), ok=successes
+            )
 
             def advance(result: Any) -> None:
                 nonlocal successes
@@ -453,7 +459,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                     writer.add(result)
                 if trace is not None:  # streamed: a long batch never holds every sample in memory
                     # a sweep's seeds repeat once per combination: its records name theirs
-                    tag = {"point": place[point_key(result.grid)]} if result.grid else {}
+                    tag = {"point": points.place(result.grid)} if points and result.grid else {}
                     records = [*result.trace, _episode_record(result)]
                     trace.append("".join(json.dumps(record | tag) + "\n" for record in records).encode())
                     result.trace = []

@@ -21,7 +21,8 @@ from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.files import MAX_RESULTS_BYTES, LockedFile, read_text, write_atomically
-from pegbt.trees.batch import RunRequest, episode_order, grid_points, point_key
+from pegbt.trees.batch import RunRequest, episode_order
+from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.sources import cell_file, sha256
 
@@ -127,7 +128,10 @@ def load_results(out: str | Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
         episodes = {(point_key(e.grid), e.seed): e for e in map(EpisodeResult.from_json, raw)}
         if not isinstance(config["tree"]["path"], str) or not isinstance(config["request"], dict):
             raise TypeError("the config names no tree file or request")
-        points = grid_points(config.get("grid") or {})
+        grid = config.get("grid") or {}
+        points = Grid(grid) if grid else None
+        if points is not None:
+            points.refuse_beyond()
     except (ValueError, KeyError, TypeError, AttributeError, StopIteration) as exc:
         message = f"not a results file of `pegbt run --json` with its config: {type(exc).__name__}: {exc}"
         raise InputError([Diagnostic(str(source), 0, 0, message)]) from None

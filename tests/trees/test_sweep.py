@@ -7,8 +7,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from pegbt.trees.batch import Job, RunRequest, WorkerLost, _stream, grid_points
+import pytest
+
+from pegbt.core.diagnostics import InputError
+from pegbt.trees.batch import Job, RunRequest, WorkerLost, _stream
 from pegbt.trees.cli import main
+from pegbt.trees.grid import Grid
 from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -130,11 +134,35 @@ def test_the_batch_loop_runs_a_lost_episode_again_and_counts_it_once() -> None:
     assert backend.submitted.count(1) == 2 and backend.submitted.count(3) == 3 and backend.closed
 
 
-def test_grid_points_vary_the_last_path_fastest() -> None:
-    assert grid_points({"a": [1, 2], "b": ["x", "y"]}) == [
-        {"a": 1, "b": "x"},
-        {"a": 1, "b": "y"},
-        {"a": 2, "b": "x"},
-        {"a": 2, "b": "y"},
-    ]
-    assert grid_points({}) == []
+def test_a_grid_varies_the_last_path_fastest_and_knows_each_combination_s_place() -> None:
+    grid = Grid({"a": [1, 2], "b": ["x", "y"]})
+    assert list(grid) == [{"a": 1, "b": "x"}, {"a": 1, "b": "y"}, {"a": 2, "b": "x"}, {"a": 2, "b": "y"}]
+    assert [grid.place(point) for point in grid] == [0, 1, 2, 3]
+    assert grid.place({"a": 3, "b": "x"}) is None and grid.place({"a": 1}) is None
+    assert list(Grid({})) == [] and len(Grid({})) == 0
+
+
+def test_a_huge_grid_is_never_materialised_and_is_refused_by_its_size() -> None:
+    """10 paths x 10 values: 10^10 combinations, computed at once (today: 3.8 GB, then MemoryError)."""
+    grid = Grid({f"p{i}": list(range(10)) for i in range(10)})
+    assert len(grid) == 10**10
+    assert grid[-1] == {f"p{i}": 9 for i in range(10)} and grid.place(grid[123_456_789]) == 123_456_789
+    with pytest.raises(InputError, match=r"10 x 10 x .* = 10,000,000,000 combinations, more than the limit"):
+        grid.refuse_beyond()
+
+
+def test_a_value_given_twice_is_refused() -> None:
+    with pytest.raises(InputError, match=r"--grid a: the value 1 is given twice"):
+        Grid({"a": [1, 2, 1]})
+
+
+def test_a_combination_the_cell_refuses_only_as_a_whole_fails_its_own_episodes(tmp_path) -> None:
+    """Each swept value passes alone; together a 10 mm peg and a 6 mm tip chamfer do not fit.
+    The sweep starts at once and that combination's episodes fail with the cell's reason."""
+    from pegbt.trees.batch import run_job
+
+    point = {"peg.size": "10 mm", "peg.chamfer": "6 mm"}
+    request = RunRequest(str(ROOT / "trees" / "round_hole_insertion.yaml"), cell_params=point)
+    result = run_job(Job(request, seed=0, point=point))
+    assert result.status == "FAILURE" and result.grid == point
+    assert result.reason.startswith("error: cannot open this combination: chamfer 6 mm does not fit the 10 mm peg")
