@@ -171,7 +171,9 @@ _UNSUPPORTED = {
     "%": "'%' is not an operator (a unit after a number, as in '50 %', is)",
 }
 _SPACE = re.compile(r"\s*")
-_NUMBER = re.compile(r"(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+# ASCII digits only: `²` or `٣` is a character the script refuses at its column, not a number
+_NUMBER = re.compile(r"(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", re.ASCII)
+_DIGITS = frozenset("0123456789")
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
 _UNIT_WORD = re.compile(r"[A-Za-zµ%]+(?:\^[-+]?\d+)?")
 _BLANK = re.compile(r"[ \t]*")
@@ -241,7 +243,8 @@ def _number(code: str, start: int) -> Token:
     else:
         end = match.end()
     if not math.isfinite(value):
-        raise ScriptSyntaxError(f"'{code[start:end]}' is not a finite number", start)
+        written = code[start:end] if end - start <= 32 else f"{code[start : start + 24]}... ({end - start} characters)"
+        raise ScriptSyntaxError(f"'{written}' is not a finite number", start)
     return Token("number", code[start:end], start, end, value)
 
 
@@ -251,7 +254,7 @@ def tokenize(code: str) -> list[Token]:
     pos = _skip(_SPACE, code, 0)
     while pos < len(code):
         char = code[pos]
-        if char.isdigit() or (char == "." and code[pos + 1 : pos + 2].isdigit()):
+        if char in _DIGITS or (char == "." and code[pos + 1 : pos + 2] in _DIGITS):
             token = _number(code, pos)
         elif char == "'":
             close = code.find("'", pos + 1)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -66,6 +67,19 @@ def from_plain(value: Any, where: Node) -> Node:
     return where.with_value(value)
 
 
+# YAML 1.2's floats: PyYAML follows YAML 1.1, where `1e3` and `1.0e300` (no sign in the exponent,
+# or no dot) are strings, which would reach a comparison at run time as text.
+_YAML12_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
+MAX_INT_DIGITS = 18  # integers within 64 bits; longer ones are refused at their position
+
+
+def number_problem(value: Any) -> str | None:
+    """Why a number read from YAML or a command line cannot be used, or None."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return "numbers must be finite"
+    return None
+
+
 class _LimitsError(yaml.MarkedYAMLError):
     """A file past one of the limits above, raised while composing, at the offending mark."""
 
@@ -81,6 +95,15 @@ class _BoundedLoader(yaml.SafeLoader):
         self.depth = 0
         self.open_anchors: list[str] = []  # anchors of the collections being composed
         self.sizes: dict[int, int] = {}  # id(yaml node) -> values in it, aliases expanded
+
+    def construct_yaml_int(self, node: yaml.ScalarNode) -> Any:
+        """Python refuses int() of more than 4300 digits (and is slow before that): the digits
+        are counted first (a base's prefix counts too), and a long integer is refused where it is."""
+        digits = sum(c.isalnum() for c in str(node.value))
+        if digits > MAX_INT_DIGITS:
+            problem = f"an integer of {digits:,} digits, more than {MAX_INT_DIGITS}"
+            raise _LimitsError(problem=problem, problem_mark=node.start_mark)
+        return super().construct_yaml_int(node)
 
     def _refuse(self, mark: Any, problem: str) -> None:
         raise _LimitsError(problem=problem, problem_mark=mark)
@@ -126,6 +149,10 @@ class _BoundedLoader(yaml.SafeLoader):
         return size
 
 
+_BoundedLoader.add_implicit_resolver("tag:yaml.org,2002:float", _YAML12_FLOAT, list("-+0123456789."))
+_BoundedLoader.add_constructor("tag:yaml.org,2002:int", _BoundedLoader.construct_yaml_int)
+
+
 def _convert(node: yaml.Node, path: str, loader: yaml.SafeLoader, errors: list[Diagnostic]) -> Node:
     line, col = node.start_mark.line + 1, node.start_mark.column + 1
     if not node.tag.startswith(_STANDARD_TAG):  # `!foo` would otherwise be ignored without a word
@@ -149,8 +176,9 @@ def _convert(node: yaml.Node, path: str, loader: yaml.SafeLoader, errors: list[D
     if isinstance(node, yaml.SequenceNode):
         return Node([_convert(item, path, loader, errors) for item in node.value], path, line, col)
     value = loader.construct_object(node, deep=True)
-    if isinstance(value, float) and not math.isfinite(value):
-        errors.append(Diagnostic(path, line, col, f"numbers must be finite, got {node.value}"))
+    problem = number_problem(value)
+    if problem is not None:
+        errors.append(Diagnostic(path, line, col, f"{problem}, got {node.value}"))
     buffer = node.start_mark.buffer  # the whole text: load_text reads from a string
     source = buffer[node.start_mark.pointer : node.end_mark.pointer] if buffer is not None else None
     return Node(value, path, line, col, source=source)
@@ -198,7 +226,7 @@ def load_value(text: str, where: str) -> Any:
     loader: _BoundedLoader | None = None
     try:
         loader = _BoundedLoader(text)
-        return loader.get_single_data()
+        value = loader.get_single_data()
     except _LimitsError as exc:
         raise InputError([Diagnostic(where, 0, 0, f"YAML limit: {exc.problem}")]) from None
     except yaml.YAMLError:
@@ -206,6 +234,10 @@ def load_value(text: str, where: str) -> Any:
     finally:
         if loader is not None:
             loader.dispose()
+    problem = number_problem(value)
+    if problem is not None:
+        raise InputError([Diagnostic(where, 0, 0, f"{problem}, got {text}")])
+    return value
 
 
 def load_file(file: Path | str, display_path: str | None = None) -> Node:

@@ -217,8 +217,9 @@ def test_numbers_are_finite(tmp_path, capsys, node, message) -> None:
 
 
 def test_a_finite_param_override_is_checked_too(capsys) -> None:
+    """Refused once, at the option, before any leaf reads it."""
     line = _refused(capsys, ["validate", str(ROOT / "examples/logic.yaml"), "--param", "pause=.inf"])
-    assert "Wait: duration: expected a finite number, got inf" in line
+    assert line == "--param pause=.inf: numbers must be finite, got .inf"
 
 
 def test_unknown_tags_are_refused_at_their_line(tmp_path, capsys) -> None:
