@@ -24,7 +24,7 @@ from pegbt.core.files import MAX_RESULTS_BYTES, unreadable, write_atomically
 from pegbt.trees.failures import group_failures
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.result import EpisodeResult
-from pegbt.trees.results_file import load_results, partial_path
+from pegbt.trees.results_file import load_results, partial_path, results_path
 from pegbt.trees.summary import PointRow, point_rows, stage_rows, wilson
 
 EPISODE_PLOTS = 12  # each costs a pass over the trace and a figure
@@ -84,9 +84,7 @@ def is_results_file(path: str | Path) -> bool:
 def write_report(results: str | Path, out: str | Path, trace: str | Path | None = None) -> Path:
     """Write the report of results file `results` to `out` (.html or .md); `trace` is the trace
     to plot episodes from, by default the one the run recorded in its config."""
-    source = Path(results)
-    if source.name.endswith(".partial.jsonl"):  # load_results takes OUT and finds its partial file
-        source = source.with_name(source.name.removesuffix(".partial.jsonl"))
+    source = results_path(results)  # OUT, also when its partial file is named
     config, episodes = load_results(source)
     out = Path(out)
     blocks = _blocks(config, episodes, source, out, trace or config.get("trace"))

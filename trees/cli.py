@@ -250,10 +250,12 @@ def cmd_skills(args: argparse.Namespace) -> int:
 
 
 def cmd_schema(args: argparse.Namespace) -> int:
+    from pegbt.trees.results_schema import results_schema
     from pegbt.trees.schema import tree_schema
 
     check_outputs({"--out": args.out}, [])
-    text = json.dumps(tree_schema(args.registry), indent=2) + "\n"
+    schema = results_schema() if args.results else tree_schema(args.registry)
+    text = json.dumps(schema, indent=2) + "\n"
     if args.out:
         write_atomically(args.out, text)
     else:
@@ -379,12 +381,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     from pegbt.trees.console import console as output
     from pegbt.trees.console import episode_progress
     from pegbt.trees.grid import Grid, point_key
-    from pegbt.trees.results_file import ResultsWriter, partial_path, run_config
+    from pegbt.trees.results_file import ResultsWriter, partial_path, results_path, run_config
     from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
 
     if args.resume and args.replay:
         raise InputError([Diagnostic(args.resume, 0, 0, "--resume and --replay: one or the other")])
+    if args.resume:  # OUT.partial.jsonl names the batch as OUT does
+        args.resume = str(results_path(args.resume))
     if args.address and args.backend != "ray":
         raise InputError([Diagnostic("--address", 0, 0, "only with --backend ray")])
     if args.address and args.workers:
@@ -438,7 +442,16 @@ def cmd_run(args: argparse.Namespace) -> int:
     # Ray without --workers: every core of a local instance, or whatever the cluster at --address has
     workers = args.workers or (1 if args.backend == "local" else None if args.address else os.cpu_count())
     config = run_config(
-        request, cell_ref, first, count, workers, sys.argv, grid=grid, backend=backend, trace=args.trace
+        request,
+        cell_ref,
+        first,
+        count,
+        workers,
+        sys.argv,
+        grid=grid,
+        backend=backend,
+        trace=args.trace,
+        sources=tree.sources,
     )
     finished = {(point_key(e.grid), e.seed) for e in previous}
     console = output(stderr=True)
@@ -542,8 +555,9 @@ def build_parser() -> argparse.ArgumentParser:
     skills.add_argument("names", nargs="*", metavar="NAME", help="a skill or condition to show in full")
     skills.set_defaults(func=cmd_skills)
 
-    schema = commands.add_parser("schema", help="write the JSON Schema of tree files")
+    schema = commands.add_parser("schema", help="write the JSON Schema of tree files (or of results files)")
     schema.add_argument("--out", metavar="FILE", help="write here instead of stdout")
+    schema.add_argument("--results", action="store_true", help="the schema of `pegbt run --json` results files")
     schema.set_defaults(func=cmd_schema)
 
     cell = commands.add_parser("cell", help="look at cells: validate, show, render")

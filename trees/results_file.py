@@ -24,11 +24,14 @@ from pegbt.core.files import MAX_RESULTS_BYTES, LockedFile, read_text, write_ato
 from pegbt.trees.batch import RunRequest, episode_order
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.result import BatchResult, EpisodeResult
+from pegbt.trees.results_schema import RESULTS_FORMAT, check_results, loads
 from pegbt.trees.sources import cell_file, sha256
+
+PARTIAL_SUFFIX = ".partial.jsonl"
 
 
 def partial_path(out: str | Path) -> Path:
-    return Path(f"{out}.partial.jsonl")
+    return Path(f"{out}{PARTIAL_SUFFIX}")
 
 
 def versions() -> dict[str, str]:
@@ -55,6 +58,7 @@ def run_config(
     grid: dict[str, list[Any]] | None = None,
     backend: dict[str, Any] | None = None,
     trace: str | None = None,
+    sources: dict[str, str] | None = None,
 ) -> dict[str, Any]:
     """What `--replay` needs to run the batch again, and `--resume` to refuse another one: the
     request, the tree and cell files with the sha256 of their content, seeds, versions, command;
@@ -62,6 +66,7 @@ def run_config(
     file are a record only (a batch may resume elsewhere): `pegbt report` finds the trace there."""
     cell = cell_file(cell_ref)
     return {
+        "format": RESULTS_FORMAT,
         "request": asdict(request) | {"trace": False},
         "tree": {"path": str(Path(request.tree_file).resolve()), "sha256": sha256(request.tree_file)},
         "cell": {
@@ -69,6 +74,7 @@ def run_config(
             "path": str(cell.resolve()) if cell else None,
             "sha256": sha256(cell) if cell else None,
         },
+        "sources": dict(sources or {}),  # every file of the tree, includes too: what --resume checks
         "seed": seed,
         "episodes": episodes,
         "workers": workers,
@@ -90,8 +96,9 @@ def request_of(config: dict[str, Any], trace: bool) -> RunRequest:
             recorded[name] = tuple(value)
     request = RunRequest(**(recorded | {"tree_file": config["tree"]["path"], "trace": trace}))
     problems = []
-    for what in ("tree", "cell"):
-        path, digest = config[what].get("path"), config[what].get("sha256")
+    recorded_files = [(what, config[what].get("path"), config[what].get("sha256")) for what in ("tree", "cell")]
+    recorded_files += [("included", path, digest) for path, digest in (config.get("sources") or {}).items()]
+    for what, path, digest in recorded_files:
         if path is None:
             continue
         try:
@@ -106,35 +113,45 @@ def request_of(config: dict[str, Any], trace: bool) -> RunRequest:
     return request
 
 
+def results_path(given: str | Path) -> Path:
+    """OUT for OUT or its partial file `OUT.partial.jsonl`: either names the batch."""
+    path = Path(given)
+    return path.with_name(path.name.removesuffix(PARTIAL_SUFFIX)) if path.name.endswith(PARTIAL_SUFFIX) else path
+
+
 def load_results(out: str | Path) -> tuple[dict[str, Any], list[EpisodeResult]]:
     """The configuration and the finished episodes of a results file: its partial file when a
-    batch broke off (a superset of OUT, see `ResultsWriter`), else OUT. A truncated last line of
-    the partial file (the crash came mid-write) is dropped; episodes are unique by seed (and a
-    sweep's combination), sorted as the batch ran them."""
-    partial = partial_path(out)
-    source = partial if partial.exists() else Path(out)
+    batch broke off (a superset of OUT, see `ResultsWriter`), else OUT; either may be named. A
+    truncated last line of the partial file (the crash came mid-write) is dropped; the rest must
+    pass `results_schema.check_results` whole; episodes are unique by seed (and a sweep's
+    combination), sorted as the batch ran them."""
+    partial = partial_path(results_path(out))
+    source = partial if partial.exists() else results_path(out)
     text = read_text(source, MAX_RESULTS_BYTES)
     try:
         if source == partial:
             lines = text.splitlines()
             if lines and not text.endswith("\n"):
                 lines.pop()  # cut off mid-write
-            records = [json.loads(line) for line in lines]
+            records = [loads(line) for line in lines]
+            if not all(isinstance(r, dict) for r in records):
+                raise TypeError("a line is not a JSON object")
             config = next(r["config"] for r in records if r.get("type") == "config")
             raw = [r["episode"] for r in records if r.get("type") == "episode"]
         else:
-            data = json.loads(text)
+            data = loads(text)
+            if not isinstance(data, dict):
+                raise TypeError("not a JSON object")
             config, raw = data["config"], data["episodes"]
-        episodes = {(point_key(e.grid), e.seed): e for e in map(EpisodeResult.from_json, raw)}
-        if not isinstance(config["tree"]["path"], str) or not isinstance(config["request"], dict):
-            raise TypeError("the config names no tree file or request")
-        grid = config.get("grid") or {}
-        points = Grid(grid) if grid else None
-        if points is not None:
-            points.refuse_beyond()
-    except (ValueError, KeyError, TypeError, AttributeError, StopIteration) as exc:
+            if not isinstance(raw, list):
+                raise TypeError("episodes is not a list")
+    except (ValueError, KeyError, TypeError, StopIteration) as exc:
         message = f"not a results file of `pegbt run --json` with its config: {type(exc).__name__}: {exc}"
         raise InputError([Diagnostic(str(source), 0, 0, message)]) from None
+    check_results(config, raw, str(source))
+    grid = config.get("grid") or {}
+    points = Grid(grid) if grid else None
+    episodes = {(point_key(e.grid), e.seed): e for e in map(EpisodeResult.from_json, raw)}
     return config, sorted(episodes.values(), key=episode_order(points))
 
 

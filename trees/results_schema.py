@@ -1,0 +1,148 @@
+"""The versioned JSON Schema of a results file (`pegbt run --json`, whole or partial), and the
+checks that no schema can state (seeds within the recorded batch, combinations of the recorded
+grid). Everything `report`, `--resume` and `--replay` read back passes here first, so that a
+tampered file is refused whole, never half used. `pegbt schema --results` prints the schema."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from typing import Any
+
+from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.trees.grid import MAX_GRID_POINTS, Grid
+
+RESULTS_FORMAT = 1  # `config.format`; files written before it existed hold none and are format 1
+
+_TIME = {"type": "number", "minimum": 0}
+_STATUS = {"enum": ["SUCCESS", "FAILURE", "RUNNING", "INVALID", "SKIPPED"]}
+_DIGEST = {"type": ["string", "null"], "pattern": "^[0-9a-f]{64}$"}
+
+EPISODE_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "required": ["seed", "status", "reason", "sim_time_s", "wall_time_s"],
+    "properties": {
+        "seed": {"type": "integer", "minimum": 0},
+        "status": {"enum": ["SUCCESS", "FAILURE"]},
+        "reason": {"type": "string", "maxLength": 10_000},
+        "sim_time_s": _TIME,
+        "wall_time_s": _TIME,
+        "tree_status": _STATUS,
+        "stages": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["path", "status", "start_s"],
+                "properties": {
+                    "path": {"type": "string"},
+                    "status": _STATUS,
+                    "start_s": _TIME,
+                    "end_s": {"type": ["number", "null"], "minimum": 0},
+                    "reason": {"type": "string"},
+                },
+            },
+        },
+        "fallbacks_entered": {"type": "array", "items": {"type": "string"}},
+        "peak_force_n": {"type": ["number", "null"], "minimum": 0},
+        "grid": {"type": "object"},
+    },
+}
+
+CONFIG_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "required": ["request", "tree", "cell", "seed", "episodes"],
+    "properties": {
+        "format": {"const": RESULTS_FORMAT},
+        "request": {
+            "type": "object",
+            "required": ["tree_file"],
+            "properties": {
+                "tree_file": {"type": "string"},
+                "params": {"type": "object"},
+                "cell": {"type": ["string", "null"]},
+                "cell_params": {"type": "object"},
+                "include_path": {"type": "array", "items": {"type": "string"}},
+            },
+        },
+        "tree": {
+            "type": "object",
+            "required": ["path", "sha256"],
+            "properties": {"path": {"type": "string"}, "sha256": _DIGEST},
+        },
+        "cell": {
+            "type": "object",
+            "required": ["ref"],
+            "properties": {"ref": {"type": "string"}, "path": {"type": ["string", "null"]}, "sha256": _DIGEST},
+        },
+        "sources": {"type": "object", "additionalProperties": _DIGEST},
+        "seed": {"type": "integer", "minimum": 0},
+        "episodes": {"type": "integer", "minimum": 1},
+        "grid": {
+            "type": "object",
+            "additionalProperties": {"type": "array", "minItems": 1},
+            "maxProperties": 64,
+        },
+        "trace": {"type": ["string", "null"]},
+    },
+}
+
+
+def results_schema() -> dict[str, Any]:
+    """The schema of a whole results file (OUT), for other tools; a partial file holds one
+    `{"type": "config", "config": ...}` line, then `{"type": "episode", "episode": ...}` lines."""
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": f"pegbt results file, format {RESULTS_FORMAT}",
+        "type": "object",
+        "required": ["config", "episodes"],
+        "properties": {"config": CONFIG_SCHEMA, "episodes": {"type": "array", "items": EPISODE_SCHEMA}},
+    }
+
+
+def loads(text: str) -> Any:
+    """JSON as the schema means it: Python's json takes NaN and Infinity, which no results
+    file holds; they are refused here rather than counted."""
+
+    def refuse(constant: str) -> None:
+        raise ValueError(f"{constant} is not a JSON number")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def _schema_errors(value: Any, schema: dict[str, Any], where: str) -> list[str]:
+    import jsonschema
+
+    validator = jsonschema.Draft202012Validator(schema)
+    found = []
+    for error in sorted(validator.iter_errors(value), key=lambda e: list(e.absolute_path)):
+        at = "/".join(str(part) for part in error.absolute_path)
+        found.append(f"{where}{'/' + at if at else ''}: {error.message}")
+    return found
+
+
+def check_results(config: Any, episodes: Sequence[Any], source: str) -> None:
+    """Refuse a results file whose configuration or episodes are not what pegbt writes: the
+    schema, then the seeds within the batch, each episode's combination one of the grid's."""
+    problems = _schema_errors(config, CONFIG_SCHEMA, "config")
+    for index, episode in enumerate(episodes):
+        problems += _schema_errors(episode, EPISODE_SCHEMA, f"episodes/{index}")
+    if not problems:
+        first, count = config["seed"], config["episodes"]
+        grid = Grid(config.get("grid") or {})
+        if len(grid) > MAX_GRID_POINTS:
+            problems.append(f"config/grid: {len(grid):,} combinations, more than the limit of {MAX_GRID_POINTS:,}")
+        for index, episode in enumerate(episodes):
+            if not first <= episode["seed"] < first + count:
+                problems.append(
+                    f"episodes/{index}: seed {episode['seed']} is outside the batch {first}-{first + count - 1}"
+                )
+            combination = episode.get("grid") or {}
+            if len(grid) and grid.place(combination) is None:
+                problems.append(f"episodes/{index}: the combination {combination} is not one of the grid's")
+            elif combination and not len(grid):
+                problems.append(f"episodes/{index}: a combination in a batch without a grid")
+        if len(episodes) > count * max(1, len(grid)):
+            problems.append(f"{len(episodes)} episodes, more than the batch holds")
+    if problems:
+        shown = problems[:5] + ([f"... and {len(problems) - 5} more"] if len(problems) > 5 else [])
+        raise InputError([Diagnostic(source, 0, 0, f"not a results file pegbt wrote: {p}") for p in shown])
