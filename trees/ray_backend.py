@@ -99,17 +99,31 @@ class RayBackend:
             self.ray.shutdown()
 
 
+# HTTP/2's client preface and an empty SETTINGS frame: a Ray head's GCS is a gRPC server, which
+# answers with a SETTINGS frame of its own (RFC 9113, sec. 3.4); anything else listening there
+# (a web server, a database) does not, and ray.init would retry it without end.
+_HTTP2_PREFACE = b"PRI * HTTP/2.0\r\n\r\nSM\r\n\r\n" + bytes([0, 0, 0, 4, 0, 0, 0, 0, 0])
+_SETTINGS = 4
+
+
 def _check_reachable(address: str) -> None:
-    """Refuse a HOST:PORT nothing listens on at once: ray.init retries it for minutes, in C++
-    where neither Ctrl-C nor SIGTERM reaches Python."""
+    """Refuse a HOST:PORT nothing listens on, or where what listens is no gRPC server, at once:
+    ray.init retries either for minutes, in C++ where neither Ctrl-C nor SIGTERM reaches Python."""
     host, _, port = address.rpartition(":")
     if not host or not port.isdigit():
         raise InputError([Diagnostic("--address", 0, 0, f"expected auto or HOST:PORT, got {address!r}")])
     try:
-        socket.create_connection((host, int(port)), timeout=CONNECT_S).close()
+        with socket.create_connection((host, int(port)), timeout=CONNECT_S) as connection:
+            connection.sendall(_HTTP2_PREFACE)
+            answer = connection.recv(9)
+    except TimeoutError:
+        answer = b""
     except OSError as exc:
         message = f"no Ray cluster at {address}: {exc.strerror or exc} (`ray start --head` on that node gives one)"
         raise InputError([Diagnostic("--address", 0, 0, message)]) from None
+    if len(answer) < 4 or answer[3] != _SETTINGS:
+        message = f"what listens at {address} is not a Ray head (it does not answer as a gRPC server)"
+        raise InputError([Diagnostic("--address", 0, 0, message)])
 
 
 def _first_line(exc: Exception) -> str:

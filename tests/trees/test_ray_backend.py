@@ -94,3 +94,21 @@ def test_a_ray_worker_killed_mid_episode_costs_a_retry_not_an_episode(ray_instan
     assert killed
     assert [e.seed for e in batch.episodes] == [0, 1, 2, 3]  # each once
     assert {e.reason for e in batch.episodes} == {"time limit 200 s reached"}  # the lost one ran again
+
+
+def test_the_address_probe_knows_a_ray_head_from_any_other_listener(ray_instance) -> None:
+    """A real GCS passes the probe; a listener that is no gRPC server (a web server, here a
+    socket that accepts and stays silent) is refused within seconds, where ray.init would
+    retry it without end."""
+    import socket
+
+    from pegbt.core.diagnostics import InputError
+    from pegbt.trees.ray_backend import CONNECT_S, _check_reachable
+
+    _check_reachable(ray_instance.get_runtime_context().gcs_address)
+    with socket.create_server(("127.0.0.1", 0)) as silent:
+        address = f"127.0.0.1:{silent.getsockname()[1]}"
+        started = time.monotonic()
+        with pytest.raises(InputError, match="is not a Ray head"):
+            _check_reachable(address)
+        assert time.monotonic() - started < CONNECT_S + 5
