@@ -513,12 +513,27 @@ def _check_handle(v: dict[str, Any], refuse: Callable[[str, str], None]) -> None
         )
 
 
+MAX_BORE_PIECES = 1024
+"""The most convex pieces the bores of one plate may take, holes x `ring_boxes` (README,
+"Cells"): MuJoCo's compile time and every step's collision work grow with them (a plate of 300
+holes took 43 s and 1.5 GB for one episode), so a cell beyond it is refused before it compiles.
+The shipped cells use at most 6 x 32 = 192."""
+
+
 def _holes(v: dict[str, Any], node: Node, diags: list[Diagnostic]) -> tuple[HoleConfig, ...]:
     holes = [v["fixture"]["hole"]]
     fixture, fixture_values = node.value["fixture"], v["fixture"]
     nodes = [fixture.value["hole"]]
     others = fixture.value.get("other_holes")
-    if others is not None:
+    ring = fixture_values["ring_boxes"]
+    if others is not None and others.is_sequence and (1 + len(others.value)) * ring > MAX_BORE_PIECES:
+        count = 1 + len(others.value)
+        message = (
+            f"{count} holes x {ring} ring_boxes = {count * ring:,} convex pieces, more than the limit of "
+            f"{MAX_BORE_PIECES:,}: fewer holes, or fewer ring_boxes"
+        )
+        diags.append(others.diag(message))
+    elif others is not None:
         if not others.is_sequence:
             diags.append(others.diag("other_holes: expected a list of hole mappings"))
         else:

@@ -77,3 +77,17 @@ def test_top_face_has_no_gaps_and_the_opening_is_as_designed(name, overrides):
         assert not wrong.any(), (
             f"{name}: {points[checked][wrong][:5]} at {got[checked][wrong][:5]}, not {want[checked][wrong][:5]}"
         )
+
+
+def test_a_plate_of_many_holes_is_refused_by_what_it_would_cost_before_it_compiles() -> None:
+    """10,000 small holes passed `cell validate` and then never started; the bores' convex
+    pieces (holes x ring_boxes) are bounded at the file, and the limit names both factors."""
+    from pegbt.core.diagnostics import InputError
+    from pegbt.sim.cellfile import MAX_BORE_PIECES
+
+    hole = {"shape": "round", "size": "1 mm", "depth": "5 mm", "x": "0 mm", "y": "0 mm"}
+    many = [hole] * (MAX_BORE_PIECES // 32)  # with the main hole: one ring of 32 too many
+    with pytest.raises(InputError, match=rf"{len(many) + 1} holes x 32 ring_boxes = 1,056 convex pieces, more than"):
+        load_cell_config("cranfield", {"fixture.other_holes": many})
+    at_the_limit = {"fixture.other_holes": many[:-1], "fixture.size": ["2 m", "2 m"]}
+    load_cell_config("cranfield", at_the_limit)
