@@ -415,6 +415,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     if points is not None:
         points.refuse_beyond()
     json_out = args.resume or args.json
+    outputs = {
+        "--json": json_out,
+        "--trace": args.trace,
+        "--json's partial file": json_out and str(partial_path(json_out)),
+    }
+    check_outputs(outputs, [request.tree_file, *([args.replay] if args.replay else [])])  # before any work
     if json_out and not args.resume and partial_path(json_out).exists():  # never overwrite finished episodes
         partial = partial_path(json_out)
         if LockedFile.busy(partial):
@@ -432,12 +438,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         *([cell_path] if cell_path else []),
         *([args.replay] if args.replay else []),
     ]
-    outputs = {
-        "--json": json_out,
-        "--trace": args.trace,
-        "--json's partial file": json_out and str(partial_path(json_out)),
-    }
-    check_outputs(outputs, inputs)
+    check_outputs(outputs, inputs)  # again, now that the includes and the cell file are known
     backend = {"name": args.backend, **({"address": args.address} if args.address else {})}
     # Ray without --workers: every core of a local instance, or whatever the cluster at --address has
     workers = args.workers or (1 if args.backend == "local" else None if args.address else os.cpu_count())

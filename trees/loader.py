@@ -88,7 +88,11 @@ def load_tree(
     shown = str(file)  # as the user wrote it, in every diagnostic
     if shown.startswith(SHIPPED):  # `pegbt:lock_insertion.yaml`: a tree shipped in pegbt.trees
         file = SHIPPED_DIR / shown.removeprefix(SHIPPED)
-    folders = (Path(file).resolve().parent, *(Path(d).resolve() for d in include_path))
+    problem = unreadable(file, MAX_FILE_BYTES)  # before resolving: a symlink loop cannot resolve
+    if problem is not None:
+        raise InputError([Diagnostic(shown, 1, 1, problem)])
+    # realpath, not Path.resolve: a folder that is a symlink loop is then a folder with no files
+    folders = (Path(file).resolve().parent, *(Path(os.path.realpath(d)) for d in include_path))
     loader = _Loader(registry if registry is not None else SkillRegistry.default(), folders)
     override_site = Node(None, "--param", 0, 0)
     overrides = {name: from_plain(value, Node(None, f"--param {name}", 0, 0)) for name, value in (params or {}).items()}

@@ -138,3 +138,16 @@ def test_learn_ilc_checks_its_plot_before_any_episode(tmp_path) -> None:
     kept = tree.read_bytes()
     _refused("learn", "ilc", str(tree), "-o", str(tmp_path / "a.npz"), "--plot", str(tree), text="--plot: is an input")
     assert tree.read_bytes() == kept and not (tmp_path / "a.npz").exists()
+
+
+def test_path_edge_cases_are_one_line(tmp_path) -> None:
+    """A tree that is a symlink loop, and output names past the file system's limit once pegbt's
+    suffixes (`.partial.jsonl`, the temporary file's) are added."""
+    loop = tmp_path / "loop.yaml"
+    loop.symlink_to(loop)
+    assert _refused("validate", str(loop), text="a symlink loop") == f"{loop}:1:1: cannot read file: a symlink loop"
+    long_enough_alone = tmp_path / ("b" * 240 + ".json")  # fits, but its partial file does not
+    _refused("run", LOGIC, "--json", str(long_enough_alone), text="the name is longer than the file system allows")
+    too_long = tmp_path / ("c" * 300 + ".json")
+    _refused("run", LOGIC, "--json", str(too_long), text="--json: the name is longer than the file system allows")
+    assert list(tmp_path.iterdir()) == [loop]
