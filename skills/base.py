@@ -84,6 +84,11 @@ class _CommandingArm(ArmView):
         self._arm.hold()
 
 
+class UndeclaredEntry(LookupError):
+    """A leaf read or wrote a blackboard entry it did not declare: the validator, the export's
+    ports and the scope checks would all have judged the tree on a false declaration."""
+
+
 class Skill(py_trees.behaviour.Behaviour):
     """Base of every leaf. Subclasses declare `params` (core.fields.Field per name), the
     blackboard keys they read and write, and implement py_trees' initialise/update/terminate.
@@ -114,6 +119,9 @@ class Skill(py_trees.behaviour.Behaviour):
         self.key_map = keys if isinstance(keys, KeyMap) else KeyMap(dict(keys))
         self.reason = ""
         self._arm_view: _CommandingArm | None = None
+        # what `read` and `write` accept: the declarations the validator checked, enforced
+        self._writable = frozenset(self.keys_written(self.args))
+        self._readable = frozenset(self.keys_read(self.args)) | self._writable  # a writer reads back its own
         self.reset()
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
@@ -199,6 +207,8 @@ class Skill(py_trees.behaviour.Behaviour):
         return self.ctx.clock.time
 
     def read(self, key: str, default: Any = _MISSING) -> Any:
+        if key not in self._readable:
+            raise UndeclaredEntry(f"{type(self).__name__} reads '{key}' without declaring it in `reads`")
         name = self.key_map.name(key)
         if name in self.ctx.blackboard:
             return self.ctx.blackboard[name]
@@ -209,6 +219,8 @@ class Skill(py_trees.behaviour.Behaviour):
         raise KeyError(key if name == self.key_map.scope + key else name)  # a scope's prefix says nothing
 
     def write(self, key: str, value: Any) -> None:
+        if key not in self._writable:
+            raise UndeclaredEntry(f"{type(self).__name__} writes '{key}' without declaring it in `writes`")
         self.ctx.blackboard[self.key_map.name(key)] = value
 
     def fail(self, reason: str) -> Status:

@@ -122,6 +122,7 @@ class AdmittanceState(Skill):
     exit condition (`done`) and may set the torques (`torque_setpoint`) or a desired velocity."""
 
     base_params: ClassVar[dict[str, Field]] = {}
+    # every state but S2 goes on from S2's contact point and F/T window
     reads: ClassVar[tuple[str, ...]] = ("contact_point", "ft_window")
     needs = frozenset({"arm", "wrist"})
     paper = "004 Fig. 4, eq. 9, Table 3"
@@ -134,8 +135,12 @@ class AdmittanceState(Skill):
         self.started = self.now
         self.low = HeldFor()
         self.touched = False
-        self.window: WrenchWindow = self.read("ft_window", None) or reading_window()
+        self.window: WrenchWindow = self.start_window()
         self.contact_point = self.read("contact_point", None)
+
+    def start_window(self) -> WrenchWindow:
+        """The F/T window this state classifies from: S2's, carried on the blackboard."""
+        return self.read("ft_window", None) or reading_window()
 
     def twist_in_tcp(self) -> np.ndarray:
         tcp = self.arm.tcp_pose()
@@ -237,9 +242,11 @@ class Contact(AdmittanceState):
     needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S2"
 
+    def start_window(self) -> WrenchWindow:
+        return reading_window()  # S2 starts the window the later states go on with
+
     def initialise(self) -> None:
         super().initialise()
-        self.window = reading_window()
         self.steady = HeldFor()
 
     def done(self, wrench: np.ndarray) -> bool:
@@ -453,7 +460,8 @@ class Complete(AdmittanceState):
     """S6: F_d = 0, the peg comes to rest in the bore; SUCCESS after `hold`."""
 
     params = {**_gains("S6"), "hold": Field(float, "time", default=0.2, range=(0.0, 10.0), doc="rest this long")}
-    reads = ()
+    # S6 may follow a state stood in: it then rests from where it starts, with a window of its own
+    defaults = {"contact_point": None, "ft_window": None}
     paper = "004 Fig. 4, S6"
 
     def done(self, wrench: np.ndarray) -> bool:
@@ -483,15 +491,16 @@ class BackOff(AdmittanceState):
             float, "angle", default=math.radians(1.0), range=(0.0, 0.5), doc="done turning within this"
         ),
     }
-    reads = ()
+    # optional keys: with Align stood in, or before any Align, there was no runaway
+    reads = (*AdmittanceState.reads, "runaway")
+    defaults = {"contact_point": None, "ft_window": None, "runaway": False}
     paper = "004 (recovery from S3)"
 
     def initialise(self) -> None:
         super().initialise()
         tcp = self.arm.tcp_pose()
         self.origin = tcp.position.copy()
-        # an optional key: with Align stood in, or before any Align, there was no runaway
-        self.upright = self.args["upright_after_runaway"] and bool(self.read("runaway", False))
+        self.upright = self.args["upright_after_runaway"] and bool(self.read("runaway"))
 
     def desired_velocity(self) -> np.ndarray | None:
         velocity = np.array([0.0, 0.0, self.args["speed"], 0.0, 0.0, 0.0])

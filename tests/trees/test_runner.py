@@ -247,7 +247,7 @@ class Boom(Skill):
 
     def update(self) -> Status:
         if self.args["where"] == "update":
-            self.read("contact_height")  # never written: KeyError
+            self.read("contact_height")  # not declared in `reads`: refused
         return Status.RUNNING
 
     def terminate(self, new_status: Status) -> None:
@@ -262,7 +262,8 @@ def test_an_exception_in_a_leaf_names_the_node_and_where_its_file_wrote_it(regis
     tree = load_tree(main, registry=mine)
     result = run_episode(tree, CLOCK, 0)
     assert_status(result, "FAILURE")
-    assert result.reason == f"error in /t/part/Boom ({part}:6:7): KeyError: 'contact_height'"
+    undeclared = "UndeclaredEntry: Boom reads 'contact_height' without declaring it in `reads`"
+    assert result.reason == f"error in /t/part/Boom ({part}:6:7): {undeclared}"
     assert ("/t/Probe", "INVALID") in terminated  # the tree was still stopped
     assert result.tree_status == "RUNNING"
 
@@ -511,3 +512,21 @@ def test_an_observer_that_raises_fails_its_episode_only(run, tree_file) -> None:
     for observer in (RaisesAtTheEnd(), RaisesPerTick()):
         result = run(path, observers=[observer])
         assert (result.status, result.reason) == ("FAILURE", "error: RuntimeError: observer bug")
+
+
+class WritesAside(Skill):
+    """Test leaf: declares `done` and writes `other` as well."""
+
+    writes = ("done",)
+
+    def update(self) -> Status:
+        self.write("done", True)
+        self.write("other", 1)
+        return Status.SUCCESS
+
+
+def test_a_leaf_writing_an_entry_it_did_not_declare_fails_its_episode(registry, tree_file) -> None:
+    tree = load_tree(tree_file("skill: WritesAside", name="w"), registry=registry.with_skills(WritesAside))
+    result = run_episode(tree, CLOCK, 0)
+    assert_status(result, "FAILURE")
+    assert result.reason.endswith("UndeclaredEntry: WritesAside writes 'other' without declaring it in `writes`")
