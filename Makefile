@@ -48,7 +48,7 @@ check: lint typecheck
 # Refresh the lock to the newest versions pyproject.toml allows, for this machine's Python; then
 # `make test`, rerun the benchmarks and update the figures they quote (README, "Environment").
 lock: $(STAMP)
-	$(BIN)/uv pip compile pyproject.toml --extra dev --generate-hashes --upgrade \
+	$(BIN)/uv pip compile --quiet pyproject.toml --extra dev --generate-hashes --upgrade \
 		--python-version 3.11 --find-links $(TORCH_WHEELS) --no-emit-find-links \
 		--custom-compile-command "make lock" -o $(LOCK)
 

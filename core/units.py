@@ -133,17 +133,32 @@ def _describe(exponents: Exponents) -> str:
     return "of another dimension"
 
 
-def _parse_unit(unit: str, value: str) -> tuple[float, Exponents]:
+def _unknown_unit_hint(name: str, expected: Exponents | None) -> str:
+    """A suggestion for an unknown unit; where the dimension is known, only units of it (a
+    length written '3 sec' is not told to write 's')."""
+    candidates = [u for u, (_, dims) in _UNITS.items() if expected is None or dims == expected]
+    hint = did_you_mean(name, candidates)
+    spelled = _SPELLED_OUT.get(name.lower())
+    if not hint and spelled is not None and spelled in candidates:
+        hint = f" (did you mean '{spelled}'?)"
+    if not hint and expected is not None:
+        kind = next((d for d, (dims, _) in DIMENSIONS.items() if dims == expected), None)
+        if kind is not None and kind in DISPLAY and DISPLAY[kind].units != ("",):
+            hint = f" ({describe_dimension(kind)} is written in {', '.join(DISPLAY[kind].units)})"
+    return hint
+
+
+def _parse_unit(unit: str, value: str, expected: Exponents | None = None) -> tuple[float, Exponents]:
     numerator, _, denominator = unit.partition("/")
     scale, dims = 1.0, [0, 0, 0, 0]
+    single = len(unit.replace("*", " ").replace("·", " ").replace("/", " ").split()) == 1
     for sign, part in ((1, numerator), (-1, denominator)):
         for token in part.replace("*", " ").replace("·", " ").split():
             match = _FACTOR.match(token)
             name, power = (match.group(1), int(match.group(2) or 1)) if match else (token, 1)
             if name not in _UNITS:
-                hint = did_you_mean(name, _UNITS)
-                if not hint and name.lower() in _SPELLED_OUT:
-                    hint = f" (did you mean '{_SPELLED_OUT[name.lower()]}'?)"
+                # a unit of one word must be of the field's dimension; of a compound, its parts need not
+                hint = _unknown_unit_hint(name, expected if single else None)
                 raise UnitError(f"unknown unit '{name}' in '{value}'{hint}")
             factor, exps = _UNITS[name]
             scale *= factor ** (sign * power)
@@ -173,7 +188,7 @@ def parse_quantity(value: object, dimension: str) -> float:
     number, unit = float(match.group(1)), match.group(2)
     if not unit:
         return number
-    scale, dims = _parse_unit(unit, value)
+    scale, dims = _parse_unit(unit, value, expected)
     if dims != expected:
         raise UnitError(f"'{value}' is {_describe(dims)}, expected {_describe(expected)} like '{example}'")
     return number * scale

@@ -10,6 +10,12 @@ Needs the optional extra `pegbt[gym]`; nothing else in pegbt imports gymnasium."
 
 from __future__ import annotations
 
+import os
+
+# MuJoCo picks its GL platform once, when it is first imported, and pegbt.gym.env imports it:
+# headless by default, as `pegbt cell render` (a desktop user may set MUJOCO_GL=glfw first)
+os.environ.setdefault("MUJOCO_GL", "egl")
+
 import gymnasium
 
 from pegbt.gym.env import CellEnv

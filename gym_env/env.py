@@ -11,7 +11,6 @@ API's measure of progress, which the judge's ground truth gives.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from itertools import accumulate
@@ -31,9 +30,6 @@ from pegbt.trees.cells import open_cell
 from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer
 from pegbt.trees.runner import EpisodeLoop
-
-# headless rendering by default, as `pegbt cell render` (a desktop user may set MUJOCO_GL=glfw)
-os.environ.setdefault("MUJOCO_GL", "egl")
 
 POLICY_TREE = Path(__file__).with_name("policy.yaml")
 NEEDS = frozenset({"arm", "wrist", "perception"})  # what the observation reads
@@ -198,9 +194,16 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
             return None
         if self._episode is None:
             raise RuntimeError("call reset() before render()")
+        import mujoco
+
         from pegbt.sim.render import scene_view  # matplotlib and the renderer load only when asked
 
-        return scene_view(self.cell, self._episode.inner, self.width, self.height).pixels
+        try:
+            return scene_view(self.cell, self._episode.inner, self.width, self.height).pixels
+        except mujoco.FatalError as exc:  # mujoco was imported, before pegbt.gym, without a GL platform
+            raise RuntimeError(
+                f"cannot render: {exc}. Set MUJOCO_GL=egl (headless) or glfw before anything imports mujoco"
+            ) from None
 
     def close(self) -> None:
         self._end()

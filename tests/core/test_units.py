@@ -87,3 +87,20 @@ def test_every_dimension_has_a_display_unit_that_parses_back() -> None:
     for dimension in DIMENSIONS:
         for value in (1.234e-4, 0.02, 3.5, 1234.5):
             assert parse_quantity(format_quantity(value, dimension), dimension) == pytest.approx(value, rel=1e-5)
+
+
+@pytest.mark.parametrize(
+    ("written", "dimension", "hint"),
+    [
+        ("3 sec", "length", "(a length is written in mm, m)"),  # not 's': a length takes no time unit
+        ("3 sec", "time", "(did you mean 's'?)"),
+        ("3 mmm", "length", "(did you mean 'mm'?)"),
+        ("3 degrees", "angle", "(did you mean 'deg'?)"),
+    ],
+)
+def test_a_unit_hint_suggests_only_units_of_the_field_s_dimension(written: str, dimension: str, hint: str) -> None:
+    from pegbt.core.units import UnitError, parse_quantity
+
+    with pytest.raises(UnitError) as info:
+        parse_quantity(written, dimension)
+    assert str(info.value).endswith(hint)

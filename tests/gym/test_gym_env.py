@@ -57,6 +57,22 @@ def test_render_gives_one_rgb_frame() -> None:
     assert frame.shape == (48, 64, 3) and frame.dtype == np.uint8 and frame.std() > 0
 
 
+def test_render_works_without_mujoco_gl_in_the_environment() -> None:
+    """The CLI set MUJOCO_GL, the env did not: render() ended in mujoco.FatalError."""
+    import os
+
+    code = (
+        "import gymnasium, pegbt.gym\n"
+        "env = gymnasium.make('pegbt/Cell-v0', render_mode='rgb_array', width=64, height=48)\n"
+        "env.reset(seed=0)\n"
+        "print(env.render().shape)\n"
+    )
+    environment = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=environment, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "(48, 64, 3)"
+
+
 def test_random_rollouts_repeat_and_two_envs_of_one_cell_step_side_by_side() -> None:
     cell = open_cell("round_hole")
     one, two = CellEnv(cell), CellEnv(cell)
