@@ -1,7 +1,7 @@
 """`pegbt skills [NAME...]`: the registered leaves for people, every value in the units a tree
-file writes (`0.3 mm`, not `0.0003`). The listing gives each leaf's summary sentence and its
-parameters; `pegbt skills NAME` one leaf in full: every parameter, its blackboard keys and
-defaults, what it needs, its paper and its whole doc."""
+file writes (`0.3 mm`, not `0.0003`). The listing gives each leaf's summary sentence on one
+line; `pegbt skills NAME` one leaf in full: every parameter, its blackboard keys and defaults,
+what it needs, its paper and its whole doc."""
 
 from __future__ import annotations
 
@@ -58,15 +58,13 @@ def parameter_table(cls: type[Skill]) -> Table:
 
 
 def listing(registry: SkillRegistry) -> Group:
-    """Every leaf: its summary, its parameters and its facts on one line."""
-    parts: list[RenderableType] = []
-    for name, cls in sorted(registry.items()):
-        # the heading is a line of its own, not the table's title, which rich folds to the table's width
-        parts.append(Text(f"{cls.kind} {name} ({family_of(cls)}): {cls.summary()}", style="bold"))
-        if cls.params:
-            parts.append(parameter_table(cls))
-        parts.append(Text("  " + "; ".join(f"{k}: {v}" for k, v in facts_of(cls).items())))
-    return Group(*parts)
+    """Every leaf on one line: kind, name, family and its summary sentence; `pegbt skills NAME`
+    shows one in full (the whole listing with every table ran to some 600 lines)."""
+    lines: list[RenderableType] = [
+        Text(f"{cls.kind} {name} ({family_of(cls)}): {cls.summary()}") for name, cls in sorted(registry.items())
+    ]
+    lines.append(Text(f"\n{len(lines)} skills and conditions; `pegbt skills NAME...` shows parameters, keys and paper"))
+    return Group(*lines)
 
 
 def details(name: str, cls: type[Skill]) -> Group:

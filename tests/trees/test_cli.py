@@ -224,14 +224,23 @@ def test_validate_refuses_a_camera_cell_tree_that_never_locates_the_hole(capsys)
     assert main(["validate", vision, "--cell", "large_hole"]) == 0
 
 
-def test_skills_shows_family_paper_needs_and_keys(registry, capsys) -> None:
-    assert main(["skills"], registry=registry.with_skills(NeedsTheWorld)) == 0
+def test_skills_lists_one_line_each_and_shows_family_paper_needs_and_keys_by_name(registry, capsys) -> None:
+    mine = registry.with_skills(NeedsTheWorld)
+    assert main(["skills"], registry=mine) == 0
+    short = capsys.readouterr().out.splitlines()
+    assert any(line.startswith("skill Wait (builtin): ") for line in short) and "family: builtin" not in short
+    assert len(short) <= len(list(mine.items())) + 3  # one line a leaf, and a footer
+    assert main(["skills", "Wait", "NeedsTheWorld", "Probe"], registry=mine) == 0
     listing = capsys.readouterr().out
     assert "skill Wait (builtin)" in listing and "family: builtin" in listing
-    assert (
-        f"family: {NeedsTheWorld.__module__}; paper: 004 Fig. 4, S3; needs: a Cartesian arm, a wrist force/torque "
-        "sensor and a hole estimate (perception); reads: contact_height; writes: aligned"
-    ) in " ".join(listing.split())  # a leaf outside pegbt.skills.leaves: its family is its module
+    facts = [
+        f"family: {NeedsTheWorld.__module__}",  # a leaf outside pegbt.skills.leaves: its family is its module
+        "paper: 004 Fig. 4, S3",
+        "needs: a Cartesian arm, a wrist force/torque sensor and a hole estimate (perception)",
+        "reads: contact_height",
+        "writes: aligned",
+    ]
+    assert all(fact in listing.splitlines() for fact in facts), listing
     assert "skill Probe (" in listing  # the test registry's own leaf
 
 
@@ -254,7 +263,7 @@ def test_schema_and_skills(tmp_path, capsys) -> None:
         for v in schema["$defs"]["node"]["oneOf"]
     ]
     assert {"Wait", "Succeed", "Fail", "SetBlackboard", "CheckBlackboard"} <= set(names)
-    assert main(["skills"]) == 0
+    assert main(["skills", "Wait"]) == 0
     listing = capsys.readouterr().out
     assert "Wait" in listing and "duration" in listing and "time" in listing
 
@@ -355,7 +364,8 @@ def test_the_skills_listing_shows_whole_summaries_and_values_in_declared_units()
     heading = next(line for line in lines if line.startswith("condition NoPersistentWrenchError"))
     assert heading.endswith("has held for `persistence` without a break.")  # one line, the whole sentence
     assert "skill Insert (perturbation): 001 eq. 26: push along the perceived hole axis" in done.stdout
-    tolerance = next(line for line in lines if line.startswith("│ tolerance ") and "C1:" in line)
+    approach = _pegbt("skills", "ApproachHole").stdout.splitlines()
+    tolerance = next(line for line in approach if line.startswith("│ tolerance ") and "C1:" in line)
     assert "0.3 mm" in tolerance and "[0.001 mm, 50 mm]" in tolerance and "0.0003" not in tolerance
 
 
