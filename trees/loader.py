@@ -94,6 +94,7 @@ def load_tree(
     # realpath, not Path.resolve: a folder that is a symlink loop is then a folder with no files
     folders = (Path(file).resolve().parent, *(Path(os.path.realpath(d)) for d in include_path))
     loader = _Loader(registry if registry is not None else SkillRegistry.default(), folders)
+    loader.overrides = dict(params or {})
     override_site = Node(None, "--param", 0, 0)
     overrides = {name: from_plain(value, Node(None, f"--param {name}", 0, 0)) for name, value in (params or {}).items()}
     tree = loader.load_file(Path(file), shown, overrides, override_site, (), 0)
@@ -116,18 +117,32 @@ class _Loader:
         self.nodes = 0  # nodes read so far, against MAX_NODES
         self.bytes = 0  # bytes of the included files read so far, against MAX_TREE_BYTES
         self.sources: dict[str, str] = {}  # every file read, absolute path -> sha256 (`TreeSpec.sources`)
+        self.overrides: dict[str, Any] = {}  # --param name -> its value, as given
+        self.override_uses: dict[tuple[str, int, int], str] = {}  # where a `${name}` took an override's value
 
     def error(self, node: Node, message: str) -> None:
         self.diagnostics.append(node.diag(message))
 
     def reported(self) -> list[Diagnostic]:
-        """The diagnostics, less those that only follow from an undefined `${param}`."""
+        """The diagnostics, less those that only follow from an undefined `${param}`; a bad
+        `--param` value is one line naming the option, with the places that read it, however
+        many leaves use it."""
         unresolved = {(d.path, d.line, d.col) for d in self.diagnostics if d.message.startswith("undefined param")}
-        return [
-            d
-            for d in self.diagnostics
-            if (d.path, d.line, d.col) not in unresolved or d.message.startswith("undefined param")
-        ]
+        kept: list[Diagnostic] = []
+        by_override: dict[str, list[Diagnostic]] = {}
+        for d in self.diagnostics:
+            if (d.path, d.line, d.col) in unresolved and not d.message.startswith("undefined param"):
+                continue
+            name = self.override_uses.get((d.path, d.line, d.col))
+            if name is None:
+                kept.append(d)
+            else:
+                by_override.setdefault(name, []).append(d)
+        for name, uses in by_override.items():
+            places = ", ".join(f"{d.path}:{d.line}:{d.col}" for d in uses)
+            option = f"--param {name}={self.overrides.get(name)}"
+            kept.append(Diagnostic(option, 0, 0, f"{uses[0].message} (read at {places})"))
+        return kept
 
     # -- files -----------------------------------------------------------------------------
 
@@ -228,6 +243,8 @@ class _Loader:
         if whole:
             name = whole.group(1)
             if name in params:
+                if params[name].path.startswith("--param "):  # its problems are the option's: reported once
+                    self.override_uses[(node.path, node.line, node.col)] = name
                 return from_plain(params[name].plain(), node)
             self.error(node, f"undefined param '${{{name}}}'{did_you_mean(name, params)}")
             return node

@@ -20,6 +20,8 @@ class _Scripted(Skill):
         super().__init__(spec.name, {}, ctx, spec.path, spec.key_map)
         self.script = script
         self.tick_index = 0
+        # a stand-in's declaration is its script: it writes what the script names, reads nothing
+        self._writable = self._readable = frozenset(script.writes)
 
     def initialise(self) -> None:
         self.tick_index = 0

@@ -476,3 +476,12 @@ def test_a_summary_is_the_whole_first_sentence_past_citations() -> None:
         A second paragraph."""
 
     assert Cited.summary() == "Turn the peg as 001 sec. IV.C and 004 eq. 9 say, i.e. Fig. 4's way, over several lines."
+
+
+def test_a_bad_param_override_is_one_line_naming_the_option(capsys) -> None:
+    """`push` feeds two leaves: the wrong dimension is reported once, at --param, with both uses."""
+    tree = str(ROOT / "trees" / "round_hole_insertion.yaml")
+    assert main(["validate", tree, "--param", "push=10 mm"]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert line.startswith("--param push=10 mm: SpiralSearch: push_force: '10 mm' is a length, expected a force")
+    assert line.endswith(f"(read at {tree}:19:26, {tree}:22:21)")
