@@ -15,9 +15,7 @@ wrist convention, docs/design.md "Frames, units, signs")."""
 
 from __future__ import annotations
 
-import json
 import math
-import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -26,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from pegbt.core.pose import Pose
+from pegbt.skills.archive import ArchiveError, read_archive, write_archive
 
 FORMAT, VERSION = "pegbt-demonstration", 1
 COLUMNS: tuple[str, ...] = (
@@ -42,12 +41,8 @@ QUATERNION_TOLERANCE = 1e-3  # |q| - 1 beyond this is not a unit quaternion, not
 MIN_SAMPLES = 10
 
 
-class DemonstrationError(ValueError):
+class DemonstrationError(ArchiveError):
     """A demonstration file that cannot be used; the message names the file (`path: problem`)."""
-
-    def __init__(self, path: Path, problem: str) -> None:
-        super().__init__(f"{path}: {problem}")
-        self.path, self.problem = path, problem
 
 
 @dataclass(frozen=True)
@@ -94,7 +89,7 @@ class Demonstration:
         }
 
     def save(self, path: str | Path) -> None:
-        np.savez_compressed(path, header=np.array(json.dumps(self.header())), samples=self.table())
+        write_archive(path, self.header(), {"samples": self.table()})
 
 
 def _fail(path: Path, message: str) -> DemonstrationError:
@@ -102,29 +97,11 @@ def _fail(path: Path, message: str) -> DemonstrationError:
 
 
 def _read(path: Path) -> tuple[dict[str, Any], np.ndarray]:
-    if not path.exists():
-        raise _fail(path, "no such demonstration file")
-    if not path.is_file():
-        raise _fail(path, "not a regular file")
     try:
-        with np.load(path, allow_pickle=False) as archive:
-            missing = {"header", "samples"} - set(archive.files)
-            if missing:
-                raise _fail(path, f"not a pegbt demonstration: no {' and no '.join(sorted(missing))} array")
-            text, samples = str(archive["header"]), np.asarray(archive["samples"], float)
-    except (OSError, ValueError, zipfile.BadZipFile) as exc:
-        if isinstance(exc, DemonstrationError):
-            raise
-        raise _fail(path, f"not an .npz archive ({exc})") from None
-    try:
-        header = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise _fail(path, f"header is not JSON ({exc})") from None
-    if not isinstance(header, dict) or header.get("format") != FORMAT:
-        raise _fail(path, f"header format is not {FORMAT!r}")
-    if header.get("version") != VERSION:
-        raise _fail(path, f"version {header.get('version')!r} is not {VERSION}")
-    return header, samples
+        header, arrays = read_archive(path, FORMAT, VERSION, ("samples",), "demonstration")
+    except ArchiveError as exc:
+        raise _fail(path, exc.problem) from None
+    return header, np.asarray(arrays["samples"], float)
 
 
 def _columns(path: Path, header: dict[str, Any], samples: np.ndarray) -> dict[str, int]:
