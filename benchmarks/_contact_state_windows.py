@@ -118,7 +118,7 @@ def cached_windows(
     """The noted windows of `seeds`, from the cache when it holds them; True when it did."""
     path = cache_path(settings, seeds)
     if path.exists():
-        with np.load(path) as stored:
+        with np.load(path, allow_pickle=False) as stored:
             return {name: stored[name] for name in FIELDS}, True
     windows = generate_noted(cell, seeds, settings, on_episode)
     path.parent.mkdir(parents=True, exist_ok=True)

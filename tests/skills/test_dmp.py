@@ -109,7 +109,7 @@ def test_the_shipped_demonstration_loads() -> None:
 def test_bad_demonstration_files_are_errors_naming_the_file(tmp_path: Path) -> None:
     with pytest.raises(DemonstrationError, match=r"nope\.npz: no such demonstration file"):
         load_demonstration(tmp_path / "nope.npz")
-    good = np.load(ROUND)
+    good = np.load(ROUND, allow_pickle=False)
     header, samples = json.loads(str(good["header"])), good["samples"]
     wrong = {**header, "columns": [c for c in COLUMNS if c != "fz"] + ["force_z"]}
     with pytest.raises(DemonstrationError, match=r"columns\.npz: missing columns fz"):
