@@ -91,7 +91,7 @@ def train_and_score(
         metrics.pop("confusion")
         row[protocol] = metrics
     if out is not None:
-        save(net, "1dcnn-gru", mean, std, out, {"seed": settings.seed, "inputs": settings.inputs})
+        save(net, mean, std, out, settings.inputs)
         row["model"] = str(out)
     return row
 

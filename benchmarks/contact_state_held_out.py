@@ -2,7 +2,7 @@
 (seeds 1,000,000 on, never used in training), under both data protocols: to compare a model
 retrained after the tree changed with the one it would replace (issue 14).
 
-    python -m benchmarks.contact_state_held_out --models A.pt,B.pt [--test-episodes 120] [--out FILE]
+    python -m benchmarks.contact_state_held_out --models A.npz,B.npz [--test-episodes 120] [--out FILE]
 
 A model is a path or a file in skills/models/. Writes benchmarks/results/contact_state_held_out.json."""
 

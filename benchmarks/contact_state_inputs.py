@@ -97,12 +97,12 @@ def main() -> None:
             settings = TrainSettings(**{**base.__dict__, "inputs": name})
             rows = {}
             for trained_on, protocols in TRAINED_ON.items():
-                out = Path(models) / f"{name}.pt" if trained_on == "both" else None
+                out = Path(models) / f"{name}.npz" if trained_on == "both" else None
                 rows[trained_on] = train_and_score(pooled(train, protocols, INPUTS[name]), held_out, settings, out)
                 print(name, trained_on, rows[trained_on], flush=True)
             results[name] = {
                 "models": rows,
-                "tree": tree_success(Path(models) / f"{name}.pt", cases, args.tree_episodes, args.workers),
+                "tree": tree_success(Path(models) / f"{name}.npz", cases, args.tree_episodes, args.workers),
             }
     summary = {
         "settings": vars(args),

@@ -119,7 +119,7 @@ def main() -> None:
             else:
                 train = training_windows(cell, settings)
                 row["generation_s"] = round(time.perf_counter() - started, 1)
-                model = Path(models) / f"rate_{name}.pt"
+                model = Path(models) / f"rate_{name}.npz"
                 row["model"] = train_and_score(pooled(train, PROTOCOLS, 6), held_out, settings, model)
                 row["tree"] = tree_success(model, cases, args.tree_episodes, args.workers, cell_params)
                 measured[name] = held_out

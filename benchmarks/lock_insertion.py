@@ -15,7 +15,7 @@ looked at, the next measurement takes the next block by the same rule: `--fresh-
 1216100-1216199 the fresh block on 16 December, and `--blocks dev,previous,fresh` measures
 1216000-1216099 again beside it. `--seed S` measures one block starting at S instead (`custom`).
 
-`--param` overrides a tree parameter, e.g. `--param model=my_model.pt` to measure your own
+`--param` overrides a tree parameter, e.g. `--param model=my_model.npz` to measure your own
 classifier. The markdown table is written only for the shipped tree with dev and fresh measured.
 """
 

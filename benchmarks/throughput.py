@@ -308,9 +308,9 @@ def first_advance(self):
     if not first:
         first.append(time.time())
     advance(self)
-def counted(self, artefact):
+def counted(self, *model):
     loads[0] += 1
-    construct(self, artefact)
+    construct(self, *model)
 episode.MujocoEpisode.advance = first_advance
 classifier.ContactStateClassifier.__init__ = counted
 def report():
@@ -351,9 +351,9 @@ def model_loads(tree_name: str, count: int) -> int:
     built = [0]
     construct = classifier.ContactStateClassifier.__init__
 
-    def counted(self: classifier.ContactStateClassifier, artefact: dict[str, Any]) -> None:
+    def counted(self: classifier.ContactStateClassifier, *model: Any) -> None:
         built[0] += 1
-        construct(self, artefact)
+        construct(self, *model)
 
     classifier.ContactStateClassifier.__init__ = counted  # type: ignore[method-assign]
     try:
@@ -372,14 +372,11 @@ def classifier_speed(windows: int = 2000) -> dict[str, float]:
     import torch
 
     from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, load, resolve
-    from pegbt.skills.contact_state.networks import build
+    from pegbt.skills.contact_state.networks import from_model_file
 
     torch.set_num_threads(1)
     classifier = load(DEFAULT_MODEL)
-    artefact = torch.load(resolve(DEFAULT_MODEL), weights_only=True)
-    net = build(artefact["arch"])
-    net.load_state_dict(artefact["state_dict"])
-    net.eval()
+    net = from_model_file(resolve(DEFAULT_MODEL))
     rng = np.random.default_rng(0)
     data = (rng.standard_normal((windows, 25, 6)) * 2 * classifier.std + classifier.mean).astype(np.float32)
     normalised = torch.from_numpy((data - classifier.mean) / classifier.std)

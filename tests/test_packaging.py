@@ -52,7 +52,8 @@ def test_wheel_installs_only_the_namespace(wheel: Path) -> None:
     assert tops == {"pegbt"}
     for data in ("pegbt/trees/lock_insertion.yaml", "pegbt/sim/cells/round_hole.yaml", "pegbt/gym/policy.yaml"):
         assert data in names
-    assert "pegbt/skills/models/contact_state_1dcnn_gru.pt" in names
+    assert "pegbt/skills/models/contact_state_1dcnn_gru.npz" in names
+    assert not [n for n in names if n.endswith(".pt")]  # the model is numpy's: no torch file ships
 
 
 def test_wheel_imports_and_runs_from_a_fresh_venv(wheel: Path, tmp_path: Path) -> None:

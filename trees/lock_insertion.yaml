@@ -4,7 +4,7 @@ doc: Six-state insertion of a key into a lock base inclined up to 35 deg (paper 
 cell: ../sim/cells/inclined_lock.yaml
 params:
   force_limit: "50 N"
-  model: contact_state_1dcnn_gru.pt   # the shipped 1DCNN-GRU; a path to your own model works too
+  model: contact_state_1dcnn_gru.npz  # the shipped 1DCNN-GRU; a path to your own model works too
   align_time: "6 s"                  # Align gives up and backs off after this (the spiral then covers 3.9 mm)
   depth: "24 mm"                     # C5, along the perceived hole axis: 2 mm past the cell's 22 mm success
                                      # depth, room for perception's error along an axis inclined 35 deg (bore 26 mm)

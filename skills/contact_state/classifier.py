@@ -1,34 +1,115 @@
-"""Loading a trained contact-state model and classifying one F/T window with it.
+"""Loading a trained contact-state model and classifying one F/T window with it, numpy only.
 
-An artefact is a torch file holding the architecture name, the weights, the input
-normalisation (per-channel mean and std of the training windows) and the window length.
+A model file is an .npz (pegbt.skills.archive) of format `pegbt-contact-state`, version 1:
+- `header`: `arch` ("1dcnn-gru", 004 Table 1), `window` (25 readings, Table 1's input) and
+  `inputs` (a key of window.INPUTS: the leading channels of a reading the model takes);
+- `mean`, `std`: the input normalisation, per channel (of the training windows);
+- the network's weights under their torch state-dict names, in torch's layout (`shapes`).
+`pegbt train contact-state` writes it from the trained torch module (`write_model`); the file of
+the same name with .json beside it records that training and its held-out metrics, and nothing
+in it is read to classify.
 
-The 1DCNN-GRU of 004 Table 1, which the lock tree's S3-S5 run on every tick, is evaluated by a
-numpy transcription of its forward pass (`GruForward`): one window through torch took about
-0.5 ms on one thread, mostly operator dispatch for a network of 0.08 M parameters, the numpy
-pass about 0.1 ms (issue 11; `benchmarks/throughput.py`). It reproduces torch's logits to
-float32 rounding (~1e-5, checked in tests/skills/test_contact_state.py). The other
-architectures, Table 2's baselines, run through torch."""
+The 1DCNN-GRU, which the lock tree's S3-S5 run on every tick, is evaluated by a numpy
+transcription of its forward pass (`GruForward`): one window through torch took about 0.5 ms on
+one thread, mostly operator dispatch for a network of 0.08 M parameters, the numpy pass about
+0.1 ms (issue 11; `benchmarks/throughput.py`), and importing torch about 2 s more before the first
+classification (issue 25). It reproduces torch's logits to float32 rounding (~1e-5, checked in
+tests/skills/test_contact_state.py). Table 2's other architectures exist only in training
+(`networks.build`): no tree runs them."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-from pegbt.skills.contact_state.window import INPUTS
+from pegbt.skills.archive import ArchiveError, read_archive, write_archive
+from pegbt.skills.contact_state.labels import N_CLASSES
+from pegbt.skills.contact_state.window import INPUTS, LENGTH
 
 MODELS = Path(__file__).resolve().parents[1] / "models"
-DEFAULT_MODEL = "contact_state_1dcnn_gru.pt"
+DEFAULT_MODEL = "contact_state_1dcnn_gru.npz"
 ROLE = "contact_state"  # the key under which a Context gives a model in place of the file (an oracle)
+FORMAT, VERSION = "pegbt-contact-state", 1
+ARCH = "1dcnn-gru"
+HIDDEN = 128  # the GRU's units (004 Table 1)
+CONVERT_HINT = "if it is the torch model of an earlier pegbt: `pegbt train contact-state --convert FILE --out NEW.npz`"
 
 
 def resolve(model: str) -> Path:
     """A path as given if it exists, else a file of that name under skills/models/."""
     path = Path(model)
     return path if path.exists() else MODELS / model
+
+
+def shapes(channels: int) -> dict[str, tuple[int, ...]]:
+    """Every array of a model file taking `channels` channels, with its shape: the normalisation,
+    then 004 Table 1's layers in torch's layout (Conv1d (out, in, kernel); the GRU's gates r, z, n
+    stacked in its weights and biases; Linear (out, in)), the names networks.build's state dict
+    gives them."""
+    return {
+        "mean": (channels,),
+        "std": (channels,),
+        "conv.0.weight": (32, channels, 3),
+        "conv.0.bias": (32,),
+        "conv.3.weight": (64, 32, 3),
+        "conv.3.bias": (64,),
+        "rnn.weight_ih_l0": (3 * HIDDEN, 64),
+        "rnn.weight_hh_l0": (3 * HIDDEN, HIDDEN),
+        "rnn.bias_ih_l0": (3 * HIDDEN,),
+        "rnn.bias_hh_l0": (3 * HIDDEN,),
+        "head.weight": (N_CLASSES, HIDDEN),
+        "head.bias": (N_CLASSES,),
+    }
+
+
+ARRAYS = tuple(shapes(INPUTS["ft"]))  # the names are those of every input
+
+
+def _check(path: Path, inputs: object, arrays: Mapping[str, np.ndarray]) -> None:
+    """Raise ArchiveError unless `arrays` are the model of `inputs` that `shapes` declares, finite,
+    with a positive std (it divides)."""
+    if not isinstance(inputs, str) or inputs not in INPUTS:
+        raise ArchiveError(path, f"inputs {inputs!r} is none of {', '.join(INPUTS)}")
+    for name, shape in shapes(INPUTS[inputs]).items():
+        if name not in arrays:
+            raise ArchiveError(path, f"no {name} array")
+        if np.shape(arrays[name]) != shape:
+            raise ArchiveError(
+                path, f"{name} has shape {np.shape(arrays[name])}, the {ARCH} of inputs {inputs!r} has {shape}"
+            )
+        if not np.all(np.isfinite(arrays[name])):
+            raise ArchiveError(path, f"{name} is not finite")
+    if not np.all(np.asarray(arrays["std"]) > 0):
+        raise ArchiveError(path, "std is not positive")
+
+
+def write_model(path: Path, inputs: str, arrays: Mapping[str, np.ndarray]) -> None:
+    """Write the model of `inputs` (`arrays` as `shapes` declares them, as float32) to `path`;
+    raises ArchiveError, naming `path`, for arrays `read_model` would refuse."""
+    _check(path, inputs, arrays)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    header = {"format": FORMAT, "version": VERSION, "arch": ARCH, "window": LENGTH, "inputs": inputs}
+    write_archive(path, header, {name: np.asarray(arrays[name], np.float32) for name in ARRAYS})
+
+
+def read_model(path: Path) -> tuple[str, dict[str, np.ndarray]]:
+    """The inputs and the arrays of the model file at `path`, checked against `shapes`; raises
+    ArchiveError naming the file for anything else."""
+    try:
+        header, arrays = read_archive(path, FORMAT, VERSION, ARRAYS, "contact-state model")
+    except ArchiveError as exc:
+        if path.suffix == ".pt":  # the format before this one
+            raise ArchiveError(path, f"{exc.problem}; {CONVERT_HINT}") from None
+        raise
+    if header.get("arch") != ARCH:
+        raise ArchiveError(path, f"arch {header.get('arch')!r}: only the {ARCH} (004 Table 1) runs in a tree")
+    if header.get("window") != LENGTH:
+        raise ArchiveError(path, f"window {header.get('window')!r}: the states keep {LENGTH} readings")
+    _check(path, header.get("inputs"), arrays)
+    return header["inputs"], arrays
 
 
 def _conv_weights(weight: np.ndarray) -> np.ndarray:
@@ -67,7 +148,7 @@ class GruForward:
     for a large negative input, with the halving folded into the r and z rows of the weights
     and biases (a power of two: exact)."""
 
-    def __init__(self, state: dict[str, np.ndarray]) -> None:
+    def __init__(self, state: Mapping[str, np.ndarray]) -> None:
         f32 = {name: np.asarray(value, np.float32) for name, value in state.items()}
         self.conv1 = (_conv_weights(f32["conv.0.weight"]), f32["conv.0.bias"])
         self.conv2 = (_conv_weights(f32["conv.3.weight"]), f32["conv.3.bias"])
@@ -103,32 +184,14 @@ class GruForward:
 
 
 class ContactStateClassifier:
-    def __init__(self, artefact: dict[str, Any]) -> None:
-        self.arch = artefact["arch"]
-        self.mean = np.asarray(artefact["mean"], np.float32)
-        self.std = np.asarray(artefact["std"], np.float32)
-        self.length = int(artefact["window"])
-        self.inputs = str(artefact.get("inputs", "ft"))  # models from before the input study took F/T
-        self.channels = INPUTS[self.inputs]
-        if self.arch == "1dcnn-gru":
-            state = {name: value.detach().cpu().numpy() for name, value in artefact["state_dict"].items()}
-            self._forward = GruForward(state)
-            return
-        import torch
+    """A model's normalisation and forward pass (`read_model`'s inputs and arrays)."""
 
-        from pegbt.skills.contact_state.networks import build
-
-        torch.set_num_threads(1)  # one window per tick: threads only contend with the workers
-        self.network = build(self.arch, channels=self.channels)
-        self.network.load_state_dict(artefact["state_dict"])
-        self.network.eval()
-        self._forward = self._torch_forward
-
-    def _torch_forward(self, x: np.ndarray) -> np.ndarray:
-        import torch
-
-        with torch.inference_mode():
-            return self.network(torch.from_numpy(x)).numpy()
+    def __init__(self, inputs: str, arrays: Mapping[str, np.ndarray]) -> None:
+        self.inputs = inputs
+        self.channels = INPUTS[inputs]
+        self.mean = np.asarray(arrays["mean"], np.float32)
+        self.std = np.asarray(arrays["std"], np.float32)
+        self._forward = GruForward(arrays)
 
     def logits(self, windows: np.ndarray) -> np.ndarray:
         """Class scores (n, 12) for windows (n, length, channels) of compensated, mean-filtered
@@ -146,10 +209,9 @@ class ContactStateClassifier:
 
 @lru_cache(maxsize=4)
 def load(model: str = DEFAULT_MODEL) -> ContactStateClassifier:
-    """The classifier stored at `model` (cached: one load per process and file)."""
-    import torch
-
+    """The classifier stored at `model`, a path or a file in skills/models (cached: one load per
+    process and file); raises ArchiveError naming the file if it is missing or not a model."""
     path = resolve(model)
     if not path.exists():
-        raise FileNotFoundError(f"no contact-state model at {path}; train one with `pegbt train contact-state`")
-    return ContactStateClassifier(torch.load(path, weights_only=True))
+        raise ArchiveError(path, "no contact-state model; train one with `pegbt train contact-state`")
+    return ContactStateClassifier(*read_model(path))

@@ -1,10 +1,15 @@
 """The 1DCNN-GRU of 004 Table 1 and the baselines of 004 Table 2 (GRU, LSTM, 1DCNN,
 1DCNN-LSTM, and the SVM of its reference [8] as a linear multi-class SVM on the flattened
-window). torch is imported inside `build`, never at module import."""
+window), in torch. For training and for checking the numpy forward pass a tree runs
+(classifier.GruForward) against: torch is imported inside the functions, never at module import."""
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
+
+from pegbt.skills.contact_state.classifier import ARCH, read_model
+from pegbt.skills.contact_state.window import INPUTS
 
 ARCHITECTURES = ("1dcnn-gru", "gru", "lstm", "1dcnn", "1dcnn-lstm", "svm")
 MARGIN_LOSS = ("svm",)  # trained on the multi-class hinge loss with an L2 penalty, not cross-entropy
@@ -64,3 +69,15 @@ def build(arch: str, n_classes: int = 12, channels: int = 6, length: int = 25, d
         return Convolutional()
     cell = "gru" if arch.endswith("gru") else "lstm"
     return Recurrent(cell, conv=arch.startswith("1dcnn"))
+
+
+def from_model_file(path: Path) -> Any:
+    """The torch module of the model file at `path` (classifier.read_model), in evaluation mode:
+    the network the numpy forward pass is checked and timed against."""
+    import torch
+
+    inputs, arrays = read_model(path)
+    net = build(ARCH, channels=INPUTS[inputs])
+    net.load_state_dict({name: torch.from_numpy(arrays[name]) for name in net.state_dict()})
+    net.eval()
+    return net

@@ -13,12 +13,15 @@ from __future__ import annotations
 
 import numpy as np
 
+LENGTH = 25
+"""Readings in a window: 0.2 s at 125 Hz (004 Table 1)."""
+
 INPUTS = {"ft": 6, "ft_twist": 12}
 """The classifier inputs: the leading channels of a window row each takes (F/T, then tcp twist)."""
 
 
 class WrenchWindow:
-    def __init__(self, length: int = 25, mean_of: int = 5, channels: int = 6) -> None:
+    def __init__(self, length: int = LENGTH, mean_of: int = 5, channels: int = 6) -> None:
         self.length = length
         self._raw = np.zeros((mean_of, channels))
         self._filtered = np.zeros((length, channels))

@@ -19,8 +19,11 @@ from py_trees.common import Status
 
 from pegbt.core.fields import DAMPING, INERTIA, WRENCH, Field
 from pegbt.core.pose import Pose
+from pegbt.core.units import UnitError
 from pegbt.core.vectors import clip_norm, norm, rotate6
+from pegbt.skills.archive import ArchiveError
 from pegbt.skills.base import Skill
+from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, ROLE, load
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import INPUTS, WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
@@ -103,9 +106,23 @@ KEY_YAW = {
     ),
 }
 
+
+def _classifier(name: str) -> str:
+    """The `model` field's parser: the model loads here, numpy only, so that a bad file is a
+    load-time error at the parameter naming it; `load` keeps it for the state's first tick."""
+    try:
+        load(name)
+    except ArchiveError as exc:
+        raise UnitError(str(exc)) from None
+    return name
+
+
 CLASSIFIED = {
     "model": Field(
-        str, default="contact_state_1dcnn_gru.pt", doc="contact-state model: a path or a file in skills/models"
+        str,
+        default=DEFAULT_MODEL,
+        doc="contact-state model (.npz): a path or a file in skills/models",
+        parse=_classifier,
     ),
     "tdx": Field(list, "torque", default=list(TABLE4_TORQUES[:, 0]), length=12, doc="t_dx per class (004 Table 4)"),
     "tdy": Field(list, "torque", default=list(TABLE4_TORQUES[:, 1]), length=12, doc="t_dy per class (004 Table 4)"),
@@ -208,8 +225,6 @@ class ClassifiedState(AdmittanceState):
 
     def initialise(self) -> None:
         super().initialise()
-        from pegbt.skills.contact_state.classifier import ROLE, load
-
         # a data generator gives an oracle in place of the learnt model (Context.models)
         self.classifier = self.ctx.models.get(ROLE) or load(self.args["model"])
         self.table = np.stack([self.args["tdx"], self.args["tdy"]], axis=1)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -17,6 +18,7 @@ from pegbt.trees.cli import main
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
 PHYSICS = str(ROOT / "trees" / "round_hole_insertion.yaml")
+LOCK = str(ROOT / "trees" / "lock_insertion.yaml")
 
 
 def test_validate_ok_and_broken(capsys) -> None:
@@ -30,8 +32,8 @@ def test_validate_ok_and_broken(capsys) -> None:
 
 @pytest.mark.parametrize(
     "args",
-    [[LOGIC], [PHYSICS], [LOGIC, "--cell", "round_hole"]],
-    ids=["logic", "physics tree with its own cell", "--cell round_hole"],
+    [[LOGIC], [PHYSICS], [LOGIC, "--cell", "round_hole"], [LOCK]],
+    ids=["logic", "physics tree with its own cell", "--cell round_hole", "lock tree, its classifier loaded"],
 )
 def test_validate_imports_neither_torch_nor_mujoco(args: list[str]) -> None:
     code = (
@@ -40,6 +42,35 @@ def test_validate_imports_neither_torch_nor_mujoco(args: list[str]) -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split()[-3:] == ["0", "False", "False"]
+
+
+def test_a_lock_insertion_episode_classifies_without_importing_torch() -> None:
+    """The lock tree's S3-S5 classify with numpy alone: a whole `pegbt run` episode, in a fresh
+    process, leaves torch unimported (it took about 2 s before the first classification)."""
+    code = (
+        "import sys; from pegbt.trees.cli import main\n"
+        "from pegbt.skills.contact_state import classifier\n"
+        "predict, calls = classifier.ContactStateClassifier.predict, []\n"
+        "classifier.ContactStateClassifier.predict = lambda self, w: calls.append(1) or predict(self, w)\n"
+        f"rc = main(['run', {LOCK!r}, '--episodes', '1', '--quiet'])\n"
+        "print(rc, len(calls) > 0, 'torch' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split()[-3:] == ["0", "True", "False"]
+
+
+def test_a_bad_contact_state_model_is_a_bad_input_at_its_parameter(tmp_path: Path, capsys) -> None:
+    """A model file that is not one is refused when the tree loads, as `file:line:col: message`
+    naming the file, exit 2: validate and run alike, before anything ticks."""
+    import numpy as np
+
+    bad = tmp_path / "bad.npz"
+    np.savez(bad, header=np.array('{"format": "pegbt-contact-state", "version": 2}'))
+    for command in ("validate", "run"):
+        assert main([command, LOCK, "--param", f"model={bad}"]) == 2
+        err = capsys.readouterr().err
+        assert re.search(rf"lock_insertion\.yaml:\d+:\d+: Align: model: {re.escape(str(bad))}: version 2 is not 1", err)
+        assert "Traceback" not in err
 
 
 def test_help_lists_the_plugin_commands_and_imports_neither_torch_nor_mujoco() -> None:

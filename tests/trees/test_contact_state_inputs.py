@@ -24,10 +24,12 @@ def test_a_twist_window_is_the_ft_window_followed_by_the_moving_peg_s_twist() ->
 
 
 def test_a_model_takes_the_leading_channels_of_its_input(tmp_path) -> None:
-    """A twist model's numpy forward pass gives torch's logits on 12 channels; an F/T model given
-    a 12-channel window classifies it as its 6 F/T channels."""
-    torch = pytest.importorskip("torch")
-    from pegbt.skills.contact_state.classifier import ContactStateClassifier
+    """A trained network exported to its model file (what `pegbt train contact-state` writes)
+    gives through numpy the trained torch module's logits, on 6 and on 12 channels; an F/T model
+    given a 12-channel window classifies it as its 6 F/T channels."""
+    import torch
+
+    from pegbt.skills.contact_state.classifier import load
     from pegbt.trees.learning.contact_state.train import TrainSettings, fit, save
 
     rng = np.random.default_rng(3)
@@ -36,9 +38,10 @@ def test_a_model_takes_the_leading_channels_of_its_input(tmp_path) -> None:
     settings = TrainSettings(epochs=1)
     for inputs, channels in (("ft", 6), ("ft_twist", 12)):
         net, mean, std, _ = fit("1dcnn-gru", windows[..., :channels], y, settings)
-        save(net, "1dcnn-gru", mean, std, tmp_path / f"{inputs}.pt", {"inputs": inputs})
-        classifier = ContactStateClassifier(torch.load(tmp_path / f"{inputs}.pt", weights_only=True))
+        save(net, mean, std, tmp_path / f"{inputs}.npz", inputs)
+        classifier = load(str(tmp_path / f"{inputs}.npz"))
+        assert classifier.inputs == inputs
         with torch.no_grad():
             expected = net(torch.from_numpy((windows[..., :channels] - mean) / std)).numpy()
-        assert np.abs(classifier.logits(windows) - expected).max() < 1e-4
+        assert np.abs(classifier.logits(windows) - expected).max() < 1e-5
         assert np.array_equal(classifier.logits(windows), classifier.logits(windows[..., :channels]))

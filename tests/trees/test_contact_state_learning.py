@@ -33,22 +33,49 @@ def test_the_shipped_model_reaches_its_reported_accuracy_on_fresh_held_out_windo
 
 
 def test_pegbt_train_contact_state_is_reproducible_by_seed(tmp_path) -> None:
-    """Two runs with one seed write the same model; the metrics name both held-out protocols."""
-    pytest.importorskip("torch")
-    import torch
-
+    """Two runs with one seed write the same model file, byte for byte, which loads without
+    torch; the metrics beside it name both held-out protocols."""
+    from pegbt.skills.contact_state.classifier import load
     from pegbt.trees.cli import main
 
     sizes = ["--episodes", "2", "--fig3-episodes", "3", "--test-episodes", "2", "--epochs", "2", "--seed", "7"]
-    for name in ("a.pt", "b.pt"):
+    for name in ("a.npz", "b.npz"):
         assert main(["train", "contact-state", "--out", str(tmp_path / name), *sizes]) == 0
-    a, b = (torch.load(tmp_path / name, weights_only=True) for name in ("a.pt", "b.pt"))
-    assert a["state_dict"].keys() == b["state_dict"].keys()
-    assert all(torch.equal(a["state_dict"][k], b["state_dict"][k]) for k in a["state_dict"])
-    assert a["mean"] == b["mean"] and a["std"] == b["std"]
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
+    assert load(str(tmp_path / "a.npz")).inputs == "ft"
     metrics = json.loads((tmp_path / "a.json").read_text())
     assert set(metrics["held_out"]) == {"tree", "fig3"}
     assert metrics["settings"]["seed"] == 7 and metrics["train_windows"] > 0
+
+
+def test_convert_writes_an_earlier_torch_model_through_the_training_export(tmp_path, capsys) -> None:
+    """`pegbt train contact-state --convert` writes a torch model of an earlier pegbt through the
+    export training uses: the model a network trained and saved in torch gives, byte for byte.
+    Anything but such a file, and an --out that is not .npz, is a bad input naming it."""
+    import torch
+
+    from pegbt.skills.contact_state.networks import build
+    from pegbt.trees.cli import main
+    from pegbt.trees.learning.contact_state.train import save
+
+    def convert(source: str, out: str) -> int:
+        return main(["train", "contact-state", "--convert", str(tmp_path / source), "--out", str(tmp_path / out)])
+
+    torch.manual_seed(0)
+    net = build("1dcnn-gru")
+    mean, std = np.linspace(-1, 1, 6, dtype=np.float32), np.linspace(1, 2, 6, dtype=np.float32)
+    artefact = {"arch": "1dcnn-gru", "state_dict": net.state_dict(), "mean": mean.tolist(), "std": std.tolist()}
+    torch.save({**artefact, "window": 25, "seed": 0}, tmp_path / "old.pt")  # what pegbt wrote before the .npz
+    assert convert("old.pt", "a.npz") == 0
+    save(net, mean, std, tmp_path / "b.npz", "ft")
+    assert (tmp_path / "a.npz").read_bytes() == (tmp_path / "b.npz").read_bytes()
+    torch.save({**artefact, "arch": "lstm"}, tmp_path / "lstm.pt")
+    assert convert("lstm.pt", "c.npz") == convert("a.npz", "d.npz") == convert("old.pt", "e.pt") == 2
+    err = capsys.readouterr().err
+    assert "lstm.pt: not a torch contact-state model of pegbt (ValueError: arch 'lstm': only the 1dcnn-gru" in err
+    assert "a.npz: not a torch contact-state model of pegbt" in err
+    assert "e.pt: --out: a model file ends in .npz" in err
+    assert not any((tmp_path / name).exists() for name in ("c.npz", "d.npz", "e.pt", "e.pt.npz"))
 
 
 def test_the_tree_protocol_records_what_the_lock_trees_own_states_meet() -> None:

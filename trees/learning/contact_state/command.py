@@ -1,5 +1,6 @@
 """`pegbt train contact-state`: generate windows on a cell, train 004's 1DCNN-GRU contact-state
-classifier (Table 1), write the model and its metrics.
+classifier (Table 1), write the model (an .npz, pegbt.skills.contact_state.classifier) and its
+metrics; or, with `--convert`, write a torch model file of an earlier pegbt as that .npz.
 
 A paper's own command, so it reaches the CLI as a plug-in, not as code in `pegbt.trees.cli`:
 pyproject.toml names `add` under the entry point group `pegbt.commands` (the protocol is in the
@@ -16,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.core.arguments import add_cell_params, assignments, positive_int
+from pegbt.core.diagnostics import Diagnostic, InputError
 
 PROTOCOL_CHOICES: dict[str, tuple[str, ...]] = {"tree": ("tree",), "fig3": ("fig3",), "both": ("tree", "fig3")}
 """`--protocol`: the data protocols of `pegbt.trees.learning.contact_state.data` each choice trains on."""
@@ -26,7 +28,12 @@ def add(subparsers: Any) -> None:
     train = subparsers.add_parser("train", help="train a learned model on data a cell generates")
     models = train.add_subparsers(dest="model", required=True, metavar="MODEL")
     contact = models.add_parser("contact-state", help="the 1DCNN-GRU contact-state classifier (004)")
-    contact.add_argument("--out", default="skills/models/contact_state_1dcnn_gru.pt", metavar="FILE")
+    contact.add_argument("--out", default="skills/models/contact_state_1dcnn_gru.npz", metavar="FILE.npz")
+    contact.add_argument(
+        "--convert",
+        metavar="OLD.pt",
+        help="write this torch model of an earlier pegbt to --out as .npz (the export training uses); no training",
+    )
     contact.add_argument("--seed", type=int, default=0, metavar="S", help="fixes data, initialisation, order")
     contact.add_argument("--cell", default="inclined_lock", help="the cell that generates the data")
     contact.add_argument(
@@ -56,7 +63,12 @@ def add(subparsers: Any) -> None:
 
 
 def train_contact_state_command(args: argparse.Namespace) -> int:
-    """Generate windows on the cell, train the 004 contact-state classifier, write it and its metrics."""
+    """Generate windows on the cell, train the 004 contact-state classifier, write it and its
+    metrics; or convert `--convert`."""
+    if Path(args.out).suffix != ".npz":  # numpy would add the suffix, and the file would not be where told
+        raise InputError([Diagnostic(args.out, 0, 0, "--out: a model file ends in .npz")])
+    if args.convert is not None:
+        return _convert(args.convert, Path(args.out))
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
@@ -87,4 +99,27 @@ def train_contact_state_command(args: argparse.Namespace) -> int:
         f"wrote {args.out}: {metrics['train_windows']} training windows; held-out accuracy {held} windows; "
         f"{metrics['generate_s']} s generating, {metrics['train_s']} s training"
     )
+    return 0
+
+
+def _convert(source: str, out: Path) -> int:
+    """`--convert`: the torch model at `source` written to `out` by the export training uses; a
+    file that is not one is a bad input naming it."""
+    import pickle
+
+    from pegbt.skills.archive import ArchiveError
+    from pegbt.trees.learning.contact_state.train import read_torch_model, save
+
+    try:
+        net, mean, std, inputs = read_torch_model(Path(source))
+    except (OSError, EOFError, KeyError, RuntimeError, ValueError, pickle.UnpicklingError) as exc:
+        problem = f"not a torch contact-state model of pegbt ({type(exc).__name__}: {exc})"
+        raise InputError([Diagnostic(source, 0, 0, problem)]) from None
+    try:
+        save(net, mean, std, out, inputs)
+    except ArchiveError as exc:  # arrays the model file would refuse (not finite, say)
+        raise InputError([Diagnostic(source, 0, 0, exc.problem)]) from None
+    except OSError as exc:
+        raise InputError([Diagnostic(str(out), 0, 0, f"cannot write: {exc.strerror or exc}")]) from None
+    print(f"wrote {out} from {source}")
     return 0

@@ -14,7 +14,9 @@ from typing import Any
 
 import numpy as np
 
+from pegbt.skills.contact_state.classifier import ARCH, write_model
 from pegbt.skills.contact_state.labels import N_CLASSES
+from pegbt.skills.contact_state.window import INPUTS
 from pegbt.trees.learning.contact_state.data import PROTOCOLS, GeneratorSettings, generate
 
 HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 1, 2, ...
@@ -22,7 +24,7 @@ HELD_OUT_SEEDS = 1_000_000  # episodes for testing start here; training uses 0, 
 
 @dataclass(frozen=True)
 class TrainSettings:
-    arch: str = "1dcnn-gru"
+    arch: str = ARCH
     seed: int = 0
     protocols: tuple[str, ...] = ("tree", "fig3")  # the data protocols trained on
     train_episodes: int = 400  # under `tree`
@@ -114,14 +116,32 @@ def evaluate(net: Any, mean: np.ndarray, std: np.ndarray, x: np.ndarray, y: np.n
     }
 
 
-def save(net: Any, arch: str, mean: np.ndarray, std: np.ndarray, out: Path, meta: dict[str, Any]) -> None:
+def save(net: Any, mean: np.ndarray, std: np.ndarray, out: Path, inputs: str) -> None:
+    """Export a trained 1DCNN-GRU with its input normalisation to `out`: the .npz model file the
+    tree loads with numpy alone (classifier.write_model, which refuses any other network)."""
+    weights = {name: value.detach().cpu().numpy() for name, value in net.state_dict().items()}
+    write_model(out, inputs, {"mean": mean, "std": std, **weights})
+
+
+def read_torch_model(source: Path) -> tuple[Any, np.ndarray, np.ndarray, str]:
+    """A model file of pegbt before the .npz format (a torch dict of `arch`, `state_dict`,
+    `mean`, `std`, `window` and `inputs`) as `fit` returns a network: the torch module, loaded,
+    its mean and std, and its inputs, for `save` to write as training does (`pegbt train
+    contact-state --convert`). Raises what torch.load and load_state_dict raise for a file that
+    is not one."""
     import torch
 
-    out.parent.mkdir(parents=True, exist_ok=True)
-    state = {k: v.detach().clone() for k, v in net.state_dict().items()}
-    torch.save(
-        {"arch": arch, "state_dict": state, "mean": mean.tolist(), "std": std.tolist(), "window": 25, **meta}, out
-    )
+    from pegbt.skills.contact_state.networks import build
+
+    artefact = torch.load(source, weights_only=True)
+    if artefact["arch"] != ARCH:
+        raise ValueError(f"arch {artefact['arch']!r}: only the {ARCH} runs in a tree")
+    inputs = str(artefact.get("inputs", "ft"))  # models from before the input study took F/T
+    net = build(ARCH, N_CLASSES, channels=INPUTS[inputs])
+    net.load_state_dict(artefact["state_dict"])
+    net.eval()
+    mean, std = (np.asarray(artefact[key], np.float32) for key in ("mean", "std"))
+    return net, mean, std, inputs
 
 
 Progress = Callable[[str], None]
@@ -155,8 +175,11 @@ def dataset(cell: Any, settings: TrainSettings, progress: Progress | None = None
 def train_contact_state(
     cell: Any, out: Path, settings: TrainSettings, progress: Progress | None = None
 ) -> dict[str, Any]:
-    """Generate data from `cell`, train `settings.arch`, write the model to `out` and its
-    metrics next to it (`out` with .json). Same seed, same model."""
+    """Generate data from `cell`, train `settings.arch` (the 1DCNN-GRU), write the model to
+    `out` and its training settings and metrics next to it (`out` with .json). Same seed, same
+    model."""
+    if settings.arch != ARCH:  # refused before the hour of data generation, not after it
+        raise ValueError(f"only the {ARCH} is written as a model file the tree runs, not {settings.arch!r}")
     tick = progress or (lambda _: None)
     started = time.perf_counter()
     (x_train, y_train), held_out = dataset(cell, settings, progress)
@@ -174,6 +197,6 @@ def train_contact_state(
         "generate_s": round(generated - started, 1),
         "train_s": round(trained - generated, 1),
     }
-    save(net, settings.arch, mean, std, out, {"seed": settings.seed, "inputs": settings.inputs})
+    save(net, mean, std, out, settings.inputs)
     out.with_suffix(".json").write_text(json.dumps(metrics, indent=2) + "\n")
     return metrics
