@@ -65,10 +65,16 @@ def add(subparsers: Any) -> None:
 def train_contact_state_command(args: argparse.Namespace) -> int:
     """Generate windows on the cell, train the 004 contact-state classifier, write it and its
     metrics; or convert `--convert`."""
-    if Path(args.out).suffix != ".npz":  # numpy would add the suffix, and the file would not be where told
+    if Path(args.out).suffix != ".npz":  # the model's own kind, and .json is its training record's
         raise InputError([Diagnostic(args.out, 0, 0, "--out: a model file ends in .npz")])
+    from pegbt.core.files import check_outputs
+    from pegbt.trees.sources import cell_file
+
+    outputs = {"--out": args.out, "the training record beside --out": str(Path(args.out).with_suffix(".json"))}
     if args.convert is not None:
+        check_outputs({"--out": args.out}, [args.convert])
         return _convert(args.convert, Path(args.out))
+    check_outputs(outputs, [f for f in (cell_file(args.cell),) if f is not None])  # before any episode
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 

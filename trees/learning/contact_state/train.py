@@ -14,6 +14,7 @@ from typing import Any
 
 import numpy as np
 
+from pegbt.core.files import write_atomically
 from pegbt.skills.contact_state.classifier import ARCH, write_model
 from pegbt.skills.contact_state.labels import N_CLASSES
 from pegbt.skills.contact_state.window import INPUTS
@@ -198,5 +199,5 @@ def train_contact_state(
         "train_s": round(trained - generated, 1),
     }
     save(net, mean, std, out, settings.inputs)
-    out.with_suffix(".json").write_text(json.dumps(metrics, indent=2) + "\n")
+    write_atomically(out.with_suffix(".json"), json.dumps(metrics, indent=2) + "\n")
     return metrics
