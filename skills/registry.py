@@ -63,6 +63,8 @@ class SkillRegistry:
 
     def __init__(self, skills: Iterable[type[Skill]] = ()) -> None:
         self._skills: dict[str, type[Skill]] = {}
+        # plug-ins that failed to load: entry point -> why, which an unknown-skill error names
+        self.broken: dict[str, str] = {}
         for cls in skills:
             self.add(cls)
 
@@ -79,7 +81,9 @@ class SkillRegistry:
                 else:
                     registry.add_module(entry.module)
             except Exception as exc:  # noqa: BLE001 - a broken plug-in must not take the CLI down
-                warnings.warn(f"pegbt: cannot load skills from {entry.value}: {exc}", stacklevel=2)
+                cause = f"{type(exc).__name__}: {exc}".splitlines()[0]
+                registry.broken[f"{entry.name} ({entry.value})"] = cause
+                warnings.warn(f"pegbt: skill plug-in {entry.name} ({entry.value}) not loaded: {cause}", stacklevel=2)
         return registry
 
     def add(self, cls: type[Skill], name: str | None = None) -> type[Skill]:
@@ -111,7 +115,7 @@ class SkillRegistry:
     def with_skills(self, *classes: type[Skill]) -> SkillRegistry:
         """A copy with `classes` added: a test's own leaves, leaving this registry as it was."""
         copy = SkillRegistry()
-        copy._skills = dict(self._skills)
+        copy._skills, copy.broken = dict(self._skills), dict(self.broken)
         for cls in classes:
             copy.add(cls)
         return copy

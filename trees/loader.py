@@ -404,7 +404,10 @@ class _Loader:
         cls = self.registry.get(name)
         if cls is None:
             same_kind = [n for n, c in self.registry.items() if c.kind == kind]
-            self.error(name_node, f"unknown {kind} '{name}'{did_you_mean(name, same_kind)}")
+            hint = did_you_mean(name, same_kind)
+            if self.registry.broken:  # the leaf may be one of theirs
+                hint += "; not loaded: " + "; ".join(f"plug-in {p}: {why}" for p, why in self.registry.broken.items())
+            self.error(name_node, f"unknown {kind} '{name}'{hint}")
             return None
         if cls.kind != kind:
             self.error(name_node, f"'{name}' is a {cls.kind}: write '{cls.kind}: {name}'")

@@ -246,13 +246,15 @@ def test_a_default_outside_its_own_range_is_refused() -> None:
 
 def test_a_plugin_with_a_bad_default_only_warns(monkeypatch) -> None:
     class Entry:
-        attr, value = "install", "bad_plugin:install"
+        name, attr, value = "bad", "install", "bad_plugin:install"
 
         def load(self):
             return lambda registry: registry.add(BadDefault)
 
     monkeypatch.setattr(registry_module, "entry_points", lambda group: [Entry()])
-    with pytest.warns(UserWarning, match="cannot load skills from bad_plugin:install"):
+    with pytest.warns(
+        UserWarning, match=r"plug-in .* \(bad_plugin:install\) not loaded: ValueError: skill 'BadDefault'"
+    ):
         registry = SkillRegistry.default()
     assert "BadDefault" not in registry and "Wait" in registry
 

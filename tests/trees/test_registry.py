@@ -73,10 +73,14 @@ def test_a_third_party_module_named_by_an_entry_point_registers(tmp_path, monkey
         EntryPoint("broken", "pegbt_no_such_skills", ENTRY_POINT_GROUP),
     ]
     monkeypatch.setattr(registry_module, "entry_points", lambda group: entries if group == ENTRY_POINT_GROUP else [])
-    with pytest.warns(UserWarning, match="cannot load skills from pegbt_no_such_skills"):
+    with pytest.warns(
+        UserWarning, match=r"skill plug-in broken \(pegbt_no_such_skills\) not loaded: ModuleNotFoundError"
+    ):
         default = SkillRegistry.default()
     assert {"ThirdPartyLeaf", "Unmarked", "Wait"} <= set(default)
     tree = load_tree(tree_file("sequence:\n  - skill: ThirdPartyLeaf\n  - skill: Unmarked"), registry=default)
     assert_status(run_episode(tree, ClockCell(), 0), "SUCCESS")
+    with pytest.raises(InputError, match=r"'ZigZagSearch' .*; not loaded: plug-in broken \(pegbt_no_such"):
+        load_tree(tree_file("skill: ZigZagSearch", name="z"), registry=default)  # the error points back to it
     monkeypatch.undo()
     assert "ThirdPartyLeaf" not in SkillRegistry.default()  # nothing stayed behind in a global table
