@@ -209,7 +209,7 @@ class Field:
         substitution = {"type": "string", "pattern": r"\$\{"}
         if self.type is float:
             values: list[dict[str, Any]] = [{"type": "number"}]
-            if self.dimension not in (None, "dimensionless"):
+            if isinstance(self.dimension, str) and self.dimension != "dimensionless":
                 values.append({"type": "string", "examples": [DIMENSIONS[self.dimension][1]]})
             schema: dict[str, Any] = {"anyOf": [*values, substitution]}
         elif self.type is int:

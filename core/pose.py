@@ -17,7 +17,8 @@ _IDENTITY = (1.0, 0.0, 0.0, 0.0)
 
 
 def _floats(q: np.ndarray) -> list[float]:
-    return q.tolist() if type(q) is np.ndarray else np.asarray(q, float).tolist()
+    values: list[float] = q.tolist() if type(q) is np.ndarray else np.asarray(q, float).tolist()
+    return values
 
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -150,7 +151,8 @@ class Pose:
         return inverse
 
     def transform_point(self, point: np.ndarray) -> np.ndarray:
-        return self.position + self.rotation @ point
+        moved: np.ndarray = self.position + self.rotation @ point
+        return moved
 
     def relative_to(self, frame: Pose) -> Pose:
         """This pose expressed in `frame` (both given in the same parent)."""

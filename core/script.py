@@ -158,7 +158,7 @@ class Token:
 
 
 # two-character operators first, so that `<=` is not read as `<` then `=`
-_OPERATORS = (":=", "+=", "-=", "*=", "/=", "==", "!=", "<=", ">=", "&&", "||")
+_OPERATORS: tuple[str, ...] = (":=", "+=", "-=", "*=", "/=", "==", "!=", "<=", ">=", "&&", "||")
 _OPERATORS += ("<", ">", "=", "+", "-", "*", "/", "!", "(", ")", "?", ":", ";")
 _ASSIGNMENTS = (":=", "=", "+=", "-=", "*=", "/=")
 _COMPARISONS = ("==", "!=", "<", "<=", ">", ">=")
@@ -491,7 +491,13 @@ def parse_condition(code: str) -> Program:
 # -- interpreter -----------------------------------------------------------------------------
 
 _ARITHMETIC = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv}
-_ORDER = {"<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge}
+# on two numbers or two strings (`_compares` checks first), so a bool
+_ORDER: dict[str, Callable[[Any, Any], bool]] = {
+    "<": operator.lt,
+    "<=": operator.le,
+    ">": operator.gt,
+    ">=": operator.ge,
+}
 
 Read = Callable[[str], Any]  # the value of a key; raises KeyError when it is not on the blackboard
 Write = Callable[[str, Any], None]
@@ -597,7 +603,7 @@ class _Interpreter:
         if op == "/" and right == 0:
             raise self.error(node, "division by zero")
         result = _ARITHMETIC[op](left, right)
-        if isinstance(result, numbers.Integral) and abs(result) > _EXACT_INT:
+        if isinstance(result, numbers.Integral) and abs(int(result)) > _EXACT_INT:
             result = float(result)
         if not math.isfinite(result):
             raise self.error(node, f"'{op}' overflows: the result is not a finite number")
