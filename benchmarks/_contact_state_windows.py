@@ -18,6 +18,7 @@ import math
 from collections.abc import Callable
 from functools import partial
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from py_trees.behaviour import Behaviour
@@ -36,6 +37,10 @@ from pegbt.trees.learning.contact_state.data import (
 from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer, Run
 
+if TYPE_CHECKING:  # mujoco loads with the cell
+    from pegbt.sim.cell import MujocoCell
+    from pegbt.sim.episode import MujocoEpisode
+
 CACHE = Path(__file__).resolve().parents[1] / "results" / "contact_state_windows"
 CELL_FILE = Path(__file__).resolve().parents[1] / "sim" / "cells" / "inclined_lock.yaml"
 FIELDS = ("x", "y", "seed", "order", "tilt", "off", "align_readings")
@@ -45,7 +50,7 @@ Windows = dict[str, np.ndarray]
 episode, tilt and off (radians), align_readings (0-25)."""
 
 
-class WindowNotes(Observer):
+class WindowNotes(Observer["MujocoEpisode"]):
     """After the recorder in each tick: the tilt and direction error of each window it kept, and
     how many of its readings Align took (the rest are S2's, the window being Contact's own)."""
 
@@ -55,7 +60,7 @@ class WindowNotes(Observer):
         self.off: list[float] = []
         self.align_readings: list[int] = []
 
-    def episode_started(self, run: Run) -> None:
+    def episode_started(self, run: Run[MujocoEpisode]) -> None:
         self.episode, self.align_ticks = run.episode, 0
 
     def node_ticked(self, node: Behaviour, path: str, status: Status, now: float, reason: str) -> None:
@@ -81,7 +86,7 @@ def _follow(recorder: WindowRecorder, kept: list[WindowNotes]) -> WindowNotes:
 
 
 def generate_noted(
-    cell: object, seeds: range, settings: GeneratorSettings, on_episode: Callable[[], None] | None = None
+    cell: MujocoCell, seeds: range, settings: GeneratorSettings, on_episode: Callable[[], None] | None = None
 ) -> Windows:
     """The windows of `seeds` under `settings` with their notes, one episode per seed."""
     tree = load_tree(settings.tree)
@@ -113,7 +118,7 @@ def cache_path(settings: GeneratorSettings, seeds: range) -> Path:
 
 
 def cached_windows(
-    cell: object, seeds: range, settings: GeneratorSettings, on_episode: Callable[[], None] | None = None
+    cell: MujocoCell, seeds: range, settings: GeneratorSettings, on_episode: Callable[[], None] | None = None
 ) -> tuple[Windows, bool]:
     """The noted windows of `seeds`, from the cache when it holds them; True when it did."""
     path = cache_path(settings, seeds)
@@ -122,7 +127,8 @@ def cached_windows(
             return {name: stored[name] for name in FIELDS}, True
     windows = generate_noted(cell, seeds, settings, on_episode)
     path.parent.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(path, **windows)
+    # numpy's stub has an `allow_pickle: bool` keyword that mypy supposes **windows may hold; it holds FIELDS
+    np.savez_compressed(path, **windows)  # type: ignore[arg-type]
     return windows, False
 
 

@@ -27,6 +27,7 @@ from pegbt.core.pose import Pose
 from pegbt.gym.residual import ActionKind, ResidualCell, ResidualEpisode
 from pegbt.sim.cell import MujocoCell
 from pegbt.sim.episode import MujocoEpisode
+from pegbt.trees.cell import Episode
 from pegbt.trees.cells import open_cell
 from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer
@@ -56,7 +57,7 @@ ACTION_HIGH: dict[str, tuple[float, ...]] = {
 DAMPING = (400.0, 400.0, 400.0, 0.4, 0.4, 0.4)
 
 
-class _Stage(Observer):
+class _Stage(Observer[Episode]):
     """The paths running after the last tick; the stage is the deepest of them (a leaf)."""
 
     def __init__(self) -> None:
@@ -83,6 +84,7 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
     until within `goal_tolerance`, then 0)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 125}
+    action_space: spaces.Box  # its bounds clip the action
 
     def __init__(
         self,
@@ -110,8 +112,10 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
         self.tree = load_tree(tree, params) if tree is not None else load_tree(POLICY_TREE, {"max_force": max_force})
         if isinstance(cell, MujocoCell) and cell_params:
             raise ValueError("cell_params need a cell name or file, not an opened cell")
-        reference = cell or self.tree.cell or "round_hole"  # policy.yaml names no cell
-        opened = cell if isinstance(cell, MujocoCell) else open_cell(reference, cell_params)
+        # policy.yaml names no cell
+        opened = (
+            cell if isinstance(cell, MujocoCell) else open_cell(cell or self.tree.cell or "round_hole", cell_params)
+        )
         if not isinstance(opened, MujocoCell) or not opened.capabilities >= NEEDS:
             raise ValueError(f"cell '{opened.name}' is not a MuJoCo cell with an arm, a wrist sensor and perception")
         self.cell = opened
@@ -123,8 +127,8 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
         self._residual_cell = ResidualCell(opened, action, np.asarray(damping, float))
         self._success_depth = opened.config.success.depth
         self._stages = _Stage()
-        self._loop: EpisodeLoop | None = None
-        self._episode: ResidualEpisode | None = None
+        self._loop: EpisodeLoop[ResidualEpisode[MujocoEpisode]] | None = None
+        self._episode: ResidualEpisode[MujocoEpisode] | None = None
 
         high = np.asarray(action_high if action_high is not None else ACTION_HIGH[action], np.float32)
         self.action_space = spaces.Box(-high, high, dtype=np.float32)
@@ -133,7 +137,13 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
         size = ends[-1]
         goal = spaces.Box(-np.inf, np.inf, (3,), np.float64)
         observation = spaces.Box(-np.inf, np.inf, (size,), np.float64)
-        self.observation_space = spaces.Dict({"observation": observation, "achieved_goal": goal, "desired_goal": goal})
+        parts: dict[str, spaces.Space[np.ndarray]] = {
+            "observation": observation,
+            "achieved_goal": goal,
+            "desired_goal": goal,
+        }
+        # gymnasium types Dict as a space of dict[str, Space]; its samples are dicts of the parts' arrays
+        self.observation_space = spaces.Dict(parts)  # type: ignore[assignment]
         self.desired_goal = np.array([0.0, 0.0, -self._success_depth])
 
     # --- the Gymnasium API ------------------------------------------------------------------
@@ -150,7 +160,7 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
         loop = EpisodeLoop(self.tree, self._residual_cell, episode_seed, observers=[self._stages])
         if loop.early is not None:
             raise RuntimeError(f"episode {episode_seed} of cell '{self.cell.name}': {loop.early.reason}")
-        self._loop, self._episode = loop, loop.episode  # type: ignore[assignment]
+        self._loop, self._episode = loop, loop.episode
         assert self._episode is not None
         if not self.with_tree and self.action_kind == "wrench":
             # the command the action adds to: a pure wrench, damped, no stiffness
@@ -190,7 +200,7 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
             return -distance
         return -(distance > self.goal_tolerance).astype(np.float64)
 
-    def render(self) -> np.ndarray | None:  # type: ignore[override]
+    def render(self) -> np.ndarray | None:
         """The episode now, through the cell's renderer (`pegbt cell render`'s camera on the
         hole), as an (height, width, 3) uint8 array."""
         if self.render_mode is None:
@@ -230,7 +240,7 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
         )
         # the goal: the tip in the true hole frame, depth counted down to the success depth
         # (deeper is as good), so that within goal_tolerance of desired_goal the task's depth holds
-        achieved = self._episode.task.true_hole_pose().inverse().transform_point(tcp.position)  # type: ignore[attr-defined]
+        achieved = self._episode.inner.task.true_hole_pose().inverse().transform_point(tcp.position)
         achieved[2] = max(achieved[2], -self._success_depth)
         return {"observation": observation, "achieved_goal": achieved, "desired_goal": self.desired_goal.copy()}
 

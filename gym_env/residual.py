@@ -19,7 +19,7 @@ command on untouched and issues nothing of its own, so the tree runs as `pegbt r
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from typing import Any, Literal
+from typing import Any, Generic, Literal, TypeVar
 
 import numpy as np
 
@@ -30,6 +30,7 @@ from pegbt.trees.cell import Cell, Episode, Task
 
 ActionKind = Literal["twist", "wrench"]
 _ZERO = np.zeros(6)
+InnerEpisodeT = TypeVar("InnerEpisodeT", bound=Episode)  # the wrapped cell's, for what the environment reads of it
 
 
 class ResidualArm(ArmView):
@@ -111,11 +112,11 @@ class ResidualArm(ArmView):
             self._arm.hold()
 
 
-class ResidualEpisode:
+class ResidualEpisode(Generic[InnerEpisodeT]):
     """An episode of `cell` whose `arm` is a ResidualArm; everything else is the episode's own
     (`inner`, for what the environment reads beyond the Episode contract)."""
 
-    def __init__(self, inner: Any, arm: ResidualArm) -> None:
+    def __init__(self, inner: InnerEpisodeT, arm: ResidualArm) -> None:
         self.inner, self.arm = inner, arm
         self.clock: Clock = inner.clock
         self.task: Task = inner.task
@@ -130,13 +131,13 @@ class ResidualEpisode:
         self.inner.close()
 
 
-class ResidualCell:
+class ResidualCell(Generic[InnerEpisodeT]):
     """`cell`, whose episodes are ResidualEpisodes (what `EpisodeLoop` opens)."""
 
-    def __init__(self, cell: Cell, kind: ActionKind, damping: np.ndarray) -> None:
+    def __init__(self, cell: Cell[InnerEpisodeT], kind: ActionKind, damping: np.ndarray) -> None:
         self.cell, self.kind, self.damping = cell, kind, damping
         self.name, self.capabilities = cell.name, cell.capabilities
 
-    def episode(self, seed: int) -> Episode:
+    def episode(self, seed: int) -> ResidualEpisode[InnerEpisodeT]:
         inner = self.cell.episode(seed)
         return ResidualEpisode(inner, ResidualArm(inner.capabilities["arm"], self.kind, self.damping))

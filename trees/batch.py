@@ -29,7 +29,7 @@ from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Protocol
 
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.cell import Cell
+from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import check_cell, open_cell
 from pegbt.trees.loader import load_tree
 from pegbt.trees.result import BatchResult, EpisodeResult
@@ -77,7 +77,7 @@ def point_key(point: Mapping[str, Any]) -> str:
     return json.dumps(dict(point), sort_keys=True, default=str)
 
 
-_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell, Digests]] = (
+_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell[Episode], Digests]] = (
     OrderedDict()
 )
 
@@ -89,7 +89,7 @@ def _registry_key(registry: SkillRegistry | None) -> tuple[tuple[str, str, str],
     return tuple((name, cls.__module__, cls.__qualname__) for name, cls in registry.items())
 
 
-def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> tuple[TreeSpec, Cell]:
+def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> tuple[TreeSpec, Cell[Episode]]:
     """The validated tree and the cell of a request, loaded once per process and registry; the
     least recently used is closed past OPENED_PER_PROCESS, so a sweep over many cells keeps a
     worker's memory bounded."""
@@ -97,7 +97,7 @@ def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> 
     return tree, cell
 
 
-def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec, Cell, Digests]:
+def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec, Cell[Episode], Digests]:
     """`open_request`, with the digests of the files as this process read them."""
     key = (request.key(), _registry_key(registry))
     if key in _opened:

@@ -9,12 +9,12 @@ and owns a task: the judge (dm_control's Task is the model), which alone may rea
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Protocol
+from typing import Any, Protocol, TypeVar
 
 from pegbt.core.verdict import Verdict
 from pegbt.skills.capabilities import Clock
 
-__all__ = ["Cell", "Episode", "Task", "Verdict"]
+__all__ = ["Cell", "Episode", "EpisodeT_co", "Task", "Verdict"]
 
 
 class Task(Protocol):
@@ -37,23 +37,51 @@ class Task(Protocol):
 
 class Episode(Protocol):
     """One seeded episode of a cell. The runner ticks the tree once per control period and then
-    calls `advance()`, which applies the latest command and moves the world on by one period."""
+    calls `advance()`, which applies the latest command and moves the world on by one period.
 
-    clock: Clock
-    capabilities: Mapping[str, Any]  # capability name (pegbt.skills.capabilities.CAPABILITIES) -> provider
-    task: Task
-    control_period: float  # s
-    time_limit: float  # s of simulation time
+    Its parts are read, never replaced, by the runner: read-only here, so that an episode may
+    hold its own kinds (a simulated clock, a task with ground truth beyond `Task`)."""
+
+    @property
+    def clock(self) -> Clock: ...
+
+    @property
+    def capabilities(self) -> Mapping[str, Any]:
+        """Capability name (pegbt.skills.capabilities.CAPABILITIES) -> provider."""
+        ...
+
+    @property
+    def task(self) -> Task: ...
+
+    @property
+    def control_period(self) -> float:
+        """Seconds of simulation time per tick."""
+        ...
+
+    @property
+    def time_limit(self) -> float:
+        """Seconds of simulation time the episode may last."""
+        ...
 
     def advance(self) -> None: ...
 
     def close(self) -> None: ...
 
 
-class Cell(Protocol):
-    name: str
-    capabilities: frozenset[str]  # what its episodes provide: checked against the tree before anything ticks
+EpisodeT_co = TypeVar("EpisodeT_co", bound=Episode, covariant=True)
+"""The kind of episode a cell opens: what a caller that needs more than `Episode` (a MuJoCo
+episode's model, its task's ground truth) is typed by, through the runner and its observers."""
 
-    def episode(self, seed: int) -> Episode:
+
+class Cell(Protocol[EpisodeT_co]):
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def capabilities(self) -> frozenset[str]:
+        """What its episodes provide: checked against the tree before anything ticks."""
+        ...
+
+    def episode(self, seed: int) -> EpisodeT_co:
         """A new episode; episodes of one cell are independent and may advance side by side."""
         ...

@@ -13,12 +13,12 @@ from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.skills.capabilities import CAPABILITIES
 from pegbt.skills.registry import leaves_providing
 from pegbt.trees.build import Substitutions, substituted
-from pegbt.trees.cell import Cell
+from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.clock import ClockCell
 from pegbt.trees.spec import TreeSpec
 
 
-def open_cell(ref: str | None, overrides: Mapping[str, Any] | None = None) -> Cell:
+def open_cell(ref: str | None, overrides: Mapping[str, Any] | None = None) -> Cell[Episode]:
     """`clock` (the default without a cell) or a cell name / file for `sim.load_cell`."""
     if ref is None or ref == "clock":
         return ClockCell(overrides)
@@ -87,6 +87,6 @@ def check_capabilities(
         raise InputError(problems)
 
 
-def check_cell(tree: TreeSpec, cell: Cell, substitutions: Substitutions = ()) -> None:
+def check_cell(tree: TreeSpec, cell: Cell[Episode], substitutions: Substitutions = ()) -> None:
     """Refuse, before anything ticks, a tree whose leaves need capabilities `cell` lacks."""
     check_capabilities(tree, cell.name, cell.capabilities, substitutions)

@@ -32,13 +32,17 @@ Hooks, in the order the runner calls them (every one a no-op here; override thos
 which skills never may), the Context and the root behaviour. Status-change detection happens in
 one place, the TickWatcher, which feeds every observer; a hook an observer does not override is
 never called, so attaching observers costs a call per node ticked for those that need one.
+
+An observer is typed by the episodes it can watch: `Observer[Episode]` any (the runner's own),
+`Observer[MujocoEpisode]` a MuJoCo cell's (a teacher reading the true part pose); `run_episode`
+takes it only with a cell that opens such episodes (`Cell[MujocoEpisode]`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
 import numpy as np
 from py_trees.behaviour import Behaviour
@@ -46,10 +50,10 @@ from py_trees.common import Status
 
 from pegbt.core.vectors import norm
 from pegbt.skills.base import Context
+from pegbt.trees.cell import Cell, Episode, EpisodeT_co
 from pegbt.trees.result import EpisodeResult, Stage
 
 if TYPE_CHECKING:
-    from pegbt.trees.cell import Cell, Episode
     from pegbt.trees.spec import TreeSpec
 
 __all__ = ["Observer", "PeakForce", "Run", "StageRecorder", "TickWatcher", "TraceRecorder"]
@@ -58,23 +62,26 @@ __all__ = ["Observer", "PeakForce", "Run", "StageRecorder", "TickWatcher", "Trac
 _RUNNING, _FAILURE, _INVALID = Status.RUNNING, Status.FAILURE, Status.INVALID
 
 
-@dataclass
-class Run:
+EpisodeT_contra = TypeVar("EpisodeT_contra", bound=Episode, contravariant=True)
+
+
+@dataclass(frozen=True)
+class Run(Generic[EpisodeT_co]):
     """One episode as observers see it: the tree, the cell and its episode (capabilities and
     task), the seed, the Context every node shares and the root behaviour."""
 
     tree: TreeSpec
-    cell: Cell
+    cell: Cell[EpisodeT_co]
     seed: int
-    episode: Episode
+    episode: EpisodeT_co
     ctx: Context
     root: Behaviour
 
 
-class Observer:
+class Observer(Generic[EpisodeT_contra]):
     """Base of every observer: no-op hooks (see the module docstring for when each is called)."""
 
-    def episode_started(self, run: Run) -> None:
+    def episode_started(self, run: Run[EpisodeT_contra]) -> None:
         pass
 
     def node_ticked(self, node: Behaviour, path: str, status: Status, now: float, reason: str) -> None:
@@ -86,17 +93,17 @@ class Observer:
     def tick_ended(self, now: float) -> None:
         pass
 
-    def advanced(self, run: Run) -> None:
+    def advanced(self, run: Run[EpisodeT_contra]) -> None:
         pass
 
-    def should_stop(self, run: Run) -> str | None:
+    def should_stop(self, run: Run[EpisodeT_contra]) -> str | None:
         return None
 
-    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
+    def episode_ended(self, run: Run[EpisodeT_contra], result: EpisodeResult) -> None:
         pass
 
 
-def hooks(observers: Iterable[Observer], name: str) -> list[Callable[..., Any]]:
+def hooks(observers: Iterable[Observer[Any]], name: str) -> list[Callable[..., Any]]:
     """The bound `name` hooks of the observers that override it: the no-ops are left out, so
     an observer costs nothing on the hooks it does not use."""
     default = getattr(Observer, name)
@@ -108,7 +115,7 @@ class TickWatcher:
     detected here once for all of them. Work per tick is proportional to the nodes ticked plus
     the nodes running, never the size of the tree."""
 
-    def __init__(self, ctx: Context, observers: Iterable[Observer]) -> None:
+    def __init__(self, ctx: Context, observers: Iterable[Observer[Any]]) -> None:
         observers = list(observers)
         self.ctx = ctx
         self._ticked = hooks(observers, "node_ticked")
@@ -155,7 +162,7 @@ class TickWatcher:
             hook(now)
 
 
-class StageRecorder(Observer):
+class StageRecorder(Observer[Episode]):
     """Stages (one activation of a node, from the tick it started to the tick it stopped) and
     the fallback branches entered, for EpisodeResult. A condition that gives the same answer on
     consecutive ticks is one stage; within a tick a parent is listed before its children."""
@@ -213,7 +220,7 @@ class StageRecorder(Observer):
         self.stages.append(stage)
 
 
-class PeakForce(Observer):
+class PeakForce(Observer[Episode]):
     """The largest norm of the wrist sensor's force over the episode, read after each control
     period; None for an episode without a "wrist" capability."""
 
@@ -221,16 +228,16 @@ class PeakForce(Observer):
         self.peak: float | None = None
         self._wrist: Any = None
 
-    def episode_started(self, run: Run) -> None:
+    def episode_started(self, run: Run[Episode]) -> None:
         self._wrist = run.episode.capabilities.get("wrist")
 
-    def advanced(self, run: Run) -> None:
+    def advanced(self, run: Run[Episode]) -> None:
         if self._wrist is not None:
             force = norm(np.asarray(self._wrist.wrench())[:3])
             self.peak = force if self.peak is None else max(self.peak, force)
 
 
-class TraceRecorder(Observer):
+class TraceRecorder(Observer[Episode]):
     """The `--trace` records of one episode, as JSON Lines objects: `{"type": "status", "seed",
     "t", "path", "old", "new", "reason"}` per status change, and `{"type": "sample", "seed", "t",
     "wrench", "tcp", ...}` whenever the world has moved (at the start and after each control
@@ -242,7 +249,7 @@ class TraceRecorder(Observer):
         self.records: list[dict[str, Any]] = []
         self.seed: int | None = None
 
-    def episode_started(self, run: Run) -> None:
+    def episode_started(self, run: Run[Episode]) -> None:
         self.seed = run.seed
         self.advanced(run)
 
@@ -259,7 +266,7 @@ class TraceRecorder(Observer):
             }
         )
 
-    def advanced(self, run: Run) -> None:
+    def advanced(self, run: Run[Episode]) -> None:
         capabilities = run.episode.capabilities
         sample: dict[str, Any] = {"seed": self.seed, "type": "sample", "t": run.ctx.clock.time}
         wrist, arm = capabilities.get("wrist"), capabilities.get("arm")

@@ -9,14 +9,14 @@ import logging
 import time
 import traceback
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import Any, Generic, TypeVar
 
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
 from pegbt.skills.base import Context
 from pegbt.trees.build import Substitutions, build
-from pegbt.trees.cell import Cell
+from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import check_cell
 from pegbt.trees.composites import skipped
 from pegbt.trees.observers import Observer, PeakForce, Run, StageRecorder, TickWatcher, TraceRecorder, hooks
@@ -29,15 +29,17 @@ _DONE = (Status.SUCCESS, Status.FAILURE)
 _INVALID = Status.INVALID
 logger = logging.getLogger("pegbt")
 
+EpisodeT = TypeVar("EpisodeT", bound=Episode)  # what the cell opens, and what its observers may watch
+
 
 def run_episode(
     tree: TreeSpec,
-    cell: Cell,
+    cell: Cell[EpisodeT],
     seed: int,
     substitutions: Substitutions = (),
     trace: bool = False,
     blackboard: Mapping[str, Any] | None = None,
-    observers: Sequence[Observer] = (),
+    observers: Sequence[Observer[EpisodeT]] = (),
     models: Mapping[str, Any] | None = None,
 ) -> EpisodeResult:
     """One episode: tick once per control period until the root finishes, the task ends the
@@ -55,7 +57,7 @@ def run_episode(
     return loop.result()
 
 
-class EpisodeLoop:
+class EpisodeLoop(Generic[EpisodeT]):
     """One episode as steps, for a caller that acts between them (`run_episode` drives it to
     the end; an environment steps it once per control period): `tick()` ticks the tree,
     `advance()` moves the world one control period; each returns False once the episode is
@@ -65,12 +67,12 @@ class EpisodeLoop:
     def __init__(
         self,
         tree: TreeSpec,
-        cell: Cell,
+        cell: Cell[EpisodeT],
         seed: int,
         substitutions: Substitutions = (),
         trace: bool = False,
         blackboard: Mapping[str, Any] | None = None,
-        observers: Sequence[Observer] = (),
+        observers: Sequence[Observer[EpisodeT]] = (),
         models: Mapping[str, Any] | None = None,
     ) -> None:
         check_cell(tree, cell, substitutions)
@@ -99,7 +101,7 @@ class EpisodeLoop:
         self.run = Run(tree, cell, seed, self.episode, self.ctx, self.root)
         self.stages, self.peak = StageRecorder(), PeakForce()
         self.recorder = TraceRecorder() if trace else None
-        self.observers: list[Observer] = [
+        self.observers: list[Observer[EpisodeT]] = [
             self.stages,
             self.peak,
             *([self.recorder] if self.recorder else []),

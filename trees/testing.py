@@ -33,7 +33,7 @@ from pegbt.core.yamlnodes import load_value
 from pegbt.skills.base import Context
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.build import Substitutions
-from pegbt.trees.cell import Cell
+from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import open_cell
 from pegbt.trees.loader import SHIPPED, blackboard_problems, load_tree
 from pegbt.trees.observers import Observer, Run
@@ -53,17 +53,17 @@ __all__ = [
 ]
 
 
-_cells: dict[str, Cell] = {}
+_cells: dict[str, Cell[Episode]] = {}
 
 
-class FinalBlackboard(Observer):
+class FinalBlackboard(Observer[Episode]):
     """The blackboard as the episode left it, in `values` (entry name -> value; a scoped key
     is named `<include path>/<key>`): `pegbt_run(tree, observers=[board])`."""
 
     def __init__(self) -> None:
         self.values: dict[str, Any] = {}
 
-    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
+    def episode_ended(self, run: Run[Episode], result: EpisodeResult) -> None:
         self.values = dict(run.ctx.blackboard)
 
 
@@ -79,7 +79,7 @@ def run_tree(
     blackboard: Mapping[str, Any] | None = None,
     trace: bool = False,
     registry: SkillRegistry | None = None,
-    observers: Sequence[Observer] = (),
+    observers: Sequence[Observer[Any]] = (),  # the cell is named at run time: its episodes are not known here
     models: Mapping[str, Any] | None = None,
 ) -> EpisodeResult:
     """Load `tree` with `registry` (default: `SkillRegistry.default()`), run one episode on

@@ -31,7 +31,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from py_trees.behaviour import Behaviour
@@ -43,13 +43,16 @@ from pegbt.skills.contact_state.labels import N_CLASSES, correction_rotation, la
 from pegbt.skills.contact_state.window import INPUTS
 from pegbt.skills.leaves.admittance import AdmittanceState, Align, Fit
 from pegbt.skills.leaves.servo import ApproachHole
-from pegbt.trees.cell import Cell, Episode
+from pegbt.trees.cell import Cell
 from pegbt.trees.decorators import Decorator
 from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer, Run
 from pegbt.trees.runner import run_episode
 from pegbt.trees.spec import TreeSpec
 from pegbt.trees.standins import StandIn
+
+if TYPE_CHECKING:  # labels come from a MuJoCo task's truth; mujoco loads only with a cell
+    from pegbt.sim.episode import MujocoEpisode
 
 PROTOCOLS = ("tree", "fig3")
 LOCK_TREE = Path(__file__).resolve().parents[2] / "lock_insertion.yaml"
@@ -74,7 +77,7 @@ class GeneratorSettings:
     inputs: str = "ft"  # the channels a window keeps (skills.contact_state.window.INPUTS): Table 1's F/T
 
 
-def hole_axis_in_tcp(episode: Episode) -> np.ndarray:
+def hole_axis_in_tcp(episode: MujocoEpisode) -> np.ndarray:
     """The true hole axis seen from the peg: what a window's label is made of."""
     tcp = episode.capabilities["arm"].tcp_pose()
     return tcp.rotation.T @ episode.task.true_hole_pose().z_axis
@@ -132,6 +135,8 @@ class WindowRecorder(Observer):
     """Keeps the window of the running S3/S4 state every `stride` ticks while the peg presses on
     the part and is still tilted (under `fig3`: and turned along its class), labelled from the
     true geometry; ends the episode when its protocol has what it came for."""
+
+    state: Align | Fit | None  # the S3/S4 state running this tick
 
     def __init__(self, rng: np.random.Generator, settings: GeneratorSettings, fixed_class: int | None) -> None:
         self.rng, self.s, self.fixed_class = rng, settings, fixed_class

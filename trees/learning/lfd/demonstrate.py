@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -33,11 +34,14 @@ from pegbt.trees.result import EpisodeResult
 from pegbt.trees.runner import run_episode
 from pegbt.trees.spec import TreeSpec
 
+if TYPE_CHECKING:  # the recorder and teacher read a MuJoCo task's truth; mujoco loads only with a cell
+    from pegbt.sim.episode import MujocoEpisode
+
 GUIDED_TREE = Path(__file__).resolve().parent / "guided.yaml"
 TEACHER = "teacher"  # `pegbt demo record teacher`: the guided tree with this teacher
 
 
-class Recorder(Observer):
+class Recorder(Observer["MujocoEpisode"]):
     """Samples, once per control period (the rate a leaf sees the sensor at), the tcp pose and
     twist from the arm, the acceleration by differentiation, and the wrench from the wrist
     (003 eq. 1-2), with the part's true pose (what the demonstration was done against). With a
@@ -46,20 +50,20 @@ class Recorder(Observer):
     three-point contact), with them. `every` > 1 keeps one sample in so many periods: a
     tracker slower than the control rate (000's NDI device)."""
 
-    def __init__(self, source: str, teacher: Observer | None = None, every: int = 1) -> None:
+    def __init__(self, source: str, teacher: Observer[MujocoEpisode] | None = None, every: int = 1) -> None:
         self.source, self.teacher, self.every = source, teacher, every
         self.demonstration: Demonstration | None = None
         self.inserted = False
 
-    def episode_started(self, run: Run) -> None:
+    def episode_started(self, run: Run[MujocoEpisode]) -> None:
         self.arm, self.wrist = run.episode.capabilities["arm"], run.episode.capabilities["wrist"]
         self.rows: list[np.ndarray] = []
         self._sample(run)
 
-    def advanced(self, run: Run) -> None:
+    def advanced(self, run: Run[MujocoEpisode]) -> None:
         self._sample(run)
 
-    def _sample(self, run: Run) -> None:
+    def _sample(self, run: Run[MujocoEpisode]) -> None:
         tcp = self.arm.tcp_pose()
         self.rows.append(
             np.concatenate(
@@ -67,7 +71,7 @@ class Recorder(Observer):
             )
         )
 
-    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
+    def episode_ended(self, run: Run[MujocoEpisode], result: EpisodeResult) -> None:
         self.inserted = bool(run.episode.task.inserted())
         table = np.array(self.rows[:: self.every])
         start = getattr(self.teacher, "recording_from", None)
@@ -121,7 +125,7 @@ def minimum_jerk(s: float) -> float:
     return s**3 * (10.0 - 15.0 * s + 6.0 * s**2)
 
 
-class Teacher(Observer):
+class Teacher(Observer["MujocoEpisode"]):
     """Guides the peg into the hole by hand (see the module docstring). Stages: approach to 3 mm
     above the aim point, pause, down until the plate pushes back, slide onto the hole centre
     pressing until the tip drops in, pause, push in to `depth`, hold still; then it ends the
@@ -135,7 +139,7 @@ class Teacher(Observer):
         self.depth, self.contact_force = depth, contact_force
         self.done = False
 
-    def episode_started(self, run: Run) -> None:
+    def episode_started(self, run: Run[MujocoEpisode]) -> None:
         episode = run.episode
         self.arm, self.wrist = episode.capabilities["arm"], episode.capabilities["wrist"]
         self.part: Pose = episode.task.true_hole_pose()  # the person sees the plate
@@ -150,7 +154,7 @@ class Teacher(Observer):
     def tip(self) -> np.ndarray:
         return self.arm.tcp_pose().relative_to(self.part).position
 
-    def advanced(self, run: Run) -> None:
+    def advanced(self, run: Run[MujocoEpisode]) -> None:
         now, s, dt = run.episode.clock.time, self.style, self.arm.control_period
         tip, elapsed = self.tip(), now - self.since
         stiffness = self.SURFACE_STIFFNESS
@@ -211,11 +215,18 @@ class Teacher(Observer):
     def _next(self, stage: str, now: float) -> None:
         self.stage, self.since = stage, now
 
-    def should_stop(self, run: Run) -> str | None:
+    def should_stop(self, run: Run[MujocoEpisode]) -> str | None:
         return "the teacher let go: demonstration done" if self.done else None
 
 
-def record(cell: Cell, tree: TreeSpec, seed: int, teacher: Observer | None, source: str, every: int = 1) -> Recorder:
+def record(
+    cell: Cell[MujocoEpisode],
+    tree: TreeSpec,
+    seed: int,
+    teacher: Observer[MujocoEpisode] | None,
+    source: str,
+    every: int = 1,
+) -> Recorder:
     """Run `tree` for one episode on `cell`, with the teacher guiding the peg when given, and
     return the recorder: its demonstration, and whether the peg ended inserted (the task's word)."""
     recorder = Recorder(source, teacher, every)

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.skills.dmp.demonstration import Demonstration
-from pegbt.trees.cell import Cell
+from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer, Run
 from pegbt.trees.result import EpisodeResult
@@ -35,14 +35,14 @@ class Iteration:
     reason: str
 
 
-class AdaptedTrajectory(Observer):
+class AdaptedTrajectory(Observer[Episode]):
     """Takes what the replay left on the blackboard when the episode ends (under any scope)."""
 
     def __init__(self) -> None:
         self.adapted: Demonstration | None = None
         self.error: float | None = None
 
-    def episode_ended(self, run: Run, result: EpisodeResult) -> None:
+    def episode_ended(self, run: Run[Episode], result: EpisodeResult) -> None:
         for key, value in run.ctx.blackboard.items():
             if key.rsplit("/", 1)[-1] == "adapted_demonstration":
                 self.adapted = value
@@ -52,7 +52,7 @@ class AdaptedTrajectory(Observer):
 
 def learn(
     tree: str,
-    cell: Cell,
+    cell: Cell[Episode],
     seed: int,
     demo: str,
     iterations: int,

@@ -17,6 +17,7 @@ import math
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +28,9 @@ from pegbt.trees.cell import Cell
 from pegbt.trees.learning.lfd.demonstrate import GUIDED_TREE, Style, minimum_jerk, record
 from pegbt.trees.loader import load_tree
 from pegbt.trees.observers import Observer, Run
+
+if TYPE_CHECKING:  # the teacher reads a MuJoCo task's truth; mujoco loads only with a cell
+    from pegbt.sim.episode import MujocoEpisode
 
 TILTED_TEACHER = "tilted-teacher"  # `pegbt demo record-set`: 000's demonstrations by hand
 
@@ -55,7 +59,7 @@ class TiltedStyle:
         )
 
 
-class TiltedTeacher(Observer):
+class TiltedTeacher(Observer["MujocoEpisode"]):
     """Guides a tilted peg into a round hole by 000's technique; see the module docstring.
     Stages: lift and tilt, place at the searching state, press along the axis into the mouth,
     turn upright while sinking (recorded from here), push in to `depth`, hold still."""
@@ -77,7 +81,7 @@ class TiltedTeacher(Observer):
         self.task: dict[str, float] = {}
         self.done = False
 
-    def episode_started(self, run: Run) -> None:
+    def episode_started(self, run: Run[MujocoEpisode]) -> None:
         episode = run.episode
         self.arm, self.wrist = episode.capabilities["arm"], episode.capabilities["wrist"]
         self.part: Pose = episode.task.true_hole_pose()  # the person sees the plate
@@ -99,7 +103,7 @@ class TiltedTeacher(Observer):
     def _local_orientation(self) -> np.ndarray:
         return self.arm.tcp_pose().relative_to(self.part).quaternion
 
-    def advanced(self, run: Run) -> None:
+    def advanced(self, run: Run[MujocoEpisode]) -> None:
         now, s, dt = run.episode.clock.time, self.style, self.arm.control_period
         elapsed, tip = now - self.since, self.tip()
         stiffness, speed = self.HAND, s.human.speed
@@ -159,7 +163,7 @@ class TiltedTeacher(Observer):
     def _next(self, stage: str, now: float) -> None:
         self.stage, self.since = stage, now
 
-    def should_stop(self, run: Run) -> str | None:
+    def should_stop(self, run: Run[MujocoEpisode]) -> str | None:
         return "the teacher let go: demonstration done" if self.done else None
 
 
@@ -179,7 +183,7 @@ TRACKER_EVERY = 5  # one sample in 5 control periods: 25 Hz, an optical tracker'
 
 
 def record_set(
-    cell: Cell,
+    cell: Cell[MujocoEpisode],
     seeds: Iterable[int],
     out: Path,
     progress: Callable[[int], None] | None = None,
