@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pegbt.core.vectors import cross3, norm
 
@@ -51,7 +52,7 @@ def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     )
 
 
-def quat_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
+def quat_from_axis_angle(axis: ArrayLike, angle: float) -> np.ndarray:
     axis = np.asarray(axis, dtype=float)
     length = norm(axis)
     if length == 0.0 or angle == 0.0:

@@ -38,7 +38,7 @@ def _length(default: Any, doc: str, low: float = 0.0, high: float = 10.0) -> Fie
     return Field(float, "length", default, (low, high), doc)
 
 
-def _range(dimension: str | None, default: list[Any], doc: str) -> Field:
+def _range(dimension: str | None, default: list[Any] | None, doc: str) -> Field:
     return Field(list, dimension, default, None, doc + " [low, high]", length=2)
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import copy
 import math
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -71,10 +72,11 @@ class MujocoEpisode:
         self.set_tcp_pose(start)
         self._wrist = SimWristSensor(self.model, self.data, ids, config, rng["sensor"])
         self._arm = SimArm(self.model, self.data, ids, self._driver, config)
-        self.capabilities = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
+        self.capabilities: dict[str, Any] = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
         if ids.hand is not None:
             self.capabilities["hand"] = SimHand(self.model, self.data, ids.hand, self._turn_tcp)
         if self.holder is not None:
+            assert ids.holder is not None  # the holder was made from them
             self.capabilities["holding_arm"] = self.holder
             if ids.holder.hand is not None:
                 self.capabilities["left_hand"] = SimHand(self.model, self.data, ids.holder.hand, self.holder.turn_grasp)
@@ -114,6 +116,7 @@ class MujocoEpisode:
         as `start` is (001: axial error 0-180 deg), at rest; the hand's grasp frame on it with
         the fingers open at their rest posture. Returns the grasp frame's pose."""
         hand, ids, d = self.config.hand, self._ids, self.data
+        assert hand is not None and ids.hand is not None  # a hand cell's
         key = start.rotation[:, 0]
         pose = Pose(np.asarray(hand.peg_stand, float), quat_from_axis_angle([0, 0, 1.0], math.atan2(key[1], key[0])))
         d.qpos[ids.peg_qpos : ids.peg_qpos + 3] = pose.position
@@ -128,6 +131,7 @@ class MujocoEpisode:
 
     def _turn_tcp(self, angle: float) -> None:
         """The hand measured the held peg turning in its grasp: the grasp frame turns with it."""
+        assert self._arm is not None  # the hand is made after the arm
         self._arm.turn_tcp(angle)
         self._wrist.turn_tcp(angle)
 

@@ -11,6 +11,7 @@ from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pegbt.core.pose import Pose
 from pegbt.sim.hand_driver import HandIds
@@ -19,12 +20,13 @@ from pegbt.sim.ur5e import JointArmHandles
 if TYPE_CHECKING:
     from pegbt.sim.embodiment import ArmHandles
     from pegbt.sim.hand import HandHandles
+    from pegbt.sim.holder import HolderHandles
     from pegbt.sim.world import CellHandles
 
 
-def _frozen(values: list[int] | list[float], dtype: type = int) -> np.ndarray:
+def _frozen(values: ArrayLike, dtype: type = int) -> np.ndarray:
     """A read-only array of ids (int, also when empty), or of `dtype` values."""
-    array = np.array(values, dtype=dtype)
+    array: np.ndarray = np.array(values, dtype=dtype)
     array.setflags(write=False)
     return array
 
@@ -133,7 +135,7 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
         force=int(model.sensor_adr[_id(tool.force)]),
         torque=int(model.sensor_adr[_id(tool.torque)]),
         arm=joint_arm_ids(model, arm) if isinstance(arm, JointArmHandles) else _floating_ids(model, arm),
-        holder=_holder_ids(model, handles) if handles.holder is not None else None,
+        holder=None if handles.holder is None else _holder_ids(model, handles.holder, _id(handles.fixture.free)),
         peg_tip=_id(peg.tcp),
         payload=_id(tool.payload),
         peg_qpos=-1 if free is None else int(model.jnt_qposadr[_id(free)]),
@@ -143,8 +145,8 @@ def resolve_ids(model: mujoco.MjModel, handles: CellHandles) -> Ids:
     )
 
 
-def _holder_ids(model: mujoco.MjModel, handles: CellHandles) -> HolderIds:
-    holder, free = handles.holder, _id(handles.fixture.free)
+def _holder_ids(model: mujoco.MjModel, holder: HolderHandles, free: int) -> HolderIds:
+    """`free`: the fixture's free joint, which the holder carries."""
     return HolderIds(
         arm=joint_arm_ids(model, holder.arm),
         grasp=_id(holder.grasp),

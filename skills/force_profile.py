@@ -157,7 +157,9 @@ class ProfileModel:
 
     def predict(self, s: np.ndarray | float, weights: np.ndarray) -> np.ndarray:
         """The weighted networks' profile at phase(s) s, (len(s), 4)."""
-        return sum(w * net(s) for w, net in zip(weights, self.networks, strict=True))
+        profile = sum(w * net(s) for w, net in zip(weights, self.networks, strict=True))
+        assert isinstance(profile, np.ndarray)  # not sum()'s 0: a model has a network per demonstration
+        return profile
 
 
 @dataclass(frozen=True)

@@ -12,6 +12,7 @@ architectures, Table 2's baselines, run through torch."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -112,7 +113,7 @@ class ContactStateClassifier:
         self.channels = INPUTS[self.inputs]
         if self.arch == "1dcnn-gru":
             state = {name: value.detach().cpu().numpy() for name, value in artefact["state_dict"].items()}
-            self._forward = GruForward(state)
+            self._forward: Callable[[np.ndarray], np.ndarray] = GruForward(state)
             return
         import torch
 

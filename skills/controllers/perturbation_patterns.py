@@ -85,21 +85,21 @@ class PerturbationSum(Perturbation):
 
 def push(f_push: float) -> SinePerturbation:
     """001 eq. 19: a = b = c = 0, d = [0, 0, f_push, 0, 0, 0] (along -z of the hole frame here)."""
-    return SinePerturbation(d=[0.0, 0.0, -f_push, 0.0, 0.0, 0.0])
+    return SinePerturbation(d=np.array([0.0, 0.0, -f_push, 0.0, 0.0, 0.0]))
 
 
 def rub(f_rub: float, v_rub: float) -> SinePerturbation:
     """001 eq. 20: a torque about z, a = [0, 0, 0, 0, 0, f_rub], b = [0, 0, 0, 0, 0, v_rub]."""
-    return SinePerturbation(a=[0.0] * 5 + [f_rub], b=[0.0] * 5 + [v_rub])
+    return SinePerturbation(a=np.array([0.0] * 5 + [f_rub]), b=np.array([0.0] * 5 + [v_rub]))
 
 
 def wiggle(f_wiggle: float, v_wiggle: float) -> SinePerturbation:
     """001 eq. 21: torques about x and y in quadrature, a = f_wiggle, b = v_wiggle on both,
     c = [0, 0, 0, 0, pi/2, 0]: the tilt torque turns round the axis."""
     return SinePerturbation(
-        a=[0.0, 0.0, 0.0, f_wiggle, f_wiggle, 0.0],
-        b=[0.0, 0.0, 0.0, v_wiggle, v_wiggle, 0.0],
-        c=[0.0, 0.0, 0.0, 0.0, math.pi / 2, 0.0],
+        a=np.array([0.0, 0.0, 0.0, f_wiggle, f_wiggle, 0.0]),
+        b=np.array([0.0, 0.0, 0.0, v_wiggle, v_wiggle, 0.0]),
+        c=np.array([0.0, 0.0, 0.0, 0.0, math.pi / 2, 0.0]),
     )
 
 
@@ -107,8 +107,8 @@ def spiral(alpha: float, beta: float, v_spiral: float, v_amplitude: float | None
     """001 eq. 22, with f(t) = alpha sin(v_amplitude t) + beta (v_amplitude defaults to v_spiral,
     as in the paper)."""
     return SpiralPerturbation(
-        b=[v_spiral, v_spiral, 0.0, 0.0, 0.0, 0.0],
-        c=[0.0, math.pi / 2, 0.0, 0.0, 0.0, 0.0],
+        b=np.array([v_spiral, v_spiral, 0.0, 0.0, 0.0, 0.0]),
+        c=np.array([0.0, math.pi / 2, 0.0, 0.0, 0.0, 0.0]),
         alpha=alpha,
         beta=beta,
         v_amplitude=v_spiral if v_amplitude is None else v_amplitude,

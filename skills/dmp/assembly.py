@@ -69,7 +69,8 @@ class Mirror:
 def demonstrated_states(positions: np.ndarray, axes: np.ndarray) -> np.ndarray:
     """(T, 5) rows (x, y, z, c, xi_b) of a demonstration given as tip positions and unit peg
     axes in the hole frame; xi_b is held where c is below `C_FLOOR` (upright, its lean is noise)."""
-    rows, xi = [], 0.0
+    rows: list[list[float]] = []
+    xi = 0.0
     for position, axis in zip(positions, axes, strict=True):
         angle = AssemblyAngle.of_axis(axis)
         if angle.c >= C_FLOOR or not rows:

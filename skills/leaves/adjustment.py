@@ -141,6 +141,11 @@ class AdjustByContact(Skill):
     writes = (ADJUSTMENTS, CONTACT_WRENCH)
     needs = frozenset({"arm", "wrist", "perception"})
 
+    # set at the first contact of a press, then by each adjustment
+    contact_at: float  # s: when the press met the part
+    readings: list[np.ndarray]  # the wrenches read since, in the hole frame
+    moved_at: float  # s: when the lift or move under way began
+
     def initialise(self) -> None:
         a = self.args
         self.hole = self.perception.perceived_hole_pose()
