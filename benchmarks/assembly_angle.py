@@ -68,7 +68,7 @@ def _search(seed: int) -> dict[str, Any]:
     class SearchEnd(Observer):
         in_mouth: bool | None = None
 
-        def status_changed(self, now: float, path: str, old: str, new: str, reason: str) -> None:
+        def status_changed(self, now: float, path: str, old: Status, new: Status, reason: str) -> None:
             if path == SEARCH_NODE and new in (Status.SUCCESS, Status.FAILURE) and self.in_mouth is None:
                 self.in_mouth = new == Status.SUCCESS and self.run.episode.task.tip_in_mouth()
                 self.time = now

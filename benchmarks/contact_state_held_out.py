@@ -36,7 +36,7 @@ def main() -> None:
         for p in PROTOCOLS
     }
     generation_s = round(time.perf_counter() - started, 1)
-    scores = {}
+    scores: dict[str, dict[str, dict[str, float]]] = {}
     for name, model in models.items():
         scores[str(resolve(name))] = {}
         for protocol, (x, y) in held_out.items():

@@ -63,11 +63,16 @@ def _episode(job: tuple[str, float, bool, str, int]) -> dict[str, Any]:
         if s.status == "SUCCESS" and s.path.rsplit("/", 1)[0] == BRANCHES  # the branch, not its leaves
     ]
     branch = "nominal" if not recover else (succeeded[0] if succeeded else "none")
+    exception_time_s: float | None = None
+    if recover and exceptions:
+        end_s = recover[0].end_s
+        assert end_s is not None  # the runner ends every stage when it stops the tree
+        exception_time_s = end_s - recover[0].start_s
     return {
         "seed": seed,
         "success": result.status == "SUCCESS",
         "sim_time_s": result.sim_time_s,
-        "exception_time_s": (recover[0].end_s - recover[0].start_s) if recover and exceptions else None,
+        "exception_time_s": exception_time_s,
         "branch": branch if result.status == "SUCCESS" else "failed",
         "reason": result.reason,
         "peak_force_n": result.peak_force_n,

@@ -83,6 +83,11 @@ def assembly_time(result: EpisodeResult) -> float | None:
     return (spans[-1].end_s or result.sim_time_s) - approaches[0].start_s
 
 
+def _assembly_times(successes: list[EpisodeResult]) -> list[float]:
+    """`assembly_time` of each success; one without an assembly stage has none."""
+    return [seconds for seconds in map(assembly_time, successes) if seconds is not None]
+
+
 def _mean(values: list[float]) -> float | None:
     return statistics.fmean(values) if values else None
 
@@ -97,7 +102,7 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     cases = {}
     for case in (1, 2, 3, 4):
         of_case = [e for e in successes if table_i_case(e.stages) == case]
-        cases[str(case)] = {"successes": len(of_case), "mean_time_s": _mean([assembly_time(e) for e in of_case])}
+        cases[str(case)] = {"successes": len(of_case), "mean_time_s": _mean(_assembly_times(of_case))}
     reorientations = [len(e.stages_of(REORIENTATION)) for e in episodes]
     rotations = [s for r in runs for s in r["rotations"]]
     holds = [s for r in runs for s in r["holds"]]
@@ -106,7 +111,7 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     return {
         "episodes": len(episodes),
         "success_rate": len(successes) / len(episodes) if episodes else 0.0,
-        "mean_assembly_time_s": _mean([assembly_time(e) for e in successes]),
+        "mean_assembly_time_s": _mean(_assembly_times(successes)),
         "mean_whole_time_s": _mean([e.sim_time_s for e in successes]),
         "mean_time_all_s": _mean([e.sim_time_s for e in episodes]),
         "table_i": cases,

@@ -61,7 +61,7 @@ EXACT = {
 _opened: dict[tuple, tuple] = {}
 
 
-def _episode(job: tuple[str, str, float, int]) -> dict[str, Any]:
+def _episode(job: tuple[str, str, tuple[float, float], int]) -> dict[str, Any]:
     """One episode in a worker; the tree and cell are built once per process and group."""
     from pegbt.trees.cells import open_cell
     from pegbt.trees.loader import load_tree

@@ -25,13 +25,15 @@ import numpy as np
 
 from benchmarks._common import write_result
 from pegbt.sim import load_cell
+from pegbt.sim.cell import MujocoCell
 from pegbt.sim.cellfile import cell_names
+from pegbt.sim.episode import MujocoEpisode
 
 SOFT = np.array([300.0, 300.0, 0.0, 2.0, 2.0, 4.0])
 DAMP = np.array([90.0, 90.0, 250.0, 0.3, 0.3, 0.3])
 
 
-def closed_loop(cell, seconds: float) -> tuple[float, object]:
+def closed_loop(cell: MujocoCell, seconds: float) -> tuple[float, MujocoEpisode]:
     ep = cell.episode(0)
     hole = ep.task.true_hole_pose()
     arm, wrist = ep.capabilities["arm"], ep.capabilities["wrist"]
@@ -44,7 +46,7 @@ def closed_loop(cell, seconds: float) -> tuple[float, object]:
     return ep.clock.time / (time.perf_counter() - start), ep
 
 
-def raw_steps(ep, steps: int = 4000) -> float:
+def raw_steps(ep: MujocoEpisode, steps: int = 4000) -> float:
     start = time.perf_counter()
     mujoco.mj_step(ep.model, ep.data, steps)
     return steps / (time.perf_counter() - start)

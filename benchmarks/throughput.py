@@ -53,16 +53,15 @@ import numpy as np
 from benchmarks._common import write_result
 from pegbt.trees.batch import RunRequest, run_batch
 from pegbt.trees.cells import open_cell
-from pegbt.trees.loader import load_tree
+from pegbt.trees.loader import SHIPPED_DIR, load_tree
 from pegbt.trees.observers import Observer, Run
 from pegbt.trees.runner import run_episode
 
-TREES = Path(__import__("pegbt.trees", fromlist=["_"]).__file__).parent
 PARTS = ("tree", "leaves", "controllers", "classifier", "sensors", "arm", "cell", "observers", "setup", "runner")
 
 
 def shipped_trees() -> list[str]:
-    return sorted(path.stem for path in TREES.glob("*.yaml"))
+    return sorted(path.stem for path in SHIPPED_DIR.glob("*.yaml"))
 
 
 class PhysicsTimer:
@@ -208,15 +207,15 @@ def instrument(profiler: PartProfiler) -> None:
                 seen.add(klass)
                 profiler.wrap_methods(klass, "leaves", leaf_methods)
     profiler.wrap_methods(observers.TickWatcher, "observers", ("visit", "end_tick"))
-    for cls in (observers.StageRecorder, observers.PeakForce):
-        profiler.wrap_methods(cls, "observers")
+    for observer_class in (observers.StageRecorder, observers.PeakForce):
+        profiler.wrap_methods(observer_class, "observers")
     profiler.wrap(MujocoCell, "episode", "setup")
     profiler.wrap(runner, "build", "setup")
 
 
 def episodes(tree_name: str, count: int, profiler: PartProfiler | None = None) -> dict[str, float]:
     """Run seeds 0..count-1 (after a warm-up on seed 1000); wall, sim and physics times."""
-    tree = load_tree(str(TREES / f"{tree_name}.yaml"))
+    tree = load_tree(str(SHIPPED_DIR / f"{tree_name}.yaml"))
     cell = open_cell(tree.cell)
     extra = [_TimeTheRoot(profiler)] if profiler is not None else []
     run_episode(tree, cell, 1000, observers=extra)
@@ -282,7 +281,7 @@ def parts(tree_name: str, count: int, python_us: float) -> dict[str, Any]:
 def batch(tree_name: str, count: int, workers: int) -> dict[str, float]:
     """`count` episodes through run_batch: the rate over the whole batch (pool start-up and
     loading included) and the steady rate, between the first `workers` results and the last."""
-    request = RunRequest(str(TREES / f"{tree_name}.yaml"))
+    request = RunRequest(str(SHIPPED_DIR / f"{tree_name}.yaml"))
     arrivals: list[float] = []
     start = time.perf_counter()
     result = run_batch(request, range(count), workers=workers, on_result=lambda _: arrivals.append(time.perf_counter()))
@@ -329,7 +328,7 @@ def startup(tree_name: str) -> dict[str, Any]:
         out = Path(tmp) / "startup.json"
         launched = time.time()
         subprocess.run(
-            [sys.executable, "-c", STARTUP, str(out), str(TREES / f"{tree_name}.yaml")],
+            [sys.executable, "-c", STARTUP, str(out), str(SHIPPED_DIR / f"{tree_name}.yaml")],
             check=True,
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
@@ -357,7 +356,7 @@ def model_loads(tree_name: str, count: int) -> int:
 
     classifier.ContactStateClassifier.__init__ = counted  # type: ignore[method-assign]
     try:
-        tree = load_tree(str(TREES / f"{tree_name}.yaml"))
+        tree = load_tree(str(SHIPPED_DIR / f"{tree_name}.yaml"))
         cell = open_cell(tree.cell)
         for seed in range(count):
             run_episode(tree, cell, seed)

@@ -80,7 +80,7 @@ def time_ticks(root: Behaviour, clock: TickClock, ticks: int, watcher: TickWatch
                 pass
         else:
             for node in root.tick():
-                path = node.pegbt_path
+                path = node.pegbt_path  # type: ignore[attr-defined]  # as the runner reads it: build._mark sets it
                 if path is not None:
                     watcher.visit(node, path, now)
             watcher.end_tick(now)

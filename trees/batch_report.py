@@ -141,7 +141,7 @@ def _mean(episodes: Sequence[EpisodeResult]) -> str:
 
 def _configuration(config: dict[str, Any], source: Path) -> Table:
     request, seed, count = config["request"], config["seed"], config["episodes"]
-    rows = [
+    rows: list[tuple[str, ...]] = [
         ("results", str(source)),
         ("tree", f"{config['tree']['path']} (sha256 {str(config['tree'].get('sha256'))[:12]})"),
         ("cell", config["cell"]["ref"] + (f" ({config['cell']['path']})" if config["cell"].get("path") else "")),

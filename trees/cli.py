@@ -25,13 +25,14 @@ import warnings
 from collections.abc import Callable, Sequence
 from importlib.metadata import entry_points
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any, NoReturn, TextIO
 
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
 
 if TYPE_CHECKING:
+    from pegbt.core.fields import Schema
     from pegbt.skills.registry import SkillRegistry
 
 EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
@@ -41,7 +42,7 @@ REPORT_PAGES = (".html", ".md")  # `pegbt report RESULTS --out` a batch report; 
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line and exit 2, like every other bad input
+    def error(self, message: str) -> NoReturn:  # one line and exit 2, like every other bad input
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
@@ -394,6 +395,7 @@ def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: d
     from pegbt.core.fields import flatten
     from pegbt.trees.cells import cell_capabilities
 
+    schema: Schema
     if cell_ref is None or cell_ref == "clock":
         from pegbt.trees.clock import CLOCK_FIELDS as schema
     else:

@@ -59,7 +59,7 @@ class Composite(Outcomes, py_trees.composites.Composite):
     def __init__(self, name: str, children: Seq[Behaviour]) -> None:
         super().__init__(name, children)
 
-    def stop(self, new_status: Status) -> None:
+    def stop(self, new_status: Status = _INVALID) -> None:
         if new_status is _INVALID:  # halted from above: every child that ran stops too
             for child in self.children:
                 if child.status is not _INVALID:

@@ -381,7 +381,7 @@ def _describe(field: Field) -> str:
     return " ".join(parts)
 
 
-def export_btcpp(tree: TreeSpec, names: Iterable[tuple[str, type[Skill]]] = ()) -> ET.ElementTree:
+def export_btcpp(tree: TreeSpec, names: Iterable[tuple[str, type[Skill]]] = ()) -> ET.ElementTree[ET.Element]:
     """The BT.CPP 4 document of `tree`. `names` are the (name, class) pairs of the registry the
     tree was loaded with (a leaf registered under another name than its class's); without them
     a leaf is named by its class."""
@@ -404,7 +404,7 @@ def export_btcpp(tree: TreeSpec, names: Iterable[tuple[str, type[Skill]]] = ()) 
     return ET.ElementTree(document)
 
 
-def project_file(document: ET.ElementTree, xml_name: str) -> ET.ElementTree:
+def project_file(document: ET.ElementTree[ET.Element], xml_name: str) -> ET.ElementTree[ET.Element]:
     """The Groot2 project (`.btproj`) that opens the exported file `xml_name` (beside it) with
     the node models, which Groot2 reads from the project."""
     main = document.getroot().get("main_tree_to_execute", "")

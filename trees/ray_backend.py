@@ -67,7 +67,8 @@ class RayBackend:
         return max(1, int(self.ray.cluster_resources().get("CPU", 1)))
 
     def submit(self, job: Job) -> Any:
-        ref = self.task.remote(job, self.registry)
+        # ray's overloads take run_job's defaulted `registry` for no parameter: a one-argument task
+        ref = self.task.remote(job, self.registry)  # type: ignore[call-arg]
         self._jobs[ref] = job
         return ref
 

@@ -74,7 +74,7 @@ class TraceEpisode:
             return self.verdict["status"], self.verdict["reason"]
         root_depth = min((_depth(r["path"]) for r in self.statuses), default=0)
         ends = [r for r in self.statuses if _depth(r["path"]) == root_depth and r["new"] != "RUNNING"]
-        reasons = [r.get("reason") for r in self.statuses if r.get("reason")]
+        reasons = [r["reason"] for r in self.statuses if r.get("reason")]
         return (f"tree {ends[-1]['new']}" if ends else "unfinished"), (reasons[-1] if reasons else "")
 
 

@@ -81,11 +81,12 @@ def request_of(config: dict[str, Any], trace: bool) -> RunRequest:
     """The request a results file was run with, tree at its recorded absolute path; raises
     InputError when the tree or cell file is gone or its content changed since."""
     known = {f.name for f in fields(RunRequest)}
-    recorded = {k: v for k, v in config["request"].items() if k in known}
+    recorded: dict[str, Any] = {k: v for k, v in config["request"].items() if k in known}
     for name, value in recorded.items():  # JSON gave lists where the request holds tuples
         if isinstance(value, list) and isinstance(getattr(RunRequest, name, None), tuple):
             recorded[name] = tuple(value)
-    request = RunRequest(**(recorded | {"tree_file": config["tree"]["path"], "trace": trace}))
+    recorded |= {"tree_file": config["tree"]["path"], "trace": trace}
+    request = RunRequest(**recorded)
     problems = []
     for what in ("tree", "cell"):
         path, digest = config[what].get("path"), config[what].get("sha256")

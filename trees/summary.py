@@ -121,11 +121,15 @@ def summary(batch: BatchResult) -> Group:
         table = Table()
         for column in (*points[0].point, "episodes", "success rate", "95 % interval", "mean sim time [s]"):
             table.add_column(Text(column), justify="left" if column in points[0].point else "right")
-        for row in points:
-            low, high = wilson(row.successes, row.episodes)
-            values = [Text(str(value)) for value in row.point.values()]
+        for point in points:
+            low, high = wilson(point.successes, point.episodes)
+            values = [Text(str(value)) for value in point.point.values()]
             table.add_row(
-                *values, str(row.episodes), f"{row.rate:.1%}", f"{low:.1%} - {high:.1%}", f"{row.mean_sim_time_s:.3f}"
+                *values,
+                str(point.episodes),
+                f"{point.rate:.1%}",
+                f"{low:.1%} - {high:.1%}",
+                f"{point.mean_sim_time_s:.3f}",
             )
         parts += _titled("sweep: success per combination", table)
     parts += _titled("stages", stages)
