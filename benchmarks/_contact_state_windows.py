@@ -127,8 +127,8 @@ def cached_windows(
             return {name: stored[name] for name in FIELDS}, True
     windows = generate_noted(cell, seeds, settings, on_episode)
     path.parent.mkdir(parents=True, exist_ok=True)
-    # numpy's stub has an `allow_pickle: bool` keyword that mypy supposes **windows may hold; it holds FIELDS
-    np.savez_compressed(path, **windows)  # type: ignore[arg-type]
+    # numbers only, as np.load above reads them; named, the keyword is no longer one **windows might fill
+    np.savez_compressed(path, allow_pickle=False, **windows)
     return windows, False
 
 
