@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pegbt.core.vectors import cross3, norm
 
@@ -17,7 +18,8 @@ _IDENTITY = (1.0, 0.0, 0.0, 0.0)
 
 
 def _floats(q: np.ndarray) -> list[float]:
-    return q.tolist() if type(q) is np.ndarray else np.asarray(q, float).tolist()
+    values: list[float] = q.tolist() if type(q) is np.ndarray else np.asarray(q, float).tolist()
+    return values
 
 
 def quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -50,7 +52,7 @@ def quat_to_matrix(q: np.ndarray) -> np.ndarray:
     )
 
 
-def quat_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
+def quat_from_axis_angle(axis: ArrayLike, angle: float) -> np.ndarray:
     axis = np.asarray(axis, dtype=float)
     length = norm(axis)
     if length == 0.0 or angle == 0.0:
@@ -150,7 +152,8 @@ class Pose:
         return inverse
 
     def transform_point(self, point: np.ndarray) -> np.ndarray:
-        return self.position + self.rotation @ point
+        moved: np.ndarray = self.position + self.rotation @ point
+        return moved
 
     def relative_to(self, frame: Pose) -> Pose:
         """This pose expressed in `frame` (both given in the same parent)."""

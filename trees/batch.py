@@ -29,7 +29,7 @@ from typing import Any, Protocol
 
 from pegbt.core.diagnostics import InputError
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.cell import Cell
+from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import check_cell, open_cell
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.loader import load_tree
@@ -68,7 +68,7 @@ class Job:
     sources: Digests = ()  # the driver's files; a worker whose copies differ fails the episode
 
 
-_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell, Digests]] = (
+_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell[Episode], Digests]] = (
     OrderedDict()
 )
 
@@ -80,7 +80,7 @@ def _registry_key(registry: SkillRegistry | None) -> tuple[tuple[str, str, str],
     return tuple((name, cls.__module__, cls.__qualname__) for name, cls in registry.items())
 
 
-def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> tuple[TreeSpec, Cell]:
+def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> tuple[TreeSpec, Cell[Episode]]:
     """The validated tree and the cell of a request, loaded once per process and registry; the
     least recently used is closed past OPENED_PER_PROCESS, so a sweep over many cells keeps a
     worker's memory bounded."""
@@ -88,7 +88,7 @@ def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> 
     return tree, cell
 
 
-def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec, Cell, Digests]:
+def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec, Cell[Episode], Digests]:
     """`open_request`, with the digests of the files as this process read them."""
     key = (request.key(), _registry_key(registry))
     if key in _opened:

@@ -25,7 +25,7 @@ import warnings
 from collections.abc import Callable, Sequence
 from importlib.metadata import entry_points
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
@@ -33,6 +33,7 @@ from pegbt.core.fields import parse_assignment
 from pegbt.core.files import LockedFile, check_outputs, write_atomically
 
 if TYPE_CHECKING:
+    from pegbt.core.fields import Schema
     from pegbt.skills.registry import SkillRegistry
 
 EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
@@ -42,7 +43,7 @@ REPORT_PAGES = (".html", ".md")  # `pegbt report RESULTS --out` a batch report; 
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line and exit 2, like every other bad input
+    def error(self, message: str) -> NoReturn:  # one line and exit 2, like every other bad input
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
@@ -346,6 +347,7 @@ def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: d
     from pegbt.core.fields import flatten
     from pegbt.trees.cells import cell_capabilities
 
+    schema: Schema
     if cell_ref is None or cell_ref == "clock":
         from pegbt.trees.clock import CLOCK_FIELDS as schema
     else:
