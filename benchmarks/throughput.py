@@ -354,7 +354,7 @@ def model_loads(tree_name: str, count: int) -> int:
         built[0] += 1
         construct(self, *model)
 
-    classifier.ContactStateClassifier.__init__ = counted  # type: ignore[method-assign]
+    classifier.ContactStateClassifier.__init__ = counted  # type: ignore[method-assign, assignment]
     try:
         tree = load_tree(str(SHIPPED_DIR / f"{tree_name}.yaml"))
         cell = open_cell(tree.cell)

@@ -108,12 +108,18 @@ class _BoundedLoader(yaml.SafeLoader):
     def _refuse(self, mark: Any, problem: str) -> None:
         raise _LimitsError(problem=problem, problem_mark=mark)
 
+    def _composed(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
+        """PyYAML's compose_node, which the stubs type as Optional; past an event it always composes."""
+        node = super().compose_node(parent, index)
+        assert node is not None
+        return node
+
     def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node:
-        event = self.peek_event()
+        event = self.peek_event()  # type: ignore[no-untyped-call]  # types-PyYAML leaves it untyped
         if isinstance(event, yaml.AliasEvent):
             if event.anchor in self.open_anchors:
                 self._refuse(event.start_mark, f"alias '*{event.anchor}' is used inside its own anchor")
-            node = super().compose_node(parent, index)
+            node = self._composed(parent, index)
             self.aliases += 1
             if self.aliases > MAX_ALIASES:
                 self._refuse(event.start_mark, f"more than {MAX_ALIASES} alias uses in one file")
@@ -129,7 +135,7 @@ class _BoundedLoader(yaml.SafeLoader):
         try:
             if self.depth > MAX_YAML_DEPTH:
                 self._refuse(event.start_mark, f"nested deeper than {MAX_YAML_DEPTH} levels")
-            return super().compose_node(parent, index)
+            return self._composed(parent, index)
         finally:
             self.depth -= 1
             self.open_anchors.pop()

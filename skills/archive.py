@@ -40,7 +40,8 @@ def write_archive(path: str | Path, header: Mapping[str, Any], arrays: Mapping[s
 
     def savez(temporary: Path) -> None:
         with open(temporary, "wb") as file:
-            np.savez_compressed(file, header=np.array(json.dumps(header)), **arrays)
+            contents: dict[str, Any] = {"header": np.array(json.dumps(header)), **arrays}
+            np.savez_compressed(file, **contents)
 
     return write_with(path, savez)
 

@@ -422,7 +422,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         "--trace": args.trace,
         "--json's partial file": json_out and str(partial_path(json_out)),
     }
-    check_outputs(outputs, [request.tree_file, *([args.replay] if args.replay else [])])  # before any work
+    read_first: list[str] = [request.tree_file, *([args.replay] if args.replay else [])]
+    check_outputs(outputs, read_first)  # before any work
     if json_out and not args.resume and partial_path(json_out).exists():  # never overwrite finished episodes
         partial = partial_path(json_out)
         if LockedFile.busy(partial):
@@ -435,10 +436,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     if grid:
         _check_grid(grid, cell_ref, request.cell_params)
     cell_path = cell_file(cell_ref)
-    inputs = [
+    inputs: list[str | Path] = [
         *tree.sources,  # the tree and every file it includes
         *([cell_path] if cell_path else []),
-        *([args.replay] if args.replay else []),
+        *read_first,
     ]
     check_outputs(outputs, inputs)  # again, now that the includes and the cell file are known
     backend = {"name": args.backend, **({"address": args.address} if args.address else {})}
