@@ -11,6 +11,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from pegbt.core.capability_names import Capability
+
 if TYPE_CHECKING:
     from pegbt.sim.cell import MujocoCell
     from pegbt.sim.config import CellConfig
@@ -30,8 +32,15 @@ def cell_capabilities(config: CellConfig) -> frozenset[str]:
     `config` provides, known from the cell file alone: `pegbt validate --cell` checks a tree
     against them without importing mujoco. A camera-perception cell (`sensors.perception.kind:
     camera`) has a hole estimate only once a leaf that provides it (`LocateHole`) is in the tree."""
-    extra = ({"hand"} if config.hand is not None else set()) | ({"camera"} if config.cameras else set())
+    provided = {Capability.ARM, Capability.WRIST}
+    if config.hand is not None:
+        provided.add(Capability.HAND)
+    if config.cameras:
+        provided.add(Capability.CAMERA)
     if config.embodiment.holds_fixture:
-        extra |= {"holding_arm", "left_hand"} if config.embodiment.holder_has_hand else {"holding_arm"}
-    estimate = {"perception"} if config.perception.kind != "camera" else set()
-    return frozenset({"arm", "wrist"} | estimate | extra)
+        provided.add(Capability.HOLDING_ARM)
+        if config.embodiment.holder_has_hand:
+            provided.add(Capability.LEFT_HAND)
+    if config.perception.kind != "camera":
+        provided.add(Capability.PERCEPTION)
+    return frozenset(provided)

@@ -18,6 +18,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from pegbt.core.capability_names import Capability
 from pegbt.core.pose import Pose, quat_from_axis_angle
 from pegbt.sim.arm import SimArm
 from pegbt.sim.camera import SimCamera
@@ -72,20 +73,25 @@ class MujocoEpisode:
         self.set_tcp_pose(start)
         self._wrist = SimWristSensor(self.model, self.data, ids, config, rng["sensor"])
         self._arm = SimArm(self.model, self.data, ids, self._driver, config)
-        self.capabilities: dict[str, Any] = {"arm": self._arm, "wrist": self._wrist, "perception": perception}
+        self.capabilities: dict[str, Any] = {
+            Capability.ARM: self._arm,
+            Capability.WRIST: self._wrist,
+            Capability.PERCEPTION: perception,
+        }
         if ids.hand is not None:
-            self.capabilities["hand"] = SimHand(self.model, self.data, ids.hand, self._turn_tcp)
+            self.capabilities[Capability.HAND] = SimHand(self.model, self.data, ids.hand, self._turn_tcp)
         if self.holder is not None:
             assert ids.holder is not None  # the holder was made from them
-            self.capabilities["holding_arm"] = self.holder
+            self.capabilities[Capability.HOLDING_ARM] = self.holder
             if ids.holder.hand is not None:
-                self.capabilities["left_hand"] = SimHand(self.model, self.data, ids.holder.hand, self.holder.turn_grasp)
+                left = SimHand(self.model, self.data, ids.holder.hand, self.holder.turn_grasp)
+                self.capabilities[Capability.LEFT_HAND] = left
         self._cameras = [
             SimCamera(self.model, self.data, int(camera_id), camera, self.clock, rng["camera"])
             for camera_id, camera in zip(ids.cameras, config.cameras, strict=True)
         ]
         if self._cameras:
-            self.capabilities["camera"] = self._cameras[0]
+            self.capabilities[Capability.CAMERA] = self._cameras[0]
 
     def advance(self) -> None:
         """Apply the latest command for one control period, unless a fault has stopped the

@@ -15,6 +15,7 @@ from matplotlib import patheffects
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from pegbt.core.capability_names import Capability
 from pegbt.core.files import write_with
 from pegbt.core.pose import Pose
 from pegbt.sim.cell import MujocoCell
@@ -108,7 +109,7 @@ def render_cell(
         pixels, project, right, front = scene_view(cell, episode, width, height, distance)
         true_hole = episode.task.true_hole_pose()
         try:
-            perceived: Pose | None = episode.capabilities["perception"].perceived_hole_pose()
+            perceived: Pose | None = episode.capabilities[Capability.PERCEPTION].perceived_hole_pose()
         except RuntimeError:  # a camera cell's perception: nothing located before a tree has looked
             perceived = None
     finally:

@@ -19,6 +19,7 @@ from typing import Literal, Protocol, runtime_checkable
 
 import numpy as np
 
+from pegbt.core.capability_names import Capability
 from pegbt.core.pose import Pose
 from pegbt.core.rgbd import RGBDFrame
 
@@ -209,13 +210,13 @@ class HoldingArm(Protocol):
         ...
 
 
-CAPABILITIES: dict[str, tuple[type, str]] = {
-    "arm": (CartesianArm, "a Cartesian arm"),
-    "wrist": (WristSensor, "a wrist force/torque sensor"),
-    "perception": (HoleEstimate, "a hole estimate (perception)"),
-    "camera": (Camera, "an RGB-D camera"),
-    "hand": (Hand, "a dexterous hand"),
-    "holding_arm": (HoldingArm, "an arm holding the part (001 eq. 15)"),
-    "left_hand": (Hand, "a second hand, on the holding arm"),
+CAPABILITIES: dict[Capability, tuple[type, str]] = {
+    Capability.ARM: (CartesianArm, "a Cartesian arm"),
+    Capability.WRIST: (WristSensor, "a wrist force/torque sensor"),
+    Capability.PERCEPTION: (HoleEstimate, "a hole estimate (perception)"),
+    Capability.CAMERA: (Camera, "an RGB-D camera"),
+    Capability.HAND: (Hand, "a dexterous hand"),
+    Capability.HOLDING_ARM: (HoldingArm, "an arm holding the part (001 eq. 15)"),
+    Capability.LEFT_HAND: (Hand, "a second hand, on the holding arm"),
 }
 """Capability name -> (protocol, what it is, in words for diagnostics)."""

@@ -16,6 +16,7 @@ from collections.abc import Iterable, Iterator
 from importlib.metadata import entry_points
 from typing import TypeVar
 
+from pegbt.core.capability_names import Capability
 from pegbt.core.units import UnitError
 from pegbt.skills.base import Skill
 
@@ -94,6 +95,11 @@ class SkillRegistry:
         existing = self._skills.get(name)
         if existing is not None and existing is not cls:
             raise ValueError(f"skill name '{name}' is registered twice ({existing.__module__}, {cls.__module__})")
+        unknown = sorted(set(cls.needs | cls.provides) - set(Capability))
+        if unknown:  # a misspelt capability would be one no cell provides, found only at validate
+            raise ValueError(
+                f"skill '{name}': no capability {', '.join(map(repr, unknown))}; one of {', '.join(Capability)}"
+            )
         for param, spec in cls.params.items():
             if spec.required or spec.default is None:  # None: an optional parameter left unset
                 continue

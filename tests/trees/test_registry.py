@@ -84,3 +84,15 @@ def test_a_third_party_module_named_by_an_entry_point_registers(tmp_path, monkey
         load_tree(tree_file("skill: ZigZagSearch", name="z"), registry=default)  # the error points back to it
     monkeypatch.undo()
     assert "ThirdPartyLeaf" not in SkillRegistry.default()  # nothing stayed behind in a global table
+
+
+def test_a_leaf_needing_a_capability_that_does_not_exist_is_refused_at_registration() -> None:
+    from pegbt.core.capability_names import Capability
+    from pegbt.skills.base import Skill
+
+    class NeedsAnArn(Skill):
+        needs = frozenset({"arn"})
+
+    with pytest.raises(ValueError, match=r"skill 'NeedsAnArn': no capability 'arn'; one of arm, wrist"):
+        SkillRegistry().add(NeedsAnArn)
+    assert Capability.ARM == "arm" and frozenset({Capability.ARM}) == frozenset({"arm"})  # members are their names
