@@ -60,8 +60,8 @@ def test_a_lock_insertion_episode_classifies_without_importing_torch() -> None:
 
 
 def test_a_bad_contact_state_model_is_a_bad_input_at_its_parameter(tmp_path: Path, capsys) -> None:
-    """A model file that is not one is refused when the tree loads, as `file:line:col: message`
-    naming the file, exit 2: validate and run alike, before anything ticks."""
+    """A model file that is not one is refused when the tree loads, one line naming the option,
+    the file and where the tree reads it, exit 2: validate and run alike, before anything ticks."""
     import numpy as np
 
     bad = tmp_path / "bad.npz"
@@ -69,7 +69,9 @@ def test_a_bad_contact_state_model_is_a_bad_input_at_its_parameter(tmp_path: Pat
     for command in ("validate", "run"):
         assert main([command, LOCK, "--param", f"model={bad}"]) == 2
         err = capsys.readouterr().err
-        assert re.search(rf"lock_insertion\.yaml:\d+:\d+: Align: model: {re.escape(str(bad))}: version 2 is not 1", err)
+        (line,) = err.splitlines()
+        assert line.startswith(f"--param model={bad}: Align: model: {bad}: version 2 is not 1 (read at ")
+        assert re.search(r"lock_insertion\.yaml:\d+:\d+\)$", line)
         assert "Traceback" not in err
 
 
