@@ -20,6 +20,8 @@ from pegbt.core.fields import Field
 from pegbt.skills.base import Skill
 from pegbt.skills.registry import SkillRegistry
 
+pytest_plugins = ["pytester"]  # tests of the pegbt plug-in run pytest on files of their own
+
 TERMINATED: list[tuple[str, str]] = []  # (path, status) of every Probe.terminate call
 
 

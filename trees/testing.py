@@ -16,6 +16,15 @@ them), and the blackboard check runs again on the substituted tree: a stand-in w
 Relative tree and cell file paths given to the `pegbt_run` fixture resolve against the test
 file's folder (`pegbt:NAME` names a shipped tree); `params` and `cell_params` values are read as
 `--param` and `--cell-param` read theirs (a string is YAML: `"3"` is 3, `"0.3 mm"` a quantity).
+
+MuJoCo is bit-exact only within one release: a test that pins one seed's exact trajectory (a
+stage count, a reason to the decimal) holds for the release it was recorded on. Mark it a
+golden, naming that release; on any other the test is skipped, saying so:
+
+    @pytest.mark.golden(mujoco="4.2.0")
+    def test_seed_3_goes_in_on_its_first_try(pegbt_run): ...
+
+What must hold on every release (a mechanism over a block of seeds) goes in a test of its own.
 """
 
 from __future__ import annotations
@@ -54,6 +63,35 @@ __all__ = [
 
 
 _cells: dict[str, Cell] = {}
+
+GOLDEN = "golden"  # the marker: @pytest.mark.golden(mujoco="X.Y.Z")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers",
+        f"{GOLDEN}(mujoco): an exact trajectory recorded on this MuJoCo release (bit-exact only within one); "
+        "skipped on any other",
+    )
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Skip each golden recorded on another MuJoCo release than this one, with a reason that
+    names both; a golden that names no release is a usage error."""
+    goldens = [(item, marker) for item in items if (marker := item.get_closest_marker(GOLDEN)) is not None]
+    if not goldens:
+        return
+    import mujoco  # only when there are goldens: the plug-in loads in every pytest session
+
+    for item, marker in goldens:
+        recorded = marker.kwargs.get("mujoco")
+        if not isinstance(recorded, str) or marker.args or set(marker.kwargs) != {"mujoco"}:
+            raise pytest.UsageError(
+                f'{item.nodeid}: write @pytest.mark.{GOLDEN}(mujoco="X.Y.Z"), the release it holds for'
+            )
+        if recorded != mujoco.__version__:
+            reason = f"golden for MuJoCo {recorded}, this is {mujoco.__version__}: bit-exact only within one release"
+            item.add_marker(pytest.mark.skip(reason=reason))
 
 
 class FinalBlackboard(Observer):

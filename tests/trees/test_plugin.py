@@ -90,3 +90,37 @@ def test_paths_resolve_against_the_test_file_and_values_read_as_on_the_command_l
     assert result.reason == "time limit 0.5 s reached"  # "0.5" is read as YAML, a number of seconds
     shipped = pegbt_run("pegbt:exceptions/verification.yaml", cell="clock", substitute={"*/*": StandIn.succeed()})
     assert_status(shipped, "SUCCESS")
+
+
+GOLDENS = """
+import mujoco
+import pytest
+
+
+@pytest.mark.golden(mujoco=mujoco.__version__)
+def test_recorded_here():
+    pass
+
+
+@pytest.mark.golden(mujoco="0.0.1")
+def test_recorded_elsewhere():
+    raise AssertionError("a golden of another release ran")
+"""
+
+
+def test_a_golden_runs_on_the_mujoco_release_it_names_and_is_skipped_on_any_other(pytester) -> None:
+    import mujoco
+
+    pytester.makepyfile(test_goldens=GOLDENS)
+    result = pytester.runpytest("-rs", "-p", "no:cacheprovider")
+    result.assert_outcomes(passed=1, skipped=1)
+    result.stdout.fnmatch_lines(
+        [f"SKIPPED * golden for MuJoCo 0.0.1, this is {mujoco.__version__}: bit-exact only within one release"]
+    )
+
+
+def test_a_golden_must_name_its_mujoco_release(pytester) -> None:
+    pytester.makepyfile(test_golden="import pytest\n\n@pytest.mark.golden\ndef test_it():\n    pass\n")
+    result = pytester.runpytest("-p", "no:cacheprovider")
+    assert result.ret == pytest.ExitCode.USAGE_ERROR
+    result.stderr.fnmatch_lines(['*test_it: write @pytest.mark.golden(mujoco="X.Y.Z"), the release it holds for'])
