@@ -3,10 +3,17 @@ classifier, with real physics."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
+import pytest
+
+from pegbt.core.pose import Pose
+from pegbt.sim.task import InsertionTask
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES
+from pegbt.skills.geometry import axial_error, upright
 from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+from tests.scenarios.conftest import AtStart, StopAfter
 
 TREE = str(Path(__file__).resolve().parents[2] / "trees" / "lock_insertion.yaml")
 # 004 Table 5 case 1, (alpha, beta) = (-25, -17) deg; seed 3 is one the shipped model takes in
@@ -24,6 +31,7 @@ CASE2 = {
     "random.hole_tilt": [0, 0],
     "random.hole_tilt_direction": [0, 0],
 }
+INSERTION_GIVES_UP = {"*/S5_Insertion": StandIn.fail()}
 STATES = ["*/S1_Approach", "*/S2_Contact", "*/S3_Align", "*/S4_Fit", "*/S5_Insertion", "*/S6_Complete"]
 
 
@@ -97,27 +105,85 @@ def test_a_runaway_tilt_fails_align_at_once_and_its_back_off_turns_the_peg_uprig
     assert not (result.reason or "").startswith("/lock_insertion/Inserted")  # never pushed across the base
 
 
+def key_yaw(task: InsertionTask) -> float:
+    """The key tab's turn from the true slot about the hole axis (rad), the peg tilted onto the
+    axis: what the yaw servo takes out, against the perceived slot."""
+    tip, hole = task.peg_tip_pose(), task.true_hole_pose()
+    return axial_error(Pose(tip.position, upright(tip, hole)), hole)
+
+
+SLOT_PLAY = math.radians(1.3)  # the key's yaw the slot leaves (lock_insertion.yaml, key_yaw_gain)
+YAW_SEEDS = range(8)
+
+
 def test_the_key_yaw_servo_turns_the_tab_onto_the_slot_so_that_align_finds_the_bore(pegbt_run) -> None:
-    """Case 2, seed 6: S1's turn to vertical and Align's turns about changing axes leave the key
-    about 4 deg off the slot, which leaves 1.3 deg. Without the yaw servo (`key_yaw_gain: 0`) the
-    tip sits centred and lined up on the bore's mouth and the first Align times out; with it the
-    first Align drops into the bore and the episode goes in without a retry."""
+    """Case 2: S1's turn to vertical and the contact leave the key up to 3 deg off the slot when
+    Align starts. With the yaw servo the key reaches Align within the slot's 1.3 deg on
+    at least 7 of seeds 0-7 and that first Align drops into the bore on at least 7; without it
+    (`key_yaw_gain: 0`) at most 5 reach Align within it. Measured on MuJoCo 4.1.0 and 4.2.0
+    alike: with the servo 8/8 within (0.87 deg at most, seeds 0-9 10/10) and 8/8 first Aligns
+    in; without it 3/8 (seeds 0-9 4/10: the others 1.5-3.0 deg off)."""
+    within = {"2 Hz": 0, "0 Hz": 0}
+    aligned = 0
+    for seed in YAW_SEEDS:
+        for gain, stop in (("2 Hz", StopAfter("*/S3_Align")), ("0 Hz", StopAfter("*/S3_Align", started=True))):
+            yaw = AtStart("*/S3_Align", key_yaw)
+            result = pegbt_run(TREE, seed=seed, cell_params=CASE2, params={"key_yaw_gain": gain}, observers=[yaw, stop])
+            assert yaw.values, f"seed {seed}, gain {gain}: no Align; {result.reason}"
+            within[gain] += abs(yaw.values[0]) < SLOT_PLAY
+            if gain == "2 Hz":
+                aligned += result.stages_of("*/S3_Align")[0].status == "SUCCESS"
+    assert within["2 Hz"] >= 7 and aligned >= 7, (within, aligned)
+    assert within["0 Hz"] <= 5, within
+
+
+@pytest.mark.golden(mujoco="4.2.0")
+def test_on_case_2_seed_6_the_first_align_goes_in_with_the_key_yaw_servo_and_fails_without(pegbt_run) -> None:
+    """Case 2, seed 6: the key comes to Align 0.2 deg off the slot with the servo and 2.2 deg
+    off without it; there the first Align tilts away until the runaway limit (on 4.1.0 it timed
+    out instead)."""
     result = pegbt_run(TREE, seed=6, cell_params=CASE2)
     assert_status(result, "SUCCESS")
     assert [stage.status for stage in result.stages_of("*/S3_Align")] == ["SUCCESS"]
     unturned = pegbt_run(TREE, seed=6, cell_params=CASE2, params={"key_yaw_gain": "0 Hz"})
     first = unturned.stages_of("*/S3_Align")[0]
-    assert first.status == "FAILURE" and first.reason.startswith("timeout")
+    assert first.status == "FAILURE" and first.reason.startswith("runaway tilt: peg axis")
+
+
+RETRY_SEEDS = range(6)
 
 
 def test_a_retry_whose_contact_runs_the_peg_down_the_bore_goes_on_to_complete(pegbt_run) -> None:
     """Insertion giving up once the key is 7 mm in (a substituted node; the shipped tree met it
-    as Insertion and Fit timeouts): the retry's Contact lets the peg run down to the bottom of
-    the bore. C5 already holds there, so the tree goes on to S6 instead of aligning again from a
-    contact point at the bottom, where C3 can never hold, until the time limit. On seed 5 the first
-    retry's Contact runs the peg down with the model retrained on the present tree and with the one
-    before it (on seed 3 only with the one before; the retrained one needs a second retry there)."""
-    result = pegbt_run(TREE, seed=5, cell_params=CASE1, substitute={"*/S5_Insertion": StandIn.fail()})
+    as Insertion and Fit timeouts): a retry's Contact lets the peg run down to the bottom of the
+    bore. C5 already holds there, so the tree goes on to S6 instead of aligning again from a
+    contact point at the bottom, where C3 can never hold, until the time limit. On every one of
+    seeds 0-5 the retry whose Contact runs the peg down (C5 holding after it, the true depth then
+    past 24 mm) is followed by S6, no Align between them, and the episode inserts; at least 5 of
+    the 6 get there. Measured on MuJoCo 4.1.0 and 4.2.0: seeds 0-11 12/12 on each, at 25.9-26.0
+    mm, after one retry on 7 of them (4.2.0) or 5 (4.1.0), after two on the others."""
+    reached = 0
+    for seed in RETRY_SEEDS:
+        depth = AtStart("*/S6_Complete", InsertionTask.insertion_depth)
+        result = pegbt_run(TREE, seed=seed, cell_params=CASE1, substitute=INSERTION_GIVES_UP, observers=[depth])
+        checks = result.stages_of("*/C5_reached")
+        held = [check for check in checks if check.status == "SUCCESS"]
+        if not held:
+            continue
+        assert checks[0].status == "FAILURE"  # the first contact is on the plate: it has to be a retry
+        assert len(result.stages_of("*/S2_Contact")) >= 2
+        after = [stage for stage in result.stages if stage.start_s >= held[0].start_s]
+        assert not [stage for stage in after if stage.path.endswith("/S3_Align")], f"seed {seed} aligned again"
+        assert result.stages_of("*/S6_Complete") and depth.values[0] > 24e-3
+        assert_status(result, "SUCCESS")
+        reached += 1
+    assert reached >= 5
+
+
+@pytest.mark.golden(mujoco="4.2.0")
+def test_on_seed_3_the_first_retrys_contact_runs_the_peg_down_the_bore(pegbt_run) -> None:
+    """Case 1, seed 3 (on 4.1.0 it took a second retry, as seed 5 does here)."""
+    result = pegbt_run(TREE, seed=SEED, cell_params=CASE1, substitute=INSERTION_GIVES_UP)
     assert_status(result, "SUCCESS")
     assert len(result.stages_of("*/S2_Contact")) == 2
     assert len(result.stages_of("*/S3_Align")) == 1
