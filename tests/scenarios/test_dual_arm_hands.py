@@ -6,16 +6,20 @@ UR5e's flange is tested beside the floating one, in tests/sim/test_hand_cell.py.
 
 from __future__ import annotations
 
+import fnmatch
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
 import pytest
+import yaml
+from py_trees.common import Status
 
 from benchmarks.grasp_slip import GraspSlip
 from pegbt.core.diagnostics import InputError
 from pegbt.sim.cellfile import CELLS_DIR, load_cell_config
-from pegbt.trees.observers import Observer
+from pegbt.trees.observers import Observer, Run
 from pegbt.trees.testing import assert_status, assert_visited
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
@@ -95,13 +99,59 @@ def test_a_holding_hand_is_only_for_the_dual_arm_hand_cell() -> None:
     assert any("holder_grip hand is for dual_arm_hands, not ur5e" in d.message for d in info.value.diagnostics)
 
 
+class JamMoment(Observer):
+    """Bends the held peg in the hand as a jam does, for as long as the node matching `pattern`
+    runs: a steady moment of `size` N m about a horizontal axis whose direction the seed draws."""
+
+    def __init__(self, size: float, seed: int, pattern: str = "*/Wait") -> None:
+        angle = np.random.default_rng(seed).uniform(0.0, 2.0 * np.pi)
+        self.moment = size * np.array([np.cos(angle), np.sin(angle), 0.0])
+        self.pattern = pattern
+
+    def episode_started(self, run: Run) -> None:
+        self.episode = run.episode
+
+    def status_changed(self, now: float, path: str, old: Status, new: Status, reason: str) -> None:
+        if fnmatch.fnmatchcase(path, self.pattern):
+            bending = new == Status.RUNNING
+            self.episode.data.xfrc_applied[self.episode._ids.peg, 3:] = self.moment if bending else 0.0
+
+
+HOLD = str(Path(__file__).parent / "hand_grasp_lift.yaml")
+HAND_TREE = TREES / "perturbation_insertion_hand.yaml"  # the secure grasp it holds the peg in
+JAM_SEEDS = range(3)
+
+
 def test_the_secure_grasp_keeps_the_peg_on_the_palms_axis_through_a_jam(pegbt_run) -> None:
-    """Seed 16 tilts in the bore on its first attempt and jams, and the insertion's contact
-    moment bears on the grasp for seconds. With MuJoCo's default impratio (10) the peg crept
-    4.5 deg off the palm's axis there and the episode failed; the hand cells' impratio 100 keeps
-    it within about 2 deg, and the retry inserts."""
-    slip = GraspSlip()
-    result = pegbt_run(str(TREES / "dual_arm_keyhole.yaml"), seed=16, observers=[slip])
-    assert_status(result, "SUCCESS")
-    (hold,) = slip.of("hold")
-    assert math.degrees(hold.tilt) < 3.0
+    """A peg that tilts in the bore and jams bears the insertion's contact moment on the grasp
+    for seconds; with MuJoCo's default impratio (10) the held peg creeps off the palm's axis (on
+    the dev block's jams 3.5-4.7 deg over the 5 s of Inserting, README), which the dual-arm
+    cell's impratio 100 holds down. Here the jam's moment is put on the held peg directly:
+    0.03 N m for 3 s, about a horizontal axis the seed draws, the peg in the hand tree's secure
+    grasp on the dual-arm cell. At impratio 100 the peg stays within 3 deg of where the secure
+    grasp took it on each of seeds 0-2; at 10 it creeps further on each, past 3 deg on at least
+    2. Measured on MuJoCo 4.1.0 and 4.2.0 alike, seeds 0-7: 1.66-1.68 deg at 100, 4.32-4.35 deg
+    at 10. (Seed 16 of the shipped tree, which jammed and then inserted at 100 on 4.1.0 and failed
+    at 10, goes the other way on 4.2.0: one seed is one trajectory.)"""
+    grasp = {
+        name: yaml.safe_load(HAND_TREE.read_text())["params"][name] for name in ("grasp_force", "finger_stiffness")
+    }
+    crept = 0
+    for seed in JAM_SEEDS:
+        tilts: dict[int, float] = {}
+        for impratio in (100, 10):
+            slip = GraspSlip()
+            result = pegbt_run(
+                HOLD,
+                cell="keyhole_dual_arm",
+                seed=seed,
+                params={**grasp, "hold": "3 s"},
+                cell_params={"physics.impratio": impratio},
+                observers=[slip, JamMoment(0.03, seed)],
+            )
+            assert result.tree_status == "SUCCESS", result.reason  # the task judges an insertion, not made here
+            (hold,) = slip.of("hold")
+            tilts[impratio] = math.degrees(hold.tilt)
+        assert tilts[100] < 3.0 and tilts[10] > tilts[100], (seed, tilts)
+        crept += tilts[10] > 3.0
+    assert crept >= 2
