@@ -7,6 +7,7 @@ import json
 import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
@@ -56,6 +57,9 @@ class Field:
     # what the leaf gets from the checked value (a parsed script), run at load time; raises
     # UnitError, or TextError to point at a character of a string
     parse: Callable[[Any], Any] | None = None
+    # for a string naming a file (a model, a demonstration): where it is; the loader records the
+    # file among the tree's sources, so that no output of a run lands on it and --resume checks it
+    file: Callable[[str], Path] | None = None
 
     def __post_init__(self) -> None:
         for dimension in self._dimensions():

@@ -159,6 +159,8 @@ def check_outputs(outputs: Mapping[str, str | Path | None], inputs: Iterable[str
             continue
         try:
             path = Path(os.path.realpath(name, strict=True)) if os.path.lexists(name) else _real(name)
+        except FileNotFoundError:  # a link to nothing yet: the write creates its target
+            path = _real(name)
         except OSError as exc:
             problems.append(Diagnostic(str(name), 0, 0, f"{option}: {_why(exc)}"))
             continue

@@ -416,6 +416,10 @@ class _Loader:
         args = node.value.get("with", Node({}, name_node.path, name_node.line, name_node.col))
         before = len(self.diagnostics)
         spec.params = check_mapping(args, cls.params, self.diagnostics, "parameter", name)
+        for param, field in cls.params.items():  # the files parameters name are sources of the tree too
+            value = spec.params.get(param)
+            if field.file is not None and isinstance(value, str) and value and (found := field.file(value)).is_file():
+                self.sources[str(found.resolve())] = sha256(found)
         spec.written = args.plain() if args.is_mapping else {}
         if len(self.diagnostics) > before:
             spec.leaf = None  # not checkable further: its blackboard keys may depend on parameters

@@ -10,6 +10,7 @@ alpha: sec. 4.2.1, Fig. 9) for the experiments of Tables 1-3."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
@@ -55,6 +56,13 @@ def load_model(name: str) -> AdjustmentModel:
 
 
 TRAIN_HINT = "train one with `python -m pegbt.trees.learning.bls`"
+
+
+def resolve_model(name: str) -> Path:
+    """Where the `model` parameter's file is (a path, or a file in skills/models)."""
+    from pegbt.skills.contact_state.classifier import resolve
+
+    return resolve(name)
 
 
 def _existing_model(name: str) -> str:
@@ -129,7 +137,11 @@ class AdjustByContact(Skill):
         ),
         "learn": Field(bool, default=False, doc="add each success's corrected samples to the model (eq. 8-10)"),
         "model": Field(
-            str, default=DEFAULT_MODEL, doc="adjustment model: a path or a file in skills/models", parse=_existing_model
+            str,
+            default=DEFAULT_MODEL,
+            doc="adjustment model: a path or a file in skills/models",
+            parse=_existing_model,
+            file=resolve_model,
         ),
         "save": Field(str, default="", doc="write the model here after each learning step ('': do not)"),
         "gain": Field(float, "frequency", default=8.0, range=(0.1, 100.0), doc="servo gain of the moves"),

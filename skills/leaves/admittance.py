@@ -23,7 +23,7 @@ from pegbt.core.units import UnitError
 from pegbt.core.vectors import clip_norm, norm, rotate6
 from pegbt.skills.archive import ArchiveError
 from pegbt.skills.base import Skill
-from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, ROLE, load
+from pegbt.skills.contact_state.classifier import DEFAULT_MODEL, ROLE, load, resolve
 from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import INPUTS, WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
@@ -123,6 +123,7 @@ CLASSIFIED = {
         default=DEFAULT_MODEL,
         doc="contact-state model (.npz): a path or a file in skills/models",
         parse=_classifier,
+        file=resolve,
     ),
     "tdx": Field(list, "torque", default=list(TABLE4_TORQUES[:, 0]), length=12, doc="t_dx per class (004 Table 4)"),
     "tdy": Field(list, "torque", default=list(TABLE4_TORQUES[:, 1]), length=12, doc="t_dy per class (004 Table 4)"),

@@ -108,6 +108,7 @@ class PlayDemonstration(Skill):
             str,
             doc="demonstration file (.npz, docs/lfd.md): a path or a file in skills/models",
             parse=_load,
+            file=resolve_demonstration,
         ),
         "kernels": Field(int, default=60, range=(2, 1000), doc="N: Gaussian kernels per degree of freedom (eq. 6-7)"),
         "orientation": Field(

@@ -151,3 +151,18 @@ def test_path_edge_cases_are_one_line(tmp_path) -> None:
     too_long = tmp_path / ("c" * 300 + ".json")
     _refused("run", LOGIC, "--json", str(too_long), text="--json: the name is longer than the file system allows")
     assert list(tmp_path.iterdir()) == [loop]
+
+
+def test_a_model_or_demonstration_a_tree_names_is_an_input_too(tmp_path) -> None:
+    """The files leaf parameters name (Field.file) are among the tree's sources: no output lands
+    on them, and the results record their digests for --resume."""
+    from pegbt.trees.loader import load_tree
+
+    lock, lfd = ROOT / "trees" / "lock_insertion.yaml", ROOT / "trees" / "lfd_cranfield.yaml"
+    model = ROOT / "skills" / "models" / "contact_state_1dcnn_gru.npz"
+    demo = ROOT / "skills" / "models" / "cranfield_round_demo.npz"
+    assert str(model.resolve()) in load_tree(lock).sources and str(demo.resolve()) in load_tree(lfd).sources
+    kept = model.read_bytes()
+    _refused("run", str(lock), "--json", str(model), text="--json: is an input of this command")
+    _refused("export", str(lfd), "-o", str(demo), text="-o: is an input of this command")
+    assert model.read_bytes() == kept
