@@ -52,9 +52,16 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: d
     its records name their combination by its place in it, `point`), and locked for the run, so
     that a second run on the same trace is refused instead of interleaving with this one."""
     from pegbt.trees.batch import open_request
+    from pegbt.trees.results_schema import TRACE_FORMAT
 
     _, cell = open_request(request, registry)
-    header = {"type": "run", "tree": request.tree_file, "cell": cell.name, **({"grid": grid} if grid else {})}
+    header = {
+        "type": "run",
+        "format": TRACE_FORMAT,
+        "tree": request.tree_file,
+        "cell": cell.name,
+        **({"grid": grid} if grid else {}),
+    }
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     return LockedFile.replace(path, (json.dumps(header) + "\n").encode())
 

@@ -16,6 +16,7 @@ from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.files import MAX_TRACE_BYTES, read_bytes, write_with
+from pegbt.trees.results_schema import loads, trace_record_problem
 
 
 @dataclass(frozen=True)
@@ -24,36 +25,6 @@ class Span:
     start: float
     end: float
     status: str
-
-
-def _record_problem(record: Any) -> str:
-    """What makes a trace record unplottable ('' when nothing): checked here so that a trace
-    from elsewhere is a message, not a TypeError deep in numpy or matplotlib."""
-    if not isinstance(record, dict):
-        return "a record is a JSON object"
-    kind = record.get("type")
-    if kind == "episode":
-        ok = all(isinstance(record.get(key), str) for key in ("status", "reason"))
-        return "" if ok else "'status' and 'reason' of an episode record are strings"
-    if kind not in ("status", "sample"):
-        return ""
-    if not isinstance(record.get("t"), int | float) or isinstance(record.get("t"), bool):
-        return "'t' is a number (seconds)"
-    if kind == "status":
-        if not all(isinstance(record.get(key), str) for key in ("path", "new")):
-            return "'path' and 'new' of a status record are strings"
-        return ""
-    wrench = record.get("wrench")
-    if not isinstance(wrench, list) or len(wrench) != 6 or not all(isinstance(v, int | float) for v in wrench):
-        return "'wrench' of a sample is a list of 6 numbers"
-    if not isinstance(record.get("depth"), int | float):
-        return "'depth' of a sample is a number"
-    tcp = record.get("tcp")
-    if tcp is not None and not (
-        isinstance(tcp, list) and len(tcp) == 3 and all(isinstance(v, int | float) for v in tcp)
-    ):
-        return "'tcp' of a sample is a list of 3 numbers (a position)"
-    return ""
 
 
 @dataclass
@@ -94,13 +65,15 @@ def read_episode(trace: str | Path, seed: int | None = None, point: int | None =
     lines = text.splitlines()
     for number, line in enumerate(lines, 1):
         try:
-            record = json.loads(line)
-        except json.JSONDecodeError as exc:
+            record = loads(line)
+        except ValueError as exc:
             if number == len(lines) and not text.endswith("\n"):
                 print(f"warning: {trace}:{number}: the last line is cut off; left out", file=sys.stderr)
                 break
-            raise InputError([Diagnostic(str(trace), number, exc.colno, f"not a trace record: {exc.msg}")]) from None
-        problem = _record_problem(record)
+            column = exc.colno if isinstance(exc, json.JSONDecodeError) else 1
+            message = exc.msg if isinstance(exc, json.JSONDecodeError) else str(exc)
+            raise InputError([Diagnostic(str(trace), number, column, f"not a trace record: {message}")]) from None
+        problem = trace_record_problem(record)
         if problem:
             raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
         kind = record.get("type")

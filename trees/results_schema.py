@@ -1,7 +1,8 @@
-"""The versioned JSON Schema of a results file (`pegbt run --json`, whole or partial), and the
-checks that no schema can state (seeds within the recorded batch, combinations of the recorded
-grid). Everything `report`, `--resume` and `--replay` read back passes here first, so that a
-tampered file is refused whole, never half used. `pegbt schema --results` prints the schema."""
+"""The versioned JSON Schemas of what pegbt reads back: a results file (`pegbt run --json`,
+whole or partial), with the checks that no schema can state (seeds within the recorded batch,
+combinations of the recorded grid), and a trace's records (`--trace`). Everything `report`,
+`--resume` and `--replay` read back passes here first, so that a tampered file is refused whole,
+never half used. `pegbt schema --results` prints the results file's schema."""
 
 from __future__ import annotations
 
@@ -85,6 +86,76 @@ CONFIG_SCHEMA: dict[str, Any] = {
         "trace": {"type": ["string", "null"]},
     },
 }
+
+
+TRACE_FORMAT = 1  # the header record's `format`; traces written before it hold none
+
+_NUMBERS = {"type": "array", "items": {"type": "number"}}
+_TRACE_RECORDS: dict[str, dict[str, Any]] = {
+    "run": {
+        "type": "object",
+        "required": ["tree", "cell"],
+        "properties": {
+            "format": {"const": TRACE_FORMAT},
+            "tree": {"type": "string"},
+            "cell": {"type": "string"},
+            "grid": CONFIG_SCHEMA["properties"]["grid"],
+        },
+    },
+    "status": {
+        "type": "object",
+        "required": ["seed", "t", "path", "new"],
+        "properties": {
+            "seed": {"type": "integer", "minimum": 0},
+            "t": _TIME,
+            "path": {"type": "string"},
+            "old": _STATUS,
+            "new": _STATUS,
+            "reason": {"type": "string"},
+            "point": {"type": "integer", "minimum": 0},
+        },
+    },
+    "sample": {
+        "type": "object",
+        "required": ["seed", "t", "wrench", "depth"],
+        "properties": {
+            "seed": {"type": "integer", "minimum": 0},
+            "t": _TIME,
+            "wrench": {**_NUMBERS, "minItems": 6, "maxItems": 6},
+            "tcp": {**_NUMBERS, "minItems": 3, "maxItems": 3},
+            "depth": {"type": "number"},
+            "point": {"type": "integer", "minimum": 0},
+        },
+    },
+    "episode": {
+        "type": "object",
+        "required": ["seed", "status", "reason"],
+        "properties": {
+            "seed": {"type": "integer", "minimum": 0},
+            "status": EPISODE_SCHEMA["properties"]["status"],
+            "reason": {"type": "string"},
+            "tree_status": _STATUS,
+            "sim_time_s": _TIME,
+            "point": {"type": "integer", "minimum": 0},
+        },
+    },
+}
+
+
+def trace_record_problem(record: Any) -> str:
+    """Why a trace record cannot be used ('' when it can): its type's schema, first error."""
+    import jsonschema
+
+    if not isinstance(record, dict):
+        return "a record is a JSON object"
+    schema = _TRACE_RECORDS.get(record.get("type"))  # type: ignore[arg-type]
+    if schema is None:
+        return ""  # a record of a kind this pegbt does not plot: left alone
+    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(record))
+    if error is None:
+        return ""
+    at = "/".join(str(part) for part in error.absolute_path)
+    return f"{record['type']} record{' ' + at if at else ''}: {error.message}"
 
 
 def results_schema() -> dict[str, Any]:

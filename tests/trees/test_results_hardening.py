@@ -239,9 +239,13 @@ def _sample(seed: int, t: float) -> dict:
 def test_traces_with_wrong_types_or_binary_content_are_messages(tmp_path) -> None:
     wrong = tmp_path / "wrong.jsonl"
     wrong.write_text(json.dumps(_sample(0, 0.0) | {"t": "soon"}) + "\n")
-    _message(_pegbt("report", str(wrong), "--out", str(tmp_path / "x.png")), 2, "'t' is a number")
+    _message(
+        _pegbt("report", str(wrong), "--out", str(tmp_path / "x.png")), 2, "sample record t: 'soon' is not of type"
+    )
     wrong.write_text(json.dumps(_sample(0, 0.0) | {"wrench": [1, 2]}) + "\n")
-    _message(_pegbt("report", str(wrong), "--out", str(tmp_path / "x.png")), 2, "list of 6 numbers")
+    _message(
+        _pegbt("report", str(wrong), "--out", str(tmp_path / "x.png")), 2, "sample record wrench: [1, 2] is too short"
+    )
     wrong.write_text("[1, 2]\n")
     _message(_pegbt("report", str(wrong), "--out", str(tmp_path / "x.png")), 2, "a JSON object")
     binary = tmp_path / "binary.jsonl"
@@ -251,7 +255,7 @@ def test_traces_with_wrong_types_or_binary_content_are_messages(tmp_path) -> Non
 
 def test_a_trace_cut_off_mid_line_plots_its_complete_episodes(tmp_path) -> None:
     trace = tmp_path / "cut.jsonl"
-    records = [{"type": "run"}, *(_sample(0, i * 0.008) for i in range(5))]
+    records = [{"type": "run", "tree": "t.yaml", "cell": "round_hole"}, *(_sample(0, i * 0.008) for i in range(5))]
     trace.write_text("".join(json.dumps(r) + "\n" for r in records) + json.dumps(_sample(1, 0.0))[:25])
     done = _pegbt("report", str(trace), "--out", str(tmp_path / "x.png"))
     assert done.returncode == 0, done.stderr

@@ -97,3 +97,20 @@ def test_the_schema_pegbt_prints_accepts_what_pegbt_writes(results, tmp_path) ->
     schema_file = tmp_path / "schema.json"
     assert main(["schema", "--results", "--out", str(schema_file)]) == 0
     jsonschema.validate(json.loads(results.read_text()), json.loads(schema_file.read_text()))
+
+
+def test_a_trace_pegbt_writes_passes_its_schema_and_a_tampered_one_does_not(tmp_path, capsys) -> None:
+    from pegbt.trees.results_schema import TRACE_FORMAT, trace_record_problem
+
+    trace = tmp_path / "t.jsonl"
+    assert main(["run", str(LOGIC), "--episodes", "2", "--trace", str(trace), "--quiet"]) == 0
+    records = [json.loads(line) for line in trace.read_text().splitlines()]
+    assert records[0]["type"] == "run" and records[0]["format"] == TRACE_FORMAT
+    assert all(trace_record_problem(r) == "" for r in records)
+    status = next(r for r in records if r["type"] == "status")
+    assert trace_record_problem(status | {"seed": -3}) == "status record seed: -3 is less than the minimum of 0"
+    assert "is not one of" in trace_record_problem(status | {"new": "DONE"})
+    assert trace_record_problem({**records[0], "format": 9}) == f"run record format: {TRACE_FORMAT} was expected"
+    trace.write_text(json.dumps(status).replace('"t": ', '"t": NaN, "was": ', 1) + "\n")
+    assert main(["report", str(trace), "--out", str(tmp_path / "x.png")]) == 2
+    assert "NaN is not a JSON number" in capsys.readouterr().err
