@@ -31,6 +31,7 @@ from pegbt.core.arguments import add_cell_params, assignments, positive_int, rat
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
 from pegbt.core.files import LockedFile, check_outputs, write_atomically
+from pegbt.trees.images import image_out
 
 if TYPE_CHECKING:
     from pegbt.core.fields import Schema
@@ -167,26 +168,12 @@ def _camera_distance(text: str) -> float:
     return value
 
 
-def _image_out(path: str, inputs: Sequence[str]) -> Path:
-    """Refuse an image path before the work: a place `check_outputs` refuses, or an extension
-    matplotlib cannot write."""
-    from matplotlib.backend_bases import FigureCanvasBase
-
-    check_outputs({"--out": path}, inputs)
-    kinds = FigureCanvasBase.get_supported_filetypes()
-    extension = Path(path).suffix.lower().lstrip(".")
-    if extension not in kinds:
-        message = f"--out: cannot write a '.{extension}' image; one of {', '.join('.' + k for k in sorted(kinds))}"
-        raise InputError([Diagnostic(path, 0, 0, message)])
-    return Path(path)
-
-
 def cmd_cell_render(args: argparse.Namespace) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")  # headless: no display on a cell computer or in CI
     from pegbt.sim import load_cell
     from pegbt.sim.render import render_cell
 
-    path = _image_out(args.out, [])
+    path = image_out({"--out": args.out}, [])
     cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
     out = render_cell(cell, path, args.width, args.height, args.seed, args.distance)
     print(f"wrote {out}")
@@ -207,7 +194,7 @@ def cmd_report(args: argparse.Namespace) -> int:
     if is_results_file(args.trace):
         message = f"a results file: its report is --out FILE{' or FILE'.join(REPORT_PAGES)}"
         raise InputError([Diagnostic(args.trace, 0, 0, message)])
-    path = _image_out(args.out, [args.trace])
+    path = image_out({"--out": args.out}, [args.trace])
     out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages)
     print(f"wrote {out}")
     return EXIT_OK

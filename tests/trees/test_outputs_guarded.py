@@ -166,3 +166,12 @@ def test_a_model_or_demonstration_a_tree_names_is_an_input_too(tmp_path) -> None
     _refused("run", str(lock), "--json", str(model), text="--json: is an input of this command")
     _refused("export", str(lfd), "-o", str(demo), text="-o: is an input of this command")
     assert model.read_bytes() == kept
+
+
+def test_an_image_the_work_would_end_in_is_checked_before_the_work(tmp_path) -> None:
+    """`learn ilc --plot a.txt` found out after every iteration that matplotlib cannot write
+    .txt; now it is refused at once, and so is a plot on the trajectory's own file."""
+    out = tmp_path / "a.npz"
+    _refused("learn", "ilc", "-o", str(out), "--plot", str(tmp_path / "a.txt"), text="--plot: cannot write a '.txt'")
+    _refused("learn", "ilc", "-o", str(out), "--plot", str(out), text="--plot: the same file as -o")
+    assert not out.exists()

@@ -13,6 +13,7 @@ from typing import Any
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.files import check_outputs, write_with
+from pegbt.trees.images import image_out
 
 LFD_TREE = str(Path(__file__).resolve().parents[2] / "lfd_cranfield.yaml")
 
@@ -124,7 +125,7 @@ def show_command(args: argparse.Namespace) -> int:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    check_outputs({"--out": args.out}, [args.demo])
+    image_out({"--out": args.out}, [args.demo])
     demo = _demonstration(args.demo)
     local = np.array([demo.pose(i).relative_to(demo.part_pose).position for i in range(len(demo.times))])
     fig, axes = plt.subplots(2, 2, figsize=(10, 6), sharex=True, layout="constrained")
@@ -166,7 +167,7 @@ def ilc_command(args: argparse.Namespace) -> int:
         raise InputError([Diagnostic(args.tree, 0, 0, "the tree has no 'demo' param: give --demo")])
     picture = args.plot or str(Path(args.out).with_suffix(".png"))
     inputs = _inputs(*tree.sources, resolve_demonstration(str(start)), cell=args.cell)
-    check_outputs({"-o": args.out, "--plot" if args.plot else "the plot beside -o": picture}, inputs)
+    image_out({"--plot" if args.plot else "the plot beside -o": picture}, inputs, others={"-o": args.out})
     demonstration = _demonstration(str(start))
     cell = load_cell(args.cell, assignments(args.cell_param, "--cell-param"))
 
