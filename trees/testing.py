@@ -195,9 +195,16 @@ def assert_status(result: EpisodeResult, status: str) -> None:
     assert result.status == status, f"expected {status}, got {_story(result)}"
 
 
-def assert_visited(result: EpisodeResult, patterns: Sequence[str]) -> None:
-    """Nodes matching each glob started, in this order (others may start in between)."""
-    visited = result.visited()
+def assert_visited(result: EpisodeResult, patterns: Sequence[str], counts: Mapping[str, int] | None = None) -> None:
+    """Nodes matching each glob started, in this order (others may start in between); a glob
+    given twice must match two starts, so a retry can be asserted. `counts`: how many times the
+    nodes matching each glob started, exactly (`{"*/Align": 2}`: one retry)."""
+    visited = [stage.path for stage in result.stages]  # every start, in order, retries included
+    for pattern, expected in (counts or {}).items():
+        started = len(result.stages_of(pattern))
+        assert started == expected, (
+            f"nodes matching {pattern!r} started {started} times, expected {expected}; {_story(result)}"
+        )
     position = 0
     for pattern in patterns:
         while position < len(visited) and not fnmatch.fnmatchcase(visited[position], pattern):

@@ -530,3 +530,14 @@ def test_a_leaf_writing_an_entry_it_did_not_declare_fails_its_episode(registry, 
     result = run_episode(tree, CLOCK, 0)
     assert_status(result, "FAILURE")
     assert result.reason.endswith("UndeclaredEntry: WritesAside writes 'other' without declaring it in `writes`")
+
+
+def test_assert_visited_counts_every_start_so_a_retry_can_be_asserted(run, tree_file) -> None:
+    """It counted only a node's first visit: a retry could not be asserted."""
+    # the retry is on the sequence: each attempt starts the Probe inside it again
+    retried = run(tree_file("sequence:\n  - skill: Probe\n    with: {ticks: 1, result: FAILURE}\nretry: 3"))
+    assert_visited(retried, ["*/Probe", "*/Probe", "*/Probe"], counts={"*/Probe": 3})
+    with pytest.raises(AssertionError, match=r"started 3 times, expected 2"):
+        assert_visited(retried, [], counts={"*/Probe": 2})
+    with pytest.raises(AssertionError, match="no node matching"):
+        assert_visited(retried, ["*/Probe"] * 4)
