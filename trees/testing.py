@@ -30,7 +30,6 @@ What must hold on every release (a mechanism over a block of seeds) goes in a te
 from __future__ import annotations
 
 import fnmatch
-import functools
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -119,21 +118,28 @@ def run_tree(
     registry: SkillRegistry | None = None,
     observers: Sequence[Observer[Any]] = (),  # the cell is named at run time: its episodes are not known here
     models: Mapping[str, Any] | None = None,
+    stand_in_unserved: StandIn | None = None,
 ) -> EpisodeResult:
     """Load `tree` with `registry` (default: `SkillRegistry.default()`), run one episode on
     `cell` (default: the tree's own, else `clock`) and seed, with `observers` attached and
     `models` given to the leaves (see `pegbt.trees.runner.run_episode`). Relative file paths
     resolve against `folder` (default: the working directory). Raises InputError for a bad tree
     or cell, a substitution glob that matches no node, or a blackboard key that nothing writes
-    once the stand-ins are in."""
+    once the stand-ins are in. `stand_in_unserved` stands in for every leaf (a guard's condition
+    too) that needs a capability the cell does not provide: a robot tree's logic on the clock
+    cell in one word, `stand_in_unserved=StandIn.succeed()`."""
     spec = load_tree(_resolve(tree, folder), _as_options(params, "--param"), blackboard, registry)
-    substitutions = tuple((substitute or {}).items())
-    _check_substitutions(spec, substitutions, set(blackboard or {}))
     cell_values = _as_options(cell_params, "--cell-param")
     reference = _resolve(cell, folder) if cell is not None and _is_file(cell) else cell or spec.cell or "clock"
     key = repr((str(reference), sorted(cell_values.items())))
     if key not in _cells:  # building a MuJoCo cell once per test session keeps the suite quick
         _cells[key] = open_cell(str(reference), cell_values)
+    substitutions = tuple((substitute or {}).items())
+    if stand_in_unserved is not None:
+        served = _cells[key].capabilities
+        unserved = [n.path for n in spec.root.walk() if n.leaf is not None and n.leaf.needed(n.params) - served]
+        substitutions += tuple((path, stand_in_unserved) for path in unserved)
+    _check_substitutions(spec, substitutions, set(blackboard or {}))
     return run_episode(spec, _cells[key], seed, substitutions, trace, blackboard, observers, models)
 
 
@@ -184,7 +190,20 @@ def _check_substitutions(tree: TreeSpec, substitutions: Substitutions, initialis
 def pegbt_run(request: pytest.FixtureRequest) -> Callable[..., EpisodeResult]:
     """Run a tree on a cell and seed and return the EpisodeResult (see `run_tree`); relative
     paths resolve against the test file's folder."""
-    return functools.partial(run_tree, folder=Path(request.path).parent)
+    folder = Path(request.path).parent
+
+    def run(*args: Any, **kwargs: Any) -> EpisodeResult:
+        __tracebackhide__ = True  # a bad tree is the test's input: pytest shows the lines, not pegbt's frames
+        try:
+            return run_tree(*args, folder=folder, **kwargs)
+        except InputError as exc:
+            if not any(" needs " in d.message for d in exc.diagnostics):
+                raise
+            hint = "stand those leaves in: substitute={PATH: StandIn.succeed()}, or every one of them"
+            way_out = Diagnostic("pegbt_run", 0, 0, f"{hint} with stand_in_unserved=StandIn.succeed()")
+            raise InputError([*exc.diagnostics, way_out]) from None
+
+    return run
 
 
 def _story(result: EpisodeResult) -> str:

@@ -7,9 +7,17 @@ from pathlib import Path
 import pytest
 
 from pegbt.core.diagnostics import InputError
-from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
+from pegbt.trees.testing import (
+    StandIn,
+    assert_fallback_entered,
+    assert_never_reached,
+    assert_status,
+    assert_visited,
+    run_tree,
+)
 
-LOGIC = str(Path(__file__).resolve().parents[2] / "examples" / "logic.yaml")
+ROOT = Path(__file__).resolve().parents[2]
+LOGIC = str(ROOT / "examples" / "logic.yaml")
 
 
 def test_the_example_runs_through_its_fallback(pegbt_run) -> None:
@@ -124,3 +132,21 @@ def test_a_golden_must_name_its_mujoco_release(pytester) -> None:
     result = pytester.runpytest("-p", "no:cacheprovider")
     assert result.ret == pytest.ExitCode.USAGE_ERROR
     result.stderr.fnmatch_lines(['*test_it: write @pytest.mark.golden(mujoco="X.Y.Z"), the release it holds for'])
+
+
+def test_a_robot_tree_s_logic_runs_on_the_clock_cell_with_its_unserved_leaves_stood_in() -> None:
+    """The round-hole tree's root guard needs the wrist: one word stands in every such leaf."""
+    result = run_tree(str(ROOT / "trees" / "round_hole_insertion.yaml"), "clock", stand_in_unserved=StandIn.succeed())
+    assert_status(result, "SUCCESS")
+    assert_visited(result, ["*/ApproachHole", "*/Touch", "*/SpiralSearch", "*/Insert"])
+
+
+def test_a_leaf_the_cell_cannot_serve_is_a_message_with_the_way_out_not_a_traceback(pytester) -> None:
+    tree = ROOT / "trees" / "round_hole_insertion.yaml"
+    pytester.makepyfile(test_unserved=f"def test_it(pegbt_run):\n    pegbt_run({str(tree)!r}, 'clock')\n")
+    result = pytester.runpytest("-p", "no:cacheprovider")
+    result.assert_outcomes(failed=1)
+    out = result.stdout.str()
+    assert "ForceBelow needs a wrist force/torque sensor, but cell 'clock' has none" in out
+    assert "pegbt_run: stand those leaves in" in out and "stand_in_unserved=StandIn.succeed()" in out
+    assert "def run_tree" not in out and "load_tree(" not in out  # pegbt's own frames are hidden
