@@ -142,7 +142,8 @@ def _output_problem(path: Path) -> str | None:
 
 
 def _real(name: str | Path) -> Path:
-    """The path a write lands on: links followed where they resolve (a loop raises ELOOP)."""
+    """The path a write lands on: links followed where they resolve (check_outputs refuses a
+    loop before any write, with strict resolution)."""
     return Path(os.path.realpath(name, strict=False))
 
 
@@ -197,9 +198,10 @@ def write_atomically(path: str | Path, data: str | bytes) -> Path:
             os.fsync(file.fileno())
         os.replace(temporary, target)
     except OSError as exc:
+        raise InputError([Diagnostic(str(path), 0, 0, f"cannot write: {_why(exc)}")]) from None
+    finally:  # a full disk, Ctrl-C: no temporary file stays behind (after a replace it is gone)
         with contextlib.suppress(OSError):
             temporary.unlink()
-        raise InputError([Diagnostic(str(path), 0, 0, f"cannot write: {_why(exc)}")]) from None
     return Path(path)
 
 
@@ -264,7 +266,7 @@ class LockedFile:
 
     @classmethod
     def create(cls, path: str | Path, first: bytes) -> LockedFile:
-        target = Path(path)
+        target = _real(path)  # through a link, as check_outputs judged it
         try:
             temporary, file = cls._staged(target, first)
         except OSError as exc:
@@ -284,7 +286,8 @@ class LockedFile:
 
     @classmethod
     def replace(cls, path: str | Path, first: bytes) -> LockedFile:
-        target = Path(path)
+        target = _real(path)  # through a link, as check_outputs judged it
+        busy = InputError([Diagnostic(str(path), 0, 0, "another pegbt run is writing it now")])
         try:
             old = open(target, "rb")  # noqa: SIM115 - closed below, once the swap is done
         except FileNotFoundError:
@@ -295,13 +298,19 @@ class LockedFile:
             try:
                 fcntl.flock(old.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:
-                raise InputError([Diagnostic(str(path), 0, 0, "another pegbt run is writing it now")]) from None
+                raise busy from None
+            # another run may have swapped in its own file between our open and our lock
+            if _identity(target) != (os.fstat(old.fileno()).st_dev, os.fstat(old.fileno()).st_ino):
+                raise busy
             try:
                 temporary, file = cls._staged(target, first)
+            except OSError as exc:
+                raise InputError([Diagnostic(str(path), 0, 0, f"cannot write: {_why(exc)}")]) from None
+            try:
                 os.replace(temporary, target)
             except OSError as exc:
-                with contextlib.suppress(OSError):
-                    _temporary(target).unlink()
+                file.close()
+                temporary.unlink(missing_ok=True)
                 raise InputError([Diagnostic(str(path), 0, 0, f"cannot write: {_why(exc)}")]) from None
         return cls(target, file)
 

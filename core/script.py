@@ -175,7 +175,7 @@ _SPACE = re.compile(r"\s*")
 _NUMBER = re.compile(r"(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?", re.ASCII)
 _DIGITS = frozenset("0123456789")
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*")
-_UNIT_WORD = re.compile(r"[A-Za-zµ%]+(?:\^[-+]?\d+)?")
+_UNIT_WORD = re.compile(r"[A-Za-zµ%]+(?:\^[-+]?\d+)?", re.ASCII)
 _BLANK = re.compile(r"[ \t]*")
 
 

@@ -69,7 +69,7 @@ def from_plain(value: Any, where: Node) -> Node:
 
 # YAML 1.2's floats: PyYAML follows YAML 1.1, where `1e3` and `1.0e300` (no sign in the exponent,
 # or no dot) are strings, which would reach a comparison at run time as text.
-_YAML12_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$")
+_YAML12_FLOAT = re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9][0-9_]*)[eE][-+]?[0-9]+$")
 MAX_INT_DIGITS = 18  # integers within 64 bits; longer ones are refused at their position
 
 
@@ -181,7 +181,11 @@ def _convert(node: yaml.Node, path: str, loader: yaml.SafeLoader, errors: list[D
         return Node(values, path, line, col, keys)
     if isinstance(node, yaml.SequenceNode):
         return Node([_convert(item, path, loader, errors) for item in node.value], path, line, col)
-    value = loader.construct_object(node, deep=True)
+    try:
+        value = loader.construct_object(node, deep=True)
+    except ValueError as exc:  # a scalar PyYAML resolved but cannot build (a date out of range)
+        errors.append(Diagnostic(path, line, col, f"cannot read {node.value!r}: {exc}"))
+        return Node(None, path, line, col)
     problem = number_problem(value)
     if problem is not None:
         errors.append(Diagnostic(path, line, col, f"{problem}, got {node.value}"))
@@ -235,7 +239,7 @@ def load_value(text: str, where: str) -> Any:
         value = loader.get_single_data()
     except _LimitsError as exc:
         raise InputError([Diagnostic(where, 0, 0, f"YAML limit: {exc.problem}")]) from None
-    except yaml.YAMLError:
+    except (yaml.YAMLError, ValueError):  # not YAML (or a scalar PyYAML cannot build): the text it is
         return text
     finally:
         if loader is not None:

@@ -11,6 +11,7 @@ as a list of blocks rendered to HTML or Markdown, so both say the same."""
 from __future__ import annotations
 
 import base64
+import functools
 import html
 import io
 import json
@@ -19,8 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pegbt.core.diagnostics import InputError
-from pegbt.core.files import MAX_RESULTS_BYTES, unreadable, write_atomically
+from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.files import MAX_RESULTS_BYTES, unreadable, write_atomically, write_with
 from pegbt.trees.failures import group_failures
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.result import EpisodeResult
@@ -91,6 +92,10 @@ def write_report(results: str | Path, out: str | Path, trace: str | Path | None 
     title = f"pegbt report: {Path(config['tree']['path']).name} on {Path(config['cell']['ref']).stem}"
     text = _html(title, blocks) if out.suffix.lower() == ".html" else _markdown(title, blocks)
     return write_atomically(out, text)
+
+
+def _save_png(fig: Any, path: Path) -> None:
+    fig.savefig(path, dpi=90)
 
 
 def _blocks(
@@ -291,10 +296,15 @@ def _episode_plots(
         except InputError:  # not in the trace, or no samples there (the clock cell has no sensors)
             missing += 1
             continue
-        folder.mkdir(parents=True, exist_ok=True)
+        if folder.exists() and not folder.is_dir():
+            _pyplot().close(fig)
+            message = f"the plots go in {folder}, which is a file: --out elsewhere, or move it"
+            raise InputError([Diagnostic(str(out), 0, 0, message)])
         name = f"seed-{episode.seed}" + (f"-point-{point}" if point is not None else "") + ".png"
-        fig.savefig(folder / name, dpi=90)
-        _pyplot().close(fig)
+        try:
+            write_with(folder / name, functools.partial(_save_png, fig))
+        finally:
+            _pyplot().close(fig)
         where = f" ({', '.join(f'{k}={v}' for k, v in episode.grid.items())})" if episode.grid else ""
         links.append(
             (f"seed {episode.seed}{where}: {episode.status} {episode.reason}".strip(), f"{folder.name}/{name}")

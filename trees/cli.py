@@ -17,6 +17,7 @@ its handler. A plug-in that fails to load is a warning, never the end of the CLI
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import os
 import signal
@@ -41,6 +42,7 @@ EXIT_OK, EXIT_BELOW_REQUIRED, EXIT_BAD_INPUT = 0, 1, 2
 COMMANDS_GROUP = "pegbt.commands"
 BACKENDS = ("local", "ray")  # pegbt.trees.batch.open_backend; named here so that --help imports nothing
 REPORT_PAGES = (".html", ".md")  # `pegbt report RESULTS --out` a batch report; any other extension plots a trace
+JOINT_TRIES = 64  # combinations tried for a swept value the cell refuses alone (see _check_grid)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -357,17 +359,31 @@ def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: d
     if problems:
         raise InputError(problems)
     # Each value alone, against the base parameters: a sum of checks, not a product, so that the
-    # first episode of a large sweep starts at once; a combination the cell refuses only as a
-    # whole (a chamfer past the peg's radius) fails its own episodes with the cell's reason.
+    # first episode of a large sweep starts at once. A value refused alone may fit beside other
+    # swept values (a larger peg with a larger hole): it is refused only if none of the first
+    # JOINT_TRIES combinations that hold it fits either. A combination the cell refuses only as
+    # a whole (a chamfer past the peg's radius) fails its own episodes with the cell's reason.
+    from pegbt.trees.grid import Grid
+
+    def refusal(point: dict[str, Any]) -> InputError | None:
+        try:
+            cell_capabilities(cell_ref, cell_params | point)
+        except InputError as exc:
+            return exc
+        return None
+
     for path, values in grid.items():
+        others = Grid({p: v for p, v in grid.items() if p != path})
         for value in values:
-            try:
-                cell_capabilities(cell_ref, cell_params | {path: value})
-            except InputError as exc:
-                named = {f"--cell-param {path}": f"--grid {path}={value}"}
-                raise InputError(
-                    [Diagnostic(named.get(d.path, d.path), d.line, d.col, d.message) for d in exc.diagnostics]
-                ) from None
+            alone = refusal({path: value})
+            if alone is None:
+                continue
+            if any(refusal({**other, path: value}) is None for other in itertools.islice(others, JOINT_TRIES)):
+                continue
+            named = {f"--cell-param {path}": f"--grid {path}={value}"}
+            raise InputError(
+                [Diagnostic(named.get(d.path, d.path), d.line, d.col, d.message) for d in alone.diagnostics]
+            )
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -419,12 +435,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     read_first: list[str] = [request.tree_file, *([args.replay] if args.replay else [])]
     check_outputs(outputs, read_first)  # before any work
     if json_out and not args.resume and partial_path(json_out).exists():  # never overwrite finished episodes
-        partial = partial_path(json_out)
-        if LockedFile.busy(partial):
-            message = "another pegbt run is writing these results now"
-        else:
-            message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
-        raise InputError([Diagnostic(str(partial), 0, 0, message)])
+        # (one another run holds is refused by check_outputs above)
+        message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
+        raise InputError([Diagnostic(str(partial_path(json_out)), 0, 0, message)])
     tree, _ = open_request(request, args.registry)
     cell_ref = request.cell or tree.cell
     if grid:
@@ -455,8 +468,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     console = output(stderr=True)
     successes = sum(e.success for e in previous)
     with _Stop() as stop:
-        writer = ResultsWriter(json_out, config, previous) if json_out else None
+        # the trace first: a partial file made before a trace that cannot be opened would stay
         trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
+        try:
+            writer = ResultsWriter(json_out, config, previous, resuming=bool(args.resume)) if json_out else None
+        except InputError:
+            if trace is not None:
+                trace.close()
+            raise
         with episode_progress(console, disable=args.quiet) as progress:
             task = progress.add_task(
                 "run", total=count * max(1, len(points or ())), completed=len(previous), ok=successes

@@ -1,6 +1,7 @@
 """A sweep's grid of cell parameters as a lazy sequence of combinations: its size is a product,
-its combination i and the place of a combination are computed on demand, so that a grid of
-10 paths x 10 values costs no memory and the first episode starts at once."""
+its combination i and the place of a combination are computed on demand, so that no grid is
+ever listed (10 paths x 10 values is refused by its size at once, where listing it took 3.8 GB)
+and the first episode of an accepted one starts at once."""
 
 from __future__ import annotations
 

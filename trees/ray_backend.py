@@ -15,6 +15,7 @@ be raised again, so it fails the episode at once."""
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
 import socket
@@ -114,14 +115,18 @@ def _check_reachable(address: str) -> None:
     if not host or not port.isdigit():
         raise InputError([Diagnostic("--address", 0, 0, f"expected auto or HOST:PORT, got {address!r}")])
     try:
-        with socket.create_connection((host, int(port)), timeout=CONNECT_S) as connection:
-            connection.sendall(_HTTP2_PREFACE)
-            answer = connection.recv(9)
-    except TimeoutError:
-        answer = b""
-    except OSError as exc:
+        connection = socket.create_connection((host, int(port)), timeout=CONNECT_S)
+    except OSError as exc:  # refused, unreachable, or no answer to the connect within CONNECT_S
         message = f"no Ray cluster at {address}: {exc.strerror or exc} (`ray start --head` on that node gives one)"
         raise InputError([Diagnostic("--address", 0, 0, message)]) from None
+    answer = b""
+    with connection, contextlib.suppress(OSError):  # a listener that says nothing, or hangs up
+        connection.sendall(_HTTP2_PREFACE)
+        while len(answer) < 4:  # a frame header's type is its 4th byte; TCP may hand it over in pieces
+            piece = connection.recv(9 - len(answer))
+            if not piece:
+                break
+            answer += piece
     if len(answer) < 4 or answer[3] != _SETTINGS:
         message = f"what listens at {address} is not a Ray head (it does not answer as a gRPC server)"
         raise InputError([Diagnostic("--address", 0, 0, message)])

@@ -73,18 +73,19 @@ def read_episode(trace: str | Path, seed: int | None = None, point: int | None =
             column = exc.colno if isinstance(exc, json.JSONDecodeError) else 1
             message = exc.msg if isinstance(exc, json.JSONDecodeError) else str(exc)
             raise InputError([Diagnostic(str(trace), number, column, f"not a trace record: {message}")]) from None
+        kind = record.get("type") if isinstance(record, dict) else None
+        if kind in ("status", "sample", "episode"):
+            if episode.seed is None:
+                episode.seed = record.get("seed")
+            if record.get("seed") != episode.seed or (point is not None and record.get("point") != point):
+                continue  # another episode's: not used, so not checked (a large trace plots at once)
         problem = trace_record_problem(record)
         if problem:
             raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
-        kind = record.get("type")
         if kind == "run":
             episode.header = record
             continue
         if kind not in ("status", "sample", "episode"):
-            continue
-        if episode.seed is None:
-            episode.seed = record.get("seed")
-        if record.get("seed") != episode.seed or (point is not None and record.get("point") != point):
             continue
         if kind == "episode":
             episode.verdict = record

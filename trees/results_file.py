@@ -98,14 +98,14 @@ def request_of(config: dict[str, Any], trace: bool) -> RunRequest:
     request = RunRequest(**recorded)
     problems = []
     recorded_files = [(what, config[what].get("path"), config[what].get("sha256")) for what in ("tree", "cell")]
-    recorded_files += [("included", path, digest) for path, digest in (config.get("sources") or {}).items()]
+    recorded_files += [("source", path, digest) for path, digest in (config.get("sources") or {}).items()]
     for what, path, digest in recorded_files:
         if path is None:
             continue
         try:
             now = sha256(path)
-        except OSError as exc:
-            problems.append(Diagnostic(path, 0, 0, f"the {what} file of the results: {exc.strerror}"))
+        except InputError as exc:
+            problems.append(Diagnostic(path, 0, 0, f"the {what} file of the results: {exc.diagnostics[0].message}"))
             continue
         if now != digest:
             problems.append(Diagnostic(path, 0, 0, f"the {what} file changed since the results were written"))
@@ -162,15 +162,18 @@ class ResultsWriter:
     file first, so that it alone always holds everything finished. The partial file is locked
     for the run (`LockedFile`): a second run on the same OUT is refused, never mixed in."""
 
-    def __init__(self, out: str | Path, config: dict[str, Any], previous: Sequence[EpisodeResult] = ()) -> None:
+    def __init__(
+        self, out: str | Path, config: dict[str, Any], previous: Sequence[EpisodeResult] = (), resuming: bool = False
+    ) -> None:
         self.out, self.partial = Path(out), partial_path(out)
         self.kept = len(previous)
         lines = [json.dumps({"type": "config", "config": config}, default=str)]
         lines += [json.dumps({"type": "episode", "episode": e.to_json()}) for e in previous]
         first = "".join(line + "\n" for line in lines).encode()
         self.out.parent.mkdir(parents=True, exist_ok=True)
-        # a resumed batch takes over its own partial file; a new one never replaces one
-        self.file = LockedFile.replace(self.partial, first) if previous else LockedFile.create(self.partial, first)
+        # a resumed batch takes over its own partial file (one that broke off before its first
+        # episode included); a new batch never replaces one
+        self.file = LockedFile.replace(self.partial, first) if resuming else LockedFile.create(self.partial, first)
 
     def add(self, episode: EpisodeResult) -> None:
         """Keep one more finished episode; a full disk is one line naming the file and what it kept."""

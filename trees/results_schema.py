@@ -6,6 +6,7 @@ never half used. `pegbt schema --results` prints the results file's schema."""
 
 from __future__ import annotations
 
+import functools
 import json
 from collections.abc import Sequence
 from typing import Any
@@ -148,10 +149,10 @@ def trace_record_problem(record: Any) -> str:
 
     if not isinstance(record, dict):
         return "a record is a JSON object"
-    schema = _TRACE_RECORDS.get(record.get("type"))  # type: ignore[arg-type]
-    if schema is None:
+    kind = record.get("type")
+    if kind not in _TRACE_RECORDS:
         return ""  # a record of a kind this pegbt does not plot: left alone
-    error = jsonschema.exceptions.best_match(jsonschema.Draft202012Validator(schema).iter_errors(record))
+    error = jsonschema.exceptions.best_match(_validator(kind).iter_errors(record))
     if error is None:
         return ""
     at = "/".join(str(part) for part in error.absolute_path)
@@ -180,10 +181,23 @@ def loads(text: str) -> Any:
     return json.loads(text, parse_constant=refuse)
 
 
-def _schema_errors(value: Any, schema: dict[str, Any], where: str) -> list[str]:
+@functools.cache
+def _validator(name: str) -> Any:
+    """The compiled validator of one of this module's schemas (built once: building it costs
+    more than using it). JSON Schema's "integer" admits 2.0; pegbt's files hold Python ints,
+    and a whole float where a seed or a count belongs would reach `range()`: refused here."""
     import jsonschema
 
-    validator = jsonschema.Draft202012Validator(schema)
+    schema = {"config": CONFIG_SCHEMA, "episode": EPISODE_SCHEMA, **_TRACE_RECORDS}[name]
+    base = jsonschema.Draft202012Validator
+    checker = base.TYPE_CHECKER.redefine(
+        "integer", lambda _checker, value: isinstance(value, int) and not isinstance(value, bool)
+    )
+    return jsonschema.validators.extend(base, type_checker=checker)(schema)
+
+
+def _schema_errors(value: Any, schema_name: str, where: str) -> list[str]:
+    validator = _validator(schema_name)
     found = []
     for error in sorted(validator.iter_errors(value), key=lambda e: list(e.absolute_path)):
         at = "/".join(str(part) for part in error.absolute_path)
@@ -194,9 +208,9 @@ def _schema_errors(value: Any, schema: dict[str, Any], where: str) -> list[str]:
 def check_results(config: Any, episodes: Sequence[Any], source: str) -> None:
     """Refuse a results file whose configuration or episodes are not what pegbt writes: the
     schema, then the seeds within the batch, each episode's combination one of the grid's."""
-    problems = _schema_errors(config, CONFIG_SCHEMA, "config")
+    problems = _schema_errors(config, "config", "config")
     for index, episode in enumerate(episodes):
-        problems += _schema_errors(episode, EPISODE_SCHEMA, f"episodes/{index}")
+        problems += _schema_errors(episode, "episode", f"episodes/{index}")
     if not problems:
         first, count = config["seed"], config["episodes"]
         grid = Grid(config.get("grid") or {})

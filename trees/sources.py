@@ -7,12 +7,19 @@ from __future__ import annotations
 import hashlib
 from pathlib import Path
 
+from pegbt.core.files import read_bytes
+
 Digests = tuple[tuple[str, str], ...]
 """(absolute path, sha256) per file, sorted by path: plain data, so it crosses processes."""
 
 
+MAX_SOURCE_BYTES = 256 * 2**20  # a tree, a cell file, a model or a demonstration is far smaller
+
+
 def sha256(path: str | Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+    """The digest of a regular file's content: a FIFO or a device named in a results file's
+    sources is refused (InputError), never read blocking or without bound."""
+    return hashlib.sha256(read_bytes(path, MAX_SOURCE_BYTES)).hexdigest()
 
 
 def cell_file(ref: str | None) -> Path | None:

@@ -175,3 +175,14 @@ def test_an_image_the_work_would_end_in_is_checked_before_the_work(tmp_path) -> 
     _refused("learn", "ilc", "-o", str(out), "--plot", str(tmp_path / "a.txt"), text="--plot: cannot write a '.txt'")
     _refused("learn", "ilc", "-o", str(out), "--plot", str(out), text="--plot: the same file as -o")
     assert not out.exists()
+
+
+def test_a_trace_given_through_a_symlink_is_written_where_the_link_points(tmp_path) -> None:
+    target = tmp_path / "else" / "t.jsonl"
+    target.parent.mkdir()
+    target.write_text("old\n")
+    link = tmp_path / "link.jsonl"
+    link.symlink_to(target)
+    done = subprocess.run([*PEGBT, "run", LOGIC, "--quiet", "--trace", str(link)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert link.is_symlink() and target.read_text().startswith('{"type": "run"')

@@ -76,7 +76,7 @@ def test_resume_refuses_a_batch_whose_include_changed(tmp_path, capsys) -> None:
     part.write_text(part.read_text().replace("0.1 s", "0.2 s"))
     capsys.readouterr()
     assert main(["run", "--resume", str(out), "--quiet"]) == 2
-    assert f"{part.resolve()}: the included file changed since the results were written" in capsys.readouterr().err
+    assert f"{part.resolve()}: the source file changed since the results were written" in capsys.readouterr().err
 
 
 def test_resume_takes_the_partial_file_s_name(results) -> None:
@@ -114,3 +114,28 @@ def test_a_trace_pegbt_writes_passes_its_schema_and_a_tampered_one_does_not(tmp_
     trace.write_text(json.dumps(status).replace('"t": ', '"t": NaN, "was": ', 1) + "\n")
     assert main(["report", str(trace), "--out", str(tmp_path / "x.png")]) == 2
     assert "NaN is not a JSON number" in capsys.readouterr().err
+
+
+def test_a_batch_that_broke_off_before_its_first_episode_resumes(results) -> None:
+    whole = json.loads(results.read_text())
+    partial = Path(f"{results}.partial.jsonl")
+    partial.write_text(json.dumps({"type": "config", "config": whole["config"]}) + "\n")
+    results.unlink()
+    assert main(["run", "--resume", str(results), "--quiet"]) == 0
+    assert [e["seed"] for e in json.loads(results.read_text())["episodes"]] == [0, 1, 2]
+
+
+def test_whole_floats_are_not_integers_in_a_results_file(results, capsys) -> None:
+    _tampered(results, lambda data: data["config"].update(seed=0.0, episodes=3.0))
+    assert main(["run", "--replay", str(results), "--quiet"]) == 2
+    assert "config/episodes: 3.0 is not of type 'integer'" in capsys.readouterr().err
+
+
+def test_a_fifo_among_the_recorded_sources_is_refused_not_read(results, tmp_path, capsys) -> None:
+    import os
+
+    fifo = tmp_path / "fifo.yaml"
+    os.mkfifo(fifo)
+    _tampered(results, lambda data: data["config"]["sources"].update({str(fifo): "0" * 64}))
+    assert main(["run", "--replay", str(results), "--quiet"]) == 2
+    assert f"{fifo}: the source file of the results: not a regular file (a FIFO)" in capsys.readouterr().err

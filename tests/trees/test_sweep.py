@@ -166,3 +166,13 @@ def test_a_combination_the_cell_refuses_only_as_a_whole_fails_its_own_episodes(t
     result = run_job(Job(request, seed=0, point=point))
     assert result.status == "FAILURE" and result.grid == point
     assert result.reason.startswith("error: cannot open this combination: chamfer 6 mm does not fit the 10 mm peg")
+
+
+def test_a_value_refused_alone_is_accepted_when_another_swept_value_makes_it_fit(tmp_path) -> None:
+    """A 28 mm peg does not fit the cell's 25.3 mm hole, but the sweep's 30 and 35 mm holes take it."""
+    out = tmp_path / "s.json"
+    grid = ["--grid", 'fixture.hole.size=["30 mm", "35 mm"]', "--grid", 'peg.size=["28 mm"]']
+    args = ["sweep", str(ROOT / "trees" / "round_hole_insertion.yaml"), *grid, "--episodes", "1"]
+    assert main([*args, "--quiet", "--json", str(out)]) == 0
+    assert len(json.loads(out.read_text())["episodes"]) == 2
+    assert main(["sweep", str(ROOT / "trees" / "round_hole_insertion.yaml"), "--grid", 'peg.size=["28 mm"]']) == 2
