@@ -17,6 +17,7 @@ from pegbt.trees.grid import MAX_GRID_POINTS, Grid
 RESULTS_FORMAT = 1  # `config.format`; files written before it existed hold none and are format 1
 
 _TIME = {"type": "number", "minimum": 0}
+_COUNT = {"type": "integer", "minimum": 0}  # a seed, a combination's place
 _STATUS = {"enum": ["SUCCESS", "FAILURE", "RUNNING", "INVALID", "SKIPPED"]}
 _DIGEST = {"type": ["string", "null"], "pattern": "^[0-9a-f]{64}$"}
 
@@ -24,7 +25,7 @@ EPISODE_SCHEMA: dict[str, Any] = {
     "type": "object",
     "required": ["seed", "status", "reason", "sim_time_s", "wall_time_s"],
     "properties": {
-        "seed": {"type": "integer", "minimum": 0},
+        "seed": _COUNT,
         "status": {"enum": ["SUCCESS", "FAILURE"]},
         "reason": {"type": "string", "maxLength": 10_000},
         "sim_time_s": _TIME,
@@ -77,7 +78,7 @@ CONFIG_SCHEMA: dict[str, Any] = {
             "properties": {"ref": {"type": "string"}, "path": {"type": ["string", "null"]}, "sha256": _DIGEST},
         },
         "sources": {"type": "object", "additionalProperties": _DIGEST},
-        "seed": {"type": "integer", "minimum": 0},
+        "seed": _COUNT,
         "episodes": {"type": "integer", "minimum": 1},
         "grid": {
             "type": "object",
@@ -107,37 +108,37 @@ _TRACE_RECORDS: dict[str, dict[str, Any]] = {
         "type": "object",
         "required": ["seed", "t", "path", "new"],
         "properties": {
-            "seed": {"type": "integer", "minimum": 0},
+            "seed": _COUNT,
             "t": _TIME,
             "path": {"type": "string"},
             "old": _STATUS,
             "new": _STATUS,
             "reason": {"type": "string"},
-            "point": {"type": "integer", "minimum": 0},
+            "point": _COUNT,
         },
     },
     "sample": {
         "type": "object",
         "required": ["seed", "t", "wrench", "depth"],
         "properties": {
-            "seed": {"type": "integer", "minimum": 0},
+            "seed": _COUNT,
             "t": _TIME,
             "wrench": {**_NUMBERS, "minItems": 6, "maxItems": 6},
             "tcp": {**_NUMBERS, "minItems": 3, "maxItems": 3},
             "depth": {"type": "number"},
-            "point": {"type": "integer", "minimum": 0},
+            "point": _COUNT,
         },
     },
     "episode": {
         "type": "object",
         "required": ["seed", "status", "reason"],
         "properties": {
-            "seed": {"type": "integer", "minimum": 0},
+            "seed": _COUNT,
             "status": EPISODE_SCHEMA["properties"]["status"],
             "reason": {"type": "string"},
             "tree_status": _STATUS,
             "sim_time_s": _TIME,
-            "point": {"type": "integer", "minimum": 0},
+            "point": _COUNT,
         },
     },
 }
