@@ -43,6 +43,27 @@ class SceneView(NamedTuple):
     front: np.ndarray
 
 
+# The cell's own light is a spot aimed at the world origin, which leaves a plate half a metre away
+# dark, its bore unseen. A picture adds a directional light from above and behind the camera, to
+# the renderer's scene only: the model, and so what a cell's camera sees, stays as it is.
+PICTURE_LIGHT_DIR = np.array([0.4, 0.6, -1.0]) / np.linalg.norm([0.4, 0.6, -1.0])
+
+
+def _light_from_above(scene: mujoco.MjvScene) -> None:
+    """Add the picture's light to `scene` (after `update_scene`, which sets its lights anew):
+    without shadows, whose map spans the whole model and is too coarse for a plate."""
+    if scene.nlight >= len(scene.lights):
+        return  # no room: the model's own lights alone
+    light = scene.lights[scene.nlight]
+    light.type = mujoco.mjtLightType.mjLIGHT_DIRECTIONAL
+    light.headlight, light.castshadow = 0, 0
+    light.dir[:] = PICTURE_LIGHT_DIR
+    light.pos[:] = -PICTURE_LIGHT_DIR  # a directional light's position is unused but kept finite
+    light.ambient[:], light.diffuse[:], light.specular[:] = 0.15, 0.6, 0.2
+    light.intensity = 1.0
+    scene.nlight += 1
+
+
 def scene_view(
     cell: MujocoCell, episode: MujocoEpisode, width: int, height: int, distance: float | None = None
 ) -> SceneView:
@@ -64,6 +85,7 @@ def scene_view(
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
     with mujoco.Renderer(model, height, width) as renderer:
         renderer.update_scene(data, camera)
+        _light_from_above(renderer.scene)
         pixels = renderer.render()
         # the scene keeps a camera per eye, ipd apart; a mono picture is taken from between them
         eyes = renderer.scene.camera

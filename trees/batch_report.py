@@ -1,10 +1,13 @@
 """`pegbt report RESULTS.json --out report.html` (or `.md`): a batch's results file as one page
 that opens offline: the configuration, success with its Wilson interval, time and peak-force
-histograms, failures grouped by node and reason (`trees/failures.py`), time per stage
-(`trees/summary.py`), for a sweep the success rate over the swept parameters, and links to plots
-of single episodes (`trees/report.py`) where the run's trace holds them.
+histograms, the tree with each node's outcomes and mean time (`trees/tree_svg.py`), time per
+stage and the fallback branches entered (`trees/summary.py`), failures grouped by node and reason
+(`trees/failures.py`), each linked to its node in the tree, for a sweep the success rate over the
+swept parameters, and links to plots of single episodes (`trees/report.py`) where the run's trace
+holds them.
 
-Figures are PNGs embedded as base64 data, so the page is one file; the episode plots are files
+Figures are PNGs embedded as base64 data and the tree is inline SVG, so the page is one file
+that loads nothing else; the episode plots are files
 beside it (`report_episodes/`), at most EPISODE_PLOTS of them, failures first. The page is built
 as a list of blocks rendered to HTML or Markdown, so both say the same."""
 
@@ -26,7 +29,8 @@ from pegbt.trees.failures import group_failures
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.results_file import load_results, partial_path, results_path
-from pegbt.trees.summary import PointRow, point_rows, stage_rows, wilson
+from pegbt.trees.summary import PointRow, StageRow, fallback_rows, point_rows, stage_rows, wilson
+from pegbt.trees.tree_svg import TreeNode, from_paths, from_spec, node_id, render_svg
 
 EPISODE_PLOTS = 12  # each costs a pass over the trace and a figure
 STAGE_BARS = 15  # nodes in the per-stage figure, the most time first; the table has them all
@@ -44,9 +48,19 @@ class Paragraph:
 
 
 @dataclass(frozen=True)
+class Link:
+    text: str
+    href: str  # "#anchor" on the page; Markdown, which has no tree to link to, keeps the text
+
+
+Cell = str | Link
+
+
+@dataclass(frozen=True)
 class Table:
     header: tuple[str, ...]
-    rows: list[tuple[str, ...]]
+    rows: Sequence[tuple[Cell, ...]]
+    row_ids: tuple[str, ...] = ()  # anchors of the rows, for links to them
 
 
 @dataclass(frozen=True)
@@ -56,11 +70,17 @@ class Figure:
 
 
 @dataclass(frozen=True)
+class Svg:
+    caption: str
+    svg: str
+
+
+@dataclass(frozen=True)
 class Links:
     links: list[tuple[str, str]]  # (text, relative path)
 
 
-Block = Heading | Paragraph | Table | Figure | Links
+Block = Heading | Paragraph | Table | Figure | Svg | Links
 
 
 def is_results_file(path: str | Path) -> bool:
@@ -122,17 +142,65 @@ def _blocks(
     if n:
         blocks += [Heading("Time and force", "histograms"), *_histograms(episodes)]
     stages = stage_rows(episodes)
+    groups = group_failures(e.reason for e in episodes if not e.success)
+    failure_ids = [f"failure-{k}" for k in range(len(groups))]
+    tree, whence = _tree(config, stages)
+    drawn = {node.path for node, _ in tree.walk()} if tree is not None else set()
+    if tree is not None:
+        first_failure: dict[str, str] = {}
+        for group, anchor in zip(groups, failure_ids, strict=True):
+            first_failure.setdefault(group.node, anchor)
+        caption = (
+            f"the tree ({whence}); each node's box coloured by the outcome most of its activations had (green "
+            "success, red failure, amber halted, blue still running at the end, grey never started), the bar "
+            "their shares, then the counts, the mean time per episode that started it and in how many it started"
+        )
+        blocks += [Heading("Tree", "tree"), Svg(caption, render_svg(tree, {r.path: r for r in stages}, first_failure))]
     if stages:
         blocks += [Heading("Time per stage", "stages"), *_stages(stages)]
-    groups = group_failures(e.reason for e in episodes if not e.success)
+    fallbacks = fallback_rows(episodes)
+    if fallbacks:
+        blocks += [
+            Heading("Fallback branches entered", "fallbacks"),
+            Table(("branch", "episodes"), [(_node_link(path, drawn), str(count)) for path, count in fallbacks]),
+        ]
     blocks.append(Heading("Failures", "failures"))
     blocks.append(
-        Table(("node", "reason", "episodes"), [(g.node or "-", g.reason, str(g.episodes)) for g in groups])
+        Table(
+            ("node", "reason", "episodes"),
+            [(_node_link(g.node, drawn) if g.node else "-", g.reason, str(g.episodes)) for g in groups],
+            tuple(failure_ids),
+        )
         if groups
         else Paragraph("No episode failed.")
     )
     blocks += [Heading("Episodes", "episodes"), *_episode_plots(episodes, grid, trace, out)]
     return blocks
+
+
+def _node_link(path: str, drawn: set[str]) -> Cell:
+    return Link(path, "#" + node_id(path)) if path in drawn else path
+
+
+def _tree(config: dict[str, Any], stages: list[StageRow]) -> tuple[TreeNode | None, str]:
+    """The tree to draw and where it came from: loaded from its file while that is the one the
+    batch ran (so nodes that never started show too), else made of the node paths the results
+    hold."""
+    from pegbt.trees.loader import load_tree
+    from pegbt.trees.sources import sha256
+
+    path, request = config["tree"]["path"], config["request"]
+    try:
+        if sha256(path) == config["tree"].get("sha256"):
+            spec = load_tree(path, request.get("params"), include_path=request.get("include_path") or ())
+            return from_spec(spec.root), f"from {Path(path).name}"
+    except InputError:  # moved, or its includes or leaves are gone: the paths will do
+        pass
+    whence = (
+        "from the node paths in the results: the tree file is not the one the batch ran, "
+        "so nodes that never started are missing"
+    )
+    return from_paths([row.path for row in stages]), whence
 
 
 def _rate(successes: int, n: int) -> str:
@@ -238,7 +306,14 @@ def _sweep(points: list[PointRow], grid: dict[str, list[Any]]) -> list[Block]:
 
 
 def _histograms(episodes: list[EpisodeResult]) -> list[Block]:
+    return [Figure("time per episode and peak wrist force", _png(histogram_figure(episodes)))]
+
+
+def histogram_figure(episodes: list[EpisodeResult]) -> Any:
+    """Episodes over simulation time (successes and failures stacked) and over peak force."""
     plt = _pyplot()
+    from matplotlib.ticker import MaxNLocator
+
     fig, axes = plt.subplots(1, 2, figsize=(10, 3.4))
     ok = [e.sim_time_s for e in episodes if e.success]
     bad = [e.sim_time_s for e in episodes if not e.success]
@@ -250,13 +325,15 @@ def _histograms(episodes: list[EpisodeResult]) -> list[Block]:
     if forces:
         axes[1].hist(forces, bins=20, color="tab:blue")
         axes[1].set_xlabel("peak wrist force (N)")
+        axes[1].set_ylabel("episodes")
     else:
         axes[1].text(0.5, 0.5, "no wrist force recorded\n(a cell without a wrist sensor)", ha="center", va="center")
         axes[1].set_axis_off()
     for ax in axes:
         ax.grid(alpha=0.3)
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # episodes are counted, never 0.25
     fig.tight_layout()
-    return [Figure("time per episode and peak wrist force", _png(fig))]
+    return fig
 
 
 def _stages(stages: list[Any]) -> list[Block]:
@@ -267,12 +344,29 @@ def _stages(stages: list[Any]) -> list[Block]:
     )
     shown = sorted(stages, key=lambda row: row.mean_s * row.episodes, reverse=True)[:STAGE_BARS][::-1]
     fig, ax = plt.subplots(figsize=(9, 0.9 + 0.32 * len(shown)))
-    ax.barh([row.path for row in shown], [row.mean_s for row in shown], color="tab:purple")
+    labels = short_names([row.path for row in stages])
+    ax.barh([labels[row.path] for row in shown], [row.mean_s for row in shown], color="tab:purple")
     ax.set_xlabel("mean time per episode that started the node (s, simulation)")
-    ax.tick_params(axis="y", labelsize=7)
+    ax.tick_params(axis="y", labelsize=8)
     ax.grid(alpha=0.3, axis="x")
     fig.tight_layout()
     return [Figure(f"time per stage (the {len(shown)} nodes with the most time)", _png(fig)), table]
+
+
+def short_names(paths: Sequence[str]) -> dict[str, str]:
+    """Each node path by its shortest tail that no other path ends with (`S3_Align`, or
+    `align/S3_Align` beside `/other/S3_Align`): the names a figure's axis has room for."""
+
+    def tail(path: str, parts: int) -> str:
+        return "/".join(path.split("/")[-parts:])
+
+    names = {}
+    for path in paths:
+        parts = 1
+        while parts < path.count("/") and any(o != path and tail(o, parts) == tail(path, parts) for o in paths):
+            parts += 1
+        names[path] = tail(path, parts)
+    return names
 
 
 def _episode_plots(
@@ -324,7 +418,10 @@ def _data_uri(png: bytes) -> str:
 STYLE = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}
 table{border-collapse:collapse;margin:0.6em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:left;
 font-size:0.9em;vertical-align:top}th{background:#f3f3f3}figure{margin:1em 0}img{max-width:100%}
-figcaption{font-size:0.85em;color:#555}nav a{margin-right:1em}"""
+figcaption{font-size:0.85em;color:#555}nav a{margin-right:1em}
+figure.tree{overflow-x:auto}svg.tree text{font:12px ui-monospace,Menlo,Consolas,monospace;fill:#222}
+svg.tree text.stats{fill:#444}svg.tree a text{fill:#b2182b;text-decoration:underline}
+svg.tree g:target rect.box{stroke:#000;stroke-width:3}tr:target{background:#fff3c4}"""
 
 
 def _html(title: str, blocks: list[Block]) -> str:
@@ -343,8 +440,16 @@ def _html(title: str, blocks: list[Block]) -> str:
             parts.append(f"<p>{e(block.text)}</p>")
         elif isinstance(block, Table):
             head = "".join(f"<th>{e(h)}</th>" for h in block.header) if any(block.header) else ""
-            rows = "".join("<tr>" + "".join(f"<td>{e(c)}</td>" for c in row) + "</tr>" for row in block.rows)
+            ids = block.row_ids or ("",) * len(block.rows)
+            rows = "".join(
+                (f'<tr id="{e(anchor)}">' if anchor else "<tr>")
+                + "".join(f"<td>{_html_cell(c)}</td>" for c in row)
+                + "</tr>"
+                for row, anchor in zip(block.rows, ids, strict=True)
+            )
             parts.append(f"<table>{f'<tr>{head}</tr>' if head else ''}{rows}</table>")
+        elif isinstance(block, Svg):
+            parts.append(f'<figure class="tree">{block.svg}<figcaption>{e(block.caption)}</figcaption></figure>')
         elif isinstance(block, Figure):
             parts.append(
                 f'<figure><img src="{_data_uri(block.png)}" alt="{e(block.caption)}">'
@@ -357,7 +462,14 @@ def _html(title: str, blocks: list[Block]) -> str:
     return "\n".join(parts) + "\n"
 
 
-def _cell(text: str) -> str:
+def _html_cell(cell: Cell) -> str:
+    if isinstance(cell, Link):
+        return f'<a href="{html.escape(cell.href)}">{html.escape(cell.text)}</a>'
+    return html.escape(cell)
+
+
+def _cell(cell: Cell) -> str:
+    text = cell.text if isinstance(cell, Link) else cell
     return text.replace("|", "\\|").replace("\n", " ")
 
 
@@ -375,6 +487,9 @@ def _markdown(title: str, blocks: list[Block]) -> str:
             parts.append("\n".join(lines))
         elif isinstance(block, Figure):
             parts.append(f"![{block.caption}]({_data_uri(block.png)})\n\n*{block.caption}*")
+        elif isinstance(block, Svg):  # a picture: Markdown viewers do not all show inline SVG
+            uri = "data:image/svg+xml;base64," + base64.b64encode(block.svg.encode("utf-8")).decode("ascii")
+            parts.append(f"![{block.caption}]({uri})\n\n*{block.caption}*")
         else:
             parts.append("\n".join(f"- [{_cell(text)}]({href})" for text, href in block.links))
     return "\n\n".join(parts) + "\n"

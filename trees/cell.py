@@ -9,12 +9,13 @@ and owns a task: the judge (dm_control's Task is the model), which alone may rea
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Protocol, TypeVar
+from typing import Any, Protocol, TypeVar, runtime_checkable
 
+from pegbt.core.pose import Pose
 from pegbt.core.verdict import Verdict
 from pegbt.skills.capabilities import Clock
 
-__all__ = ["Cell", "Episode", "EpisodeT_co", "Task", "Verdict"]
+__all__ = ["Cell", "Episode", "EpisodeT_co", "HoleTask", "Task", "Verdict"]
 
 
 class Task(Protocol):
@@ -32,6 +33,16 @@ class Task(Protocol):
 
     def metrics(self) -> dict[str, Any]:
         """Ground truth at this instant for traces and reports (JSON-serialisable)."""
+        ...
+
+
+@runtime_checkable
+class HoleTask(Task, Protocol):
+    """A task that knows where its hole truly is (the MuJoCo cell's; the clock's has none):
+    traces record it beside the perceived hole."""
+
+    def true_hole_pose(self) -> Pose:
+        """The hole's frame now (its `position` in world, m)."""
         ...
 
 

@@ -41,6 +41,7 @@ takes it only with a cell that opens such episodes (`Cell[MujocoEpisode]`).
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable
+from contextlib import suppress
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
@@ -48,9 +49,10 @@ import numpy as np
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from pegbt.core.capability_names import Capability
 from pegbt.core.vectors import norm
 from pegbt.skills.base import Context
-from pegbt.trees.cell import Cell, Episode, EpisodeT_co
+from pegbt.trees.cell import Cell, Episode, EpisodeT_co, HoleTask
 from pegbt.trees.result import EpisodeResult, Stage
 
 if TYPE_CHECKING:
@@ -237,20 +239,37 @@ class PeakForce(Observer[Episode]):
             self.peak = force if self.peak is None else max(self.peak, force)
 
 
+HOLE_MOVED = 1e-5  # m: a hole that moved less is not recorded again (a compliant plate creeps)
+
+
+def _moved(holes: dict[str, list[float]], last: dict[str, list[float]]) -> bool:
+    if holes.keys() != last.keys():
+        return True
+    return any(float(np.max(np.abs(np.subtract(holes[k], last[k])))) > HOLE_MOVED for k in holes)
+
+
 class TraceRecorder(Observer[Episode]):
     """The `--trace` records of one episode, as JSON Lines objects: `{"type": "status", "seed",
     "t", "path", "old", "new", "reason"}` per status change, and `{"type": "sample", "seed", "t",
     "wrench", "tcp", ...}` whenever the world has moved (at the start and after each control
     period): the measured wrench and the tcp position from the capabilities the episode has,
-    plus the task's ground truth (`task.metrics()`, e.g. `depth`). An episode with nothing to
-    sample (the clock cell) has status records only."""
+    plus the task's ground truth (`task.metrics()`, e.g. `depth`); and `{"type": "hole", "seed",
+    "t", "true", "perceived"}` (positions, world, m) at the start and whenever either moved by
+    more than HOLE_MOVED. An
+    episode with nothing to sample (the clock cell) has status records only."""
 
     def __init__(self) -> None:
         self.records: list[dict[str, Any]] = []
         self.seed: int | None = None
+        self._holes: dict[str, list[float]] = {}
+        self._hole_task: HoleTask | None = None
+        self._perception: Any = None
 
     def episode_started(self, run: Run[Episode]) -> None:
         self.seed = run.seed
+        task = run.episode.task
+        self._hole_task = task if isinstance(task, HoleTask) else None
+        self._perception = run.episode.capabilities.get(Capability.PERCEPTION)
         self.advanced(run)
 
     def status_changed(self, now: float, path: str, old: Status, new: Status, reason: str) -> None:
@@ -277,3 +296,18 @@ class TraceRecorder(Observer[Episode]):
         sample.update(run.episode.task.metrics())
         if len(sample) > 3:
             self.records.append(sample)
+        self._record_holes(run)
+
+    def _record_holes(self, run: Run[Episode]) -> None:
+        """A `hole` record whenever the true hole or the perceived one has moved (a held or
+        perturbed fixture moves each period, a perceived hole only when perception reports):
+        the task's ground truth beside what the skills are told, for the tip-path plot."""
+        holes: dict[str, list[float]] = {}
+        if self._hole_task is not None:
+            holes["true"] = np.asarray(self._hole_task.true_hole_pose().position).tolist()
+        if self._perception is not None:
+            with suppress(RuntimeError):  # a camera's perception before anything located the hole
+                holes["perceived"] = np.asarray(self._perception.perceived_hole_pose().position).tolist()
+        if holes and _moved(holes, self._holes):
+            self._holes = holes
+            self.records.append({"seed": self.seed, "type": "hole", "t": run.ctx.clock.time, **holes})

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import sys
 import textwrap
+from collections import Counter
 from dataclasses import dataclass, field
 from fnmatch import fnmatchcase
 from pathlib import Path
@@ -18,6 +19,8 @@ from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.files import MAX_TRACE_BYTES, read_bytes, write_with
 from pegbt.trees.results_schema import loads, trace_record_problem
 
+EPISODE_RECORDS = ("status", "sample", "hole", "episode")  # the records that belong to one episode
+
 
 @dataclass(frozen=True)
 class Span:
@@ -25,18 +28,20 @@ class Span:
     start: float
     end: float
     status: str
+    visit: int = 1  # the how-many-th activation of its node this is (a retry is the 2nd, ...)
 
 
 @dataclass
 class TraceEpisode:
-    """What a trace holds of one episode: the run's header (`tree`, `cell`), its status records
-    and samples, and the `episode` record `pegbt run` writes as it ends (status, reason; None in
+    """What a trace holds of one episode: the run's header (`tree`, `cell`), its status records,
+    samples and hole records, and the `episode` record `pegbt run` writes as it ends (status, reason; None in
     a trace without one)."""
 
     seed: int | None
     header: dict[str, Any] = field(default_factory=dict)
     statuses: list[dict[str, Any]] = field(default_factory=list)
     samples: list[dict[str, Any]] = field(default_factory=list)
+    holes: list[dict[str, Any]] = field(default_factory=list)  # where the true and the perceived hole were
     verdict: dict[str, Any] | None = None
 
     def outcome(self) -> tuple[str, str]:
@@ -74,7 +79,7 @@ def read_episode(trace: str | Path, seed: int | None = None, point: int | None =
             message = exc.msg if isinstance(exc, json.JSONDecodeError) else str(exc)
             raise InputError([Diagnostic(str(trace), number, column, f"not a trace record: {message}")]) from None
         kind = record.get("type") if isinstance(record, dict) else None
-        if kind in ("status", "sample", "episode"):
+        if kind in EPISODE_RECORDS:
             if episode.seed is None:
                 episode.seed = record.get("seed")
             if record.get("seed") != episode.seed or (point is not None and record.get("point") != point):
@@ -85,12 +90,10 @@ def read_episode(trace: str | Path, seed: int | None = None, point: int | None =
         if kind == "run":
             episode.header = record
             continue
-        if kind not in ("status", "sample", "episode"):
-            continue
         if kind == "episode":
             episode.verdict = record
-        else:
-            (episode.statuses if kind == "status" else episode.samples).append(record)
+        elif kind in EPISODE_RECORDS:
+            {"status": episode.statuses, "sample": episode.samples, "hole": episode.holes}[kind].append(record)
     return episode
 
 
@@ -115,17 +118,30 @@ def stage_spans(statuses: list[dict[str, Any]], glob: str | None = None) -> list
         return _depth(path) == root_depth + 1 and "@guard" not in path
 
     spans, open_at = [], {}
+    visits: Counter[str] = Counter()
     for record in statuses:
         path = record["path"]
         if not wanted(path):
             continue
         if record["new"] == "RUNNING" and path not in open_at:
             open_at[path] = record["t"]
+            visits[path] += 1
         elif record["new"] != "RUNNING" and path in open_at:
-            spans.append(Span(path, open_at.pop(path), record["t"], record["new"]))
+            spans.append(Span(path, open_at.pop(path), record["t"], record["new"], visits[path]))
     end = max((r["t"] for r in statuses), default=0.0)
-    spans += [Span(p, t, end, "RUNNING") for p, t in open_at.items()]
+    spans += [Span(p, t, end, "RUNNING", visits[p]) for p, t in open_at.items()]
     return sorted(spans, key=lambda s: s.start)
+
+
+def span_labels(spans: list[Span]) -> list[str]:
+    """Each span's node name, numbered (`Insert #2`) where its node ran more than once, so that
+    a retry reads as one."""
+    repeated = {s.path for s in spans if s.visit > 1}
+    return [_name(s.path) + (f" #{s.visit}" if s.path in repeated else "") for s in spans]
+
+
+def _name(path: str) -> str:
+    return path.rsplit("/", 1)[-1]
 
 
 def _check_glob(episode: TraceEpisode, glob: str, trace: str | Path) -> None:
@@ -184,7 +200,8 @@ def report_figure(
     wrench = np.array([s["wrench"] for s in samples])
     depth = np.array([s["depth"] for s in samples]) * 1e3
     spans = stage_spans(episode.statuses, stages)
-    names = list(dict.fromkeys(s.path.rsplit("/", 1)[-1] for s in spans))
+    stage_labels = span_labels(spans)
+    names = list(dict.fromkeys(_name(s.path) for s in spans))
     colours = {n: plt.cm.tab10(i % 10) for i, n in enumerate(names)}
     # a stage shorter than this is drawn as a line: a span of no width would not show at all
     thin = 2e-3 * max(float(t[-1] - t[0]), 1e-9)
@@ -201,11 +218,14 @@ def report_figure(
     ]
     for ax, (values, labels, ylabel) in zip(axes, rows, strict=True):
         for span in spans:
-            colour = colours[span.path.rsplit("/", 1)[-1]]
+            colour = colours[_name(span.path)]
             if span.end - span.start < thin:
                 ax.axvline(span.start, color=colour, lw=1.2, alpha=0.8)
-            else:
-                ax.axvspan(span.start, span.end, color=colour, alpha=0.15, lw=0)
+            else:  # a retry hatched, so that it stands apart from the visit before it
+                hatch = "//" if span.visit > 1 else None
+                ax.axvspan(span.start, span.end, facecolor=colour, alpha=0.15, lw=0, hatch=hatch, edgecolor=colour)
+            if span.visit > 1:
+                ax.axvline(span.start, color=colour, lw=0.8, ls="--")
         for k, label in enumerate(labels):
             ax.plot(t, values[:, k], lw=0.9, label=label)
         ax.set_ylabel(ylabel)
@@ -213,40 +233,122 @@ def report_figure(
         ax.grid(alpha=0.3)
     for ax in axes[:2]:
         ax.tick_params(labelbottom=False)
-    for span in spans:
-        name = span.path.rsplit("/", 1)[-1]
+    # few stages: each named above its span; many (a deep glob, retries): the names in a legend
+    # and above the spans only a retry's number
+    legend = len(spans) > NAMED_SPANS
+    if legend:
+        from matplotlib.patches import Patch
+
+        handles = [Patch(facecolor=colours[n], alpha=0.4, label=n) for n in names]
+        signals = axes[0].get_legend()  # a second legend replaces the first unless kept as an artist
+        axes[0].add_artist(signals)
+        axes[0].legend(
+            handles=handles,
+            loc="lower center",
+            bbox_to_anchor=(0.5, 1.0 + LABEL_ROW * 1.5),
+            ncol=min(len(names), 6),
+            fontsize=7,
+            frameon=False,
+        )
+    heights = label_rows([(span.start + span.end) / 2 for span in spans], float(t[-1] - t[0]))
+    for span, label, row in zip(spans, stage_labels, heights, strict=True):
+        if legend and span.visit == 1:
+            continue
         axes[0].text(
             (span.start + span.end) / 2,
-            1.02,
-            name,
+            1.02 + LABEL_ROW * row * (not legend),
+            f"#{span.visit}" if legend else label,
             transform=axes[0].get_xaxis_transform(),
             ha="center",
             va="bottom",
             fontsize=7,
-            rotation=30,
-            color=colours[name],
+            rotation=0 if legend else 30,
+            color=colours[_name(span.path)],
         )
     axes[-1].set_xlabel("simulation time (s)")
     if tcp is not None:
-        _tip_path(fig.add_subplot(grid[:, 1]), t, tcp, spans, colours)
+        _tip_path(fig.add_subplot(grid[:, 1]), t, tcp, spans, colours, episode.holes)
     fig.suptitle(_title(episode, trace), y=0.995, fontsize=10)
     fig.tight_layout()
     return fig
 
 
-def _tip_path(ax: Any, t: Any, tcp: Any, spans: list[Span], colours: dict[str, Any]) -> None:
-    """The tip's x-y path (world, mm), in each stage's colour: a search's spiral or sweeps."""
+NAMED_SPANS = 12  # stages named above their spans; more go in a legend
+LABEL_ROW = 0.09  # axes heights between two rows of stage labels
+LABEL_GAP = 0.06  # of the time axis: labels closer than this go on different rows
+LABEL_ROWS = 3
+
+
+def label_rows(centres: list[float], duration: float) -> list[int]:
+    """A row for each stage label, so that labels of stages close in time (a node and its
+    child starting together, short retries) do not print over each other: the lowest row
+    whose last label is far enough to the left, cycling when all are taken."""
+    last: list[float | None] = [None] * LABEL_ROWS
+    rows = []
+    for index, x in enumerate(centres):
+        free = [r for r, seen in enumerate(last) if seen is None or x - seen >= LABEL_GAP * duration]
+        row = free[0] if free else index % LABEL_ROWS
+        last[row] = x
+        rows.append(row)
+    return rows
+
+
+RETRY_STYLES = ("-", "--", ":", "-.")  # a node's first activation solid, its retries after it
+
+
+def _tip_path(
+    ax: Any, t: Any, tcp: Any, spans: list[Span], colours: dict[str, Any], holes: list[dict[str, Any]]
+) -> None:
+    """The tip's x-y path (world, mm), in each stage's colour, a retry's in a line style of its
+    own and numbered where it begins: a search's spiral or sweeps, and where it was aimed (the
+    perceived hole) against where the hole was (the true one)."""
+    import numpy as np
+
     ax.plot(tcp[:, 0], tcp[:, 1], color="0.75", lw=0.8, zorder=1)
     for span in spans:
         inside = (t >= span.start) & (t <= span.end)
         if inside.any():
-            colour = colours[span.path.rsplit("/", 1)[-1]]
-            ax.plot(tcp[inside, 0], tcp[inside, 1], color=colour, lw=1.1, zorder=2)
+            colour = colours[_name(span.path)]
+            style = RETRY_STYLES[(span.visit - 1) % len(RETRY_STYLES)]
+            ax.plot(tcp[inside, 0], tcp[inside, 1], color=colour, lw=1.1, ls=style, zorder=2)
+            if span.visit > 1:
+                first = np.flatnonzero(inside)[0]
+                ax.annotate(
+                    f"#{span.visit}",
+                    tcp[first, :2],
+                    fontsize=7,
+                    color=colour,
+                    xytext=(3, 3),
+                    textcoords="offset points",
+                )
     ax.plot(*tcp[0, :2], "o", color="black", ms=5, label="start", zorder=3)
     ax.plot(*tcp[-1, :2], "x", color="black", ms=7, label="end", zorder=3)
+    _holes(ax, holes)
     ax.set_aspect("equal", adjustable="datalim")
     ax.set_xlabel("tip x (mm, world)")
     ax.set_ylabel("tip y (mm, world)")
     ax.set_title("tip path, x-y", fontsize=9)
     ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)
+
+
+HOLE_MARKS = {"true": ("true hole", "#1a9850", "P"), "perceived": ("perceived hole", "#d73027", "X")}
+
+
+def _holes(ax: Any, holes: list[dict[str, Any]]) -> None:
+    """The true and the perceived hole (as `pegbt cell render` colours them), where the episode
+    ended; a line behind a mark is the way it moved (a compliant plate pushed, a new look)."""
+    import numpy as np
+
+    ends: dict[str, Any] = {}
+    for key, (label, colour, marker) in HOLE_MARKS.items():
+        track = np.array([record[key] for record in holes if key in record]) * 1e3
+        if not len(track):
+            continue
+        if len(track) > 1:
+            ax.plot(track[:, 0], track[:, 1], color=colour, lw=0.8, alpha=0.6, zorder=3)
+        ends[key] = track[-1]
+        ax.plot(*track[-1, :2], marker, color=colour, ms=9, mec="white", mew=0.8, label=label, zorder=4)
+    if len(ends) == 2:
+        off = float(np.linalg.norm(ends["perceived"][:2] - ends["true"][:2]))
+        ax.plot([], [], " ", label=f"perceived {off:.2f} mm off")

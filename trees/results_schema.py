@@ -129,6 +129,17 @@ _TRACE_RECORDS: dict[str, dict[str, Any]] = {
             "point": _COUNT,
         },
     },
+    "hole": {
+        "type": "object",
+        "required": ["seed", "t"],
+        "properties": {
+            "seed": _COUNT,
+            "t": _TIME,
+            "true": {**_NUMBERS, "minItems": 3, "maxItems": 3},
+            "perceived": {**_NUMBERS, "minItems": 3, "maxItems": 3},
+            "point": _COUNT,
+        },
+    },
     "episode": {
         "type": "object",
         "required": ["seed", "status", "reason"],

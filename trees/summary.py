@@ -49,6 +49,12 @@ def stage_rows(episodes: Sequence[EpisodeResult]) -> list[StageRow]:
     return [StageRow(path, count, time_in[path] / count, outcomes[path]) for path, count in entered.items()]
 
 
+def fallback_rows(episodes: Sequence[EpisodeResult]) -> list[tuple[str, int]]:
+    """(branch path, episodes that entered it) for each fallback branch entered, in the order
+    first entered."""
+    return list(Counter(path for e in episodes for path in e.fallbacks_entered).items())
+
+
 def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
     """The Wilson score interval of a success rate: unlike rate +- z sqrt(rate (1 - rate) / n),
     it stays inside [0, 1] and is not empty at 0 or n successes, where small batches often are."""
@@ -133,12 +139,12 @@ def summary(batch: BatchResult) -> Group:
             )
         parts += _titled("sweep: success per combination", table)
     parts += _titled("stages", stages)
-    fallbacks = Counter(path for e in episodes for path in e.fallbacks_entered)
+    fallbacks = fallback_rows(episodes)
     if fallbacks:
         table = Table()
         table.add_column("branch")
         table.add_column("episodes", justify="right")
-        for path, count in fallbacks.items():
+        for path, count in fallbacks:
             table.add_row(Text(path), str(count))
         parts += _titled("fallback branches entered", table)
     groups = group_failures(e.reason for e in episodes if not e.success)

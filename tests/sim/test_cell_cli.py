@@ -67,3 +67,28 @@ def test_cell_render_from_afar_shows_the_arm_and_refuses_a_bad_distance(tmp_path
         main(["cell", "render", "round_hole", "--out", str(near), "--distance", "-1"])
     assert exit_.value.code == 2
     assert "a camera distance from 0.01 to 20 m, got -1" in capsys.readouterr().err
+
+
+def test_the_picture_lights_the_plate_and_shows_its_bore() -> None:
+    """The plate is lit (the cell's own spot light aims at the world origin, half a metre away)
+    and the bore's opening reads darker than the plate around it: its walls face away from the
+    light. The cell's model is left as it was: its camera sees what it saw."""
+    from pegbt.sim import load_cell
+    from pegbt.sim.render import scene_view
+
+    cell = load_cell("round_hole", {})
+    episode = cell.episode(0)
+    lights = episode.model.light_diffuse.copy()
+    view = scene_view(cell, episode, 320, 240)
+    hole, radius = episode.task.true_hole_pose(), cell.config.target_hole.size / 2
+
+    def brightness(offsets: list[np.ndarray]) -> np.ndarray:
+        pixels = [view.project(hole.position + offset)[0] for offset in offsets]
+        return np.array([view.pixels[int(round(v)), int(round(u))].mean() for u, v in pixels])
+
+    plate = brightness([2 * radius * d for d in (view.front, view.right, -view.right)])
+    opening = brightness([0.6 * radius * d for d in (view.front, -view.front, -view.right)])
+    assert plate.min() > 120  # of 255: a grey plate, not the dark cube of an unlit one
+    assert opening.max() < plate.min() - 30
+    assert np.array_equal(episode.model.light_diffuse, lights) and episode.model.nlight == 1
+    episode.close()

@@ -42,7 +42,7 @@ class _Page(HTMLParser):
             self.links.append(found["href"] or "")
         elif tag == "table":
             self.tables += 1
-        self._in_title = tag == "title"
+        self._in_title = tag == "title" and not self.title  # the page's, not an SVG element's tooltip
 
     def handle_data(self, data: str) -> None:
         if self._in_title:
@@ -67,7 +67,7 @@ def test_a_physics_batch_report_has_every_section_and_figure_and_links_episode_p
     assert main(["report", str(results), "--out", str(html)]) == 0
     page = _page(html)
     assert page.title == "pegbt report: round_hole_insertion.yaml on round_hole"
-    assert page.sections == ["configuration", "success", "histograms", "stages", "failures", "episodes"]
+    assert page.sections == ["configuration", "success", "histograms", "tree", "stages", "failures", "episodes"]
     assert page.tables >= 4 and len(page.images) == 2 and all(map(_is_png, page.images))
     assert len(page.links) == 2  # both episodes traced, both plotted
     assert all((tmp_path / link).read_bytes().startswith(PNG) for link in page.links)
@@ -80,11 +80,15 @@ def test_a_physics_batch_report_has_every_section_and_figure_and_links_episode_p
         "## Configuration",
         "## Success",
         "## Time and force",
+        "## Tree",
         "## Time per stage",
         "## Failures",
         "## Episodes",
     ]
     assert sum(line.startswith("![") and _is_png(line.split("](", 1)[1].rstrip(")")) for line in lines) == 2
+    svg = next(line for line in lines if line.startswith("![the tree"))  # Markdown has the tree as a picture
+    uri = svg.split("](", 1)[1].rstrip(")").removeprefix("data:image/svg+xml;base64,")
+    assert "/insertion/SpiralSearch" in base64.b64decode(uri).decode()
 
 
 def test_a_sweep_report_shows_the_success_rate_over_the_grid(tmp_path) -> None:

@@ -10,7 +10,7 @@ import matplotlib.image
 import numpy as np
 
 from pegbt.trees.cli import main
-from pegbt.trees.report import read_trace, stage_spans
+from pegbt.trees.report import read_episode, read_trace, span_labels, stage_spans
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = str(ROOT / "trees" / "round_hole_insertion.yaml")
@@ -28,6 +28,23 @@ def test_a_physics_trace_plots_with_the_stages_shaded(tmp_path) -> None:
     assert main(["report", str(trace), "--out", str(png)]) == 0
     pixels = matplotlib.image.imread(png)
     assert pixels.shape[0] > 300 and np.ptp(pixels[..., :3]) > 0.2
+    holes = read_episode(trace).holes  # the true hole and the perceived one, from the first sample on
+    assert holes[0]["t"] == 0.0 and {"true", "perceived"} <= set(holes[0])
+    offset = np.subtract(holes[0]["perceived"], holes[0]["true"])
+    assert 0 < np.linalg.norm(offset[:2]) < 0.01  # round_hole's perception error: a few mm, never none
+
+
+def test_tracing_changes_no_episode(tmp_path) -> None:
+    """The trace's records (hole records too) only read the episode: results are the same with it."""
+    runs = []
+    for traced in (False, True):
+        out = tmp_path / f"r{traced}.json"
+        args = ["run", TREE, "--seed", "3", "--quiet", "--json", str(out), "--cell-param", "time_limit=1.5 s"]
+        assert main(args + (["--trace", str(tmp_path / "t.jsonl")] if traced else [])) == 0
+        (episode,) = json.loads(out.read_text())["episodes"]
+        episode.pop("wall_time_s")
+        runs.append(episode)
+    assert runs[0] == runs[1]
 
 
 def test_traces_it_cannot_plot_are_input_errors(tmp_path, capsys) -> None:
@@ -37,6 +54,54 @@ def test_traces_it_cannot_plot_are_input_errors(tmp_path, capsys) -> None:
     assert main(["run", str(ROOT / "examples" / "logic.yaml"), "--quiet", "--trace", str(logic)]) == 0
     assert main(["report", str(logic), "--out", str(tmp_path / "x.png")]) == 2
     assert "no sensor samples" in capsys.readouterr().err
+
+
+def _write_retried_trace(path: Path) -> Path:
+    """A search tried twice, 0.5 s each, a hole record at the start and one when the search
+    looked again and its perceived hole moved 1 mm."""
+    records: list[dict] = [{"type": "run", "tree": "trees/t.yaml", "cell": "round_hole"}]
+    hole = {"type": "hole", "seed": 4, "true": [0.5, 0.0, 0.1]}
+    records.append({**hole, "t": 0.0, "perceived": [0.502, 0.0, 0.1]})
+    for visit, start in enumerate((0.0, 0.5)):
+        records.append(
+            {"type": "status", "seed": 4, "t": start, "path": "/t/Search", "old": "INVALID", "new": "RUNNING"}
+        )
+        records += [
+            {
+                "type": "sample",
+                "seed": 4,
+                "t": start + k * 0.01,
+                "wrench": [0] * 6,
+                "depth": 0.0,
+                "tcp": [0.5 + 0.001 * np.cos(k / 8), 0.001 * np.sin(k / 8) + 0.001 * visit, 0.1],
+            }
+            for k in range(50)
+        ]
+        records.append(
+            {"type": "status", "seed": 4, "t": start + 0.5, "path": "/t/Search", "old": "RUNNING", "new": "FAILURE"}
+        )
+    records.insert(-52, {**hole, "t": 0.5, "perceived": [0.501, 0.0, 0.1]})
+    path.write_text("".join(json.dumps(r) + "\n" for r in records))
+    return path
+
+
+def test_a_retry_is_told_apart_and_the_tip_path_marks_both_holes(tmp_path) -> None:
+    from pegbt.trees.report import report_figure
+
+    trace = _write_retried_trace(tmp_path / "t.jsonl")
+    spans = stage_spans(read_episode(trace).statuses, "/t/*")
+    assert [(s.visit, s.start) for s in spans] == [(1, 0.0), (2, 0.5)]
+    assert span_labels(spans) == ["Search #1", "Search #2"]
+    fig = report_figure(trace, stages="/t/*")
+    force, _, _, path = fig.axes
+    assert [t.get_text() for t in force.texts] == ["Search #1", "Search #2"]
+    styles = {line.get_linestyle() for line in path.get_lines() if len(line.get_xdata()) > 10}
+    assert {"-", "--"} <= styles  # the first visit solid, the retry dashed
+    assert [t.get_text() for t in path.texts] == ["#2"]  # where the retry began
+    legend = [t.get_text() for t in path.get_legend().get_texts()]
+    assert legend == ["start", "end", "true hole", "perceived hole", "perceived 1.00 mm off"]  # the last look's
+    perceived = next(line for line in path.get_lines() if line.get_label() == "perceived hole")
+    assert list(perceived.get_xdata()) == [501.0]  # where the episode ended, in mm
 
 
 def _write_trace(path: Path, with_episode_record: bool = True) -> Path:
