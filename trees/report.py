@@ -241,7 +241,8 @@ def report_figure(
 
         handles = [Patch(facecolor=colours[n], alpha=0.4, label=n) for n in names]
         signals = axes[0].get_legend()  # a second legend replaces the first unless kept as an artist
-        axes[0].add_artist(signals)
+        if signals is not None:
+            axes[0].add_artist(signals)
         axes[0].legend(
             handles=handles,
             loc="lower center",

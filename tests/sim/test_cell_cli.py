@@ -84,7 +84,7 @@ def test_the_picture_lights_the_plate_and_shows_its_bore() -> None:
 
     def brightness(offsets: list[np.ndarray]) -> np.ndarray:
         pixels = [view.project(hole.position + offset)[0] for offset in offsets]
-        return np.array([view.pixels[int(round(v)), int(round(u))].mean() for u, v in pixels])
+        return np.array([view.pixels[round(v), round(u)].mean() for u, v in pixels])
 
     plate = brightness([2 * radius * d for d in (view.front, view.right, -view.right)])
     opening = brightness([0.6 * radius * d for d in (view.front, -view.front, -view.right)])

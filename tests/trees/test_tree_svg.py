@@ -66,7 +66,7 @@ class _Tree(HTMLParser):
             self._row = found.get("id", "")
             if self._row:
                 self.rows.append(self._row)
-        elif tag == "a" and found["href"].startswith("#node:") or found.get("href", "").startswith("#failure"):
+        elif tag == "a" and found["href"].startswith(("#node:", "#failure")):
             self.links.setdefault(found["href"], []).append(self._node or self._row)
 
     def handle_endtag(self, tag: str) -> None:
