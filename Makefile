@@ -32,7 +32,12 @@ $(STAMP): $(LOCKED) pyproject.toml
 demo: $(STAMP)
 	$(BIN)/pegbt run trees/round_hole_insertion.yaml --episodes 10 --workers 2
 
+# The report's browser test needs Chromium: installed here when it can be (apt-get, as root), never
+# failing the target; without it that one test is skipped and says why.
 test: $(STAMP)
+	@command -v chromium >/dev/null || { [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null && \
+		echo "installing chromium for the report's browser test" && \
+		DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null 2>&1; } || true
 	$(BIN)/python -m pytest -q
 
 lint: $(STAMP)

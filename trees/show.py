@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from pegbt.trees.spec import CONDITION_MODIFIERS, NodeSpec, TreeSpec
+from pegbt.trees.spec import CONDITION_MODIFIERS, Modifier, NodeSpec, TreeSpec
 
 
 def _written(value: Any) -> str:
@@ -23,15 +23,7 @@ def _label(node: NodeSpec) -> str:
     if node.include:
         parts.append(f"<- {node.include}")
     parts.extend(f"{k}={_written(v)}" for k, v in node.written.items())
-    for modifier in node.modifiers:
-        if modifier.kind in CONDITION_MODIFIERS:
-            parts.append(f"[{modifier.kind} {modifier.value.name}{_args(modifier.value)}]")
-        elif modifier.kind in ("timeout", "delay"):
-            parts.append(f"[{modifier.kind} {modifier.value:g} s]")
-        elif modifier.value is True:
-            parts.append(f"[{modifier.kind}]")
-        else:
-            parts.append(f"[{modifier.kind} {modifier.value}]")
+    parts.extend(modifier_label(modifier) for modifier in node.modifiers)
     for label, remap in (("include remap", node.include_remap), ("remap", node.remap)):
         if remap:
             parts.append(f"[{label} " + ", ".join(f"{k}->{v}" for k, v in remap.items()) + "]")
@@ -40,6 +32,17 @@ def _label(node: NodeSpec) -> str:
     if node.kind == "switch":
         parts.append(f"key={node.switch_key} cases={', '.join(node.cases)}")
     return "  ".join(parts)
+
+
+def modifier_label(modifier: Modifier) -> str:
+    """A decorator as `pegbt show` writes it: `[retry 3]`, `[timeout 2 s]`, `[guard ForceBelow(...)]`."""
+    if modifier.kind in CONDITION_MODIFIERS:
+        return f"[{modifier.kind} {modifier.value.name}{_args(modifier.value)}]"
+    if modifier.kind in ("timeout", "delay"):
+        return f"[{modifier.kind} {modifier.value:g} s]"
+    if modifier.value is True:
+        return f"[{modifier.kind}]"
+    return f"[{modifier.kind} {modifier.value}]"
 
 
 def _args(node: NodeSpec) -> str:

@@ -49,6 +49,7 @@ class TreeNode:
     kind: str = ""
     modifier: str = ""
     condition: str = ""  # a guard's or precondition's node name, where the tree file gives it
+    decorators: str = ""  # `[retry 3] [timeout 2 s]`, where the tree file gives them
     children: list[TreeNode] = field(default_factory=list)
 
     @property
@@ -65,9 +66,11 @@ class TreeNode:
 
 def from_spec(spec: NodeSpec) -> TreeNode:
     """The drawing of a loaded tree's node, its guards and preconditions first."""
+    from pegbt.trees.show import modifier_label
     from pegbt.trees.spec import CONDITION_MODIFIERS
 
-    node = TreeNode(spec.path, spec.kind)
+    decorators = " ".join(modifier_label(m) for m in spec.modifiers if m.kind not in CONDITION_MODIFIERS)
+    node = TreeNode(spec.path, spec.kind, decorators=decorators)
     for modifier in spec.modifiers:
         if modifier.kind in CONDITION_MODIFIERS:
             guard = from_spec(modifier.value)
@@ -153,7 +156,7 @@ def render_svg(root: TreeNode, rows: Mapping[str, StageRow], failures: Mapping[s
 
 def _label(node: TreeNode) -> str:
     symbol = SYMBOLS.get(node.kind, "")
-    return f"{symbol} {node.name}" if symbol else node.name
+    return " ".join(filter(None, (symbol, node.name, node.decorators)))
 
 
 def _node(node: TreeNode, at: tuple[float, float], row: StageRow | None, stats_x: float, failure: str | None) -> str:

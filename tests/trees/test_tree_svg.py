@@ -16,26 +16,7 @@ from pegbt.trees.result import EpisodeResult
 from pegbt.trees.summary import StageRow
 from pegbt.trees.tree_svg import NEVER, OUTCOMES, from_paths, node_id, render_svg
 
-GIVE_UP = """pegbt: 1
-name: give_up_demo
-root:
-  sequence:
-    - skill: Wait
-      with: {duration: "0.1 s"}
-      name: first
-    - fallback:
-        - skill: Wait
-          with: {duration: "2 s"}
-          timeout: "0.2 s"
-          name: slow
-        - skill: Fail
-          with: {reason: "gave up after the timeout"}
-          name: give_up
-      name: wait_or_give_up
-    - skill: Wait
-      with: {duration: "1 s"}
-      name: never
-"""
+GIVE_UP = (Path(__file__).parent / "reports" / "give_up.yaml").read_text()
 ROOT_PATH = "/give_up_demo"
 GIVE_UP_PATH = f"{ROOT_PATH}/wait_or_give_up/give_up"
 COLOUR = {key: colour for key, _, colour in OUTCOMES}
@@ -107,6 +88,7 @@ def test_the_report_draws_every_node_with_its_outcomes_and_links_failures_to_the
     )
     assert first["fill"].startswith(COLOUR["SUCCESS"]) and "success 2" in first["text"] and "2 ep." in first["text"]
     assert give_up["fill"].startswith(COLOUR["FAILURE"]) and "failure 2" in give_up["text"]
+    assert "slow [timeout 0.2 s]" in tree.nodes[node_id(f"{ROOT_PATH}/wait_or_give_up/slow")]["text"]
     assert never["fill"] == NEVER and never["dashed"] == "True" and "never started" in never["text"]
     # the failures table names the node and links to its box; the box links back to the row
     assert tree.rows == ["failure-0"]
