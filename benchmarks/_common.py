@@ -13,6 +13,8 @@ from typing import Any
 from pegbt.trees.results_file import versions
 
 RESULTS = Path(__file__).parent / "results"
+# Markdown tables as each run wrote them; the site shows the JSON's figures (docs/gen_pages.py)
+HISTORY = RESULTS / "history"
 
 
 def machine() -> dict[str, Any]:

@@ -16,7 +16,7 @@ trees/assembly_angle_insertion.yaml:
 Seeds: episode i of every group has seed `--seed` + i. Development used block 0-79 (`--seed 0`);
 the reported block is the fresh one of the measuring day, 1000 x MMDD (`--seed` defaults to it),
 measured once after the last change. Writes benchmarks/results/assembly_angle.json and
-docs/assembly_angle_table.md.
+benchmarks/results/history/assembly_angle_table.md.
 
     python -m benchmarks.assembly_angle [--episodes 80] [--search-episodes 50] [--workers 2] [--seed S]
 """
@@ -33,12 +33,12 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks._common import write_result
+from benchmarks._common import HISTORY, write_result
 from benchmarks.lock_insertion import fresh_seed
 
 ROOT = Path(__file__).resolve().parents[1]
 TREE = str(ROOT / "trees" / "assembly_angle_insertion.yaml")
-TABLE = ROOT / "docs" / "assembly_angle_table.md"
+TABLE = HISTORY / "assembly_angle_table.md"
 PEGS = {"stiff": "round_hole", "soft": "round_hole_soft"}
 TILTS = (20, 40, 50)
 METHODS = {"generalise": "000: DMPs, DC-DMPs, RBF reference, correction", "replay": "003: one demonstration replayed"}

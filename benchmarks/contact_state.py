@@ -46,7 +46,7 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks._common import RESULTS, write_result
+from benchmarks._common import HISTORY, RESULTS, write_result
 from benchmarks._contact_state_windows import Windows, cached_windows, class_counts, concatenate, subset
 from pegbt.skills.contact_state.labels import N_CLASSES
 from pegbt.skills.contact_state.networks import ARCHITECTURES
@@ -347,7 +347,8 @@ def write_table(protocol: str, args: argparse.Namespace) -> None:
                 results[split] = stored
     methods = args.methods.split(",")
     subset_name = "" if set(methods) == set(ARCHITECTURES) else "_" + "_".join(methods)  # beside the full table
-    table = DOCS / f"contact_state_table2_{protocol}{subset_name}.md"
+    # the table of every method sits in the write-up; a subset's beside the older tables
+    table = (HISTORY if subset_name else DOCS) / f"contact_state_table2_{protocol}{subset_name}.md"
     table.write_text(with_table(table.read_text() if table.exists() else "", markdown(protocol, results)))
     print(f"wrote {table}")
 

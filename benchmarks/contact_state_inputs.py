@@ -12,7 +12,7 @@ tree on some Table 5 cases, dev seeds 0.. (`--tree-cases`, `--tree-episodes`).
                                               [--test-episodes 60] [--epochs 15] [--tree-cases case2,case4]
                                               [--tree-episodes 50] [--workers 2] [--out FILE]
 
-Writes benchmarks/results/contact_state_inputs.json and docs/contact_state_inputs.md (not with
+Writes benchmarks/results/contact_state_inputs.json and benchmarks/results/history/contact_state_inputs.md (not with
 `--out`)."""
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from benchmarks._common import write_result
+from benchmarks._common import HISTORY, write_result
 from benchmarks._contact_state_study import (
     add_budget_arguments,
     one_thread,
@@ -112,7 +112,7 @@ def main() -> None:
     }
     path = write_result("contact_state_inputs", summary, args.out)
     if args.out is None and cases:
-        table = Path(__file__).resolve().parents[1] / "docs" / "contact_state_inputs.md"
+        table = HISTORY / "contact_state_inputs.md"
         table.write_text(markdown(summary))
         print(f"wrote {table}")
     print(f"wrote {path}")

@@ -18,7 +18,7 @@ rate's results, named in `same_as` in the JSON, instead of running them again.
                                             [--tree-cases case2,case4] [--tree-episodes 25] [--workers 2]
                                             [--out FILE]
 
-Writes benchmarks/results/contact_state_rate.json and docs/contact_state_rate.md (not with
+Writes benchmarks/results/contact_state_rate.json and benchmarks/results/history/contact_state_rate.md (not with
 `--out`)."""
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks._common import write_result
+from benchmarks._common import HISTORY, write_result
 from benchmarks._contact_state_study import (
     Windows,
     add_budget_arguments,
@@ -128,7 +128,7 @@ def main() -> None:
     summary = {"settings": vars(args), "load_average_at_end": list(os.getloadavg()), "rates": results}
     path = write_result("contact_state_rate", summary, args.out)
     if args.out is None:
-        table = Path(__file__).resolve().parents[1] / "docs" / "contact_state_rate.md"
+        table = HISTORY / "contact_state_rate.md"
         table.write_text(markdown(summary))
         print(f"wrote {table}")
     print(f"wrote {path}")

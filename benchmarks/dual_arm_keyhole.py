@@ -7,18 +7,19 @@ hands.
 
     python -m benchmarks.dual_arm_keyhole [--episodes 100] [--workers 2] [--seed 0]
 
-Writes benchmarks/results/dual_arm_keyhole.json and docs/dual_arm_keyhole_results.md.
+Writes benchmarks/results/dual_arm_keyhole.json and benchmarks/results/history/dual_arm_keyhole_results.md.
 """
 
 from __future__ import annotations
 
+from benchmarks._common import HISTORY
 from benchmarks.keyhole_hand import ROOT, TableI, main
 
 DUAL_ARM_KEYHOLE = TableI(
     "dual_arm_keyhole",
     ROOT / "trees" / "dual_arm_keyhole.yaml",
     "keyhole_dual_arm",
-    ROOT / "docs" / "dual_arm_keyhole_results.md",
+    HISTORY / "dual_arm_keyhole_results.md",
     "the right hand on a UR5e, the keyhole part in a second UR5e's left hand, which grasps it on its stand "
     "and lifts it 60 mm, then holds it under 001 eq. 15 (k_p 1000 N/m)",
 )

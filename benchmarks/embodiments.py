@@ -8,7 +8,7 @@ physics step on each embodiment, with the Python controller's share on the arms.
 Each tree runs on its own cell, with `embodiment.kind` set by `--cell-param` (the arm's default
 base at the world origin reaches every shipped fixture); dual_ur5e on the two cells whose part a
 second arm holds in the papers. Writes
-benchmarks/results/embodiments.json and docs/embodiments_table.md.
+benchmarks/results/embodiments.json and benchmarks/results/history/embodiments_table.md.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from benchmarks._common import machine, publish
+from benchmarks._common import HISTORY, machine, publish
 from pegbt.sim import load_cell
 from pegbt.trees.batch import RunRequest, run_batch
 from pegbt.trees.console import console, episode_progress
@@ -31,7 +31,7 @@ from pegbt.trees.failures import group_failures
 from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
-TABLE = ROOT / "docs" / "embodiments_table.md"
+TABLE = HISTORY / "embodiments_table.md"
 KINDS = ("floating", "ur5e", "dual_ur5e")
 # each tree on its own cell; dual_ur5e where the paper's part sits in a second arm's hold (the
 # cells with a compliant mount: 001's keyhole, 004's lock)

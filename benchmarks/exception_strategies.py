@@ -6,7 +6,7 @@ cell's model scaled: std 0.2 e at the workspace centre, 0.7 e at its edge, clipp
 exception branch of trees/cranfield_insertion.yaml and with it removed (substituted by a leaf
 that fails). Per group: success rate, mean simulated time of the successes, the mean time the
 exception branch took where it ran, and which branch inserted the peg. Writes
-benchmarks/results/exception_strategies.json and docs/exception_strategies_table.md.
+benchmarks/results/exception_strategies.json and benchmarks/results/history/exception_strategies_table.md.
 
     python -m benchmarks.exception_strategies [--episodes 50] [--workers 2] [--search stochastic_search]
 """
@@ -20,11 +20,11 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from benchmarks._common import write_result
+from benchmarks._common import HISTORY, write_result
 
 ROOT = Path(__file__).resolve().parents[1]
 TREE = str(ROOT / "trees" / "cranfield_insertion.yaml")
-TABLE = ROOT / "docs" / "exception_strategies_table.md"
+TABLE = HISTORY / "exception_strategies_table.md"
 RECOVER = "/cranfield/nominal_or_exceptions/recover"
 BRANCHES = f"{RECOVER}/exception_strategies"
 PEGS = {"round": "cranfield", "square": "cranfield_square"}

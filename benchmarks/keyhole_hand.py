@@ -14,7 +14,7 @@ hand rides the floating end effector; `benchmarks.dual_arm_keyhole` runs the sam
 
     python -m benchmarks.keyhole_hand [--episodes 100] [--workers 2] [--seed 0]
 
-Writes benchmarks/results/keyhole_hand.json and docs/keyhole_hand_results.md.
+Writes benchmarks/results/keyhole_hand.json and benchmarks/results/history/keyhole_hand_results.md.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
-from benchmarks._common import failure_lines, machine, publish
+from benchmarks._common import HISTORY, failure_lines, machine, publish
 from benchmarks.grasp_slip import GraspSlip
 from benchmarks.perturbation_insertion import seconds, table_i_case, table_i_rows
 from pegbt.trees.result import EpisodeResult
@@ -59,7 +59,7 @@ KEYHOLE_HAND = TableI(
     "keyhole_hand",
     ROOT / "trees" / "perturbation_insertion_hand.yaml",
     "keyhole_hand",
-    ROOT / "docs" / "keyhole_hand_results.md",
+    HISTORY / "keyhole_hand_results.md",
     "the hand on the floating end effector, the hole on the compliant mount (the dual-arm cell: "
     "`benchmarks.dual_arm_keyhole`)",
 )

@@ -15,7 +15,7 @@ over to); their tree's exception branch is stood in by a failing leaf. Plate pos
 0.5 x 0.2 m area, `--shift X Y` (default +-250 mm in x, +-100 mm in y), and the cells' +-20 deg of
 yaw. Then ILC (sec. 3.3): `--ilc-iterations` executions on each of
 `--ilc-seeds` part poses with exact perception, the wrench error and the replay time per
-iteration. Writes benchmarks/results/lfd.json and docs/lfd_table.md.
+iteration. Writes benchmarks/results/lfd.json and benchmarks/results/history/lfd_table.md.
 
 Seeds: development used block 0-49; reports use `--seed 1000` (episode i of a group has seed
 1000 + i), never tuned on.
@@ -33,11 +33,11 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from benchmarks._common import write_result
+from benchmarks._common import HISTORY, write_result
 
 ROOT = Path(__file__).resolve().parents[1]
 TREE = str(ROOT / "trees" / "lfd_cranfield.yaml")
-TABLE = ROOT / "docs" / "lfd_table.md"
+TABLE = HISTORY / "lfd_table.md"
 PEGS = {"round": ("cranfield", "cranfield_round_demo.npz"), "square": ("cranfield_square", "cranfield_square_demo.npz")}
 OFF = [0.0, 0.0, 0.0]
 VARIANTS: dict[str, dict[str, Any]] = {

@@ -10,7 +10,7 @@ Two seed blocks (issue 14), each `--episodes` seeds per case:
 - `fresh`: a block fixed by a rule chosen before looking, so that nobody can have tuned on it:
   it starts at 1000 x the month and day (MMDD) of the measuring run, e.g. seeds 1216000-1216099
   on 16 December. A run on another day measures another fresh block; the JSON names the date.
-Develop on `--blocks dev`; the README and docs quote `fresh`. Once a day's fresh block has been
+Develop on `--blocks dev`; the docs quote `fresh`. Once a day's fresh block has been
 looked at, the next measurement takes the next block by the same rule: `--fresh-index 1` makes
 1216100-1216199 the fresh block on 16 December, and `--blocks dev,previous,fresh` measures
 1216000-1216099 again beside it. `--seed S` measures one block starting at S instead (`custom`).
@@ -30,7 +30,7 @@ from typing import Any
 
 import numpy as np
 
-from benchmarks._common import write_result
+from benchmarks._common import HISTORY, write_result
 from pegbt.core.fields import parse_assignment
 from pegbt.core.pose import quat_from_axis_angle, quat_mul, quat_to_matrix
 from pegbt.trees.batch import RunRequest, run_batch
@@ -183,7 +183,7 @@ def main() -> None:
     )
     print(f"wrote {path}")
     if not params and {"dev", "fresh"} <= set(blocks) and args.episodes == 100 and args.out is None:
-        table = Path(__file__).resolve().parents[1] / "docs" / "lock_insertion_table5.md"
+        table = HISTORY / "lock_insertion_table5.md"
         table.write_text(markdown(blocks))
         print(f"wrote {table}")
 

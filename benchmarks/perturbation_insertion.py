@@ -4,7 +4,7 @@ stage, peak force and the reason for each failure.
 
     python -m benchmarks.perturbation_insertion [--episodes 100] [--workers 2] [--seed 0]
 
-Writes benchmarks/results/perturbation_insertion.json and docs/perturbation_insertion_results.md.
+Writes benchmarks/results/perturbation_insertion.json and benchmarks/results/history/perturbation_insertion_results.md.
 """
 
 from __future__ import annotations
@@ -15,13 +15,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, Protocol
 
-from benchmarks._common import failure_lines, machine, publish
+from benchmarks._common import HISTORY, failure_lines, machine, publish
 from pegbt.trees.batch import RunRequest, run_batch
 from pegbt.trees.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
 TREE = ROOT / "trees" / "perturbation_insertion.yaml"
-TABLE = ROOT / "docs" / "perturbation_insertion_results.md"
+TABLE = HISTORY / "perturbation_insertion_results.md"
 # the issue's draws, stated here so the benchmark does not move when keyhole.yaml's defaults do
 CELL_PARAMS = {
     "random.peg_offset": ["0 mm", "3 mm"],  # lateral, at any azimuth: +-3 mm

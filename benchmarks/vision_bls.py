@@ -22,7 +22,7 @@ DNNs (sec. 4.2.1), vision-only hole localisation (sec. 4.1), and the whole frame
 
 Seed blocks as the other benchmarks: `dev` starts at 0, `fresh` at 1000 x MMDD of the measuring
 day (fixed before looking); set j's poses come from numpy's generator seeded [start, j], and its
-episodes have seeds start + 100 j + i. The README quotes `fresh`.
+episodes have seeds start + 100 j + i. The docs quote `fresh`.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from rich.progress import Progress
 
-from benchmarks._common import write_result
+from benchmarks._common import HISTORY, write_result
 from benchmarks.lock_insertion import fresh_seed
 from pegbt.core.pose import Pose
 from pegbt.skills.leaves.adjustment import ROLE, load_model
@@ -289,7 +289,7 @@ def main() -> None:
         merged = {}
         for file in args.tables:
             merged.update(json.loads(Path(file).read_text())["blocks"])
-        table = ROOT / "docs" / "vision_bls_tables.md"
+        table = HISTORY / "vision_bls_tables.md"
         table.write_text(markdown(merged))
         print(f"wrote {table}")
         return
@@ -307,7 +307,7 @@ def main() -> None:
     print(f"wrote {path}")
     default = settings == {"sets": 3, "poses": 50, "dnn_poses": 10, "vision": 30, "framework": 10}
     if default and list(blocks) == ["dev", "fresh"] and args.out is None:
-        table = ROOT / "docs" / "vision_bls_tables.md"
+        table = HISTORY / "vision_bls_tables.md"
         table.write_text(markdown(blocks))
         print(f"wrote {table}")
 
