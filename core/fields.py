@@ -12,7 +12,7 @@ from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
 from pegbt.core.scalar_positions import position
-from pegbt.core.units import DIMENSIONS, UnitError, bare_number_hint, format_quantity, parse_quantity
+from pegbt.core.units import DIMENSIONS, UnitError, bare_number_hint, format_declared, parse_quantity
 from pegbt.core.yamlnodes import Node, from_plain, load_value
 
 
@@ -108,7 +108,7 @@ class Field:
             return ""
         dimension = self._dimension_of(index)
         low, high = self.range
-        lo, hi = format_quantity(low, dimension, beside=high), format_quantity(high, dimension, beside=low)
+        lo, hi = format_declared(low, dimension, beside=high), format_declared(high, dimension, beside=low)
         if math.isinf(self.range[1]):
             return f"(at least {lo})"
         if math.isinf(self.range[0]):
@@ -133,7 +133,7 @@ class Field:
         if value is None:
             return "none"
         if isinstance(value, int | float) and self.type in (float, int):
-            return format_quantity(value, self._dimension_of(0)) if self.type is float else str(value)
+            return format_declared(value, self._dimension_of(0)) if self.type is float else str(value)
         components = self._components(value)
         if components is not None:
             return "[" + ", ".join(components) + "]"
@@ -149,7 +149,7 @@ class Field:
         largest: dict[str | None, float] = {}
         for i, v in enumerate(value):
             largest[self._dimension_of(i)] = max(largest.get(self._dimension_of(i), 0.0), abs(v))
-        return [format_quantity(v, self._dimension_of(i), largest[self._dimension_of(i)]) for i, v in enumerate(value)]
+        return [format_declared(v, self._dimension_of(i), largest[self._dimension_of(i)]) for i, v in enumerate(value)]
 
     def coerce(self, value: Any) -> Any:
         """The SI value of `value`, then `parse`d if the field has a parser; raises UnitError

@@ -195,6 +195,9 @@ def parse_quantity(value: object, dimension: str) -> float:
 
 
 def _number(value: float) -> str:
+    """`value` in at most 6 significant digits; a whole number as it is (a seed bound 2147483648)."""
+    if float(value).is_integer() and abs(value) < 1e15:
+        return str(int(value))
     return f"{value:g}"
 
 
@@ -214,6 +217,33 @@ def format_quantity(value: float, dimension: str | None, beside: float = 0.0) ->
     scales = [_parse_unit(unit, unit)[0] for unit in units]
     chosen = next((i for i in reversed(range(len(units))) if size >= scales[i] * (1 - 1e-12)), 0)
     return f"{_number(value / scales[chosen])} {units[chosen]}"
+
+
+def _digits(number: str) -> int:
+    """The significant digits of a number as `_number` writes it: 3 in `0.572` and `5.72e-05`."""
+    mantissa = number.split("e")[0].lstrip("-").replace(".", "").lstrip("0")
+    return len(mantissa)
+
+
+# A declared value (a default, a range bound) shown in its display unit with more digits than this
+# was written in another unit: in SI, as the declaration wrote it (0.01 rad, not 0.572958 deg)
+DECLARED_DIGITS = 4
+
+
+def format_declared(value: float, dimension: str | None, beside: float = 0.0) -> str:
+    """A declared value as its declaration reads: in the display unit of its dimension when that
+    is how it was written (`3 deg` from `math.radians(3)`, `0.3 mm` from `0.0003`), else in SI,
+    where the declaration wrote it (`0.01 rad`, `1 rad/s`, not `0.572958 deg`, `57.2958 deg/s`).
+    Both parse back to `value` (to the 6 digits shown)."""
+    if value == 0.0 and beside != 0.0 and math.isfinite(beside) and dimension not in (None, "dimensionless"):
+        return f"0 {format_declared(beside, dimension).split(' ', 1)[1]}"  # a zero in the unit of its neighbour
+    shown = format_quantity(value, dimension, beside)
+    if dimension is None or dimension == "dimensionless" or not math.isfinite(value) or value == 0.0:
+        return shown
+    si = f"{_number(value)} {DISPLAY[dimension].si}"
+    if _digits(shown.split(" ")[0]) > DECLARED_DIGITS and _digits(_number(value)) < _digits(shown.split(" ")[0]):
+        return si
+    return shown
 
 
 def bare_number_hint(value: object, dimension: str | None) -> str:

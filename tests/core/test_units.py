@@ -104,3 +104,35 @@ def test_a_unit_hint_suggests_only_units_of_the_field_s_dimension(written: str, 
     with pytest.raises(UnitError) as info:
         parse_quantity(written, dimension)
     assert str(info.value).endswith(hint)
+
+
+def test_declared_values_read_as_their_declaration_wrote_them() -> None:
+    """A default or bound declared in SI (`0.01` rad) was shown converted (`0.572958 deg`):
+    it is shown as declared where the display unit needs more digits than the declaration."""
+    import math
+
+    from pegbt.core.units import format_declared
+
+    assert format_declared(0.01, "angle") == "0.01 rad"
+    assert format_declared(1.0, "angular_velocity") == "1 rad/s"
+    assert format_declared(math.radians(3), "angle") == "3 deg"  # declared in degrees: shown in degrees
+    assert format_declared(0.0003, "length") == "0.3 mm"
+    assert format_declared(0.0, "angle", beside=0.5) == "0 rad"  # a zero bound takes its neighbour's unit
+    assert format_declared(2.0**31, None) == "2147483648"  # a whole number in full, not 2.14748e+09
+
+
+def test_every_registered_default_and_range_is_short_and_parses_back() -> None:
+    import re
+
+    from pegbt.core.fields import REQUIRED
+    from pegbt.skills.registry import SkillRegistry
+
+    for name, cls in SkillRegistry.default().items():
+        for param, field in cls.params.items():
+            shown = field.display(field.default)
+            for text in (shown, field.describe_ranges()):
+                for number in re.findall(r"-?\d[\d.]*(?:e[-+]?\d+)?", text):
+                    digits = len(number.split("e")[0].lstrip("-").replace(".", "").lstrip("0"))
+                    assert digits <= 4 or float(number).is_integer(), f"{name}.{param}: {text}"
+            if field.default is not REQUIRED and field.type is float and field.dimension is not None:
+                assert field.coerce(shown) == pytest.approx(field.default, rel=1e-5), f"{name}.{param}: {shown}"

@@ -376,7 +376,7 @@ def test_skills_name_shows_one_leaf_in_full_in_declared_units(capsys) -> None:
     assert "paper: 001 sec. IV.C-D, eq. 16-28" in out
     assert "needs: a Cartesian arm, a wrist force/torque sensor and a hole estimate (perception)" in out
     rows = {line.split()[1]: line for line in out.splitlines() if line.startswith("│ ")}
-    assert "3 deg" in rows["max_tilt"] and "[0 deg, 28.6479 deg]" in rows["max_tilt"]
+    assert "3 deg" in rows["max_tilt"] and "[0 rad, 0.5 rad]" in rows["max_tilt"]
     assert "required" in rows["depth"] and "[0 mm, 500 mm]" in rows["depth"]
     assert "[500 N/m, 500 N/m, 0 N/m, 2 N m/rad, 2 N m/rad, 2 N m/rad]" in rows["stiffness"]
     assert main(["skills", "Touch"]) == 0
