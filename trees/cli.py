@@ -32,6 +32,7 @@ from pegbt.core.arguments import add_cell_params, assignments, positive_int, rat
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
 from pegbt.core.files import LockedFile, check_outputs, write_atomically
+from pegbt.trees.completion import SHELLS, complete_if_asked, shellcode
 from pegbt.trees.images import image_out
 
 if TYPE_CHECKING:
@@ -243,6 +244,16 @@ def cmd_skills(args: argparse.Namespace) -> int:
         out.print(listing(registry), markup=False, highlight=False)
     for name, cls in chosen(registry, args.names):
         out.print(details(name, cls), markup=False, highlight=False)
+    return EXIT_OK
+
+
+def cmd_completion(args: argparse.Namespace) -> int:
+    """The shell's completion script (trees/completion.py), or how to get argcomplete."""
+    try:
+        print(shellcode(args.shell), end="")
+    except ImportError:
+        print("pegbt completion: needs argcomplete: pip install 'pegbt[completion]'", file=sys.stderr)
+        return EXIT_BAD_INPUT
     return EXIT_OK
 
 
@@ -661,6 +672,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"
     )
     report.set_defaults(func=cmd_report)
+
+    completion = commands.add_parser(
+        "completion", help="print the script that makes bash or zsh complete pegbt (eval it in your shell's rc file)"
+    )
+    completion.add_argument("shell", choices=SHELLS)
+    completion.set_defaults(func=cmd_completion)
     _add_plugin_commands(commands)
     return parser
 
@@ -679,7 +696,9 @@ def main(argv: Sequence[str] | None = None, registry: SkillRegistry | None = Non
     that loads trees (tests pass one holding their own leaves)."""
     if hasattr(signal, "SIGPIPE"):  # `pegbt ... | head` ends quietly, as Unix tools do
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
-    args = build_parser().parse_args(argv)
+    parser = build_parser()
+    complete_if_asked(parser)  # a shell asking for completions: answered, and the process exits
+    args = parser.parse_args(argv)
     args.registry = registry
     try:
         return args.func(args)
