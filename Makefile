@@ -11,13 +11,13 @@ STAMP := $(VENV)/.pegbt-installed
 # The newest versions pyproject.toml allows, in a venv of their own (make test-latest)
 LATEST := .venv-latest
 # Where the CPU build of torch comes from when the lock is refreshed: this machine keeps the
-# wheel on disk; elsewhere give https://download.pytorch.org/whl/cpu/torch/ (README, "Environment").
+# wheel on disk; elsewhere give https://download.pytorch.org/whl/cpu/torch/ (docs/getting-started/environment.md).
 TORCH_WHEELS ?= /opt/wheels
 PIP := --quiet --disable-pip-version-check
 # headless rendering (software Mesa where there is no GPU)
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test check lint typecheck lock test-latest
+.PHONY: demo test check lint typecheck docs lock test-latest
 
 $(LOCKED): $(LOCK)
 	rm -rf $(VENV)
@@ -42,11 +42,16 @@ lint: $(STAMP)
 typecheck: $(STAMP)
 	$(BIN)/mypy
 
+# The documentation site into site/: docs/ and the pages tools/docs_pages.py generates from the
+# code and benchmarks/results/ (an MkDocs hook); --strict: a broken link or a missing page fails.
+docs: $(STAMP)
+	NO_MKDOCS_2_WARNING=1 $(BIN)/mkdocs build --strict --quiet
+
 # what CI runs before the tests, in its order (pre-commit runs the same)
 check: lint typecheck
 
 # Refresh the lock to the newest versions pyproject.toml allows, for this machine's Python; then
-# `make test`, rerun the benchmarks and update the figures they quote (README, "Environment").
+# `make test`, rerun the benchmarks and update the figures they quote (docs/getting-started/environment.md).
 lock: $(STAMP)
 	$(BIN)/uv pip compile --quiet pyproject.toml --extra dev --generate-hashes --upgrade \
 		--python-version 3.11 --find-links $(TORCH_WHEELS) --no-emit-find-links \

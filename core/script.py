@@ -1,4 +1,4 @@
-"""BehaviorTree.CPP 4's blackboard script language (README, "Scripts"): a hand-written lexer and
+"""BehaviorTree.CPP 4's blackboard script language (docs/guide/tree-files.md, "Scripts"): a hand-written lexer and
 recursive-descent parser producing an AST, and an interpreter over it. Nothing here calls
 Python's `eval`, `exec` or `ast`: a tree file never runs Python code.
 
@@ -21,7 +21,7 @@ from typing import Any
 
 from pegbt.core.units import UnitError, parse_unit
 
-# Bounds that keep a hostile or runaway script cheap (README, "Validation"): the parser and the
+# Bounds that keep a hostile or runaway script cheap (docs/guide/tree-files.md, "Validation"): the parser and the
 # interpreter recurse, and a string or an integer doubled on every tick would grow without end.
 MAX_NESTING = 32  # parentheses, unary operators and conditionals inside one another
 MAX_DEPTH = 100  # levels of the expression tree (`1 + 1 + ... + 1` is as deep as it is long)

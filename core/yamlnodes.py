@@ -13,7 +13,7 @@ import yaml
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.files import read_text
 
-# Input limits (README, "Validation"): a file is refused before it can cost much time or memory.
+# Input limits (docs/guide/tree-files.md, "Validation"): a file is refused before it can cost much time or memory.
 MAX_FILE_BYTES = 1_000_000  # per file, checked with os.stat before it is read
 MAX_VALUES = 100_000  # YAML values per file, aliases counted as often as they are used
 MAX_ALIASES = 100  # alias uses (`*name`) per file: "billion laughs" stops here or at MAX_VALUES

@@ -1,5 +1,5 @@
 """pegbt.gym: a MuJoCo cell, with or without a tree as the base policy, as a Gymnasium
-environment (README, "Gymnasium"). Importing it registers `pegbt/Cell-v0`:
+environment (docs/tutorials/gym.md). Importing it registers `pegbt/Cell-v0`:
 
     import gymnasium
     import pegbt.gym  # noqa: F401  (or gymnasium.make("pegbt.gym:pegbt/Cell-v0", ...))

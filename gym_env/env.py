@@ -1,5 +1,5 @@
 """`pegbt/Cell-v0`: a MuJoCo cell as a goal-conditioned Gymnasium environment, with or without a
-tree as the base policy (README, "Gymnasium"; docs/design.md, "Decisions").
+tree as the base policy (docs/tutorials/gym.md; docs/design.md, "Decisions").
 
 One `step` is one control period of the episode's `EpisodeLoop`: the tree ticks (its leaves
 command a `ResidualArm`, which adds the action), then the world advances. Without a tree the

@@ -1,4 +1,4 @@
-"""Residual RL over a tree (README, "Gymnasium"): the arm the tree's leaves command is a proxy of
+"""Residual RL over a tree (docs/tutorials/gym.md): the arm the tree's leaves command is a proxy of
 the episode's own, which adds the policy's residual to whatever command is in force. Leaves are
 untouched: they see a `CartesianArm` as always (docs/design.md, "Capability protocols").
 

@@ -514,8 +514,8 @@ def _check_handle(v: dict[str, Any], refuse: Callable[[str, str], None]) -> None
 
 
 MAX_BORE_PIECES = 1024
-"""The most convex pieces the bores of one plate may take, holes x `ring_boxes` (README,
-"Cells"): MuJoCo's compile time and every step's collision work grow with them (a plate of 300
+"""The most convex pieces the bores of one plate may take, holes x `ring_boxes` (docs/guide/
+cells.md): MuJoCo's compile time and every step's collision work grow with them (a plate of 300
 holes took 43 s and 1.5 GB for one episode), so a cell beyond it is refused before it compiles.
 The shipped cells use at most 6 x 32 = 192."""
 

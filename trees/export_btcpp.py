@@ -12,7 +12,7 @@ each leaf names the entry of its own tree's blackboard directly. Leaf parameters
 holding SI numbers (a bare number is SI in pegbt too, so the values read back into a tree file
 unchanged, and BT.CPP's `convertFromString<double>` reads them); the unit is in the port's
 description in `<TreeNodesModel>`. Vectors are `;`-separated, as BT.CPP parses
-`std::vector<double>`. See README, "Export to BehaviorTree.CPP / Groot2", for the node mapping
+`std::vector<double>`. See docs/guide/export.md, for the node mapping
 and every approximation.
 """
 

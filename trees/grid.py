@@ -13,7 +13,7 @@ from typing import Any, overload
 from pegbt.core.diagnostics import Diagnostic, InputError
 
 MAX_GRID_POINTS = 100_000
-"""The most combinations one sweep may have (README, "pegbt sweep"): beyond it a sweep is
+"""The most combinations one sweep may have (docs/tutorials/sweep.md): beyond it a sweep is
 refused before anything runs; split it into several sweeps, or sample it."""
 
 

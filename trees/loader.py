@@ -34,7 +34,7 @@ from pegbt.trees.spec import (
 )
 
 FORMAT_VERSION = 1
-# Limits (README, "Validation"), checked as the tree is read, before anything heavier
+# Limits (docs/guide/tree-files.md, "Validation"), checked as the tree is read, before anything heavier
 MAX_NODES = 10_000  # nodes per tree, includes and guards counted
 MAX_DEPTH = 64  # levels of nodes from the root, across includes
 MAX_BLACKBOARD_KEYS = 1_000  # initial blackboard entries per file

@@ -5,7 +5,7 @@ streaming, retries and progress are those of every backend. Ray is imported here
 
 Every node runs `pegbt.trees.batch.run_job` in its own Python, so it needs pegbt (with the
 leaves the tree uses) installed at the driver's version, and the tree, its includes and the
-cell file at the paths the driver gives (a shared or synced folder): README, "Ray backend".
+cell file at the paths the driver gives (a shared or synced folder): docs/guide/cli.md, "Ray backend".
 
 Retries: Ray's own are off (`max_retries=0`); an episode whose worker process or node dies, or
 whose result is lost with its node, is run again by the batch loop, at most `RETRIES` more

@@ -100,8 +100,8 @@ class PerturbationStage(Skill):
         # depth and the frame are the hole's now. Against the hole where the stage began, a
         # part yielding a centimetre to the push (001 eq. 15's holder at 1000 N/m) reads as the
         # tip going in and passes a key tab still resting on the face. The held target stays
-        # where the stage set it: making it follow the part was measured and not kept (README,
-        # "Arm embodiments").
+        # where the stage set it: making it follow the part was measured and not kept (docs/papers/
+        # embodiments.md).
         self.hole = self.perception.perceived_hole_pose()
         if self.done():
             return Status.SUCCESS

@@ -1,5 +1,5 @@
 """BehaviorTree.CPP's Script and ScriptCondition: blackboard scripts in the language of
-pegbt.core.script (README, "Scripts"), parsed when the tree loads, so that a syntax error is a
+pegbt.core.script (docs/guide/tree-files.md, "Scripts"), parsed when the tree loads, so that a syntax error is a
 `file:line:col` diagnostic, and run through Skill.read/Skill.write, so that remapping and
 blackboard scopes apply. An error at run time (a type error, a missing key) fails the leaf with
 its message as the reason."""

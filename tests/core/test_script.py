@@ -1,5 +1,5 @@
 """The blackboard script language: parsing, precedence, units, keys, errors with their offsets,
-and the interpreter's semantics and type rules (README, "Scripts")."""
+and the interpreter's semantics and type rules (docs/guide/tree-files.md, "Scripts")."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""pegbt/Cell-v0 (README, "Gymnasium") on real physics: Gymnasium's checker, deterministic
+"""pegbt/Cell-v0 (docs/tutorials/gym.md) on real physics: Gymnasium's checker, deterministic
 random and vectorised rollouts, the action as the command or as a residual on a shipped tree,
 and how episodes end. Nothing is trained."""
 

@@ -125,7 +125,7 @@ JAM_SEEDS = range(3)
 def test_the_secure_grasp_keeps_the_peg_on_the_palms_axis_through_a_jam(pegbt_run) -> None:
     """A peg that tilts in the bore and jams bears the insertion's contact moment on the grasp
     for seconds; with MuJoCo's default impratio (10) the held peg creeps off the palm's axis (on
-    the dev block's jams 3.5-4.7 deg over the 5 s of Inserting, README), which the dual-arm
+    the dev block's jams 3.5-4.7 deg over the 5 s of Inserting, docs/papers/001-dual-arm.md), which the dual-arm
     cell's impratio 100 holds down. Here the jam's moment is put on the held peg directly:
     0.03 N m for 3 s, about a horizontal axis the seed draws, the peg in the hand tree's secure
     grasp on the dual-arm cell. At impratio 100 the peg stays within 3 deg of where the secure
