@@ -21,7 +21,7 @@ import signal
 import threading
 import time
 from collections import OrderedDict, deque
-from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field, replace
@@ -33,6 +33,7 @@ from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import check_cell, open_cell
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.loader import load_tree
+from pegbt.trees.observers import Observer
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.runner import run_episode
 from pegbt.trees.sources import Digests, first_difference, run_digests
@@ -107,6 +108,11 @@ def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
     """One episode, in whichever process runs it; its result carries the sweep's combination.
     A worker whose tree or cell files are not the driver's (a Ray node's synced folder that lags,
     a file edited while the batch runs) fails the episode with the reason instead of ticking it."""
+    return watched_job(job, registry, ())
+
+
+def watched_job(job: Job, registry: SkillRegistry | None, observers: Sequence[Observer[Any]]) -> EpisodeResult:
+    """`run_job` with `observers` watching the episode (in this process)."""
     try:
         tree, cell, digests = _open(job.request, registry)
     except InputError as exc:  # a sweep's combination the cell refuses as a whole (each value alone passed)
@@ -114,7 +120,7 @@ def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
         return failed(job, f"error: cannot open {what}: {'; '.join(d.message for d in exc.diagnostics)}")
     if job.sources and (difference := first_difference(job.sources, digests)) is not None:
         return failed(job, f"error: the worker's files are not the driver's: {difference}")
-    result = run_episode(tree, cell, job.seed, trace=job.request.trace)
+    result = run_episode(tree, cell, job.seed, trace=job.request.trace, observers=observers)
     result.grid = dict(job.point)
     return result
 
@@ -313,19 +319,24 @@ def run_batch(
     skip: Container[tuple[str, int]] = (),
     backend: str = "local",
     address: str | None = None,
+    observers: Sequence[Observer[Any]] = (),
 ) -> BatchResult:
     """Episodes for `seeds` (drawn lazily; a sweep iterates them once per combination, so give
     a range), for each sweep combination in `points` if any, but those in `skip`; sorted by
     combination, then seed. Ctrl-C keeps the episodes already finished. The tree, the cell and
     the cell's capabilities are checked here, before any worker starts, so bad input is an
-    InputError rather than a batch of failed episodes."""
+    InputError rather than a batch of failed episodes. `observers` watch every episode: only
+    in this process (the local backend, one worker)."""
+    serial = backend == "local" and (workers or 1) <= 1
+    if observers and not serial:
+        raise ValueError("observers watch the episodes of this process: the local backend, one worker")
     tree, cell, sources = _open(request, registry)
     check_cell(tree, cell)
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
     jobs = sweep_jobs(request, seeds, points, skip, sources)
     results: Iterator[EpisodeResult] = (
-        (run_job(job, registry) for job in jobs)
-        if backend == "local" and (workers or 1) <= 1
+        (watched_job(job, registry, observers) for job in jobs)
+        if serial
         else _in_backend(open_backend(backend, workers, registry, address), jobs)
     )
     done: list[EpisodeResult] = []

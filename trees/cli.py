@@ -32,6 +32,7 @@ from pegbt.core.arguments import add_cell_params, assignments, positive_int, rat
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
 from pegbt.core.files import LockedFile, check_outputs, write_atomically
+from pegbt.trees import groot_options
 from pegbt.trees.images import image_out
 
 if TYPE_CHECKING:
@@ -188,6 +189,12 @@ def cmd_report(args: argparse.Namespace) -> int:
     from pegbt.trees.batch_report import is_results_file, write_report
     from pegbt.trees.report import plot_trace
 
+    if Path(args.out).suffix == ".btlog":  # Groot2's log viewer replays the episode
+        from pegbt.trees.btlog import convert_trace
+
+        check_outputs({"--out": args.out}, [args.trace])
+        print(f"wrote {convert_trace(args.trace, args.out, args.seed, args.registry)}")
+        return EXIT_OK
     if Path(args.out).suffix.lower() in REPORT_PAGES:
         check_outputs({"--out": args.out}, [args.trace, *([args.with_trace] if args.with_trace else [])])
         out = write_report(args.trace, args.out, trace=args.with_trace)
@@ -427,9 +434,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     if points is not None:
         points.refuse_beyond()
     json_out = args.resume or args.json
+    groot_options.check(args, count * max(1, len(points or ())) - len(previous))
     outputs = {
         "--json": json_out,
         "--trace": args.trace,
+        "--btlog": getattr(args, "btlog", None),
         "--json's partial file": json_out and str(partial_path(json_out)),
     }
     read_first: list[str] = [request.tree_file, *([args.replay] if args.replay else [])]
@@ -467,7 +476,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     finished = {(point_key(e.grid), e.seed) for e in previous}
     console = output(stderr=True)
     successes = sum(e.success for e in previous)
-    with _Stop() as stop:
+    with _Stop() as stop, groot_options.observers(args, tree, args.registry) as watching:
         # the trace first: a partial file made before a trace that cannot be opened would stay
         trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
         try:
@@ -505,6 +514,7 @@ def cmd_run(args: argparse.Namespace) -> int:
                     skip=finished,
                     backend=args.backend,
                     address=args.address,
+                    observers=watching,
                 )
             finally:
                 stop.raising = False  # a second signal now waits for the results to be written
@@ -635,6 +645,7 @@ def build_parser() -> argparse.ArgumentParser:
     run = commands.add_parser("run", help="tick a tree on a cell for some episodes")
     batch(run)
     run.add_argument("--require", type=rate, metavar="RATE", help="exit 1 below this success rate")
+    groot_options.add_options(run)
 
     sweep = commands.add_parser("sweep", help="run a tree for every combination of a grid of cell parameters")
     batch(sweep)
@@ -653,7 +664,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--out",
         required=True,
         metavar="FILE",
-        help="an image of one traced episode (its extension gives the format), or a batch's report.html / report.md",
+        help=(
+            "an image of one traced episode (its extension gives the format), the episode as OUT.btlog"
+            " for Groot2, or a batch's report.html / report.md"
+        ),
     )
     report.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
     report.add_argument("--stages", default=None, metavar="GLOB", help="nodes to shade (default: the root's children)")
