@@ -309,8 +309,10 @@ class _Builder:
 
 
 def instantiate(document: ET.Element) -> BtTree:
-    """The tree BT.CPP builds from an exported document (its main tree)."""
-    main_id = document.get("main_tree_to_execute", "")
+    """The tree BT.CPP builds from an exported document: its main tree, else its first (as in
+    the XML WriteTreeToXML writes)."""
+    first = document.find("BehaviorTree")
+    main_id = document.get("main_tree_to_execute") or (first.get("ID", "") if first is not None else "")
     builder = _Builder(document)
     builder.subtree(main_id, "", None, "")
     return BtTree(main_id, builder.subtrees, builder.models)
