@@ -4,6 +4,7 @@ socket, the status mirror's mechanism, the command line, and episodes unchanged 
 from __future__ import annotations
 
 import json
+import re
 import socket
 import struct
 import time
@@ -25,6 +26,7 @@ from pegbt.trees.groot_server import MAX_FRAME_BYTES, GrootServer, beyond_loopba
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
 WIDE = str(ROOT / "tools" / "btcpp" / "groot" / "trees" / "wide.yaml")
+PHYSICS = str(ROOT / "trees" / "round_hole_insertion.yaml")
 HEADER_S = bytes([2, ord("S")]) + struct.pack("<I", 77)
 
 
@@ -188,15 +190,20 @@ def _results(path: Path) -> list[dict[str, Any]]:
     return [{k: v for k, v in e.items() if k != "wall_time_s"} for e in episodes]
 
 
-@pytest.mark.parametrize("tree", [LOGIC, WIDE], ids=["logic", "wide"])
-def test_watching_changes_no_result(tree: str, tmp_path: Path) -> None:
-    """Same seeds, bit-identical episodes (stages, times, reasons) with and without both."""
-    request = RunRequest(tree, cell="clock")
-    plain = run_batch(request, range(3))
+@pytest.mark.parametrize(
+    ("tree", "cell", "episodes"),
+    [(LOGIC, "clock", 3), (WIDE, "clock", 3), pytest.param(PHYSICS, None, 1, marks=pytest.mark.slow)],
+    ids=["logic", "wide", "round_hole physics"],
+)
+def test_watching_changes_no_result(tree: str, cell: str | None, episodes: int) -> None:
+    """Same seeds, bit-identical episodes (stages, times, reasons, peak force) with and without
+    both watching."""
+    request = RunRequest(tree, cell=cell)
+    plain = run_batch(request, range(episodes))
     served = bt_tree(open_request(request)[0])
     with GrootServer(served, free_port_pair()) as server:
         recorder = BtlogRecorder(served)
-        watched = run_batch(request, range(3), observers=[server, recorder])
+        watched = run_batch(request, range(episodes), observers=[server, recorder])
     strip = [{k: v for k, v in e.to_json().items() if k != "wall_time_s"} for e in plain.episodes]
     assert strip == [{k: v for k, v in e.to_json().items() if k != "wall_time_s"} for e in watched.episodes]
     assert recorder.transitions and server.state.mirror.status == recorder.mirror.status
@@ -256,3 +263,17 @@ def test_a_port_in_use_exits_2_and_beyond_loopback_warns(capsys: Any) -> None:
     assert time.monotonic() - start < 30
     err = capsys.readouterr().err
     assert err.count("warning: --groot-bind 0.0.0.0") == 1
+
+
+def test_the_groot2_basic_table_counts_the_nodes_bt_cpp_builds() -> None:
+    """docs/guide/groot.md's table of shipped trees against the exports' node counts."""
+    from pegbt.skills.registry import SkillRegistry
+    from pegbt.trees.loader import load_tree
+
+    registry = SkillRegistry.default()
+    rows = re.findall(r"^\| `([^`]+)` \| (\d+) \| (yes|no) \|$", (ROOT / "docs/guide/groot.md").read_text(), re.M)
+    assert len(rows) >= 10
+    for tree_file, count, fits in rows:
+        tree = bt_tree(load_tree(str(ROOT / tree_file), registry=registry), registry.items())
+        nodes = sum(len(subtree.nodes) for subtree in tree.subtrees)
+        assert (nodes, fits) == (int(count), "yes" if nodes <= 20 else "no"), tree_file
