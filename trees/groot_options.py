@@ -11,11 +11,13 @@ from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
-from pegbt.trees.observers import Observer
-from pegbt.trees.spec import TreeSpec
 
-if TYPE_CHECKING:
+DEFAULT_PORT = 1667  # Groot2Publisher's default, and Groot2's
+
+if TYPE_CHECKING:  # the CLI imports this module at start: nothing heavy at run time
     from pegbt.skills.registry import SkillRegistry
+    from pegbt.trees.observers import Observer
+    from pegbt.trees.spec import TreeSpec
 
 
 def _port(text: str) -> int:
@@ -29,8 +31,6 @@ def _port(text: str) -> int:
 
 
 def add_options(run: argparse.ArgumentParser) -> None:
-    from pegbt.trees.groot_server import DEFAULT_PORT
-
     run.add_argument(
         "--groot",
         type=_port,

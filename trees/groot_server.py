@@ -1,6 +1,6 @@
 """`pegbt run --groot [PORT]`: the episode served as a BehaviorTree.CPP 4.10 Groot2Publisher
 serves its tree, so Groot2 attaches to a running pegbt episode as to a BT.CPP process
-(docs/guide/groot.md): the request/reply socket on PORT (default 1667, the publisher's), the
+(docs/guide/groot.md): the request/reply socket on PORT (groot_options.DEFAULT_PORT), the
 publish socket on PORT+1 (bound as BT.CPP binds it; pegbt has no breakpoints to announce on
 it). The answers are trees/groot_protocol.py's; this module holds the ZeroMQ sockets (pyzmq, the
 `pegbt[groot]` extra, imported here alone) and the thread that answers while the episode runs.
@@ -28,7 +28,6 @@ from pegbt.trees.cell import Episode
 from pegbt.trees.groot_protocol import MAX_REQUEST_BYTES, GrootState, error
 from pegbt.trees.observers import Observer, Run
 
-DEFAULT_PORT = 1667  # Groot2Publisher's default, and Groot2's
 LOOPBACK = "127.0.0.1"
 MAX_FRAME_BYTES = 1024 * 1024  # ZMQ_MAXMSGSIZE: beyond this ZeroMQ drops the connection unread
 MAX_PARTS = 4  # frames of a request kept (a request has at most 2)
@@ -50,7 +49,7 @@ class GrootServer(Observer[Episode]):
     """Serves Groot2 the tree and the status of the episode running; `close()` (or `with`)
     stops the thread and the sockets. One server watches every episode of a run in turn."""
 
-    def __init__(self, tree: BtTree, port: int = DEFAULT_PORT, bind: str = LOOPBACK) -> None:
+    def __init__(self, tree: BtTree, port: int, bind: str = LOOPBACK) -> None:
         try:
             import zmq
         except ImportError:

@@ -7,6 +7,8 @@ import json
 import re
 import socket
 import struct
+import subprocess
+import sys
 import time
 from pathlib import Path
 from typing import Any
@@ -277,3 +279,36 @@ def test_the_groot2_basic_table_counts_the_nodes_bt_cpp_builds() -> None:
         tree = bt_tree(load_tree(str(ROOT / tree_file), registry=registry), registry.items())
         nodes = sum(len(subtree.nodes) for subtree in tree.subtrees)
         assert (nodes, fits) == (int(count), "yes" if nodes <= 20 else "no"), tree_file
+
+
+def test_off_imports_nothing_of_it_and_on_without_pyzmq_is_a_clear_exit_2(monkeypatch: Any, capsys: Any) -> None:
+    code = (
+        "import sys; from pegbt.trees.cli import main\n"
+        f"rc = main(['run', {LOGIC!r}, '--cell', 'clock', '--quiet'])\n"
+        "print(rc, [m for m in ('zmq', 'pegbt.trees.groot_server', 'pegbt.trees.btcpp_tree') if m in sys.modules])"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.splitlines()[-1] == "0 []"
+    monkeypatch.setitem(sys.modules, "zmq", None)  # as if pyzmq were not installed
+    assert main(["run", LOGIC, "--cell", "clock", "--quiet", "--groot", str(free_port_pair())]) == 2
+    assert "pip install 'pegbt[groot]'" in capsys.readouterr().err
+
+
+def test_a_trace_whose_nodes_the_tree_lacks_is_refused(tmp_path: Path, capsys: Any) -> None:
+    trace = tmp_path / "t.jsonl"
+    records = [
+        {"type": "run", "format": 1, "tree": LOGIC, "cell": "clock"},
+        {
+            "seed": 0,
+            "type": "status",
+            "t": 0.0,
+            "path": "/logic_demo/Gone",
+            "old": "INVALID",
+            "new": "RUNNING",
+            "reason": "",
+        },
+    ]
+    trace.write_text("".join(json.dumps(r) + "\n" for r in records))
+    out = tmp_path / "x.btlog"
+    assert main(["report", str(trace), "--out", str(out)]) == 2
+    assert "node /logic_demo/Gone is not in" in capsys.readouterr().err and not out.exists()
