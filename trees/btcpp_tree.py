@@ -26,29 +26,15 @@ from pegbt.trees.export_btcpp import export_btcpp
 from pegbt.trees.spec import TreeSpec
 
 # BT.CPP's NodeStatus (basic_types.h)
-IDLE, RUNNING, SUCCESS, FAILURE, SKIPPED = range(5)
+IDLE, RUNNING, SUCCESS, FAILURE = range(4)
 PEGBT_STATUS = {"INVALID": IDLE, "RUNNING": RUNNING, "SUCCESS": SUCCESS, "FAILURE": FAILURE}
 # attributes BT.CPP keeps as pre/post conditions, written after the ports (std::map by enum order)
 _PRE_CONDITIONS = ("_failureIf", "_successIf", "_skipIf", "_while")
 _POST_CONDITIONS = ("_onHalted", "_onFailure", "_onSuccess", "_post")
 # a <TreeNodesModel> port type as BT.CPP's demangle() writes the C++ type back
 _DEMANGLED = {"std::vector<double>": "std::vector<double, std::allocator<double> >"}
-# the single-child nodes BT.CPP registers (the export's decorators): above an included tree's
-# root they are the include's own modifiers
-_DECORATORS = frozenset(
-    {
-        "Inverter",
-        "RetryUntilSuccessful",
-        "Repeat",
-        "Timeout",
-        "Delay",
-        "ForceSuccess",
-        "ForceFailure",
-        "KeepRunningUntilFailure",
-        "RunOnce",
-    }
-)
-_FORBIDDEN = frozenset(" \t\n\r<>&\"'/\\:*?|.")  # BT.CPP's findForbiddenChar, for port names
+# BT.CPP's findForbiddenChar, for port names (besides the ASCII control characters)
+_FORBIDDEN = frozenset(" \t\n\r<>&\"'/\\:*?|.")
 
 
 @dataclass(frozen=True)
@@ -209,7 +195,9 @@ def builtin_models() -> dict[str, Model]:
 
 def _allowed_port(name: str) -> bool:
     """BT.CPP's IsAllowedPortName: an attribute that is a port, not name/ID/_reserved."""
-    return bool(name) and name[0].isalpha() and name not in ("name", "ID") and not _FORBIDDEN.intersection(name)
+    if not name or not (name[0].isascii() and name[0].isalpha()) or name in ("name", "ID"):
+        return False
+    return not _FORBIDDEN.intersection(name) and all(31 < ord(c) != 127 for c in name)
 
 
 def _blackboard_key(value: str) -> str | None:
@@ -224,19 +212,24 @@ class _Builder:
         self.uid = 0
         self.shown: dict[int, str] = {}  # element -> the include it shows (an included root)
 
-    def subtree(self, tree_id: str, instance: str, parent: BtSubtree | None, context: str) -> BtSubtree:
-        """Create the tree `tree_id` as BT.CPP's recursivelyCreateSubtree does; `context` is the
-        pegbt path of its include ("" for the main tree)."""
-        subtree = BtSubtree(tree_id, instance, context + "/" if parent is not None else "", parent=parent)
+    def subtree(self, subtree: BtSubtree, context: str) -> BtSubtree:
+        """Create the nodes of `subtree` as BT.CPP's recursivelyCreateSubtree does; `context` is
+        the pegbt path of its include ("" for the main tree)."""
+        tree_id, parent = subtree.tree_id, subtree.parent
         self.subtrees.append(subtree)
         root = next(iter(self.trees[tree_id]))
         element: ET.Element | None = root
         while parent is not None and element is not None and element.get("name") is None:
             # the included tree's root and the include's decorators above it show the include
             self.shown[id(element)] = context
-            element = element[0] if element.tag in _DECORATORS and len(element) == 1 else None
+            decorator = self.kind(element.tag) == "Decorator" and len(element) == 1
+            element = element[0] if decorator else None
         self.node(root, subtree, context)
         return subtree
+
+    def kind(self, tag: str) -> str | None:
+        model = self.models.get(tag)
+        return model.kind if model is not None else None
 
     def node(self, element: ET.Element, subtree: BtSubtree, context: str) -> BtNode:
         """Create `element` and its children as BT.CPP does, in its order; `context` is the
@@ -299,12 +292,13 @@ class _Builder:
             given if given is not None else f"{node.subtree_id}::{node.uid}"
         )
         node.pegbt_path = f"{context}/{given}" if given is not None else context
-        child = self.subtree(node.subtree_id or "", instance, parent, node.pegbt_path)
+        child = BtSubtree(node.subtree_id or "", instance, node.pegbt_path + "/", parent=parent)
         child.autoremap = element.get("_autoremap") == "true"
         for key, value in ports.items():
             target = _blackboard_key(value)
             if target is not None:
                 child.remap[key] = key if target == "=" else target
+        self.subtree(child, node.pegbt_path)
         node.children.append(child.nodes[0])
 
 
@@ -314,7 +308,7 @@ def instantiate(document: ET.Element) -> BtTree:
     first = document.find("BehaviorTree")
     main_id = document.get("main_tree_to_execute") or (first.get("ID", "") if first is not None else "")
     builder = _Builder(document)
-    builder.subtree(main_id, "", None, "")
+    builder.subtree(BtSubtree(main_id, "", ""), "")
     return BtTree(main_id, builder.subtrees, builder.models)
 
 

@@ -9,3 +9,5 @@ root:
       with: {duration: "${pause}"}
     - skill: SetBlackboard
       with: {key: done, value: true}
+    - condition: CheckBlackboard
+      with: {key: done, equals: true}

@@ -53,28 +53,31 @@
         </ReactiveSequence>
       </IfThenElse>
       <Timeout msec="2000">
-        <SubTree ID="part_4a6523" name="part" done="{finished}" />
+        <SubTree ID="part_678081" name="part" done="{finished}" />
       </Timeout>
-      <SubTree ID="part_b772ab" name="shared_part" _autoremap="true" />
-      <SubTree ID="part_4a6523" name="own_part" />
+      <SubTree ID="part_3c049b" name="shared_part" _autoremap="true" />
+      <SubTree ID="part_678081" name="own_part" />
     </Sequence>
   </BehaviorTree>
-  <BehaviorTree ID="part_4a6523">
+  <BehaviorTree ID="part_678081">
     <Sequence>
       <Wait name="Wait" duration="0.1" />
       <SetBlackboard name="SetBlackboard" value="true" output_key="done" />
+      <CheckBlackboard name="CheckBlackboard" key="done" equals="true" done="{done}" />
     </Sequence>
   </BehaviorTree>
-  <BehaviorTree ID="part_b772ab">
+  <BehaviorTree ID="part_3c049b">
     <Sequence>
       <Wait name="Wait" duration="0.05" />
       <SetBlackboard name="SetBlackboard" value="true" output_key="done" />
+      <CheckBlackboard name="CheckBlackboard" key="done" equals="true" done="{done}" />
     </Sequence>
   </BehaviorTree>
   <TreeNodesModel>
     <Condition ID="CheckBlackboard">
       <input_port name="key" type="std::string">blackboard key to read</input_port>
       <input_port name="equals" type="BT::AnyTypeAllowed">the value the key must hold</input_port>
+      <input_port name="done" type="BT::AnyTypeAllowed">blackboard entry</input_port>
       <input_port name="mode" type="BT::AnyTypeAllowed">blackboard entry</input_port>
     </Condition>
     <Action ID="Fail">
