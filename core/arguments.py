@@ -11,6 +11,9 @@ from typing import Any
 
 from pegbt.core.fields import parse_assignment
 
+MAX_SPEED = 1000.0  # times real time: beyond it a 30 s episode is one video frame
+MIN_SIDE, MAX_SIDE = 32, 1920  # video frame sides in pixels: a legible overlay, and bounded memory
+
 
 def _whole(text: str, minimum: int, name: str) -> int:
     """A whole number of at least `minimum`; `name` says what it is in the refusal."""
@@ -42,6 +45,41 @@ def rate(text: str) -> float:
         raise argparse.ArgumentTypeError(f"expected a rate like 0.95 or 95%, got {text!r}") from None
     if not 0.0 <= value <= 1.0:
         raise argparse.ArgumentTypeError(f"a rate lies in [0, 1], got {text!r}")
+    return value
+
+
+def speed(text: str) -> float:
+    """A playback speed, times real time, above 0 and at most MAX_SPEED, or `inf` (as fast as
+    it runs; `--live-speed`, `pegbt render --speed`)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a speed like 1, 0.5 or 10 (times real), got {text!r}") from None
+    if not (0.0 < value <= MAX_SPEED or value == float("inf")):
+        raise argparse.ArgumentTypeError(f"a speed above 0 and at most {MAX_SPEED:g} (or inf), got {text!r}")
+    return value
+
+
+def frame_size(text: str) -> tuple[int, int]:
+    """A video frame size `WxH` in pixels (`pegbt render --size`): each side even (H.264's
+    4:2:0 colour needs it) and from MIN_SIDE to MAX_SIDE."""
+    width, x, height = text.lower().partition("x")
+    if not (x and width.isdigit() and height.isdigit()):
+        raise argparse.ArgumentTypeError(f"expected WIDTHxHEIGHT in pixels like 320x240, got {text!r}")
+    sides = int(width), int(height)
+    if not all(MIN_SIDE <= side <= MAX_SIDE and side % 2 == 0 for side in sides):
+        raise argparse.ArgumentTypeError(f"each side even, {MIN_SIDE} to {MAX_SIDE} pixels, got {text!r}")
+    return sides
+
+
+def fps(text: str) -> float:
+    """Video frames per second, above 0 (each format has its own top, see pegbt.trees.video)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected frames per second like 25, got {text!r}") from None
+    if not 0.0 < value < float("inf"):
+        raise argparse.ArgumentTypeError(f"frames per second above 0, got {text!r}")
     return value
 
 

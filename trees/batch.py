@@ -14,6 +14,7 @@ a registry, each process builds `SkillRegistry.default()`."""
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import multiprocessing
 import os
@@ -21,7 +22,7 @@ import signal
 import threading
 import time
 from collections import OrderedDict, deque
-from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field, replace
@@ -33,6 +34,7 @@ from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import check_cell, open_cell
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.loader import load_tree
+from pegbt.trees.observers import Observer
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.runner import run_episode
 from pegbt.trees.sources import Digests, first_difference, run_digests
@@ -55,6 +57,20 @@ class RunRequest:
 
     def key(self) -> str:
         return json.dumps(asdict(self), sort_keys=True, default=str)
+
+
+def request_record(request: RunRequest) -> dict[str, Any]:
+    """A request as a trace's header holds it (`trace` left out: a re-run chooses its own)."""
+    return {
+        key: list(value) if isinstance(value, tuple) else value
+        for key, value in asdict(request).items()
+        if key != "trace"
+    }
+
+
+def request_from_record(record: Mapping[str, Any], trace: bool = False) -> RunRequest:
+    """The request a trace's header holds (see `request_record`)."""
+    return RunRequest(**{**record, "include_path": tuple(record.get("include_path", ())), "trace": trace})
 
 
 @dataclass(frozen=True)
@@ -103,7 +119,7 @@ def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec
     return _opened[key]
 
 
-def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
+def run_job(job: Job, registry: SkillRegistry | None = None, observers: Sequence[Observer[Any]] = ()) -> EpisodeResult:
     """One episode, in whichever process runs it; its result carries the sweep's combination.
     A worker whose tree or cell files are not the driver's (a Ray node's synced folder that lags,
     a file edited while the batch runs) fails the episode with the reason instead of ticking it."""
@@ -114,7 +130,7 @@ def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
         return failed(job, f"error: cannot open {what}: {'; '.join(d.message for d in exc.diagnostics)}")
     if job.sources and (difference := first_difference(job.sources, digests)) is not None:
         return failed(job, f"error: the worker's files are not the driver's: {difference}")
-    result = run_episode(tree, cell, job.seed, trace=job.request.trace)
+    result = run_episode(tree, cell, job.seed, trace=job.request.trace, observers=observers)
     result.grid = dict(job.point)
     return result
 
@@ -313,21 +329,25 @@ def run_batch(
     skip: Container[tuple[str, int]] = (),
     backend: str = "local",
     address: str | None = None,
+    watch_first: Sequence[Observer[Any]] = (),
 ) -> BatchResult:
     """Episodes for `seeds` (drawn lazily; a sweep iterates them once per combination, so give
     a range), for each sweep combination in `points` if any, but those in `skip`; sorted by
     combination, then seed. Ctrl-C keeps the episodes already finished. The tree, the cell and
     the cell's capabilities are checked here, before any worker starts, so bad input is an
-    InputError rather than a batch of failed episodes."""
+    InputError rather than a batch of failed episodes. `watch_first`: observers of the first
+    episode, which then runs in this process before the others start (`pegbt run --live`)."""
     tree, cell, sources = _open(request, registry)
     check_cell(tree, cell)
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
     jobs = sweep_jobs(request, seeds, points, skip, sources)
-    results: Iterator[EpisodeResult] = (
+    watched = [next(jobs, None)] if watch_first else []
+    rest: Iterator[EpisodeResult] = (
         (run_job(job, registry) for job in jobs)
         if backend == "local" and (workers or 1) <= 1
         else _in_backend(open_backend(backend, workers, registry, address), jobs)
     )
+    results = itertools.chain((run_job(job, registry, watch_first) for job in watched if job is not None), rest)
     done: list[EpisodeResult] = []
     try:
         for result in results:
@@ -337,7 +357,7 @@ def run_batch(
     except KeyboardInterrupt:
         batch.interrupted = True
     finally:
-        close = getattr(results, "close", None)
+        close = getattr(rest, "close", None)
         if close is not None:
             close()  # the backend's generator kills its workers when left early
     batch.episodes = sorted(done, key=episode_order(points))

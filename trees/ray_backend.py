@@ -68,8 +68,7 @@ class RayBackend:
         return max(1, int(self.ray.cluster_resources().get("CPU", 1)))
 
     def submit(self, job: Job) -> Any:
-        # ray's overloads take run_job's defaulted `registry` for no parameter: a one-argument task
-        ref = self.task.remote(job, self.registry)  # type: ignore[call-arg]
+        ref = self.task.remote(job, self.registry)
         self._jobs[ref] = job
         return ref
 
