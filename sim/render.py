@@ -43,12 +43,9 @@ class SceneView(NamedTuple):
     front: np.ndarray
 
 
-def scene_view(
-    cell: MujocoCell, episode: MujocoEpisode, width: int, height: int, distance: float | None = None
-) -> SceneView:
-    """The episode now, seen by the camera `pegbt cell render` uses: it looks at the hole from
-    `distance` (default: three plates away), or frames a hand cell's peg stand and hole."""
-    model, data = episode.model, episode.data  # the episode's own copy, its fixture where it drew it
+def overview_camera(cell: MujocoCell, episode: MujocoEpisode, distance: float | None = None) -> mujoco.MjvCamera:
+    """The free camera `pegbt cell render` looks through: at the hole from `distance` (default:
+    three plates away), or framing a hand cell's peg stand and hole."""
     hole = episode.task.true_hole_pose()
     camera = mujoco.MjvCamera()
     camera.lookat[:] = hole.position + np.array([0.0, 0.0, 0.01])
@@ -60,6 +57,15 @@ def scene_view(
         camera.lookat[:] = (hole.position + stand) / 2.0 + np.array([0.0, 0.0, 0.04])
         camera.distance = 1.5 * float(np.linalg.norm(hole.position - stand)) + camera.distance / 2.0
     camera.azimuth, camera.elevation = 135.0, -30.0
+    return camera
+
+
+def scene_view(
+    cell: MujocoCell, episode: MujocoEpisode, width: int, height: int, distance: float | None = None
+) -> SceneView:
+    """The episode now, seen through `overview_camera`."""
+    model, data = episode.model, episode.data  # the episode's own copy, its fixture where it drew it
+    camera = overview_camera(cell, episode, distance)
     model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
     model.vis.global_.offheight = max(model.vis.global_.offheight, height)
     with mujoco.Renderer(model, height, width) as renderer:

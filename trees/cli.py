@@ -28,7 +28,7 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
-from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate, seed
+from pegbt.core.arguments import add_cell_params, assignments, fps, frame_size, positive_int, rate, seed, speed
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
 from pegbt.core.files import LockedFile, check_outputs, write_atomically
@@ -54,7 +54,7 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: d
     """The trace file, created before the batch starts with its header record (a sweep's grid:
     its records name their combination by its place in it, `point`), and locked for the run, so
     that a second run on the same trace is refused instead of interleaving with this one."""
-    from pegbt.trees.batch import open_request
+    from pegbt.trees.batch import open_request, request_record
     from pegbt.trees.results_schema import TRACE_FORMAT
 
     _, cell = open_request(request, registry)
@@ -63,6 +63,7 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: d
         "format": TRACE_FORMAT,
         "tree": request.tree_file,
         "cell": cell.name,
+        "request": request_record(request),  # what `pegbt render` re-runs an episode of the trace from
         **({"grid": grid} if grid else {}),
     }
     Path(path).parent.mkdir(parents=True, exist_ok=True)
@@ -199,6 +200,20 @@ def cmd_report(args: argparse.Namespace) -> int:
     path = image_out({"--out": args.out}, [args.trace])
     out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages)
     print(f"wrote {out}")
+    return EXIT_OK
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    """A video of one traced episode, re-run and filmed offscreen (trees/video.py)."""
+    os.environ.setdefault("MUJOCO_GL", "egl")  # headless, as `pegbt cell render`
+    from pegbt.trees.video import VideoOptions, render_trace
+
+    width, height = args.size
+    options = VideoOptions(args.camera, width, height, args.speed, args.fps)
+    path, frames, difference = render_trace(args.trace, args.out, args.seed, options, args.point)
+    if difference:
+        print(difference, file=sys.stderr)
+    print(f"wrote {path} ({frames} frames)")
     return EXIT_OK
 
 
@@ -393,6 +408,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from pegbt.trees.console import console as output
     from pegbt.trees.console import episode_progress
     from pegbt.trees.grid import Grid, point_key
+    from pegbt.trees.live import live_view
     from pegbt.trees.results_file import ResultsWriter, partial_path, results_path, run_config
     from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
@@ -467,6 +483,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     finished = {(point_key(e.grid), e.seed) for e in previous}
     console = output(stderr=True)
     successes = sum(e.success for e in previous)
+    live = live_view(args.live, args.live_speed, console)  # None off a terminal: nothing extra printed
     with _Stop() as stop:
         # the trace first: a partial file made before a trace that cannot be opened would stay
         trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
@@ -505,9 +522,12 @@ def cmd_run(args: argparse.Namespace) -> int:
                     skip=finished,
                     backend=args.backend,
                     address=args.address,
+                    watch_first=[live] if live else [],
                 )
             finally:
                 stop.raising = False  # a second signal now waits for the results to be written
+                if live is not None:
+                    live.close()
                 if trace is not None:
                     trace.close()
         batch.episodes = sorted([*previous, *batch.episodes], key=episode_order(points))
@@ -628,6 +648,12 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--backend", choices=BACKENDS, default="local", help="local processes (default) or Ray tasks")
         sub.add_argument("--address", metavar="auto|HOST:PORT", help="the Ray cluster to run on (--backend ray)")
         sub.add_argument("--quiet", action="store_true", help="no progress bar")
+        sub.add_argument(
+            "--live", action="store_true", help="show the tree ticking in the terminal (the first episode)"
+        )
+        sub.add_argument(
+            "--live-speed", type=speed, default=1.0, metavar="X", help="--live at X times real time (default 1; inf)"
+        )
         sub.add_argument("--resume", metavar="OUT", help="continue the batch of this --json results file")
         sub.add_argument("--replay", metavar="OUT", help="run the batch of this --json results file again")
         sub.set_defaults(func=cmd_run)
@@ -661,6 +687,25 @@ def build_parser() -> argparse.ArgumentParser:
         "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"
     )
     report.set_defaults(func=cmd_report)
+
+    render = commands.add_parser("render", help="a video (.mp4 or .gif) of a traced episode, re-run offscreen")
+    render.add_argument("trace", metavar="TRACE", help="a --trace file of `pegbt run`")
+    render.add_argument("-o", "--out", required=True, metavar="OUT.mp4|OUT.gif")
+    render.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
+    render.add_argument(
+        "--point", type=seed, metavar="K", help="a sweep's trace: the combination, its place in the grid"
+    )
+    render.add_argument(
+        "--camera", default="overview", help="'overview' (as `pegbt cell render`) or a camera of the cell by name"
+    )
+    render.add_argument(
+        "--speed", type=speed, default=1.0, metavar="X", help="sim seconds per video second (default 1)"
+    )
+    render.add_argument(
+        "--size", type=frame_size, default=(320, 240), metavar="WxH", help="frame size (default 320x240)"
+    )
+    render.add_argument("--fps", type=fps, help="frames per second of video (default 25 for .mp4, 10 for .gif)")
+    render.set_defaults(func=cmd_render)
     _add_plugin_commands(commands)
     return parser
 

@@ -101,6 +101,18 @@ _TRACE_RECORDS: dict[str, dict[str, Any]] = {
             "format": {"const": TRACE_FORMAT},
             "tree": {"type": "string"},
             "cell": {"type": "string"},
+            "request": {
+                "type": "object",
+                "required": ["tree_file"],
+                "additionalProperties": False,
+                "properties": {
+                    "tree_file": {"type": "string"},
+                    "params": {"type": "object"},
+                    "cell": {"type": ["string", "null"]},
+                    "cell_params": {"type": "object"},
+                    "include_path": {"type": "array", "items": {"type": "string"}},
+                },
+            },
             "grid": CONFIG_SCHEMA["properties"]["grid"],
         },
     },
