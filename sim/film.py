@@ -28,6 +28,15 @@ def camera_names(model: mujoco.MjModel) -> list[str]:
     return [OVERVIEW, *(name for name in named if name)]
 
 
+def gl_problem(model: mujoco.MjModel) -> str:
+    """Why MuJoCo cannot render offscreen here ('' when it can): no GL library for MUJOCO_GL."""
+    try:
+        mujoco.Renderer(model, 32, 32).close()
+    except Exception as exc:  # noqa: BLE001 - whatever the GL binding raises is the reason
+        return f"{type(exc).__name__}: {exc}"
+    return ""
+
+
 class EpisodeCamera:
     """Pictures of `episode` now, `width` x `height` pixels, through the camera named `camera`
     (a ValueError naming those there are for a name the episode has not). Close it (or use it as

@@ -15,6 +15,7 @@ imported only here, and only when a video is written."""
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -71,14 +72,15 @@ def frame_count(duration: float, speed: float, fps: float) -> int:
 class Film(Observer["MujocoEpisode"]):
     """Films the episode that `watch` (attached before it) watches into `append(frame)`: a frame
     per `step` s of sim time, taken at the tick that reaches it (a tick that passes several gives
-    each the same picture). `frames`: how many it appended."""
+    each the same picture), at most `limit` in all. `frames`: how many it appended."""
 
     def __init__(
-        self, cell: MujocoCell, watch: Watch, options: VideoOptions, fps: float, axes: Axes, append: Any
+        self, cell: MujocoCell, watch: Watch, options: VideoOptions, fps: float, axes: Axes, limit: int, append: Any
     ) -> None:
         self.cell, self.watch, self.options, self.fps, self.axes, self.append = cell, watch, options, fps, axes, append
         self.step = options.speed / fps
         self.frames = 0
+        self.limit = limit - round(HOLD_S * fps)  # the frames before the held last one
         self._camera: EpisodeCamera | None = None
         self._last: np.ndarray | None = None
 
@@ -91,6 +93,11 @@ class Film(Observer["MujocoEpisode"]):
 
     def tick_ended(self, now: float) -> None:
         self._shoot()
+
+    def should_stop(self, run: Run[MujocoEpisode]) -> str | None:
+        # the frames were bounded for the traced episode's length: a re-run that outlasts it has
+        # parted from the trace already (and is said to), and is cut off here
+        return "the video's frames are done" if self.frames >= self.limit else None
 
     def _shoot(self) -> None:
         due = math.floor(self.watch.time / self.step + 1e-9) + 1 - self.frames  # frames whose time has come
@@ -197,7 +204,12 @@ def render_trace(
 
     if not isinstance(cell, MujocoCell):
         raise InputError([Diagnostic(trace, 1, 1, f"cell {cell.name} has no scene to film (a MuJoCo cell has)")])
-    from pegbt.sim.film import camera_names
+    from pegbt.sim.film import camera_names, gl_problem
+
+    problem = gl_problem(cell.model)
+    if problem:
+        where = f"MUJOCO_GL={os.environ.get('MUJOCO_GL', '')}"
+        raise InputError([Diagnostic(where, 0, 0, f"cannot render offscreen: {problem}")])
 
     if options.camera not in camera_names(cell.model):
         known = ", ".join(camera_names(cell.model))
@@ -221,8 +233,10 @@ def render_trace(
         nonlocal film
         writer = _writer(temporary, fps)
         try:
-            film = Film(cell, watch, options, fps, trace_axes(episode.samples, duration), writer.append_data)
+            film = Film(cell, watch, options, fps, trace_axes(episode.samples, duration), frames, writer.append_data)
             result.append(run_episode(tree, cell, episode.seed or 0, trace=True, observers=[watch, film]))
+            if not film.frames:  # the renderer could not start (no GL): the runner made it the episode's end
+                raise InputError([Diagnostic(out, 0, 0, f"cannot film the episode: {result[0].reason}")])
         finally:
             if film is not None:
                 film.close()

@@ -92,7 +92,9 @@ def test_live_paces_to_real_time() -> None:
 def test_in_a_pipe_live_prints_nothing_extra() -> None:
     def run(*extra: str) -> subprocess.CompletedProcess[str]:
         command = [sys.executable, "-m", "pegbt.trees.cli", "run", LOCK, "--cell-param", "time_limit=0.5", *extra]
-        return subprocess.run(command, capture_output=True, text=True, check=True, env={**os.environ, "MUJOCO_GL": "egl"})
+        return subprocess.run(
+            command, capture_output=True, text=True, check=True, env={**os.environ, "MUJOCO_GL": "egl"}
+        )
 
     plain, live = run(), run("--live")
     wall = re.compile(r"mean wall time.*")  # the one line that differs from run to run
