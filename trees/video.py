@@ -95,9 +95,9 @@ class Film(Observer["MujocoEpisode"]):
         self._shoot()
 
     def should_stop(self, run: Run[MujocoEpisode]) -> str | None:
-        # the frames were bounded for the traced episode's length: a re-run that outlasts it has
-        # parted from the trace already (and is said to), and is cut off here
-        return "the video's frames are done" if self.frames >= self.limit else None
+        # the frames were bounded for the traced episode's length: a re-run that would need one
+        # more has outlasted it, so parted from the trace already (and is said to); it ends here
+        return "the video's frames are done" if self.watch.time >= self.limit * self.step - 1e-9 else None
 
     def _shoot(self) -> None:
         due = math.floor(self.watch.time / self.step + 1e-9) + 1 - self.frames  # frames whose time has come
@@ -245,8 +245,13 @@ def render_trace(
     path = write_with(out, save)
     rerun = [r for r in result[0].trace if r["type"] == "status"]
     difference = _first_difference(episode.statuses, rerun)
-    if not difference and episode.verdict is not None and episode.verdict["status"] != result[0].status:
-        difference = f"the trace's episode ended {episode.verdict['status']}, the re-run's {result[0].status}"
+    ended = (result[0].status, result[0].reason)
+    if (
+        not difference
+        and episode.verdict is not None
+        and (episode.verdict["status"], episode.verdict["reason"]) != ended
+    ):
+        difference = f"the trace's episode ended {episode.outcome()}, the re-run's {ended}"
     if difference:
         difference = (
             f"warning: the re-run of seed {episode.seed} differs from {trace} ({difference}); "

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from pegbt.trees.cli import main
-from pegbt.trees.video import HOLD_S
+from pegbt.trees.video import HOLD_S, frame_count
 
 imageio = pytest.importorskip("imageio.v3", reason="pegbt[video] is not installed")
 
@@ -55,6 +55,17 @@ def test_an_mp4_holds_every_frame_at_the_rate_asked(trace: Path, tmp_path: Path,
     assert imageio.immeta(out, plugin="FFMPEG")["fps"] == pytest.approx(50)
     first, last = frames[0].astype(int), frames[-1].astype(int)
     assert np.abs(first - last).mean() > 1.0, "the arm moved"
+
+
+def test_an_episode_the_tree_ends_is_filmed_to_its_end_as_traced(tmp_path: Path, capsys) -> None:
+    trace = tmp_path / "whole.jsonl"
+    assert main(["run", LOCK, "--seed", "0", "--trace", str(trace), "--quiet"]) == 0
+    ended = json.loads(trace.read_text().splitlines()[-1])
+    assert ended["status"] == "SUCCESS" and ended["sim_time_s"] < 29, "the tree ended it, not the time limit"
+    capsys.readouterr()
+    assert main(["render", str(trace), "-o", str(tmp_path / "whole.gif"), "--size", "64x48"]) == 0
+    captured = capsys.readouterr()
+    assert captured.err == "" and f"({frame_count(ended['sim_time_s'], 1.0, 10.0)} frames)" in captured.out
 
 
 def test_a_rerun_that_parts_from_its_trace_is_said(trace: Path, tmp_path: Path, capsys) -> None:
