@@ -43,13 +43,15 @@ def _median_s(action: Callable[[], object], repeats: int) -> float:
 
 def _frame_parts(width: int, height: int) -> dict[str, float]:
     """ms per frame of the offscreen render and of the overlay, on the episode's first state."""
+    from pegbt.sim.cell import MujocoCell
     from pegbt.sim.film import EpisodeCamera
 
     _, cell = open_request(RunRequest(TREE))
-    episode = cell.episode(SEED)  # type: ignore[attr-defined]
+    assert isinstance(cell, MujocoCell)
+    episode = cell.episode(SEED)
     watch = Watch()
     try:
-        with EpisodeCamera(cell, episode, width, height) as camera:  # type: ignore[arg-type]
+        with EpisodeCamera(cell, episode, width, height) as camera:
             pixels = camera.frame()
             start = time.perf_counter()
             for _ in range(PARTS):
