@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Any
 
 from py_trees.common import Status
 from rich.console import Console, Group, RenderableType
@@ -21,6 +20,7 @@ from rich.tree import Tree
 
 from pegbt.trees.cell import Episode
 from pegbt.trees.observers import Run
+from pegbt.trees.result import EpisodeResult
 from pegbt.trees.spec import NodeSpec
 from pegbt.trees.watch import Watch, guards
 
@@ -92,7 +92,7 @@ class LiveView(Watch):
             self._drawn = wall
             self._live.update(self.picture(), refresh=True)
 
-    def episode_ended(self, run: Run[Episode], result: Any) -> None:
+    def episode_ended(self, run: Run[Episode], result: EpisodeResult) -> None:
         super().episode_ended(run, result)
         self.close()
 

@@ -17,6 +17,7 @@ from py_trees.common import Status
 
 from pegbt.trees.cell import Episode
 from pegbt.trees.observers import Observer, Run
+from pegbt.trees.result import EpisodeResult
 from pegbt.trees.spec import CONDITION_MODIFIERS, NodeSpec
 
 HISTORY = 4096  # samples kept for the plots: 33 s of 8 ms ticks, bounded for any episode
@@ -52,8 +53,8 @@ class Watch(Observer[Episode]):
     def advanced(self, run: Run[Episode]) -> None:
         self._sample(run)
 
-    def episode_ended(self, run: Run[Episode], result: Any) -> None:
-        self.outcome = f"{result.status}" + (f": {result.reason}" if result.reason else "")
+    def episode_ended(self, run: Run[Episode], result: EpisodeResult) -> None:
+        self.outcome = result.status + (f": {result.reason}" if result.reason else "")
 
     def _sample(self, run: Run[Episode]) -> None:
         self.time = run.ctx.clock.time
