@@ -130,3 +130,16 @@ def test_a_sweeps_trace_names_its_combination(tmp_path: Path, capsys) -> None:
     assert main(["render", str(trace), "-o", str(tmp_path / "x.gif"), "--point", "1", "--size", "64x48"]) == 0
     captured = capsys.readouterr()
     assert f"({round(0.6 * 10) + 1 + round(HOLD_S * 10)} frames)" in captured.out and captured.err == ""
+
+
+def test_a_camera_of_the_cell_films_its_own_view(tmp_path: Path, capsys) -> None:
+    trace = tmp_path / "vision.jsonl"
+    tree = str(ROOT / "trees" / "vision_adjust_insertion.yaml")
+    assert main(["run", tree, "--cell-param", "time_limit=0.2", "--trace", str(trace), "--quiet"]) == 0
+    views = {}
+    for camera in ("overview", "overhead"):  # the large_hole cell's RGB-D camera, above the plate
+        out = tmp_path / f"{camera}.gif"
+        assert main(["render", str(trace), "-o", str(out), "--size", "64x48", "--camera", camera]) == 0
+        views[camera] = imageio.imread(out, index=0)
+    assert capsys.readouterr().err == ""
+    assert np.abs(views["overview"].astype(int) - views["overhead"].astype(int)).mean() > 5.0
