@@ -14,6 +14,7 @@ a registry, each process builds `SkillRegistry.default()`."""
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import multiprocessing
 import os
@@ -56,6 +57,20 @@ class RunRequest:
 
     def key(self) -> str:
         return json.dumps(asdict(self), sort_keys=True, default=str)
+
+
+def request_record(request: RunRequest) -> dict[str, Any]:
+    """A request as a trace's header holds it (`trace` left out: a re-run chooses its own)."""
+    return {
+        key: list(value) if isinstance(value, tuple) else value
+        for key, value in asdict(request).items()
+        if key != "trace"
+    }
+
+
+def request_from_record(record: Mapping[str, Any], trace: bool = False) -> RunRequest:
+    """The request a trace's header holds (see `request_record`)."""
+    return RunRequest(**{**record, "include_path": tuple(record.get("include_path", ())), "trace": trace})
 
 
 @dataclass(frozen=True)
@@ -104,15 +119,11 @@ def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec
     return _opened[key]
 
 
-def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
-    """One episode, in whichever process runs it; its result carries the sweep's combination.
-    A worker whose tree or cell files are not the driver's (a Ray node's synced folder that lags,
-    a file edited while the batch runs) fails the episode with the reason instead of ticking it."""
-    return watched_job(job, registry, ())
-
-
-def watched_job(job: Job, registry: SkillRegistry | None, observers: Sequence[Observer[Any]]) -> EpisodeResult:
-    """`run_job` with `observers` watching the episode (in this process)."""
+def run_job(job: Job, registry: SkillRegistry | None = None, observers: Sequence[Observer[Any]] = ()) -> EpisodeResult:
+    """One episode, in whichever process runs it, with `observers` watching it (in that process);
+    its result carries the sweep's combination. A worker whose tree or cell files are not the
+    driver's (a Ray node's synced folder that lags, a file edited while the batch runs) fails the
+    episode with the reason instead of ticking it."""
     try:
         tree, cell, digests = _open(job.request, registry)
     except InputError as exc:  # a sweep's combination the cell refuses as a whole (each value alone passed)
@@ -320,13 +331,15 @@ def run_batch(
     backend: str = "local",
     address: str | None = None,
     observers: Sequence[Observer[Any]] = (),
+    watch_first: Sequence[Observer[Any]] = (),
 ) -> BatchResult:
     """Episodes for `seeds` (drawn lazily; a sweep iterates them once per combination, so give
     a range), for each sweep combination in `points` if any, but those in `skip`; sorted by
     combination, then seed. Ctrl-C keeps the episodes already finished. The tree, the cell and
     the cell's capabilities are checked here, before any worker starts, so bad input is an
-    InputError rather than a batch of failed episodes. `observers` watch every episode: only
-    in this process (the local backend, one worker)."""
+    InputError rather than a batch of failed episodes. `observers` watch every episode: only in
+    this process (the local backend, one worker). `watch_first`: observers of the first episode
+    alone, which then runs in this process before the others start (`pegbt run --live`)."""
     serial = backend == "local" and (workers or 1) <= 1
     if observers and not serial:
         raise ValueError("observers watch the episodes of this process: the local backend, one worker")
@@ -334,11 +347,14 @@ def run_batch(
     check_cell(tree, cell)
     batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
     jobs = sweep_jobs(request, seeds, points, skip, sources)
-    results: Iterator[EpisodeResult] = (
-        (watched_job(job, registry, observers) for job in jobs)
+    watched = [next(jobs, None)] if watch_first else []
+    rest: Iterator[EpisodeResult] = (
+        (run_job(job, registry, observers) for job in jobs)
         if serial
         else _in_backend(open_backend(backend, workers, registry, address), jobs)
     )
+    first = (run_job(job, registry, [*observers, *watch_first]) for job in watched if job is not None)
+    results = itertools.chain(first, rest)
     done: list[EpisodeResult] = []
     try:
         for result in results:
@@ -348,7 +364,7 @@ def run_batch(
     except KeyboardInterrupt:
         batch.interrupted = True
     finally:
-        close = getattr(results, "close", None)
+        close = getattr(rest, "close", None)
         if close is not None:
             close()  # the backend's generator kills its workers when left early
     batch.episodes = sorted(done, key=episode_order(points))
