@@ -17,7 +17,7 @@ PIP := --quiet --disable-pip-version-check
 # headless rendering (software Mesa where there is no GPU)
 export MUJOCO_GL ?= egl
 
-.PHONY: demo test check lint typecheck lock test-latest
+.PHONY: demo test check lint typecheck lock test-latest btcpp-golden
 
 $(LOCKED): $(LOCK)
 	rm -rf $(VENV)
@@ -59,3 +59,14 @@ test-latest:
 	$(LATEST)/bin/python -m pip install $(PIP) --upgrade --upgrade-strategy eager -e '.[dev]'
 	@$(LATEST)/bin/python -m pip list --format=freeze | grep -iE '^(mujoco|numpy|torch|py[-_]trees)=='
 	$(LATEST)/bin/python -m pytest -q
+
+# The BehaviorTree.CPP goldens (docs/guide/btcpp.md): build BT.CPP 4.10.0 from the source tree you
+# give and the reference runner against it, then run the corpus and the shipped trees in it and
+# write tests/btcpp_corpus/golden.json, which `make test` holds pegbt to. BTCPP_INSTALL=PREFIX
+# reuses an installed BT.CPP instead of building it.
+BTCPP_BUILD ?= build/btcpp
+btcpp-golden: $(STAMP)
+	@test -n "$(BTCPP_SRC)" || { echo "usage: make btcpp-golden BTCPP_SRC=<BehaviorTree.CPP 4.10.0 source tree>"; exit 2; }
+	tools/btcpp/build_btcpp.sh "$(BTCPP_SRC)" "$(BTCPP_BUILD)"
+	$(BIN)/python tools/btcpp/reference.py --runner "$(BTCPP_BUILD)/runner/pegbt_btcpp_runner" \
+		--commit "$$(cat "$(BTCPP_BUILD)/commit")" --show

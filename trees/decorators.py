@@ -76,7 +76,10 @@ class KeepRunningUntilFailure(Decorator):
 
 
 class SimTimeout(Decorator):
-    """FAILURE when the child is still RUNNING after `duration` s of simulation time."""
+    """FAILURE when the child is still RUNNING after `duration` s of simulation time. As BT.CPP
+    4.10's Timeout (its timer halts the child when the time is up, and the next tick fails
+    without ticking it), the first tick at or after the deadline stops the child and fails
+    before ticking it: a child that would have finished in that tick has still timed out."""
 
     def __init__(self, name: str, child: Behaviour, duration: float, ctx: Context, path: str) -> None:
         super().__init__(name, child)
@@ -86,11 +89,12 @@ class SimTimeout(Decorator):
     def initialise(self) -> None:
         self.started = self.ctx.clock.time
 
-    def outcome(self, status: Status) -> Status:
-        if status is _RUNNING and self.ctx.clock.time - self.started >= self.duration - _EPSILON:
+    def tick(self) -> Iterator[Behaviour]:
+        if self.status is _RUNNING and self.ctx.clock.time - self.started >= self.duration - _EPSILON:
             self.ctx.report_failure(self.path, f"timeout after {self.duration:g} s")
-            return _FAILURE
-        return status
+            yield from self.finish(_FAILURE)  # stops the running child
+            return
+        yield from super().tick()
 
 
 class Delay(Decorator):

@@ -31,9 +31,9 @@ from typing import Any
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import Field
 from pegbt.core.files import write_with
-from pegbt.core.script import tokenize
+from pegbt.core.script import Assign, Binary, Compare, Conditional, Literal, Name, Statement, Unary, tokenize
 from pegbt.skills.base import Skill
-from pegbt.trees.spec import CONDITION_MODIFIERS, Modifier, NodeSpec, TreeSpec
+from pegbt.trees.spec import CONDITION_MODIFIERS, FOREVER, Modifier, NodeSpec, TreeSpec
 
 FORMAT = "4"
 _CONTROLS = {
@@ -90,6 +90,28 @@ SI_UNITS = {  # the unit of a dimension's SI value, as the port descriptions sta
 _TYPES = {float: "double", int: "int", bool: "bool", str: "std::string", list: "std::vector<double>"}
 _PLAIN_NUMBER = re.compile(r"[0-9.]+(?:[eE][-+]?[0-9]+)?")  # a script's number written without a unit
 ANY_TYPE = "BT::AnyTypeAllowed"  # what BT.CPP writes for a port declared without a type
+# The type of a blackboard entry's port. BT.CPP creates each entry a port names when the tree
+# loads, with the port's type: an AnyTypeAllowed entry makes its SetBlackboard write an empty
+# value and a script read "not initialized" (BT.CPP 4.10, checked by tools/btcpp); std::string
+# takes what SetBlackboard, Script and a host program write, and converts for typed reads.
+ENTRY_TYPE = "std::string"
+# BT.CPP's booleans are numbers (a script's `true` is 1): a switch case or a stored boolean so
+BOOLEANS = {"true": "1", "false": "0"}
+
+# What BT.CPP 4.10 does otherwise than pegbt and the export cannot translate: a comment at the
+# top of the export lists each one the tree meets, with the nodes (docs/guide/btcpp.md)
+NOTES = {
+    "forever": "retry: -1 / repeat: -1 of a child that finishes in its first tick: BT.CPP starts "
+    "every cycle within one tick, pegbt one cycle per tick",
+    "script": "Script / ScriptCondition: a run-time error (a type error, a key not set) throws out of "
+    "BT.CPP's tick where pegbt's leaf fails, and a BT.CPP entry keeps the type of its first value",
+    "text": "SetBlackboard of a list, a mapping or a string holding a quote: BT.CPP stores it as text",
+    "clock": "timeout / delay: BT.CPP's Timeout and Delay run on wall-clock timers, which race the "
+    "tick of a fixed-rate loop; pegbt's deadline falls on the first tick at or after it",
+    "switch": "switch cases true / false are written 1 / 0, as BT.CPP's scripts store booleans, so "
+    "a text value 'true' does not match them",
+    "blackboard": "the initial blackboard values are not exported: BT.CPP's host program sets them",
+}
 
 Chain = tuple[dict[str, str], ...]  # the `remap`s from a tree file's root down to a node
 
@@ -130,9 +152,13 @@ def _local(key: str, chain: Chain) -> str:
 
 def _script(spec: NodeSpec, chain: Chain) -> str:
     """A Script's or ScriptCondition's code for BT.CPP, whose scripts know no units and no
-    remap: each quantity written with a unit becomes its SI number, each remapped key its name."""
+    remap: each quantity written with a unit becomes its SI number, each remapped key its name.
+    BT.CPP 4.10 evaluates both sides of `&&` and `||`: code that has them is written out again
+    with each as a conditional, which evaluates only the side it takes, as pegbt's do."""
     program = spec.params["code"]
     renamed = {k: _local(k, chain) for k in (*program.reads, *program.writes)}
+    if any(_short_circuits(statement) for statement in program.statements):
+        return "; ".join(_statement(statement, renamed) for statement in program.statements)
     source, pieces, end = program.source, [], 0
     for token in tokenize(source):
         if token.kind == "number" and not _PLAIN_NUMBER.fullmatch(token.text):
@@ -146,10 +172,64 @@ def _script(spec: NodeSpec, chain: Chain) -> str:
     return "".join([*pieces, source[end:]])
 
 
+def _short_circuits(node: Statement) -> bool:
+    match node:
+        case Binary(op=op, left=left, right=right):
+            return op in ("&&", "||") or _short_circuits(left) or _short_circuits(right)
+        case Unary(operand=operand):
+            return _short_circuits(operand)
+        case Compare(operands=operands):
+            return any(_short_circuits(o) for o in operands)
+        case Conditional(test=test, then=then, otherwise=otherwise):
+            return any(_short_circuits(n) for n in (test, then, otherwise))
+        case Assign(value=value):
+            return _short_circuits(value)
+    return False
+
+
+def _statement(node: Statement, renamed: dict[str, str]) -> str:
+    """`node` in BT.CPP's script syntax, every operation in parentheses."""
+    match node:
+        case Assign(key=key, op=op, value=value):
+            return f"{renamed.get(key, key)} {op} {_statement(value, renamed)}"
+        case Literal(value=value):
+            return f"'{value}'" if isinstance(value, str) else text(value)
+        case Name(key=key):
+            return renamed.get(key, key)
+        case Unary(op=op, operand=operand):
+            return f"{op}({_statement(operand, renamed)})"
+        case Binary(op="&&", left=left, right=right):
+            return f"({_statement(left, renamed)} ? {_statement(right, renamed)} : false)"
+        case Binary(op="||", left=left, right=right):
+            return f"({_statement(left, renamed)} ? true : {_statement(right, renamed)})"
+        case Binary(op=op, left=left, right=right):
+            return f"({_statement(left, renamed)} {op} {_statement(right, renamed)})"
+        case Compare(ops=ops, operands=operands):
+            parts = [_statement(operands[0], renamed)]
+            for op, operand in zip(ops, operands[1:], strict=True):
+                parts += [op, _statement(operand, renamed)]
+            return "(" + " ".join(parts) + ")"
+        case Conditional(test=test, then=then, otherwise=otherwise):
+            return f"({_statement(test, renamed)} ? {_statement(then, renamed)} : {_statement(otherwise, renamed)})"
+    raise AssertionError(f"unknown script node {node!r}")
+
+
 def _instance_name(spec: NodeSpec) -> str:
     """The last component of the node's path: its pegbt name (`Wait#2` for a second `Wait`), and
     `<node>@guard` for a guard's condition, so that every name is unique among its siblings."""
     return spec.path.rsplit("/", 1)[-1] if spec.path else spec.name
+
+
+def _scriptable(value: Any) -> bool:
+    """A SetBlackboard value a BT.CPP script can write as a literal: a number, a boolean, a string
+    without a quote (BT.CPP's strings have no escapes)."""
+    if isinstance(value, str):
+        return "'" not in value
+    return isinstance(value, bool | int) or (isinstance(value, float) and math.isfinite(value))
+
+
+def _literal(value: Any) -> str:
+    return f"'{value}'" if isinstance(value, str) else text(value)
 
 
 def _refuse(spec: NodeSpec, message: str) -> InputError:
@@ -163,6 +243,12 @@ class _Exporter:
         self.files: dict[str, tuple[str, str]] = {}  # placeholder ID -> the included file, its content hash
         # leaf ID -> (class, kind, {declared key: directions}): the <TreeNodesModel> entries
         self.models: dict[str, tuple[type[Skill], str, dict[str, set[str]]]] = {}
+        self.notes: dict[str, list[str]] = {}  # NOTES key -> the paths of the nodes it concerns
+
+    def note(self, kind: str, spec: NodeSpec) -> None:
+        paths = self.notes.setdefault(kind, [])
+        if spec.path not in paths:
+            paths.append(spec.path)
 
     def leaf_id(self, cls: type[Skill]) -> str:
         return self.names.get(cls, cls.__name__)
@@ -172,6 +258,11 @@ class _Exporter:
     def node(self, spec: NodeSpec, chain: Chain) -> tuple[ET.Element, set[str]]:
         """The element of `spec` with its decorators, and the blackboard entries of the current
         tree file that it and its descendants use (a shared subtree's must be remapped)."""
+        for modifier in spec.modifiers:
+            if modifier.kind in ("retry", "repeat") and modifier.value == FOREVER:
+                self.note("forever", spec)
+            elif modifier.kind in ("timeout", "delay"):
+                self.note("clock", spec)
         if spec.include is None:
             inside = (*chain, spec.remap)
             element, keys = self.core(spec, inside)
@@ -196,6 +287,8 @@ class _Exporter:
             children.append(element)
             keys |= used
         if spec.kind == "switch":
+            if set(spec.cases) & set(BOOLEANS):
+                self.note("switch", spec)
             variable = _local(spec.switch_key, chain)
             keys.add(variable)
             default = children[len(spec.cases)] if len(children) > len(spec.cases) else ET.Element("AlwaysFailure")
@@ -217,11 +310,13 @@ class _Exporter:
         head, kids = cases[:MAX_SWITCH_CASES], children[:MAX_SWITCH_CASES]
         rest = cases[MAX_SWITCH_CASES:]
         tail = self.switch(spec, variable, rest, children[MAX_SWITCH_CASES:], default) if rest else default
+        if rest:
+            tail.attrib.pop("name")  # a continuation is part of this switch, not a node of its own
         if len(head) == 1:
             head, kids = head * 2, [*kids, ET.Element("AlwaysFailure")]
         element = ET.Element(f"Switch{len(head)}", name=_instance_name(spec), variable=f"{{{variable}}}")
         for index, case in enumerate(head, 1):
-            element.set(f"case_{index}", case)
+            element.set(f"case_{index}", BOOLEANS.get(case, case))
         element.extend([*kids, tail])
         return element
 
@@ -234,12 +329,21 @@ class _Exporter:
         read, written = cls.keys_read(spec.params), cls.keys_written(spec.params)
         keys = {_local(k, chain) for k in read | written}
         if leaf_id in SCRIPT_LEAVES:
+            self.note("script", spec)
             element.set("code", _script(spec, chain))
             return element, keys
         if leaf_id == "SetBlackboard" and cls.__module__ == "pegbt.skills.leaves.builtin":
+            value, entry = spec.params["value"], _local(spec.params["key"], chain)
+            if _scriptable(value):
+                # BT.CPP's SetBlackboard stores its value as text; a Script stores it as the
+                # number, boolean or string it is, as pegbt's SetBlackboard does
+                script = ET.Element("Script", name=_instance_name(spec))
+                script.set("code", f"{entry} := {_literal(value)}")
+                return script, keys
             # BT.CPP's own SetBlackboard (a tree may not define another): the entry by its name
-            element.set("value", text(spec.params["value"]))
-            element.set("output_key", _local(spec.params["key"], chain))
+            self.note("text", spec)
+            element.set("value", text(value))
+            element.set("output_key", entry)
             return element, keys
         if leaf_id in BTCPP_NODES:
             raise _refuse(spec, f"'{leaf_id}' is the name of a BehaviorTree.CPP node")
@@ -296,11 +400,13 @@ class _Exporter:
             kind, value = modifier.kind, modifier.value
             inner = element
             if kind == "guard":
-                # pegbt's guard fails the node when the condition turns false (py_trees'
-                # EternalGuard); BT.CPP's `_while` would skip it: a ReactiveSequence fails it
+                # pegbt's guard ticks its condition every tick, fails the node when it turns
+                # false and passes a skipped node on as skipped (py_trees' EternalGuard). BT.CPP's
+                # `_while` would skip the node and a ReactiveSequence would turn SKIPPED into
+                # SUCCESS; a WhileDoElse without else does as pegbt (while_do_else_node.cpp)
                 condition, used = self.node(value, chain)
                 keys |= used
-                element = ET.Element("ReactiveSequence")
+                element = ET.Element("WhileDoElse")
                 element.extend([condition, inner])
             elif kind in _PRECONDITIONS:
                 if value.leaf is not None and self.leaf_id(value.leaf) == "ScriptCondition":
@@ -358,7 +464,7 @@ class _Exporter:
                 port.text = _describe(field)
             for key, directions in sorted(keys.items()):
                 tag = "inout_port" if len(directions) == 2 else ("input_port" if "in" in directions else "output_port")
-                port = ET.SubElement(entry, tag, name=key, type=ANY_TYPE)
+                port = ET.SubElement(entry, tag, name=key, type=ENTRY_TYPE)
                 unset = f" (read as {text(cls.defaults[key])} while unset)" if key in cls.defaults else ""
                 port.text = "blackboard entry" + unset
         return model
@@ -394,15 +500,43 @@ def export_btcpp(tree: TreeSpec, names: Iterable[tuple[str, type[Skill]]] = ()) 
         main_id += "_tree"
     ids = exporter.subtree_ids({main_id, *BTCPP_NODES, *leaf_ids})
     document = ET.Element("root", BTCPP_format=FORMAT, main_tree_to_execute=main_id)
+    if tree.blackboard:
+        exporter.note("blackboard", tree.root)
+    if exporter.notes:
+        lines = [f"- {NOTES[kind]}: {', '.join(paths)}" for kind, paths in exporter.notes.items()]
+        # a comment may not hold "--" (XML 1.0, 2.5)
+        notes = "\n".join(["pegbt export notes (BehaviorTree.CPP 4.10, docs/guide/btcpp.md):", *lines])
+        document.append(ET.Comment(" " + notes.replace("--", "- -") + "\n"))
     ET.SubElement(document, "BehaviorTree", ID=main_id).append(root)
     for placeholder, body in exporter.bodies.items():
         body.set("ID", ids[placeholder])
         document.append(body)
     for element in document.iter("SubTree"):
         element.set("ID", ids[element.get("ID", "")])
+    for body in document.iter("BehaviorTree"):
+        _unique_subtree_names(body)
     document.append(exporter.nodes_model())
     ET.indent(document)
     return ET.ElementTree(document)
+
+
+def _unique_subtree_names(body: ET.Element) -> None:
+    """BT.CPP names a SubTree instance by the enclosing SubTree's path and its own name, not by
+    its parent node, and refuses a tree where two come out alike ("Duplicate SubTree path"):
+    includes of one <BehaviorTree> named alike under different parents are named by their path
+    from the tree's root instead (`first/stage`), whose last component stays pegbt's name."""
+    parents = {child: parent for parent in body.iter() for child in parent}
+    subtrees = list(body.iter("SubTree"))
+    counts = Counter(element.get("name") for element in subtrees)
+    for element in subtrees:
+        if counts[element.get("name")] < 2:
+            continue
+        names, node = [], element
+        while parents[node] is not body:  # up to the tree's root, which is not in the path
+            if node.get("name") is not None:
+                names.append(node.get("name", ""))
+            node = parents[node]
+        element.set("name", "/".join(reversed(names)))
 
 
 def project_file(document: ET.ElementTree[ET.Element], xml_name: str) -> ET.ElementTree[ET.Element]:

@@ -21,7 +21,7 @@ from py_trees.ports import PortInformation, PortsMixin
 from pegbt.core.units import DIMENSIONS, parse_quantity
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cli import main
-from pegbt.trees.export_btcpp import SI_UNITS, export_btcpp, text, write_btcpp
+from pegbt.trees.export_btcpp import BOOLEANS, SI_UNITS, export_btcpp, text, write_btcpp
 from pegbt.trees.loader import load_tree
 from pegbt.trees.spec import NodeSpec, TreeSpec
 
@@ -155,7 +155,7 @@ class _Compare:
             modifier = modifiers.pop()  # outermost first
             kind = modifier.kind
             if kind == "guard":
-                assert node.tag == "ReactiveSequence" and len(node.children) == 2
+                assert node.tag == "WhileDoElse" and len(node.children) == 2  # no else: FAILURE
                 self.node(modifier.value, node.children[0])
                 node = node.children[1]
             elif kind in ("skip_if", "success_if", "failure_if"):
@@ -205,11 +205,11 @@ class _Compare:
         assert node.tag == f"Switch{max(len(head), 2)}"
         self.entries.append((spec.key_map.name(spec.switch_key), _key(node, "variable")))
         for index, case in enumerate(head, 1):
-            assert node.attributes[f"case_{index}"] == case
+            assert node.attributes[f"case_{index}"] == BOOLEANS.get(case, case)
         for child_spec, child in zip(children[: len(head)], node.children, strict=False):
             self.node(child_spec, child)
         if len(head) == 1:  # a lone case is given twice, the second never taken
-            assert node.attributes["case_2"] == head[0] and node.children[1].tag == "AlwaysFailure"
+            assert node.attributes["case_2"] == node.attributes["case_1"] and node.children[1].tag == "AlwaysFailure"
         default = node.children[-1]
         if len(cases) > 6:
             self.switch(spec, default, cases[6:], children[6:])
@@ -221,6 +221,13 @@ class _Compare:
     def leaf(self, spec: NodeSpec, node: Any) -> None:
         assert spec.leaf is not None
         leaf_id = NAMES[spec.leaf]
+        if leaf_id == "SetBlackboard" and node.tag == "Script":  # a value a script writes as it is
+            entry, value = node.attributes["code"].split(" := ", 1)
+            written = spec.params["value"]
+            assert value == (f"'{written}'" if isinstance(written, str) else text(written))
+            # the key as its own tree names it: renamed by a remap inside the file, or by none
+            assert entry in (spec.params["key"], spec.key_map.name(spec.params["key"]).rsplit("/", 1)[-1])
+            return
         assert node.tag == leaf_id
         assert node.name.rsplit(".", 1)[-1] == spec.path.rsplit("/", 1)[-1]
         read, written = spec.leaf.keys_read(spec.params), spec.leaf.keys_written(spec.params)
@@ -445,7 +452,7 @@ def test_every_kind_and_modifier_round_trips(tmp_path: Path) -> None:
     script = document.find(".//Script")
     # BT.CPP scripts know no units and no remap: SI numbers, the renamed entry
     assert script.get("code") == "attempts += 1; distance += 0.0005"
-    assert document.find(".//SetBlackboard[@value='1']").get("output_key") == "c"
+    assert document.find(".//Script[@code='c := 1']") is not None  # a number stays a number
     assert document.find(".//*[@_skipIf='attempts > 9']") is not None
     assert document.find(".//Switch2[@case_1='a'][@case_2='a']") is not None  # a lone case
 

@@ -56,6 +56,18 @@ def test_timeout_fails_a_running_child_on_sim_time(run, tree_file, terminated) -
     assert terminated == [("/t", "INVALID")]
 
 
+def test_timeout_expires_before_a_child_that_would_finish_in_that_tick(run, tree_file) -> None:
+    # BT.CPP 4.10's Timeout: the timer halts the child when the time is up, and the next tick
+    # fails without ticking it; a 96 ms Wait under a 96 ms timeout never gets its last tick
+    result = run(tree_file("skill: Wait\nwith: {duration: 96 ms}\ntimeout: 96 ms"))
+    assert_status(result, "FAILURE")
+    assert result.reason == "/t: timeout after 0.096 s"
+    assert result.sim_time_s == pytest.approx(0.096)
+    finished = run(tree_file("skill: Wait\nwith: {duration: 88 ms}\ntimeout: 96 ms"))
+    assert_status(finished, "SUCCESS")
+    assert finished.sim_time_s == pytest.approx(0.088)
+
+
 def test_sequence_has_memory_and_reactive_sequence_does_not(run, tree_file) -> None:
     # A condition that holds only before the flag is set: the memory sequence does not look back.
     body = """

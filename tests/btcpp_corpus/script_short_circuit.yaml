@@ -1,0 +1,13 @@
+pegbt: 1
+name: script_short_circuit
+doc: "pegbt's && and || evaluate their right side only when it decides; BT.CPP evaluates both, and a key that is not set throws."
+root:
+  sequence:
+    - skill: Script
+      with: {code: "x := 1"}
+    - fallback:
+        - skill: Succeed
+        - skill: Script
+          with: {code: "y := 1"}
+    - condition: ScriptCondition
+      with: {code: "x == 1 || y == 2"}

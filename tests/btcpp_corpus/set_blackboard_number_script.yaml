@@ -1,0 +1,9 @@
+pegbt: 1
+name: set_blackboard_number_script
+doc: "SetBlackboard of a number read by a script: BT.CPP stores the text '3', pegbt the number."
+root:
+  sequence:
+    - skill: SetBlackboard
+      with: {key: count, value: 3}
+    - condition: ScriptCondition
+      with: {code: "count + 1 == 4"}
