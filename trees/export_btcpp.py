@@ -514,13 +514,13 @@ def export_btcpp(tree: TreeSpec, names: Iterable[tuple[str, type[Skill]]] = ()) 
     for element in document.iter("SubTree"):
         element.set("ID", ids[element.get("ID", "")])
     for body in document.iter("BehaviorTree"):
-        _unique_subtree_names(body)
+        _unique_subtree_names(body, main=body.get("ID") == main_id)
     document.append(exporter.nodes_model())
     ET.indent(document)
     return ET.ElementTree(document)
 
 
-def _unique_subtree_names(body: ET.Element) -> None:
+def _unique_subtree_names(body: ET.Element, main: bool) -> None:
     """BT.CPP names a SubTree instance by the enclosing SubTree's path and its own name, not by
     its parent node, and refuses a tree where two come out alike ("Duplicate SubTree path"):
     includes of one <BehaviorTree> named alike under different parents are named by their path
@@ -532,11 +532,12 @@ def _unique_subtree_names(body: ET.Element) -> None:
         if counts[element.get("name")] < 2:
             continue
         names, node = [], element
-        while parents[node] is not body:  # up to the tree's root, which is not in the path
+        while node is not body:
             if node.get("name") is not None:
                 names.append(node.get("name", ""))
             node = parents[node]
-        element.set("name", "/".join(reversed(names)))
+        # the main tree's root is named (an included tree's is not): it is in every path
+        element.set("name", "/".join(reversed(names[:-1] if main else names)))
 
 
 def project_file(document: ET.ElementTree[ET.Element], xml_name: str) -> ET.ElementTree[ET.Element]:

@@ -585,8 +585,9 @@ def initial_blackboard(tree: TreeSpec) -> dict[str, Any]:
 
 
 def reactive_warnings(tree: TreeSpec) -> list[Diagnostic]:
-    """A reactive sequence or fallback with more than one child that can stay RUNNING, which
-    BehaviorTree.CPP refuses: each tick, one of them halts the other."""
+    """A reactive sequence or fallback with more than one child that can stay RUNNING: each
+    tick, one of them halts the other. BehaviorTree.CPP 4.10 runs it so too (it throws only with
+    `ReactiveSequence::EnableException(true)`: `throw_if_multiple_running` is false by default)."""
     warnings = []
     for node in tree.root.walk():
         if node.kind in ("reactive_sequence", "reactive_fallback"):
@@ -594,7 +595,7 @@ def reactive_warnings(tree: TreeSpec) -> list[Diagnostic]:
             if len(running) > 1:
                 message = (
                     f"warning: {node.kind} {node.path} has {len(running)} children that can stay RUNNING "
-                    f"({', '.join(running)}); BehaviorTree.CPP refuses this, one halts the other"
+                    f"({', '.join(running)}); each tick one halts the other"
                 )
                 warnings.append(Diagnostic(node.file, node.line, node.col, message))
     return warnings

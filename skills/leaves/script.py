@@ -2,7 +2,8 @@
 pegbt.core.script (README, "Scripts"), parsed when the tree loads, so that a syntax error is a
 `file:line:col` diagnostic, and run through Skill.read/Skill.write, so that remapping and
 blackboard scopes apply. An error at run time (a type error, a missing key) fails the leaf with
-its message as the reason."""
+its message as the reason, where BehaviorTree.CPP 4.10's Script throws out of the tick (README,
+"Deliberate differences")."""
 
 from __future__ import annotations
 
@@ -54,7 +55,8 @@ class _ScriptLeaf(Skill):
 @register
 class Script(_ScriptLeaf):
     """Run statements on the blackboard (`attempts += 1; done = attempts >= 3`), then SUCCESS;
-    FAILURE with the reason on a type error or a key that is not set (BehaviorTree.CPP's Script)."""
+    FAILURE with the reason on a type error or a key that is not set (BehaviorTree.CPP's Script,
+    except that it throws there)."""
 
     finishes_at_once = True
 

@@ -1,6 +1,6 @@
 pegbt: 1
 name: script_short_circuit
-doc: "pegbt's && and || evaluate their right side only when it decides; BT.CPP evaluates both, and a key that is not set throws."
+doc: "pegbt's && and || evaluate their right side only when it decides, BT.CPP's both sides: the export writes each as a conditional, which BT.CPP evaluates lazily, so the unset key is never read."
 root:
   sequence:
     - skill: Script
