@@ -18,7 +18,6 @@ from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.export_btcpp import export_btcpp
 from pegbt.trees.loader import load_tree
 from pegbt.trees.standins import StandIn
-from pegbt.trees.testing import run_tree
 
 GOLDEN_FORMAT = 1
 PERIOD_MS = 8  # the clock cell's default control period, which the runner is given
@@ -62,6 +61,8 @@ def models(xml_text: str) -> str:
 def pegbt_outcome(tree_file: str | Path) -> dict[str, Any]:
     """One episode of `tree_file` on the clock cell, every leaf the cell cannot serve stood in by
     StandIn.succeed() (as the runner's leaves are): the root's status, the end time, the stages."""
+    from pegbt.trees.testing import run_tree  # the pytest plugin's runner: imported by the tests only
+
     result = run_tree(str(tree_file), "clock", stand_in_unserved=StandIn.succeed())
     return {
         "tree_status": result.tree_status,

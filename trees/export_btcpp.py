@@ -13,7 +13,9 @@ holding SI numbers (a bare number is SI in pegbt too, so the values read back in
 unchanged, and BT.CPP's `convertFromString<double>` reads them); the unit is in the port's
 description in `<TreeNodesModel>`. Vectors are `;`-separated, as BT.CPP parses
 `std::vector<double>`. See README, "Export to BehaviorTree.CPP / Groot2", for the node mapping
-and every approximation.
+and every approximation. Each choice here was checked in BehaviorTree.CPP 4.10 itself: the
+reference runner in tools/btcpp ticks the exports of a corpus of trees, and the goldens it made
+hold this module to what BT.CPP does (docs/guide/btcpp.md).
 """
 
 from __future__ import annotations
