@@ -195,7 +195,7 @@ def _statement(node: Statement, renamed: dict[str, str]) -> str:
         case Assign(key=key, op=op, value=value):
             return f"{renamed.get(key, key)} {op} {_statement(value, renamed)}"
         case Literal(value=value):
-            return f"'{value}'" if isinstance(value, str) else text(value)
+            return _literal(value)
         case Name(key=key):
             return renamed.get(key, key)
         case Unary(op=op, operand=operand):

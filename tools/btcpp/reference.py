@@ -80,6 +80,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=ROOT / CORPUS / GOLDEN)
     parser.add_argument("--show", action="store_true", help="print each corpus tree: match, or how it differs")
     args = parser.parse_args(argv)
+    if not args.runner.is_file():
+        print(f"reference.py: no runner at {args.runner} (tools/btcpp/build_btcpp.sh builds it)", file=sys.stderr)
+        return 2
     with tempfile.TemporaryDirectory() as folder:
         corpus = run_runner(args.runner, corpus_trees(ROOT), Path(folder), load_only=False)
         shipped = run_runner(args.runner, shipped_trees(), Path(folder), load_only=True)
