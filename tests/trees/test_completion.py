@@ -38,7 +38,7 @@ def complete(line: str, tmp_path: Path, shell: str = "bash") -> list[str]:
 
 
 def test_commands_and_options(tmp_path: Path) -> None:
-    assert set(complete("pegbt r", tmp_path)) == {"run", "report"}
+    assert set(complete("pegbt r", tmp_path)) == {"run", "report", "render"}
     assert set(complete("pegbt run --ce", tmp_path)) == {"--cell", "--cell-param"}
     assert "completion" in complete("pegbt ", tmp_path)
 
