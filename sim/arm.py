@@ -37,6 +37,9 @@ class SimArm:
         self.control_period = config.control_period
         self.wrist_range = config.embodiment.wrist_range
         self._wrist = WristLimit(self.tcp_pose().quaternion, self.wrist_range)
+        # the command in force, as given: ("twist" | "wrench", components, their axes as world
+        # columns); kept for a recording (pegbt.trees.scene_trace), which converts it to world
+        self.last_command: tuple[str, np.ndarray, np.ndarray] | None = None
 
     def tcp_pose(self) -> Pose:
         """The tcp's pose, read once per physics state: the world moves only when the episode
@@ -88,6 +91,7 @@ class SimArm:
         twist = np.asarray(twist, float).copy()
         twist[3:] = self._wrist.clip_angular(tcp.quaternion, twist[3:], axes)
         self._driver.command_twist(twist, axes, tcp)
+        self.last_command = ("twist", twist, axes)
 
     def command_wrench(
         self,
@@ -101,6 +105,7 @@ class SimArm:
         wrench = np.asarray(wrench, float).copy()
         wrench[3:] = self._wrist.clip_angular(self.tcp_pose().quaternion, wrench[3:], axes)
         self._driver.command_wrench(wrench, self._wrist.clip_target(target), stiffness, damping, axes)
+        self.last_command = ("wrench", wrench, axes)
 
     def hold(self) -> None:
         """Stop: track a zero twist in `world`, from where the servos' setpoint is after a twist

@@ -73,6 +73,7 @@ class SimCamera:
         self._intrinsics = intrinsics(config)
         self._intrinsics.setflags(write=False)
         self._renderer: mujoco.Renderer | None = None
+        self.last_frame: RGBDFrame | None = None  # the latest frame a leaf took, for a recording
         self._options = mujoco.MjvOption()
         self._options.sitegroup[:] = 0  # the sites mark frames (the true hole among them), not parts
 
@@ -95,7 +96,8 @@ class SimCamera:
         quat = np.empty(4)
         mujoco.mju_mat2Quat(quat, rotation.ravel())
         pose = Pose(self._data.cam_xpos[self._id].copy(), quat)
-        return RGBDFrame(rgb, depth, self._intrinsics, pose, self._clock.time)
+        self.last_frame = RGBDFrame(rgb, depth, self._intrinsics, pose, self._clock.time)
+        return self.last_frame
 
     def close(self) -> None:
         if self._renderer is not None:

@@ -93,6 +93,11 @@ class MujocoEpisode:
         if self._cameras:
             self.capabilities[Capability.CAMERA] = self._cameras[0]
 
+    @property
+    def cameras(self) -> tuple[SimCamera, ...]:
+        """Every camera of the cell, in the cell file's order (the `camera` capability is the first)."""
+        return tuple(self._cameras)
+
     def advance(self) -> None:
         """Apply the latest command for one control period, unless a fault has stopped the
         physics, and take the wrist sensor's sample if one is due."""

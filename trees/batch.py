@@ -51,6 +51,7 @@ class RunRequest:
     cell: str | None = None
     cell_params: dict[str, Any] = field(default_factory=dict)
     trace: bool = False
+    scene: bool = False  # the trace also holds what a recording needs (`--rerun`: pegbt.trees.scene_trace)
     include_path: tuple[str, ...] = ()  # --include-path folders a tree may include from
 
     def key(self) -> str:
@@ -114,7 +115,7 @@ def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
         return failed(job, f"error: cannot open {what}: {'; '.join(d.message for d in exc.diagnostics)}")
     if job.sources and (difference := first_difference(job.sources, digests)) is not None:
         return failed(job, f"error: the worker's files are not the driver's: {difference}")
-    result = run_episode(tree, cell, job.seed, trace=job.request.trace)
+    result = run_episode(tree, cell, job.seed, trace=job.request.trace, scene=job.request.scene)
     result.grid = dict(job.point)
     return result
 

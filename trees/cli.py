@@ -17,6 +17,7 @@ its handler. A plug-in that fails to load is a warning, never the end of the CLI
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import json
 import os
@@ -56,6 +57,7 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: d
     that a second run on the same trace is refused instead of interleaving with this one."""
     from pegbt.trees.batch import open_request
     from pegbt.trees.results_schema import TRACE_FORMAT
+    from pegbt.trees.trace_file import encode
 
     _, cell = open_request(request, registry)
     header = {
@@ -66,7 +68,7 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: d
         **({"grid": grid} if grid else {}),
     }
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    return LockedFile.replace(path, (json.dumps(header) + "\n").encode())
+    return LockedFile.replace(path, encode(path, [header]))
 
 
 def _episode_record(result: Any) -> dict[str, Any]:
@@ -188,6 +190,10 @@ def cmd_report(args: argparse.Namespace) -> int:
     from pegbt.trees.batch_report import is_results_file, write_report
     from pegbt.trees.report import plot_trace
 
+    if args.rerun or args.rerun_connect:
+        return _report_rerun(args)
+    if args.out is None:
+        raise InputError([Diagnostic("pegbt report", 0, 0, "--out FILE, or --rerun OUT.rrd")])
     if Path(args.out).suffix.lower() in REPORT_PAGES:
         check_outputs({"--out": args.out}, [args.trace, *([args.with_trace] if args.with_trace else [])])
         out = write_report(args.trace, args.out, trace=args.with_trace)
@@ -199,6 +205,18 @@ def cmd_report(args: argparse.Namespace) -> int:
     path = image_out({"--out": args.out}, [args.trace])
     out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages)
     print(f"wrote {out}")
+    return EXIT_OK
+
+
+def _report_rerun(args: argparse.Namespace) -> int:
+    """`pegbt report TRACE --rerun OUT.rrd`: a Rerun recording of every episode of the trace."""
+    from pegbt.trees.rerun_log import rerun_from_trace
+
+    if args.out is not None:
+        raise InputError([Diagnostic("--out", 0, 0, "with --rerun the recording is the output: one or the other")])
+    check_outputs({"--rerun": args.rerun}, [args.trace])
+    count = rerun_from_trace(args.trace, args.rerun, args.rerun_connect)
+    print(f"wrote {count} episode{'s' * (count != 1)} to {args.rerun or args.rerun_connect}")
     return EXIT_OK
 
 
@@ -386,6 +404,15 @@ def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: d
             )
 
 
+def _open_recording(args: argparse.Namespace, tree_name: str, cell_ref: str | None) -> Any:
+    """The Rerun recording of `--rerun` / `--rerun-connect` (pegbt.trees.rerun_log)."""
+    from pegbt.trees.rerun_log import RerunLog
+
+    if args.rerun:
+        Path(args.rerun).parent.mkdir(parents=True, exist_ok=True)
+    return RerunLog(f"{tree_name} on {cell_ref or 'clock'}", args.rerun, args.rerun_connect)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     """`pegbt run` and `pegbt sweep` (a run over a grid of cell parameters): one batch, on
     either backend, streamed into one results file."""
@@ -396,6 +423,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from pegbt.trees.results_file import ResultsWriter, partial_path, results_path, run_config
     from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
+    from pegbt.trees.trace_file import encode
 
     if args.resume and args.replay:
         raise InputError([Diagnostic(args.resume, 0, 0, "--resume and --replay: one or the other")])
@@ -423,6 +451,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         grid = _grid(getattr(args, "grid", None))
         if args.command == "sweep" and not grid:
             raise InputError([Diagnostic("--grid", 0, 0, "a sweep needs at least one --grid PATH=[values]")])
+    recording = bool(args.rerun or args.rerun_connect)
+    request = dataclasses.replace(request, scene=recording)  # the trace records what the recording draws
     points = Grid(grid) if grid else None  # lazy: never a list of every combination
     if points is not None:
         points.refuse_beyond()
@@ -430,6 +460,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     outputs = {
         "--json": json_out,
         "--trace": args.trace,
+        "--rerun": args.rerun,
         "--json's partial file": json_out and str(partial_path(json_out)),
     }
     read_first: list[str] = [request.tree_file, *([args.replay] if args.replay else [])]
@@ -468,13 +499,20 @@ def cmd_run(args: argparse.Namespace) -> int:
     console = output(stderr=True)
     successes = sum(e.success for e in previous)
     with _Stop() as stop:
-        # the trace first: a partial file made before a trace that cannot be opened would stay
-        trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
+        # the recording and the trace first: a partial file made before either fails would stay
+        recording_log = _open_recording(args, tree.name, cell_ref) if recording else None
+        try:
+            trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
+        except InputError:
+            if recording_log is not None:
+                recording_log.close()
+            raise
         try:
             writer = ResultsWriter(json_out, config, previous, resuming=bool(args.resume)) if json_out else None
         except InputError:
-            if trace is not None:
-                trace.close()
+            for opened in (trace, recording_log):
+                if opened is not None:
+                    opened.close()
             raise
         with episode_progress(console, disable=args.quiet) as progress:
             task = progress.add_task(
@@ -487,12 +525,16 @@ def cmd_run(args: argparse.Namespace) -> int:
                 progress.update(task, advance=1, ok=successes)
                 if writer is not None:
                     writer.add(result)
-                if trace is not None:  # streamed: a long batch never holds every sample in memory
-                    # a sweep's seeds repeat once per combination: its records name theirs
-                    tag = {"point": points.place(result.grid)} if points and result.grid else {}
-                    records = [*result.trace, _episode_record(result)]
-                    trace.append("".join(json.dumps(record | tag) + "\n" for record in records).encode())
-                    result.trace = []
+                # streamed: a long batch never holds every sample in memory; a sweep's seeds
+                # repeat once per combination: its records name theirs
+                point = points.place(result.grid) if points and result.grid else None
+                records = [*result.trace, _episode_record(result)]
+                if trace is not None:
+                    tag = {} if point is None else {"point": point}
+                    trace.append(encode(args.trace, (record | tag for record in records)))
+                if recording_log is not None:
+                    recording_log.add(records, point)
+                result.trace = []
 
             try:
                 batch = run_batch(
@@ -510,6 +552,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                 stop.raising = False  # a second signal now waits for the results to be written
                 if trace is not None:
                     trace.close()
+                if recording_log is not None:
+                    recording_log.close()
         batch.episodes = sorted([*previous, *batch.episodes], key=episode_order(points))
         batch.config = config
         if writer is not None:
@@ -609,6 +653,16 @@ def build_parser() -> argparse.ArgumentParser:
     add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 
+    def rerun_options(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument(
+            "--rerun", metavar="OUT.rrd", help="write the episodes as a Rerun recording (pegbt[rerun]; see docs/guide)"
+        )
+        sub.add_argument(
+            "--rerun-connect",
+            metavar="URL",
+            help="stream the recording live to a Rerun viewer (rerun+http://HOST:PORT/proxy; `rerun` listens on 9876)",
+        )
+
     def batch(sub: argparse.ArgumentParser) -> None:
         """The options of a batch, `pegbt run`'s and `pegbt sweep`'s."""
         sub.add_argument("tree", metavar="TREE", nargs="?", help="the tree (optional with --resume/--replay)")
@@ -618,7 +672,13 @@ def build_parser() -> argparse.ArgumentParser:
         params(sub)
         add_cell_params(sub)
         sub.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
-        sub.add_argument("--trace", metavar="OUT", help="write status changes and sensor samples as JSON Lines")
+        sub.add_argument(
+            "--trace",
+            metavar="OUT",
+            help="write status changes and sensor samples as JSON Lines (OUT.gz: compressed); with --rerun also "
+            "what rebuilds the recording (`pegbt report OUT --rerun`)",
+        )
+        rerun_options(sub)
         sub.add_argument(
             "--workers",
             type=positive_int,
@@ -651,7 +711,6 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("trace", metavar="TRACE|RESULTS", help="a --trace file, or a --json results file")
     report.add_argument(
         "--out",
-        required=True,
         metavar="FILE",
         help="an image of one traced episode (its extension gives the format), or a batch's report.html / report.md",
     )
@@ -660,6 +719,7 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument(
         "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"
     )
+    rerun_options(report)
     report.set_defaults(func=cmd_report)
     _add_plugin_commands(commands)
     return parser

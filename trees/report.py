@@ -15,8 +15,9 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
-from pegbt.core.files import MAX_TRACE_BYTES, read_bytes, write_with
+from pegbt.core.files import write_with
 from pegbt.trees.results_schema import loads, trace_record_problem
+from pegbt.trees.trace_file import trace_text
 
 
 @dataclass(frozen=True)
@@ -51,16 +52,12 @@ class TraceEpisode:
 
 
 def read_episode(trace: str | Path, seed: int | None = None, point: int | None = None) -> TraceEpisode:
-    """One episode of a trace (the first in the file unless `seed`; in a sweep's trace, whose
-    seeds repeat, that of combination `point`, its place in the grid). A last line cut off
+    """One episode of a trace, in either form (pegbt.trees.trace_file): the first in the file
+    unless `seed`; in a sweep's trace, whose seeds repeat, that of combination `point`, its
+    place in the grid. A last line cut off
     mid-write (the run was killed) is dropped with a warning: the complete episodes before it
     still plot."""
-    data = read_bytes(trace, MAX_TRACE_BYTES)
-    try:
-        text = data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        message = f"not a trace (JSON Lines): binary content at byte {exc.start}"
-        raise InputError([Diagnostic(str(trace), 0, 0, message)]) from None
+    text = trace_text(trace)
     episode = TraceEpisode(seed)
     lines = text.splitlines()
     for number, line in enumerate(lines, 1):

@@ -67,7 +67,7 @@ def run_config(
     cell = cell_file(cell_ref)
     return {
         "format": RESULTS_FORMAT,
-        "request": asdict(request) | {"trace": False},
+        "request": asdict(request) | {"trace": False, "scene": False},  # what is recorded: a record only
         "tree": {"path": str(Path(request.tree_file).resolve()), "sha256": sha256(request.tree_file)},
         "cell": {
             "ref": cell_ref or "clock",

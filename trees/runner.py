@@ -21,6 +21,7 @@ from pegbt.trees.cells import check_cell
 from pegbt.trees.composites import skipped
 from pegbt.trees.observers import Observer, PeakForce, Run, StageRecorder, TickWatcher, TraceRecorder, hooks
 from pegbt.trees.result import EpisodeResult
+from pegbt.trees.scene_trace import SceneRecorder
 from pegbt.trees.spec import NodeSpec, TreeSpec
 
 __all__ = ["EpisodeLoop", "check_cell", "run_episode"]
@@ -41,14 +42,16 @@ def run_episode(
     blackboard: Mapping[str, Any] | None = None,
     observers: Sequence[Observer[EpisodeT]] = (),
     models: Mapping[str, Any] | None = None,
+    scene: bool = False,
 ) -> EpisodeResult:
     """One episode: tick once per control period until the root finishes, the task ends the
     episode, the time limit passes or Ctrl-C; then stop the root so every running leaf
     terminates, and let the task judge. `observers` see every tick besides the runner's own;
     `models` go to the leaves as `Context.models` (role -> model, in place of the ones they
-    would load). Raises InputError, before anything ticks, when the cell lacks a capability a
-    leaf needs."""
-    loop = EpisodeLoop(tree, cell, seed, substitutions, trace, blackboard, observers, models)
+    would load); `scene` adds to the trace what a recording of the episode needs (the parts'
+    poses, the tree's graph, the blackboard, camera frames: pegbt.trees.scene_trace). Raises
+    InputError, before anything ticks, when the cell lacks a capability a leaf needs."""
+    loop = EpisodeLoop(tree, cell, seed, substitutions, trace, blackboard, observers, models, scene)
     try:
         while loop.tick() and loop.advance():
             pass
@@ -74,6 +77,7 @@ class EpisodeLoop(Generic[EpisodeT]):
         blackboard: Mapping[str, Any] | None = None,
         observers: Sequence[Observer[EpisodeT]] = (),
         models: Mapping[str, Any] | None = None,
+        scene: bool = False,
     ) -> None:
         check_cell(tree, cell, substitutions)
         self.seed = seed
@@ -100,11 +104,12 @@ class EpisodeLoop(Generic[EpisodeT]):
         self.root = build(tree.root, self.ctx, substitutions)
         self.run = Run(tree, cell, seed, self.episode, self.ctx, self.root)
         self.stages, self.peak = StageRecorder(), PeakForce()
-        self.recorder = TraceRecorder() if trace else None
+        self.recorder = TraceRecorder() if trace or scene else None
         self.observers: list[Observer[EpisodeT]] = [
             self.stages,
             self.peak,
             *([self.recorder] if self.recorder else []),
+            *([SceneRecorder(self.recorder.records)] if scene and self.recorder else []),
             *observers,
         ]
         self.watcher = TickWatcher(self.ctx, self.observers)

@@ -1,0 +1,220 @@
+"""`--rerun`: episodes as a Rerun recording, read back with Rerun's own reader (rerun.chunk's
+RrdReader) and held against the trace the same run wrote; the live stream goes to a real
+`rerun --save` server on loopback. Nothing is mocked."""
+
+from __future__ import annotations
+
+import gzip
+import json
+import socket
+import subprocess
+import sys
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+rr = pytest.importorskip("rerun", reason="the rerun extra: pip install 'pegbt[rerun]'")
+import pyarrow as pa  # noqa: E402 - rerun-sdk's own dependency, there only with it
+
+from pegbt.trees.batch import RunRequest, open_request  # noqa: E402
+from pegbt.trees.cli import main  # noqa: E402
+from pegbt.trees.report import read_episode  # noqa: E402
+from pegbt.trees.rerun_log import TIMELINE, entity  # noqa: E402
+from pegbt.trees.runner import run_episode  # noqa: E402
+from pegbt.trees.trace_file import trace_text  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+LOCK = str(ROOT / "trees" / "lock_insertion.yaml")
+VISION = str(ROOT / "trees" / "vision_adjust_insertion.yaml")
+RERUN = Path(sys.executable).with_name("rerun")  # the CLI rerun-sdk installs beside the interpreter
+
+
+def records(trace: Path) -> list[dict[str, Any]]:
+    return [json.loads(line) for line in trace_text(trace).splitlines()]
+
+
+def chunks(rrd: Path) -> list[Any]:
+    (recording,) = rr.chunk.RrdReader(rrd).recordings()  # one recording per batch
+    return list(rr.chunk.RrdReader(rrd).stream(store=recording))
+
+
+def rows(rrd: Path) -> Counter[str]:
+    """Rows on the timeline per entity, as Rerun reads the file."""
+    counted: Counter[str] = Counter()
+    for chunk in chunks(rrd):
+        if not chunk.is_static:
+            counted[chunk.entity_path.lstrip("/")] += chunk.num_rows
+    return counted
+
+
+def node_status_at(rrd: Path, key: str, node: str, t: float) -> str:
+    """The status column of the tree graph for `node` at sim time `t` (the latest row at or
+    before it)."""
+    best: tuple[int, str] | None = None
+    for chunk in chunks(rrd):
+        if chunk.entity_path != "/" + entity(key, "tree") or chunk.is_static:
+            continue
+        batch = chunk.to_record_batch()
+        times = batch.column(TIMELINE).cast(pa.int64()).to_pylist()
+        ids, statuses = batch.column("GraphNodes:node_ids").to_pylist(), batch.column("status").to_pylist()
+        for when, nodes, status in zip(times, ids, statuses, strict=True):
+            if when <= round(t * 1e9) and (best is None or when >= best[0]):
+                best = (when, status[nodes.index(node)])
+    assert best is not None
+    return best[1]
+
+
+def trace_status_at(trace: list[dict[str, Any]], seed: int, node: str, t: float) -> str:
+    status = "INVALID"
+    for record in trace:
+        if record.get("type") == "status" and record["seed"] == seed and record["path"] == node and record["t"] <= t:
+            status = record["new"]
+    return status
+
+
+@pytest.fixture(scope="module")
+def lock_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    """Two lock-insertion episodes, with a recording and a compact trace."""
+    folder = tmp_path_factory.mktemp("lock")
+    rrd, trace = folder / "lock.rrd", folder / "lock.jsonl.gz"
+    assert main(["run", LOCK, "--episodes", "2", "--quiet", "--rerun", str(rrd), "--trace", str(trace)]) == 0
+    return rrd, trace
+
+
+def test_each_entity_has_a_sample_per_record_of_the_trace(lock_run) -> None:
+    rrd, trace_file = lock_run
+    trace, counted = records(trace_file), rows(rrd)
+    for seed in (0, 1):
+        mine = [r for r in trace if r.get("seed") == seed]
+        frames = [r for r in mine if r["type"] == "frame"]
+        samples = [r for r in mine if r["type"] == "sample"]
+        statuses = [r for r in mine if r["type"] == "status"]
+        (scene,) = [r for r in mine if r["type"] == "scene"]
+        key = str(seed)
+        assert set(scene["moving"]) == {"fixture", "peg"}  # the lock base on its compliant mount, the key
+        for body in scene["moving"]:
+            assert counted[entity(key, "cell", body)] == len(frames)
+        assert counted[entity(key, "cell", "hole", "true")] == len(frames)
+        assert counted[entity(key, "cell", "hole", "perceived")] == len(frames)
+        for signal in ("force", "torque", "force_norm"):
+            assert counted[entity(key, "wrench", signal)] == len(samples)
+        assert counted[entity(key, "depth")] == len(samples)
+        assert counted[entity(key, "command", "twist")] + counted[entity(key, "command", "wrench")] == sum(
+            "command" in f for f in frames
+        )
+        assert counted[entity(key, "tree", "log")] == len(statuses)
+        ticks_with_changes = len({r["t"] for r in statuses})
+        assert counted[entity(key, "tree")] == ticks_with_changes + 1  # and the idle tree at the start
+        assert counted[entity(key, "blackboard")] == sum(r["type"] == "blackboard" for r in mine)
+    static = {c.entity_path for c in chunks(rrd) if c.is_static}
+    assert "/" + entity("0", "cell", "fixture", "geom0") in static  # the parts drawn from the model's geoms
+    assert "/__properties/episode_1" in static  # each episode's outcome, to filter on
+
+
+def test_a_nodes_status_at_a_chosen_time_is_the_traces(lock_run) -> None:
+    rrd, trace_file = lock_run
+    trace = records(trace_file)
+    changes = [r for r in trace if r.get("type") == "status" and r["seed"] == 0]
+    nodes = {r["path"] for r in changes}
+    end = max(r["t"] for r in changes)
+    checked = Counter()
+    for node in sorted(nodes):
+        for t in (0.5 * end, 0.3 * end, 0.9 * end, end + 1.0):
+            expected = trace_status_at(trace, 0, node, t)
+            assert node_status_at(rrd, "0", node, t) == expected, (node, t)
+            checked[expected] += 1
+    assert checked["RUNNING"] and checked["SUCCESS"]  # the check saw nodes in more than one state
+
+
+def test_a_trace_rebuilds_the_same_recording(lock_run, tmp_path, capsys) -> None:
+    rrd, trace = lock_run
+    rebuilt = tmp_path / "rebuilt.rrd"
+    assert main(["report", str(trace), "--rerun", str(rebuilt)]) == 0
+    assert "wrote 2 episodes" in capsys.readouterr().out
+    assert rows(rebuilt) == rows(rrd)
+
+
+def test_recording_leaves_the_episodes_bit_identical() -> None:
+    tree, cell = open_request(RunRequest(LOCK))
+    plain, recorded = (run_episode(tree, cell, 3, trace=True, scene=scene) for scene in (False, True))
+    mine = plain.to_json() | {"wall_time_s": 0}
+    assert recorded.to_json() | {"wall_time_s": 0} == mine
+    kept = [r for r in recorded.trace if r["type"] in ("sample", "status")]
+    assert kept == plain.trace  # every sample and status change, to the last bit
+
+
+def test_a_camera_cell_records_its_frames_with_the_located_hole(tmp_path) -> None:
+    rrd, trace_file = tmp_path / "vision.rrd", tmp_path / "vision.jsonl"
+    assert main(["run", VISION, "--quiet", "--rerun", str(rrd), "--trace", str(trace_file)]) == 0
+    images = [r for r in records(trace_file) if r.get("type") == "image"]
+    assert images and images[0]["camera"] == "overhead"
+    counted = rows(rrd)
+    assert counted[entity("0", "cell", "camera", "overhead")] == len(images)
+    assert counted[entity("0", "cell", "camera", "overhead", "holes")] == len(images)
+    (holes,) = [c for c in chunks(rrd) if c.entity_path.endswith("/holes")][:1]
+    labels = holes.to_record_batch().column("Points2D:labels").to_pylist()[0]
+    assert labels == ["true hole", "perceived hole"]
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+@pytest.mark.filterwarnings("ignore:RRD file has no footer")  # a live stream has no end to put one at
+def test_the_recording_streams_live_to_a_viewer_server(tmp_path) -> None:
+    port, saved = _free_port(), tmp_path / "received.rrd"
+    server = subprocess.Popen(
+        [str(RERUN), "--bind", "127.0.0.1", "--port", str(port), "--save", str(saved)],
+        env={"RERUN_ANALYTICS": "0", "PATH": "/usr/bin:/bin"},
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            with socket.socket() as probe:
+                if probe.connect_ex(("127.0.0.1", port)) == 0:
+                    break
+            time.sleep(0.1)
+        url = f"rerun+http://127.0.0.1:{port}/proxy"
+        args = ["run", LOCK, "--quiet", "--cell-param", "time_limit=1 s", "--rerun-connect", url]
+        assert main(args) == 0  # the episode ends on the time limit: what counts is the stream
+    finally:
+        time.sleep(1.0)  # the server writes what it received as it arrives
+        server.terminate()
+        server.wait(timeout=30)
+    counted = rows(saved)
+    assert counted[entity("0", "cell", "peg")] > 100  # 1 s of 8 ms periods
+    assert counted[entity("0", "tree")] >= 2
+
+
+def test_bad_requests_are_one_line(tmp_path, capsys) -> None:
+    assert main(["report", str(tmp_path / "missing.jsonl"), "--rerun", str(tmp_path / "x.rrd")]) == 2
+    assert "file not found" in capsys.readouterr().err
+    assert main(["report", str(tmp_path / "missing.jsonl")]) == 2
+    assert "--out FILE, or --rerun OUT.rrd" in capsys.readouterr().err
+    empty = tmp_path / "empty.jsonl.gz"
+    empty.write_bytes(gzip.compress(b'{"type": "run", "tree": "t", "cell": "c"}\n'))
+    assert main(["report", str(empty), "--rerun", str(tmp_path / "x.rrd")]) == 2
+    assert "holds no episode" in capsys.readouterr().err
+    assert not (tmp_path / "x.rrd").exists()
+
+
+def test_the_compact_trace_reads_as_the_plain_one(lock_run, tmp_path) -> None:
+    _, compact = lock_run
+    plain = tmp_path / "lock.jsonl"
+    plain.write_text(gzip.decompress(compact.read_bytes()).decode())
+    assert compact.stat().st_size * 3 < plain.stat().st_size
+    for seed in (0, 1):
+        a, b = read_episode(compact, seed), read_episode(plain, seed)
+        assert (a.statuses, a.samples, a.verdict) == (b.statuses, b.samples, b.verdict)
+    cut = tmp_path / "cut.jsonl.gz"  # killed mid-write: the episodes before the last member still read
+    data = compact.read_bytes()
+    cut.write_bytes(data[: len(data) - 1000])
+    assert read_episode(cut, 0).verdict is not None
+    assert main(["report", str(compact), "--seed", "1", "--out", str(tmp_path / "one.png")]) == 0

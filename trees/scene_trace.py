@@ -1,0 +1,174 @@
+"""What a recording of an episode needs beyond the trace's status records and samples, recorded
+into the same trace so that `pegbt report TRACE --rerun OUT.rrd` rebuilds the recording from the
+file alone (docs/guide/rerun.md). Only when asked (`pegbt run --rerun`): off, no observer is
+attached and nothing is read.
+
+Records, beside TraceRecorder's (each with "seed" and "t"):
+
+- `{"type": "scene"}` once, at the start: the tree as a graph (`nodes`: path, name, kind;
+  `edges`: parent path, child path), the guards' force limits (`guards`: path, max_force),
+  and on a MuJoCo cell its drawn geoms (pegbt.sim.scene.geoms), the bodies that move
+  (`moving`), the poses of those that do not (`fixed`: name -> pose) and its `cameras`.
+- `{"type": "frame"}` whenever the world has moved (as a sample): `poses` of the moving bodies
+  (x y z, w x y z, in `moving`'s order), the true `hole` and the `perceived` hole frames, and the
+  arm's `command` in force (`{"twist" | "wrench": six components in world}`).
+- `{"type": "blackboard"}` after a tick that changed entries: `set` (key -> text), `removed`.
+- `{"type": "image"}` after a tick in which a leaf took a camera frame: its `camera`, `width`,
+  `height`, `intrinsics` (3x3 rows), optical-frame `pose` and `rgb` (zlib, then base64).
+
+Reading the truth here is allowed: observers may, skills never may (pegbt.trees.observers).
+"""
+
+from __future__ import annotations
+
+import base64
+import contextlib
+import zlib
+from typing import Any
+
+import numpy as np
+from py_trees.behaviour import Behaviour
+
+from pegbt.trees.observers import Observer, Run
+
+__all__ = ["SceneRecorder", "blackboard_text"]
+
+IMAGE_COMPRESSION = 6  # zlib level of a frame's pixels: most of the size away at a fraction of 9's time
+TEXT_LIMIT = 200  # characters of a blackboard value kept: a viewer's table cell, not a dump
+
+
+def blackboard_text(value: Any) -> str:
+    """A blackboard value as a table shows it: numbers short, arrays as lists, long text cut."""
+    if isinstance(value, float):
+        text = f"{value:.6g}"
+    elif isinstance(value, np.ndarray):
+        text = np.array2string(value, precision=4, separator=", ", threshold=12)
+    elif type(value).__repr__ is object.__repr__:  # an object's address says nothing and differs per run
+        text = f"<{type(value).__name__}>"
+    else:
+        text = repr(value)
+    return text if len(text) <= TEXT_LIMIT else text[: TEXT_LIMIT - 1] + "…"
+
+
+def _pose(pose: Any) -> list[float]:
+    from pegbt.sim.scene import numbers
+
+    return numbers(np.concatenate([pose.position, pose.quaternion]))
+
+
+def _below(behaviour: Behaviour) -> list[Behaviour]:
+    """The behaviours directly below `behaviour`: a guard's or a precondition's condition, then
+    its children."""
+    condition = getattr(behaviour, "condition", None)
+    return [*([condition] if isinstance(condition, Behaviour) else []), *behaviour.children]
+
+
+def _walk(behaviour: Behaviour) -> list[Behaviour]:
+    return [behaviour, *(b for child in _below(behaviour) for b in _walk(child))]
+
+
+def tree_graph(root: Behaviour) -> tuple[list[dict[str, str]], list[list[str]]]:
+    """The nodes (those with a path, as status records name them), in the file's order, and the
+    parent-child edges of a built tree; a wrapper without a path (inside a decorated node) is
+    passed through to the nearest ancestor with one."""
+    nodes: list[dict[str, str]] = []
+    edges: list[list[str]] = []
+
+    def visit(behaviour: Behaviour, parent: str | None) -> None:
+        path = getattr(behaviour, "pegbt_path", None)
+        if path is not None:
+            nodes.append({"path": path, "name": path.rsplit("/", 1)[-1], "kind": type(behaviour).__name__})
+            if parent is not None:
+                edges.append([parent, path])
+            parent = path
+        for child in _below(behaviour):
+            visit(child, parent)
+
+    visit(root, None)
+    return nodes, edges
+
+
+class SceneRecorder(Observer[Any]):
+    """Appends the records above to `records` (the episode's TraceRecorder's list, so that they
+    interleave with its samples in time)."""
+
+    def __init__(self, records: list[dict[str, Any]]) -> None:
+        self.records = records
+        self._run: Run[Any] | None = None
+        self._bodies: list[int] = []
+        self._blackboard: dict[str, str] = {}
+        self._frames: dict[str, Any] = {}  # camera name -> the last frame recorded
+
+    def episode_started(self, run: Run[Any]) -> None:
+        self._run = run
+        nodes, edges = tree_graph(run.root)
+        guards = []  # the leaves that bound the wrist force (ForceBelow), as their arguments say
+        for behaviour in _walk(run.root):
+            path, args = getattr(behaviour, "pegbt_path", None), getattr(behaviour, "args", None) or {}
+            if path is not None and "max_force" in args:
+                guards.append({"path": path, "max_force": float(args["max_force"])})
+        scene: dict[str, Any] = {"type": "scene", **self._stamp(), "nodes": nodes, "edges": edges, "guards": guards}
+        model = getattr(run.episode, "model", None)
+        if model is not None:  # a MuJoCo cell's: the clock cell has the tree alone
+            from pegbt.sim import scene as parts
+
+            drawn = parts.drawn_bodies(model)
+            self._bodies = parts.moving_bodies(model, drawn)
+            fixed = [b for b in drawn if b not in self._bodies]
+            scene["geoms"] = parts.geoms(model)
+            scene["moving"] = [parts.body_name(model, b) for b in self._bodies]
+            poses = parts.body_poses(run.episode.data, fixed)
+            scene["fixed"] = {parts.body_name(model, b): pose for b, pose in zip(fixed, poses, strict=True)}
+            scene["cameras"] = [c.config.name for c in getattr(run.episode, "cameras", ())]
+        self.records.append(scene)
+        self.advanced(run)
+        self.tick_ended(run.ctx.clock.time)  # the blackboard as the tree starts
+
+    def _stamp(self) -> dict[str, Any]:
+        assert self._run is not None  # set by episode_started
+        return {"seed": self._run.seed, "t": self._run.ctx.clock.time}
+
+    def advanced(self, run: Run[Any]) -> None:
+        episode = getattr(run.episode, "model", None) and run.episode
+        if episode is None:
+            return
+        from pegbt.sim.scene import body_poses, numbers
+
+        frame: dict[str, Any] = {"type": "frame", **self._stamp(), "poses": body_poses(episode.data, self._bodies)}
+        frame["hole"] = _pose(episode.task.true_hole_pose())
+        perception = episode.capabilities.get("perception")
+        with contextlib.suppress(AttributeError, RuntimeError):  # none, or a camera cell before its hole is located
+            frame["perceived"] = _pose(perception.perceived_hole_pose())
+        command = getattr(episode.capabilities.get("arm"), "last_command", None)
+        if command is not None:
+            kind, values, axes = command
+            frame["command"] = {kind: numbers(np.concatenate([axes @ values[:3], axes @ values[3:]]))}
+        self.records.append(frame)
+
+    def tick_ended(self, now: float) -> None:
+        assert self._run is not None  # set by episode_started
+        texts = {str(key): blackboard_text(value) for key, value in self._run.ctx.blackboard.items()}
+        changed = {key: text for key, text in texts.items() if self._blackboard.get(key) != text}
+        removed = [key for key in self._blackboard if key not in texts]
+        if changed or removed:
+            self.records.append({"type": "blackboard", **self._stamp(), "set": changed, "removed": removed})
+            self._blackboard = texts
+        for camera in getattr(self._run.episode, "cameras", ()):
+            frame = camera.last_frame
+            if frame is not None and frame is not self._frames.get(camera.config.name):
+                self._frames[camera.config.name] = frame
+                self.records.append(self._image(camera.config.name, frame))
+
+    def _image(self, name: str, frame: Any) -> dict[str, Any]:
+        height, width = frame.rgb.shape[:2]
+        pixels = zlib.compress(np.ascontiguousarray(frame.rgb, np.uint8).tobytes(), IMAGE_COMPRESSION)
+        return {
+            "type": "image",
+            **self._stamp(),
+            "camera": name,
+            "width": width,
+            "height": height,
+            "intrinsics": np.asarray(frame.intrinsics, float).tolist(),
+            "pose": _pose(frame.pose),
+            "rgb": base64.b64encode(pixels).decode("ascii"),
+        }
