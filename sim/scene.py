@@ -27,7 +27,7 @@ SHAPES = {
 
 def numbers(values: np.ndarray) -> list[float]:
     """`values` flat, rounded for a viewer."""
-    return [round(float(v), POSITION_DIGITS) for v in np.ravel(values)]
+    return np.round(np.ravel(values).astype(float), POSITION_DIGITS).tolist()
 
 
 def body_name(model: mujoco.MjModel, body: int) -> str:

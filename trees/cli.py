@@ -210,12 +210,16 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def _report_rerun(args: argparse.Namespace) -> int:
     """`pegbt report TRACE --rerun OUT.rrd`: a Rerun recording of every episode of the trace."""
+    from pegbt.trees.batch_report import is_results_file
     from pegbt.trees.rerun_log import rerun_from_trace
 
     if args.out is not None:
         raise InputError([Diagnostic("--out", 0, 0, "with --rerun the recording is the output: one or the other")])
     check_outputs({"--rerun": args.rerun}, [args.trace])
-    count = rerun_from_trace(args.trace, args.rerun, args.rerun_connect)
+    if is_results_file(args.trace):
+        message = "a results file: a recording is made from the run's --trace (recorded with --rerun for the 3D view)"
+        raise InputError([Diagnostic(args.trace, 0, 0, message)])
+    count = rerun_from_trace(args.trace, args.rerun, args.rerun_connect, args.seed)
     print(f"wrote {count} episode{'s' * (count != 1)} to {args.rerun or args.rerun_connect}")
     return EXIT_OK
 
@@ -714,7 +718,9 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="FILE",
         help="an image of one traced episode (its extension gives the format), or a batch's report.html / report.md",
     )
-    report.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
+    report.add_argument(
+        "--seed", type=seed, help="which episode of the trace (default: the first; with --rerun, every one)"
+    )
     report.add_argument("--stages", default=None, metavar="GLOB", help="nodes to shade (default: the root's children)")
     report.add_argument(
         "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"

@@ -26,6 +26,7 @@ the same data.
 from __future__ import annotations
 
 import base64
+import os
 import zlib
 from collections import defaultdict
 from collections.abc import Iterable, Sequence
@@ -84,8 +85,12 @@ class RerunLog:
         self.rr, self.rrb = rr, rrb
         self.stream = rr.RecordingStream(APPLICATION_ID, send_properties=True)
         sinks: list[Any] = []
-        if save is not None:
-            sinks.append(rr.FileSink(str(save)))
+        # the file is written beside its name and moved there on close (also after Ctrl-C, with
+        # the episodes finished), so that the name never holds half a recording
+        self._save = Path(save) if save is not None else None
+        self._temporary = self._save and self._save.with_name(f".{self._save.name}.{os.getpid()}.tmp")
+        if self._temporary is not None:
+            sinks.append(rr.FileSink(str(self._temporary)))
         if connect is not None:
             sinks.append(rr.GrpcSink(connect))
         self.stream.set_sinks(*sinks)
@@ -97,12 +102,22 @@ class RerunLog:
             self._send_blueprint()
         self.stream.flush()
         self.stream.disconnect()
+        if self._save is not None and self._temporary is not None:
+            try:
+                os.replace(self._temporary, self._save)
+            except OSError as exc:
+                raise InputError([Diagnostic(str(self._save), 0, 0, f"cannot write: {exc.strerror}")]) from None
 
     def __enter__(self) -> RerunLog:
         return self
 
-    def __exit__(self, *_exc: object) -> None:
-        self.close()
+    def __exit__(self, kind: type[BaseException] | None, *_exc: object) -> None:
+        if kind is None or issubclass(kind, KeyboardInterrupt):  # Ctrl-C keeps the episodes finished
+            self.close()
+            return
+        self.stream.disconnect()  # a bad record: no recording of half the input
+        if self._temporary is not None:
+            self._temporary.unlink(missing_ok=True)
 
     # -- one episode ----------------------------------------------------------------------------
 
@@ -258,7 +273,7 @@ class RerunLog:
         for image in images:
             path = entity(key, "cell", "camera", image["camera"])
             pose, width, height = image["pose"], image["width"], image["height"]
-            pixels = np.frombuffer(zlib.decompress(base64.b64decode(image["rgb"])), np.uint8)
+            pixels = np.frombuffer(_pixels(image["rgb"], width * height * 3), np.uint8)
             stream.set_time(TIMELINE, duration=image["t"])
             stream.log(  # one row per frame: where the camera was, its pinhole, the pixels
                 path,
@@ -355,6 +370,14 @@ def _shape(rr: Any, geom: dict[str, Any]) -> Any:
     return rr.Mesh3D(vertex_positions=vertices, triangle_indices=triangles, albedo_factor=colour[0])
 
 
+def _pixels(text: str, size: int) -> bytes:
+    """An image record's pixels, decompressed no further than the `size` its shape gives."""
+    pixels = zlib.decompressobj().decompress(base64.b64decode(text, validate=True), size + 1)
+    if len(pixels) != size:
+        raise ValueError(f"an image record's pixels are not its width x height x 3 ({size:,} bytes)")
+    return pixels
+
+
 def _project(image: dict[str, Any], point: Sequence[float]) -> list[float] | None:
     """Pixel of a world point in a frame (optical frame: +z along the view); None behind it."""
     pose = image["pose"]
@@ -388,9 +411,12 @@ def _cell_text(text: str) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
-def rerun_from_trace(trace: str | Path, save: str | Path | None, connect: str | None = None) -> int:
-    """A recording of every episode of a trace (either form); returns how many episodes."""
-    from pegbt.trees.results_schema import loads
+def rerun_from_trace(
+    trace: str | Path, save: str | Path | None, connect: str | None = None, seed: int | None = None
+) -> int:
+    """A recording of every episode of a trace (either form), or of those with `seed`;
+    returns how many episodes."""
+    from pegbt.trees.results_schema import loads, trace_record_problem
     from pegbt.trees.trace_file import trace_text
 
     text = trace_text(trace)
@@ -403,16 +429,20 @@ def rerun_from_trace(trace: str | Path, save: str | Path | None, connect: str | 
             if number == len(text.splitlines()) and not text.endswith("\n"):
                 break  # cut off mid-write: the episodes before it are whole
             raise InputError([Diagnostic(str(trace), number, 1, "not a trace record")]) from None
-        if not isinstance(record, dict):
-            raise InputError([Diagnostic(str(trace), number, 1, "not a trace record: a record is a JSON object")])
+        problem = trace_record_problem(record)
+        if problem:
+            raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
         if record.get("type") == "run":
             header = record
-        elif "seed" in record:
+        elif "seed" in record and seed in (None, record["seed"]):
             episodes.setdefault((record.get("point"), record["seed"]), []).append(record)
     if not episodes:
-        raise InputError([Diagnostic(str(trace), 0, 0, "holds no episode")])
+        raise InputError([Diagnostic(str(trace), 0, 0, "holds no episode" + ("" if seed is None else f" {seed}"))])
     name = f"{Path(str(header.get('tree', 'pegbt'))).stem} on {header.get('cell', '?')}"
     with RerunLog(name, save, connect) as log:
-        for (point, _), records in episodes.items():
-            log.add(records, point)
+        for (point, seed_of), records in episodes.items():
+            try:
+                log.add(records, point)
+            except (ValueError, zlib.error) as exc:  # records that pass their schema and still do not fit
+                raise InputError([Diagnostic(str(trace), 0, 0, f"episode {seed_of}: {exc}")]) from None
     return len(episodes)

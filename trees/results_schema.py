@@ -93,6 +93,8 @@ CONFIG_SCHEMA: dict[str, Any] = {
 TRACE_FORMAT = 1  # the header record's `format`; traces written before it hold none
 
 _NUMBERS = {"type": "array", "items": {"type": "number"}}
+_POSE = {**_NUMBERS, "minItems": 7, "maxItems": 7}  # x y z, w x y z
+_SIX = {**_NUMBERS, "minItems": 6, "maxItems": 6}
 _TRACE_RECORDS: dict[str, dict[str, Any]] = {
     "run": {
         "type": "object",
@@ -126,6 +128,90 @@ _TRACE_RECORDS: dict[str, dict[str, Any]] = {
             "wrench": {**_NUMBERS, "minItems": 6, "maxItems": 6},
             "tcp": {**_NUMBERS, "minItems": 3, "maxItems": 3},
             "depth": {"type": "number"},
+            "point": _COUNT,
+        },
+    },
+    # what `--rerun` adds (pegbt.trees.scene_trace): checked before a recording is built from them
+    "scene": {
+        "type": "object",
+        "required": ["seed", "t", "nodes", "edges", "guards"],
+        "properties": {
+            "seed": _COUNT,
+            "t": _TIME,
+            "nodes": {"type": "array", "items": {"type": "object", "required": ["path", "name"]}},
+            "edges": {
+                "type": "array",
+                "items": {"type": "array", "items": {"type": "string"}, "minItems": 2, "maxItems": 2},
+            },
+            "guards": {"type": "array", "items": {"type": "object", "required": ["path", "max_force"]}},
+            "geoms": {
+                "type": "array",
+                "items": {
+                    "type": "object",
+                    "required": ["body", "shape", "size", "pose", "rgba"],
+                    "properties": {
+                        "shape": {"enum": ["plane", "sphere", "capsule", "ellipsoid", "cylinder", "box", "mesh"]},
+                        "size": {**_NUMBERS, "minItems": 3, "maxItems": 3},
+                        "pose": _POSE,
+                        "rgba": {**_NUMBERS, "minItems": 4, "maxItems": 4},
+                        "vertices": _NUMBERS,
+                        "triangles": {"type": "array", "items": _COUNT},
+                    },
+                },
+            },
+            "moving": {"type": "array", "items": {"type": "string"}},
+            "fixed": {"type": "object", "additionalProperties": _POSE},
+            "cameras": {"type": "array", "items": {"type": "string"}},
+            "point": _COUNT,
+        },
+    },
+    "frame": {
+        "type": "object",
+        "required": ["seed", "t", "poses", "hole"],
+        "properties": {
+            "seed": _COUNT,
+            "t": _TIME,
+            "poses": {"type": "array", "items": _POSE},
+            "hole": _POSE,
+            "perceived": _POSE,
+            "command": {
+                "type": "object",
+                "minProperties": 1,
+                "maxProperties": 1,
+                "properties": {"twist": _SIX, "wrench": _SIX},
+                "additionalProperties": False,
+            },
+            "point": _COUNT,
+        },
+    },
+    "blackboard": {
+        "type": "object",
+        "required": ["seed", "t", "set", "removed"],
+        "properties": {
+            "seed": _COUNT,
+            "t": _TIME,
+            "set": {"type": "object", "additionalProperties": {"type": "string"}},
+            "removed": {"type": "array", "items": {"type": "string"}},
+            "point": _COUNT,
+        },
+    },
+    "image": {
+        "type": "object",
+        "required": ["seed", "t", "camera", "width", "height", "intrinsics", "pose", "rgb"],
+        "properties": {
+            "seed": _COUNT,
+            "t": _TIME,
+            "camera": {"type": "string"},
+            "width": {"type": "integer", "minimum": 1, "maximum": 8192},
+            "height": {"type": "integer", "minimum": 1, "maximum": 8192},
+            "intrinsics": {
+                "type": "array",
+                "items": {**_NUMBERS, "minItems": 3, "maxItems": 3},
+                "minItems": 3,
+                "maxItems": 3,
+            },
+            "pose": _POSE,
+            "rgb": {"type": "string"},
             "point": _COUNT,
         },
     },

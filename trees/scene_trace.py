@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import base64
 import contextlib
+import copy
 import zlib
 from typing import Any
 
@@ -50,10 +51,38 @@ def blackboard_text(value: Any) -> str:
     return text if len(text) <= TEXT_LIMIT else text[: TEXT_LIMIT - 1] + "…"
 
 
-def _pose(pose: Any) -> list[float]:
-    from pegbt.sim.scene import numbers
+_ABSENT = object()
 
-    return numbers(np.concatenate([pose.position, pose.quaternion]))
+
+def _row(pose: Any) -> np.ndarray:
+    """A pose as one row: x y z, w x y z."""
+    return np.hstack([pose.position, pose.quaternion])[None]
+
+
+def _snapshot(value: Any) -> Any:
+    """What `value` is now, kept to tell a later change: arrays and containers are copied (a
+    leaf may change them in place), anything else is kept as it is."""
+    if isinstance(value, np.ndarray):
+        return value.copy()
+    if isinstance(value, list | dict | set):
+        return copy.deepcopy(value)
+    return value
+
+
+def _differs(kept: Any, value: Any) -> bool:
+    """Whether `value` is not what was recorded: read cheaply every tick, so the entry's text is
+    made only when it changed."""
+    if kept is _ABSENT:
+        return True
+    if isinstance(kept, np.ndarray) or isinstance(value, np.ndarray):
+        same = isinstance(kept, np.ndarray) and isinstance(value, np.ndarray) and kept.shape == value.shape
+        return not (same and np.array_equal(kept, value))
+    if kept is value and not isinstance(value, list | dict | set):
+        return False
+    try:
+        return bool(kept != value)
+    except Exception:  # noqa: BLE001 - a value that cannot be compared counts as changed
+        return True
 
 
 def _below(behaviour: Behaviour) -> list[Behaviour]:
@@ -96,7 +125,8 @@ class SceneRecorder(Observer[Any]):
         self.records = records
         self._run: Run[Any] | None = None
         self._bodies: list[int] = []
-        self._blackboard: dict[str, str] = {}
+        self._data: Any = None  # a MuJoCo episode's data; None on a cell without parts (the clock)
+        self._blackboard: dict[Any, Any] = {}  # each entry as last recorded (_snapshot)
         self._frames: dict[str, Any] = {}  # camera name -> the last frame recorded
 
     def episode_started(self, run: Run[Any]) -> None:
@@ -112,6 +142,7 @@ class SceneRecorder(Observer[Any]):
         if model is not None:  # a MuJoCo cell's: the clock cell has the tree alone
             from pegbt.sim import scene as parts
 
+            self._data = run.episode.data
             drawn = parts.drawn_bodies(model)
             self._bodies = parts.moving_bodies(model, drawn)
             fixed = [b for b in drawn if b not in self._bodies]
@@ -129,30 +160,43 @@ class SceneRecorder(Observer[Any]):
         return {"seed": self._run.seed, "t": self._run.ctx.clock.time}
 
     def advanced(self, run: Run[Any]) -> None:
-        episode = getattr(run.episode, "model", None) and run.episode
-        if episode is None:
+        episode = run.episode
+        if self._data is None:
             return
-        from pegbt.sim.scene import body_poses, numbers
-
-        frame: dict[str, Any] = {"type": "frame", **self._stamp(), "poses": body_poses(episode.data, self._bodies)}
-        frame["hole"] = _pose(episode.task.true_hole_pose())
-        perception = episode.capabilities.get("perception")
+        rows = [self._data.xpos[self._bodies], self._data.xquat[self._bodies]]  # one rounding for the lot
+        hole = episode.task.true_hole_pose()
+        perceived = None
         with contextlib.suppress(AttributeError, RuntimeError):  # none, or a camera cell before its hole is located
-            frame["perceived"] = _pose(perception.perceived_hole_pose())
+            perceived = episode.capabilities["perception"].perceived_hole_pose()
+        poses = [np.hstack(rows), *(_row(p) for p in (hole, perceived) if p is not None)]
         command = getattr(episode.capabilities.get("arm"), "last_command", None)
         if command is not None:
-            kind, values, axes = command
-            frame["command"] = {kind: numbers(np.concatenate([axes @ values[:3], axes @ values[3:]]))}
+            _, values, axes = command
+            poses.append(np.concatenate([axes @ values[:3], axes @ values[3:], [0.0]])[None])  # a row of 7
+        from pegbt.sim.scene import POSITION_DIGITS
+
+        table = np.round(np.vstack(poses), POSITION_DIGITS).tolist()
+        count = len(self._bodies)
+        frame: dict[str, Any] = {"type": "frame", **self._stamp(), "poses": table[:count], "hole": table[count]}
+        if perceived is not None:
+            frame["perceived"] = table[count + 1]
+        if command is not None:
+            frame["command"] = {command[0]: table[-1][:6]}
         self.records.append(frame)
 
     def tick_ended(self, now: float) -> None:
         assert self._run is not None  # set by episode_started
-        texts = {str(key): blackboard_text(value) for key, value in self._run.ctx.blackboard.items()}
-        changed = {key: text for key, text in texts.items() if self._blackboard.get(key) != text}
-        removed = [key for key in self._blackboard if key not in texts]
+        blackboard = self._run.ctx.blackboard
+        changed = {}
+        for key, value in blackboard.items():
+            if _differs(self._blackboard.get(key, _ABSENT), value):
+                self._blackboard[key] = _snapshot(value)
+                changed[str(key)] = blackboard_text(value)
+        removed = [key for key in self._blackboard if key not in blackboard]
+        for key in removed:
+            del self._blackboard[key]
         if changed or removed:
             self.records.append({"type": "blackboard", **self._stamp(), "set": changed, "removed": removed})
-            self._blackboard = texts
         for camera in getattr(self._run.episode, "cameras", ()):
             frame = camera.last_frame
             if frame is not None and frame is not self._frames.get(camera.config.name):
@@ -169,6 +213,6 @@ class SceneRecorder(Observer[Any]):
             "width": width,
             "height": height,
             "intrinsics": np.asarray(frame.intrinsics, float).tolist(),
-            "pose": _pose(frame.pose),
+            "pose": np.round(_row(frame.pose)[0], 9).tolist(),  # as exact as the intrinsics: it places pixels
             "rgb": base64.b64encode(pixels).decode("ascii"),
         }

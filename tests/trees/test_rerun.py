@@ -135,6 +135,10 @@ def test_a_trace_rebuilds_the_same_recording(lock_run, tmp_path, capsys) -> None
     assert main(["report", str(trace), "--rerun", str(rebuilt)]) == 0
     assert "wrote 2 episodes" in capsys.readouterr().out
     assert rows(rebuilt) == rows(rrd)
+    assert [p.name for p in tmp_path.iterdir()] == ["rebuilt.rrd"]  # written beside, then moved into place
+    one = tmp_path / "one.rrd"
+    assert main(["report", str(trace), "--rerun", str(one), "--seed", "1"]) == 0
+    assert {path.split("/")[1] for path in rows(one)} == {"1"}
 
 
 def test_recording_leaves_the_episodes_bit_identical() -> None:
@@ -202,6 +206,17 @@ def test_bad_requests_are_one_line(tmp_path, capsys) -> None:
     empty.write_bytes(gzip.compress(b'{"type": "run", "tree": "t", "cell": "c"}\n'))
     assert main(["report", str(empty), "--rerun", str(tmp_path / "x.rrd")]) == 2
     assert "holds no episode" in capsys.readouterr().err
+    broken = tmp_path / "broken.jsonl"
+    broken.write_text('{"type": "frame", "seed": 0, "t": 0.1, "poses": [[0, 0, 0]], "hole": [0, 0, 0, 1, 0, 0, 0]}\n')
+    assert main(["report", str(broken), "--rerun", str(tmp_path / "x.rrd")]) == 2
+    assert (
+        "broken.jsonl:1:1: not a trace record: frame record poses/0: [0, 0, 0] is too short" in capsys.readouterr().err
+    )
+    results = tmp_path / "results.json"
+    assert main(["run", str(ROOT / "examples" / "logic.yaml"), "--quiet", "--json", str(results)]) == 0
+    capsys.readouterr()
+    assert main(["report", str(results), "--rerun", str(tmp_path / "x.rrd")]) == 2
+    assert "a results file: a recording is made from the run's --trace" in capsys.readouterr().err
     assert not (tmp_path / "x.rrd").exists()
 
 
@@ -218,3 +233,25 @@ def test_the_compact_trace_reads_as_the_plain_one(lock_run, tmp_path) -> None:
     cut.write_bytes(data[: len(data) - 1000])
     assert read_episode(cut, 0).verdict is not None
     assert main(["report", str(compact), "--seed", "1", "--out", str(tmp_path / "one.png")]) == 0
+
+
+def test_a_tree_on_the_clock_cell_records_the_tree_alone(tmp_path) -> None:
+    rrd = tmp_path / "logic.rrd"
+    assert main(["run", str(ROOT / "examples" / "logic.yaml"), "--quiet", "--rerun", str(rrd)]) == 0
+    counted = rows(rrd)
+    assert counted[entity("0", "tree")] >= 2 and counted[entity("0", "tree", "log")] >= 2
+    assert not any("/cell/" in path or "/wrench/" in path for path in counted)  # no parts, no sensors
+
+
+def test_an_arm_cell_moves_every_link(tmp_path) -> None:
+    rrd, trace_file = tmp_path / "ur5e.rrd", tmp_path / "ur5e.jsonl"
+    tree = str(ROOT / "trees" / "round_hole_insertion.yaml")
+    ur5e = ["--cell-param", "embodiment.kind=ur5e", "--cell-param", "time_limit=0.3 s"]
+    assert main(["run", tree, *ur5e, "--quiet", "--rerun", str(rrd), "--trace", str(trace_file)]) == 0
+    trace = records(trace_file)
+    (scene,) = [r for r in trace if r["type"] == "scene"]
+    links = [body for body in scene["moving"] if body.startswith("arm_")]
+    assert len(links) == 6 and "arm_base" in scene["fixed"]  # the UR5e's six moving links, its base fixed
+    frames, counted = sum(r["type"] == "frame" for r in trace), rows(rrd)
+    assert all(counted[entity("0", "cell", link)] == frames for link in links)
+    assert any(g["shape"] == "capsule" for g in scene["geoms"])
