@@ -48,7 +48,9 @@ STATUS_COLOURS = {  # py_trees' status names; INVALID: not started, or stopped
     "FAILURE": (220, 50, 50),
 }
 RUNNING_RADIUS, IDLE_RADIUS = 12.0, 6.0  # graph node radii (ui points): the running path drawn larger
-HOLE_AXES = 0.02  # m, the axes drawn at each hole frame
+HOLE_AXES = 0.04  # m, the axes drawn at each hole frame: long enough to stand out of the part
+EYE_OFFSET = np.array([0.12, -0.22, 0.12])  # m, where the 3D view's eye starts, from the hole
+NODE_SPACING = (110.0, 70.0)  # graph units between neighbouring leaves, between depths
 PATH_RADIUS = 0.0004  # m, the line of the tool's path
 FORCE_SERIES, TORQUE_SERIES = ["fx", "fy", "fz"], ["tx", "ty", "tz"]
 TWIST_SERIES = ["vx", "vy", "vz", "wx", "wy", "wz"]
@@ -144,7 +146,15 @@ class RerunLog:
             self._send_blueprint()
 
     def _send_blueprint(self) -> None:
-        self.stream.send_blueprint(self.rrb.Blueprint(self.rrb.Tabs(*self.tabs), collapse_panels=False))
+        rrb = self.rrb  # the side panels folded away: the views need the room, the time panel stays
+        self.stream.send_blueprint(
+            rrb.Blueprint(
+                rrb.Tabs(*self.tabs),
+                rrb.BlueprintPanel(state="collapsed"),
+                rrb.SelectionPanel(state="collapsed"),
+                rrb.TimePanel(state="collapsed"),
+            )
+        )
 
     def _times(self, records: Sequence[dict[str, Any]]) -> Any:
         return self.rr.TimeColumn(TIMELINE, duration=np.array([r["t"] for r in records], float))
@@ -227,6 +237,8 @@ class RerunLog:
         ids = [n["path"] for n in nodes]
         path = entity(key, "tree")
         edges = scene.get("edges") or _edges_from_paths(ids)
+        positions = _tree_layout(ids, edges)
+        nodes = [{**n, "position": positions[n["path"]]} for n in nodes]
         stream.log(path, rr.GraphEdges([tuple(e) for e in edges], graph_type="directed"), static=True)
         state = dict.fromkeys(ids, "INVALID")
         self._graph(path, nodes, state, 0.0)
@@ -249,6 +261,7 @@ class RerunLog:
             path,
             self.rr.GraphNodes(
                 [n["path"] for n in nodes],
+                positions=[n["position"] for n in nodes],
                 labels=[n["name"] for n in nodes],
                 colors=[STATUS_COLOURS[s] for s in status],
                 radii=[RUNNING_RADIUS if s == "RUNNING" else IDLE_RADIUS for s in status],
@@ -314,7 +327,12 @@ class RerunLog:
         views: list[Any] = []
         left: list[Any] = []
         if scene.get("geoms"):
-            left.append(rrb.Spatial3DView(origin=entity(key, "cell"), name="cell"))
+            eye = None
+            hole = next((f["hole"] for f in frames if "hole" in f), None)
+            if hole is not None:  # the view opens on the hole, from the front and above
+                target = np.asarray(hole[:3], float)
+                eye = rrb.EyeControls3D(position=target + EYE_OFFSET, look_target=target, eye_up=[0.0, 0.0, 1.0])
+            left.append(rrb.Spatial3DView(origin=entity(key, "cell"), name="cell", eye_controls=eye))
         left += [
             rrb.Spatial2DView(origin=entity(key, "cell", "camera", name), name=f"camera {name}")
             for name in scene.get("cameras", ())
@@ -344,7 +362,8 @@ class RerunLog:
                     origin = entity(key, "command", kind)
                     plots.append(rrb.TimeSeriesView(origin=origin, name=f"commanded {kind}, world"))
             views.append(rrb.Vertical(*plots))
-        return rrb.Horizontal(*views, name=f"episode {key}")
+        shares = [2, 3, 2][-len(views) :]  # the tree the widest
+        return rrb.Horizontal(*views, column_shares=shares, name=f"episode {key}")
 
 
 def _shape(rr: Any, geom: dict[str, Any]) -> Any:
@@ -394,6 +413,31 @@ def _project(image: dict[str, Any], point: Sequence[float]) -> list[float] | Non
         return None
     u, v, s = np.asarray(image["intrinsics"], float) @ local
     return [float(u / s), float(v / s)]
+
+
+def _tree_layout(ids: list[str], edges: list[list[str]]) -> dict[str, list[float]]:
+    """A tidy top-down drawing of the tree, as a behaviour-tree editor draws it: the leaves
+    side by side in the file's order, each parent centred over its children, a row per depth."""
+    children: dict[str, list[str]] = defaultdict(list)
+    for parent, child in edges:
+        children[parent].append(child)
+    has_parent = {child for _, child in edges}
+    positions: dict[str, list[float]] = {}
+    next_leaf = 0
+
+    def place(node: str, depth: int) -> float:
+        nonlocal next_leaf
+        below = [place(child, depth + 1) for child in children[node] if child not in positions]
+        if below:
+            x = (below[0] + below[-1]) / 2
+        else:
+            x, next_leaf = next_leaf * NODE_SPACING[0], next_leaf + 1
+        positions[node] = [x, depth * NODE_SPACING[1]]
+        return x
+
+    for root in (node for node in ids if node not in has_parent):
+        place(root, 0)
+    return positions
 
 
 def _edges_from_paths(paths: list[str]) -> list[list[str]]:
