@@ -509,14 +509,15 @@ def cmd_run(args: argparse.Namespace) -> int:
             trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
         except InputError:
             if recording_log is not None:
-                recording_log.close()
+                recording_log.abandon()
             raise
         try:
             writer = ResultsWriter(json_out, config, previous, resuming=bool(args.resume)) if json_out else None
         except InputError:
-            for opened in (trace, recording_log):
-                if opened is not None:
-                    opened.close()
+            if trace is not None:
+                trace.close()
+            if recording_log is not None:
+                recording_log.abandon()
             raise
         with episode_progress(console, disable=args.quiet) as progress:
             task = progress.add_task(

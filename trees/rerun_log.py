@@ -4,8 +4,9 @@ OUT.rrd`, `--rerun-connect URL`; docs/guide/rerun.md). The only module that impo
 
 One recording per batch, every episode under its own entity, `/episode/<seed>` (in a sweep
 `/episode/<point>-<seed>`), on one timeline, `sim_time`, which starts at 0 in every episode;
-the recording's properties name each episode with its outcome (`episode_<key>`: seed, point,
-status, reason), and the blueprint gives each episode a tab. Under an episode:
+the recording's properties name each episode with its outcome (`episode_<seed>`, in a sweep
+`episode_<point>_<seed>`: seed, point, status, reason), and the blueprint gives each episode a
+tab. Under an episode:
 
 - `cell/<body>` the parts, moved by their true poses, each geom drawn from the MuJoCo model;
   `cell/hole/true` and `cell/hole/perceived` the two hole frames as axes; `cell/tcp_path` the
@@ -113,13 +114,17 @@ class RerunLog:
     def __enter__(self) -> RerunLog:
         return self
 
+    def abandon(self) -> None:
+        """Stop without writing the file: nothing it would hold is worth keeping."""
+        self.stream.disconnect()
+        if self._temporary is not None:
+            self._temporary.unlink(missing_ok=True)
+
     def __exit__(self, kind: type[BaseException] | None, *_exc: object) -> None:
         if kind is None or issubclass(kind, KeyboardInterrupt):  # Ctrl-C keeps the episodes finished
             self.close()
-            return
-        self.stream.disconnect()  # a bad record: no recording of half the input
-        if self._temporary is not None:
-            self._temporary.unlink(missing_ok=True)
+        else:  # a bad record: no recording of half the input
+            self.abandon()
 
     # -- one episode ----------------------------------------------------------------------------
 
