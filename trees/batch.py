@@ -53,6 +53,7 @@ class RunRequest:
     cell: str | None = None
     cell_params: dict[str, Any] = field(default_factory=dict)
     trace: bool = False
+    scene: bool = False  # the trace also holds what a recording needs (`--rerun`: pegbt.trees.scene_trace)
     include_path: tuple[str, ...] = ()  # --include-path folders a tree may include from
 
     def key(self) -> str:
@@ -131,7 +132,7 @@ def run_job(job: Job, registry: SkillRegistry | None = None, observers: Sequence
         return failed(job, f"error: cannot open {what}: {'; '.join(d.message for d in exc.diagnostics)}")
     if job.sources and (difference := first_difference(job.sources, digests)) is not None:
         return failed(job, f"error: the worker's files are not the driver's: {difference}")
-    result = run_episode(tree, cell, job.seed, trace=job.request.trace, observers=observers)
+    result = run_episode(tree, cell, job.seed, trace=job.request.trace, scene=job.request.scene, observers=observers)
     result.grid = dict(job.point)
     return result
 

@@ -17,6 +17,7 @@ its handler. A plug-in that fails to load is a warning, never the end of the CLI
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import itertools
 import json
 import os
@@ -58,6 +59,7 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: d
     that a second run on the same trace is refused instead of interleaving with this one."""
     from pegbt.trees.batch import open_request, request_record
     from pegbt.trees.results_schema import TRACE_FORMAT
+    from pegbt.trees.trace_file import encode
 
     _, cell = open_request(request, registry)
     header = {
@@ -69,7 +71,7 @@ def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: d
         **({"grid": grid} if grid else {}),
     }
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    return LockedFile.replace(path, (json.dumps(header) + "\n").encode())
+    return LockedFile.replace(path, encode(path, [header]))
 
 
 def _episode_record(result: Any) -> dict[str, Any]:
@@ -191,6 +193,10 @@ def cmd_report(args: argparse.Namespace) -> int:
     from pegbt.trees.batch_report import is_results_file, write_report
     from pegbt.trees.report import plot_trace
 
+    if args.rerun or args.rerun_connect:
+        return _report_rerun(args)
+    if args.out is None:
+        raise InputError([Diagnostic("pegbt report", 0, 0, "--out FILE, or --rerun OUT.rrd")])
     if Path(args.out).suffix == ".btlog":  # Groot2's log viewer replays the episode
         from pegbt.trees.btlog import convert_trace
 
@@ -222,6 +228,22 @@ def cmd_render(args: argparse.Namespace) -> int:
     if difference:
         print(difference, file=sys.stderr)
     print(f"wrote {path} ({frames} frames)")
+    return EXIT_OK
+
+
+def _report_rerun(args: argparse.Namespace) -> int:
+    """`pegbt report TRACE --rerun OUT.rrd`: a Rerun recording of every episode of the trace."""
+    from pegbt.trees.batch_report import is_results_file
+    from pegbt.trees.rerun_log import rerun_from_trace
+
+    if args.out is not None:
+        raise InputError([Diagnostic("--out", 0, 0, "with --rerun the recording is the output: one or the other")])
+    check_outputs({"--rerun": args.rerun}, [args.trace])
+    if is_results_file(args.trace):
+        message = "a results file: a recording is made from the run's --trace (recorded with --rerun for the 3D view)"
+        raise InputError([Diagnostic(args.trace, 0, 0, message)])
+    count = rerun_from_trace(args.trace, args.rerun, args.rerun_connect, args.seed)
+    print(f"wrote {count} episode{'s' * (count != 1)} to {args.rerun or args.rerun_connect}")
     return EXIT_OK
 
 
@@ -419,6 +441,15 @@ def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: d
             )
 
 
+def _open_recording(args: argparse.Namespace, tree_name: str, cell_ref: str | None) -> Any:
+    """The Rerun recording of `--rerun` / `--rerun-connect` (pegbt.trees.rerun_log)."""
+    from pegbt.trees.rerun_log import RerunLog
+
+    if args.rerun:
+        Path(args.rerun).parent.mkdir(parents=True, exist_ok=True)
+    return RerunLog(f"{tree_name} on {cell_ref or 'clock'}", args.rerun, args.rerun_connect)
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     """`pegbt run` and `pegbt sweep` (a run over a grid of cell parameters): one batch, on
     either backend, streamed into one results file."""
@@ -430,6 +461,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     from pegbt.trees.results_file import ResultsWriter, partial_path, results_path, run_config
     from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
+    from pegbt.trees.trace_file import encode
 
     if args.resume and args.replay:
         raise InputError([Diagnostic(args.resume, 0, 0, "--resume and --replay: one or the other")])
@@ -457,6 +489,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         grid = _grid(getattr(args, "grid", None))
         if args.command == "sweep" and not grid:
             raise InputError([Diagnostic("--grid", 0, 0, "a sweep needs at least one --grid PATH=[values]")])
+    recording = bool(args.rerun or args.rerun_connect)
+    request = dataclasses.replace(request, scene=recording)  # the trace records what the recording draws
     points = Grid(grid) if grid else None  # lazy: never a list of every combination
     if points is not None:
         points.refuse_beyond()
@@ -466,6 +500,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         "--json": json_out,
         "--trace": args.trace,
         "--btlog": getattr(args, "btlog", None),
+        "--rerun": args.rerun,
         "--json's partial file": json_out and str(partial_path(json_out)),
     }
     read_first: list[str] = [request.tree_file, *([args.replay] if args.replay else [])]
@@ -505,13 +540,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     successes = sum(e.success for e in previous)
     live = live_view(args.live, args.live_speed, console)  # None off a terminal: nothing extra printed
     with _Stop() as stop, groot_options.observers(args, tree, args.registry) as watching:
-        # the trace first: a partial file made before a trace that cannot be opened would stay
-        trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
+        # the recording and the trace first: a partial file made before either fails would stay
+        recording_log = _open_recording(args, tree.name, cell_ref) if recording else None
+        try:
+            trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
+        except InputError:
+            if recording_log is not None:
+                recording_log.abandon()
+            raise
         try:
             writer = ResultsWriter(json_out, config, previous, resuming=bool(args.resume)) if json_out else None
         except InputError:
             if trace is not None:
                 trace.close()
+            if recording_log is not None:
+                recording_log.abandon()
             raise
         with episode_progress(console, disable=args.quiet) as progress:
             task = progress.add_task(
@@ -524,12 +567,16 @@ def cmd_run(args: argparse.Namespace) -> int:
                 progress.update(task, advance=1, ok=successes)
                 if writer is not None:
                     writer.add(result)
-                if trace is not None:  # streamed: a long batch never holds every sample in memory
-                    # a sweep's seeds repeat once per combination: its records name theirs
-                    tag = {"point": points.place(result.grid)} if points and result.grid else {}
-                    records = [*result.trace, _episode_record(result)]
-                    trace.append("".join(json.dumps(record | tag) + "\n" for record in records).encode())
-                    result.trace = []
+                # streamed: a long batch never holds every sample in memory; a sweep's seeds
+                # repeat once per combination: its records name theirs
+                point = points.place(result.grid) if points and result.grid else None
+                records = [*result.trace, _episode_record(result)]
+                if trace is not None:
+                    tag = {} if point is None else {"point": point}
+                    trace.append(encode(args.trace, (record | tag for record in records)))
+                if recording_log is not None:
+                    recording_log.add(records, point)
+                result.trace = []
 
             try:
                 batch = run_batch(
@@ -551,6 +598,8 @@ def cmd_run(args: argparse.Namespace) -> int:
                     live.close()
                 if trace is not None:
                     trace.close()
+                if recording_log is not None:
+                    recording_log.close()
         batch.episodes = sorted([*previous, *batch.episodes], key=episode_order(points))
         batch.config = config
         if writer is not None:
@@ -650,6 +699,16 @@ def build_parser() -> argparse.ArgumentParser:
     add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 
+    def rerun_options(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument(
+            "--rerun", metavar="OUT.rrd", help="write the episodes as a Rerun recording (pegbt[rerun]; see docs/guide)"
+        )
+        sub.add_argument(
+            "--rerun-connect",
+            metavar="URL",
+            help="stream the recording live to a Rerun viewer (rerun+http://HOST:PORT/proxy; `rerun` listens on 9876)",
+        )
+
     def batch(sub: argparse.ArgumentParser) -> None:
         """The options of a batch, `pegbt run`'s and `pegbt sweep`'s."""
         sub.add_argument("tree", metavar="TREE", nargs="?", help="the tree (optional with --resume/--replay)")
@@ -659,7 +718,13 @@ def build_parser() -> argparse.ArgumentParser:
         params(sub)
         add_cell_params(sub)
         sub.add_argument("--json", metavar="OUT", help="write the episode results as JSON")
-        sub.add_argument("--trace", metavar="OUT", help="write status changes and sensor samples as JSON Lines")
+        sub.add_argument(
+            "--trace",
+            metavar="OUT",
+            help="write status changes and sensor samples as JSON Lines (OUT.gz: compressed); with --rerun also "
+            "what rebuilds the recording (`pegbt report OUT --rerun`)",
+        )
+        rerun_options(sub)
         sub.add_argument(
             "--workers",
             type=positive_int,
@@ -699,18 +764,20 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("trace", metavar="TRACE|RESULTS", help="a --trace file, or a --json results file")
     report.add_argument(
         "--out",
-        required=True,
         metavar="FILE",
         help=(
             "an image of one traced episode (its extension gives the format), the episode as OUT.btlog"
             " for Groot2, or a batch's report.html / report.md"
         ),
     )
-    report.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
+    report.add_argument(
+        "--seed", type=seed, help="which episode of the trace (default: the first; with --rerun, every one)"
+    )
     report.add_argument("--stages", default=None, metavar="GLOB", help="nodes to shade (default: the root's children)")
     report.add_argument(
         "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"
     )
+    rerun_options(report)
     report.set_defaults(func=cmd_report)
 
     completion = commands.add_parser(
