@@ -60,12 +60,16 @@ class RunRequest:
         return json.dumps(asdict(self), sort_keys=True, default=str)
 
 
+RECORDING_CHOICES = ("trace", "scene")  # RunRequest's fields that say what a run records, not what it runs
+
+
 def request_record(request: RunRequest) -> dict[str, Any]:
-    """A request as a trace's header holds it (`trace` left out: a re-run chooses its own)."""
+    """A request as a trace's header holds it: what the run ran, less what it recorded (`trace`,
+    `scene`), which a re-run chooses for itself."""
     return {
         key: list(value) if isinstance(value, tuple) else value
         for key, value in asdict(request).items()
-        if key != "trace"
+        if key not in RECORDING_CHOICES
     }
 
 

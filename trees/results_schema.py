@@ -51,22 +51,26 @@ EPISODE_SCHEMA: dict[str, Any] = {
     },
 }
 
+# A run's request as a results file's config and a trace's header hold it: pegbt.trees.batch's
+# RunRequest less what a run records (`trace`, `scene`), which a re-run chooses for itself.
+_REQUEST: dict[str, Any] = {
+    "type": "object",
+    "required": ["tree_file"],
+    "properties": {
+        "tree_file": {"type": "string"},
+        "params": {"type": "object"},
+        "cell": {"type": ["string", "null"]},
+        "cell_params": {"type": "object"},
+        "include_path": {"type": "array", "items": {"type": "string"}},
+    },
+}
+
 CONFIG_SCHEMA: dict[str, Any] = {
     "type": "object",
     "required": ["request", "tree", "cell", "seed", "episodes"],
     "properties": {
         "format": {"const": RESULTS_FORMAT},
-        "request": {
-            "type": "object",
-            "required": ["tree_file"],
-            "properties": {
-                "tree_file": {"type": "string"},
-                "params": {"type": "object"},
-                "cell": {"type": ["string", "null"]},
-                "cell_params": {"type": "object"},
-                "include_path": {"type": "array", "items": {"type": "string"}},
-            },
-        },
+        "request": _REQUEST,
         "tree": {
             "type": "object",
             "required": ["path", "sha256"],
@@ -103,18 +107,7 @@ _TRACE_RECORDS: dict[str, dict[str, Any]] = {
             "format": {"const": TRACE_FORMAT},
             "tree": {"type": "string"},
             "cell": {"type": "string"},
-            "request": {
-                "type": "object",
-                "required": ["tree_file"],
-                "additionalProperties": False,
-                "properties": {
-                    "tree_file": {"type": "string"},
-                    "params": {"type": "object"},
-                    "cell": {"type": ["string", "null"]},
-                    "cell_params": {"type": "object"},
-                    "include_path": {"type": "array", "items": {"type": "string"}},
-                },
-            },
+            "request": {**_REQUEST, "additionalProperties": False},
             "grid": CONFIG_SCHEMA["properties"]["grid"],
         },
     },

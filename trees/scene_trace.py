@@ -32,8 +32,9 @@ from py_trees.behaviour import Behaviour
 
 from pegbt.trees.observers import Observer, Run
 
-__all__ = ["SceneRecorder", "blackboard_text"]
+__all__ = ["SCENE_RECORDS", "SceneRecorder", "blackboard_text"]
 
+SCENE_RECORDS = ("scene", "frame", "blackboard", "image")  # the record types this observer adds to a trace
 IMAGE_COMPRESSION = 6  # zlib level of a frame's pixels: most of the size away at a fraction of 9's time
 TEXT_LIMIT = 200  # characters of a blackboard value kept: a viewer's table cell, not a dump
 

@@ -24,6 +24,7 @@ from pegbt.trees.cli import main  # noqa: E402
 from pegbt.trees.report import read_episode  # noqa: E402
 from pegbt.trees.rerun_log import TIMELINE, entity  # noqa: E402
 from pegbt.trees.runner import run_episode  # noqa: E402
+from pegbt.trees.scene_trace import SCENE_RECORDS  # noqa: E402
 from pegbt.trees.trace_file import trace_text  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -146,8 +147,8 @@ def test_recording_leaves_the_episodes_bit_identical() -> None:
     plain, recorded = (run_episode(tree, cell, 3, trace=True, scene=scene) for scene in (False, True))
     mine = plain.to_json() | {"wall_time_s": 0}
     assert recorded.to_json() | {"wall_time_s": 0} == mine
-    kept = [r for r in recorded.trace if r["type"] in ("sample", "status")]
-    assert kept == plain.trace  # every sample and status change, to the last bit
+    kept = [r for r in recorded.trace if r["type"] not in SCENE_RECORDS]
+    assert kept == plain.trace  # every record a plain trace holds, to the last bit: the scene only adds
 
 
 def test_a_camera_cell_records_its_frames_with_the_located_hole(tmp_path) -> None:
