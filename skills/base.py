@@ -6,7 +6,7 @@ from __future__ import annotations
 import inspect
 import re
 from collections import deque
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, Literal
 
@@ -14,6 +14,7 @@ import numpy as np
 import py_trees
 from py_trees.common import Status
 
+from pegbt.core.entries import Entry
 from pegbt.core.fields import Field
 from pegbt.core.pose import Pose
 from pegbt.skills.capabilities import ArmView, CartesianArm, Clock, Frame, HoleEstimate, WristSensor
@@ -89,6 +90,16 @@ class UndeclaredEntry(LookupError):
     ports and the scope checks would all have judged the tree on a false declaration."""
 
 
+class MistypedEntry(TypeError):
+    """A leaf wrote a value that is not of the type its declaration of the entry states: every
+    reader the validator let through was judged on that type."""
+
+
+def declared(entries: Iterable[Entry | str]) -> dict[str, Entry]:
+    """Declarations by key; a bare name (a plug-in's, a test's) declares an entry of any type."""
+    return {e.name: e for e in (item if isinstance(item, Entry) else Entry(item) for item in entries)}
+
+
 class Skill(py_trees.behaviour.Behaviour):
     """Base of every leaf. Subclasses declare `params` (core.fields.Field per name), the
     blackboard keys they read and write, and implement py_trees' initialise/update/terminate.
@@ -98,8 +109,10 @@ class Skill(py_trees.behaviour.Behaviour):
 
     kind: ClassVar[Literal["skill", "condition"]] = "skill"
     params: ClassVar[Mapping[str, Field]] = {}
-    reads: ClassVar[tuple[str, ...]] = ()
-    writes: ClassVar[tuple[str, ...]] = ()
+    # the entries read and written (core.entries.Entry: what each holds; the shipped ones in
+    # pegbt.skills.entries); a bare name declares an entry of any type, unit and frame
+    reads: ClassVar[tuple[Entry | str, ...]] = ()
+    writes: ClassVar[tuple[Entry | str, ...]] = ()
     defaults: ClassVar[Mapping[str, Any]] = {}  # read keys with a default need no writer
     needs: ClassVar[frozenset[str]] = frozenset()  # capabilities (pegbt.skills.capabilities.CAPABILITIES)
     # capabilities this leaf establishes in the episode for the leaves after it, where a cell
@@ -108,6 +121,14 @@ class Skill(py_trees.behaviour.Behaviour):
     paper: ClassVar[str] = ""  # where the leaf comes from, shown by `pegbt skills` ("004 Fig. 4, S3")
     # never RUNNING: decides in the tick it starts (the validator's reactive-composite check)
     finishes_at_once: ClassVar[bool] = False
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        # the names follow the declarations: a leaf overriding them alone would read and write
+        # entries that neither `read`/`write` nor the validator know
+        for names, entries in (("keys_read", "entries_read"), ("keys_written", "entries_written")):
+            if names in vars(cls):
+                raise TypeError(f"{cls.__name__} overrides `{names}`: override `{entries}` (what each entry holds)")
 
     def __init__(
         self, name: str, params: Mapping[str, Any], ctx: Context, path: str, keys: KeyMap | Mapping[str, str]
@@ -120,14 +141,17 @@ class Skill(py_trees.behaviour.Behaviour):
         self.reason = ""
         self._arm_view: _CommandingArm | None = None
         # what `read` and `write` accept: the declarations the validator checked, enforced
-        self._writable = frozenset(self.keys_written(self.args))
-        self._readable = frozenset(self.keys_read(self.args)) | self._writable  # a writer reads back its own
+        self._writable = self.entries_written(self.args)
+        self._readable = self.entries_read(self.args).keys() | self._writable.keys()  # a writer reads back its own
         self.reset()
 
     def tick(self) -> Iterator[py_trees.behaviour.Behaviour]:
-        """py_trees' `Behaviour.tick`, step for step (initialise unless RUNNING, update, stop
-        unless RUNNING, then the new status), without the debug f-string it formats and the
-        list of statuses it builds on every tick of every leaf (issue 11)."""
+        """pegbt owns the tick of every node, leaves as composites (docs/design.md, "Decisions",
+        issue 27): py_trees' `Behaviour` is the data base (status, name, parent, iterator) and
+        the authoring API (`initialise`/`update`/`terminate`), whose order this keeps step for
+        step (initialise unless RUNNING, update, stop unless RUNNING, then the new status),
+        without the debug f-string and the list of statuses py_trees builds on every tick of
+        every leaf (issue 11)."""
         if self.status is not _RUNNING:
             self.initialise()
         new_status = self.update()  # self.status still the old one: terminate() may look at it
@@ -140,8 +164,8 @@ class Skill(py_trees.behaviour.Behaviour):
         yield self
 
     def stop(self, new_status: Status) -> None:
-        """py_trees' `Behaviour.stop` (terminate, then the status, then a fresh iterator) without
-        its eagerly formatted debug message."""
+        """pegbt's stop, py_trees' order (terminate, then the status, then a fresh iterator),
+        without its eagerly formatted debug message."""
         self.terminate(new_status)
         self.status = new_status
         self.iterator = self.tick()
@@ -155,13 +179,23 @@ class Skill(py_trees.behaviour.Behaviour):
         return paragraph[: end.start() + 1] if end else paragraph
 
     @classmethod
+    def entries_read(cls, params: Mapping[str, Any]) -> dict[str, Entry]:
+        """The blackboard entries read, by key before remapping, with what each holds; override
+        when a parameter names the key."""
+        return declared(cls.reads)
+
+    @classmethod
+    def entries_written(cls, params: Mapping[str, Any]) -> dict[str, Entry]:
+        return declared(cls.writes)
+
+    @classmethod
     def keys_read(cls, params: Mapping[str, Any]) -> set[str]:
-        """Blackboard keys read, before remapping; override when a parameter names the key."""
-        return set(cls.reads)
+        """Blackboard keys read, before remapping."""
+        return set(cls.entries_read(params))
 
     @classmethod
     def keys_written(cls, params: Mapping[str, Any]) -> set[str]:
-        return set(cls.writes)
+        return set(cls.entries_written(params))
 
     @classmethod
     def needed(cls, params: Mapping[str, Any]) -> frozenset[str]:
@@ -219,8 +253,13 @@ class Skill(py_trees.behaviour.Behaviour):
         raise KeyError(key if name == self.key_map.scope + key else name)  # a scope's prefix says nothing
 
     def write(self, key: str, value: Any) -> None:
-        if key not in self._writable:
+        entry = self._writable.get(key)
+        if entry is None:
             raise UndeclaredEntry(f"{type(self).__name__} writes '{key}' without declaring it in `writes`")
+        if not entry.holds(value):
+            raise MistypedEntry(
+                f"{type(self).__name__} writes '{key}' as {type(value).__name__}, declared {entry.meaning()}"
+            )
         self.ctx.blackboard[self.key_map.name(key)] = value
 
     def fail(self, reason: str) -> Status:

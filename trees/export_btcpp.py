@@ -28,7 +28,10 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.entries import Entry
 from pegbt.core.fields import Field
 from pegbt.core.files import write_with
 from pegbt.core.script import tokenize
@@ -87,7 +90,15 @@ SI_UNITS = {  # the unit of a dimension's SI value, as the port descriptions sta
     "rotational_damping": "N m s/rad",
     "inertia": "kg m^2",
 }
-_TYPES = {float: "double", int: "int", bool: "bool", str: "std::string", list: "std::vector<double>"}
+# the BT.CPP port type of a parameter's or a blackboard entry's Python type (others: any)
+_TYPES = {
+    float: "double",
+    int: "int",
+    bool: "bool",
+    str: "std::string",
+    list: "std::vector<double>",
+    np.ndarray: "std::vector<double>",
+}
 _PLAIN_NUMBER = re.compile(r"[0-9.]+(?:[eE][-+]?[0-9]+)?")  # a script's number written without a unit
 ANY_TYPE = "BT::AnyTypeAllowed"  # what BT.CPP writes for a port declared without a type
 
@@ -163,6 +174,8 @@ class _Exporter:
         self.files: dict[str, tuple[str, str]] = {}  # placeholder ID -> the included file, its content hash
         # leaf ID -> (class, kind, {declared key: directions}): the <TreeNodesModel> entries
         self.models: dict[str, tuple[type[Skill], str, dict[str, set[str]]]] = {}
+        # (leaf ID, declared key) -> what its nodes declare the entry holds: the port's type
+        self.entries: dict[tuple[str, str], set[Entry]] = {}
 
     def leaf_id(self, cls: type[Skill]) -> str:
         return self.names.get(cls, cls.__name__)
@@ -247,12 +260,14 @@ class _Exporter:
             if param in cls.params and spec.params.get(param) is not None:
                 element.set(param, text(spec.params[param]))
         _, _, ports = self.models.setdefault(leaf_id, (cls, cls.kind, {}))
+        declared = {**cls.entries_read(spec.params), **cls.entries_written(spec.params)}
         for key in sorted(read | written):
             if _FORBIDDEN.search(key) or key in _RESERVED_PORTS or key in cls.params or not key[:1].isalpha():
                 raise _refuse(spec, f"blackboard key '{key}' cannot be the name of a port of {leaf_id}")
             element.set(key, f"{{{_local(key, chain)}}}")
             directions = ports.setdefault(key, set())
             directions.update(d for d, keys in (("in", read), ("out", written)) if key in keys)
+            self.entries.setdefault((leaf_id, key), set()).add(declared[key])
         return element, keys
 
     def subtree(self, spec: NodeSpec, chain: Chain, modifiers: list[Modifier]) -> tuple[ET.Element, set[str]]:
@@ -358,9 +373,11 @@ class _Exporter:
                 port.text = _describe(field)
             for key, directions in sorted(keys.items()):
                 tag = "inout_port" if len(directions) == 2 else ("input_port" if "in" in directions else "output_port")
-                port = ET.SubElement(entry, tag, name=key, type=ANY_TYPE)
+                meanings = self.entries[leaf_id, key]  # nodes whose params name the entry may differ
+                meaning = next(iter(meanings)) if len(meanings) == 1 else Entry(key)
+                port = ET.SubElement(entry, tag, name=key, type=_TYPES.get(meaning.type, ANY_TYPE))
                 unset = f" (read as {text(cls.defaults[key])} while unset)" if key in cls.defaults else ""
-                port.text = "blackboard entry" + unset
+                port.text = _describe_entry(meaning) + unset
         return model
 
 
@@ -368,17 +385,32 @@ def _port_type(field: Field) -> str:
     return ANY_TYPE if field.type is object else _TYPES[field.type]
 
 
+def _unit(dimension: str | tuple[str, ...] | None) -> list[str]:
+    """The SI unit of a dimension, per component for a vector, as `[N;N;N;N m;N m;N m]`; none
+    for a dimensionless or undeclared one."""
+    dimensions = dimension if isinstance(dimension, tuple) else (dimension,)
+    units = [SI_UNITS[d] for d in dimensions if d is not None]
+    if not any(units):
+        return []
+    return [f"[{';'.join(units)}]" if len(units) > 1 else f"[{units[0]}]"]
+
+
 def _describe(field: Field) -> str:
     """The port's doc with its SI unit (per component for a vector), choices and range."""
     parts = [field.doc] if field.doc else []
-    dimensions = field.dimension if isinstance(field.dimension, tuple) else (field.dimension,)
-    units = [SI_UNITS[d] for d in dimensions if d is not None]
-    if any(units):
-        parts.append(f"[{';'.join(units)}]" if len(units) > 1 else f"[{units[0]}]")
+    parts += _unit(field.dimension)
     if field.choices:
         parts.append("one of " + ", ".join(field.choices))
     if field.range is not None and all(math.isfinite(v) for v in field.range):
         parts.append(f"range {text(float(field.range[0]))} to {text(float(field.range[1]))}")
+    return " ".join(parts)
+
+
+def _describe_entry(entry: Entry) -> str:
+    """An entry port's doc: what the entry holds, its SI unit and frame."""
+    parts = [entry.doc or "blackboard entry", *_unit(entry.dimension)]
+    if entry.frame is not None:
+        parts.append(f"in the {entry.frame} frame")
     return " ".join(parts)
 
 

@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
+from pegbt.core.entries import Entry
 from pegbt.core.fields import Field, check_mapping
 from pegbt.core.files import NOT_FOUND, unreadable
 from pegbt.core.units import UnitError
@@ -102,6 +103,7 @@ def load_tree(
         _assign_paths(tree.root, "", KeyMap())
         tree.blackboard = initial_blackboard(tree)
         loader.diagnostics.extend(blackboard_problems(tree, set(blackboard or {})))
+        loader.diagnostics.extend(entry_conflicts(tree))
         tree.warnings = reactive_warnings(tree) + scope_warnings(tree)
         tree.sources = loader.sources
     if loader.diagnostics or tree is None:
@@ -631,6 +633,31 @@ def _shown(key: str, name: str) -> str:
     if name.endswith("/" + key):
         return f"'{key}' (in the blackboard scope of {name[: -len(key) - 1]})"
     return f"'{name}' (remapped from '{key}')"
+
+
+def entry_conflicts(tree: TreeSpec) -> list[Diagnostic]:
+    """Every leaf that reads an entry as something other than what a leaf writing it declares
+    (core.entries.Entry: type, dimension, frame), at the reading leaf, naming both declarations."""
+    writers: dict[str, list[tuple[NodeSpec, Entry]]] = {}  # entry -> its writers' declarations
+    for node in tree.root.walk():
+        if node.leaf is not None:
+            for key, entry in node.leaf.entries_written(node.params).items():
+                writers.setdefault(node.key_map.name(key), []).append((node, entry))
+    problems = []
+    for node in tree.root.walk():
+        if node.leaf is None:
+            continue
+        for key, entry in sorted(node.leaf.entries_read(node.params).items()):
+            name = node.key_map.name(key)
+            for writer, written in writers.get(name, []):
+                if writer is not node and entry.conflict(written):
+                    message = (
+                        f"{node.name} reads {_shown(key, name)} as {entry.meaning()}, but {writer.name} "
+                        f"({writer.file}:{writer.line}) writes it as {written.meaning()}"
+                    )
+                    problems.append(Diagnostic(node.file, node.line, node.col, message))
+                    break
+    return problems
 
 
 def blackboard_problems(

@@ -13,7 +13,8 @@ from rich.table import Table
 from rich.text import Text
 
 from pegbt.core.diagnostics import Diagnostic, InputError, did_you_mean
-from pegbt.skills.base import Skill
+from pegbt.core.entries import Entry
+from pegbt.skills.base import Skill, declared
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cells import capability_words, join_words
 
@@ -39,11 +40,16 @@ def facts_of(cls: type[Skill]) -> dict[str, str]:
         "paper": cls.paper,
         "needs": join_words(capability_words(cls.needs)) if cls.needs else "",
         "provides": join_words(capability_words(cls.provides)) if cls.provides else "",
-        "reads": ", ".join(cls.reads),
-        "writes": ", ".join(cls.writes),
+        "reads": ", ".join(map(_entry, declared(cls.reads).values())),
+        "writes": ", ".join(map(_entry, declared(cls.writes).values())),
         "blackboard defaults": defaults,
     }
     return {name: value for name, value in facts.items() if value}
+
+
+def _entry(entry: Entry) -> str:
+    """A declared entry with what it holds; a bare name as it is."""
+    return entry.name if entry.type is object else f"{entry.name} ({entry.meaning()})"
 
 
 def parameter_table(cls: type[Skill]) -> Table:

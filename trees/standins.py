@@ -9,7 +9,7 @@ from typing import Any
 
 from py_trees.common import Status
 
-from pegbt.skills.base import Context, Skill
+from pegbt.skills.base import Context, Skill, declared
 from pegbt.trees.spec import NodeSpec
 
 
@@ -21,7 +21,8 @@ class _Scripted(Skill):
         self.script = script
         self.tick_index = 0
         # a stand-in's declaration is its script: it writes what the script names, reads nothing
-        self._writable = self._readable = frozenset(script.writes)
+        self._writable = declared(script.writes)
+        self._readable = set(self._writable)
 
     def initialise(self) -> None:
         self.tick_index = 0

@@ -23,14 +23,13 @@ from pegbt.core.vectors import rotate6
 from pegbt.skills.base import Skill
 from pegbt.skills.bls.adjustment import apply, corrected_samples, start_pose
 from pegbt.skills.controllers.pose_servo import PoseServo
+from pegbt.skills.entries import ADJUSTMENTS, CONTACT_WRENCH
 from pegbt.skills.geometry import insertion_depth
 from pegbt.skills.leaves.servo import ServoToPose
 from pegbt.skills.registry import register
 
 ROLE = "adjustment"  # Context.models key: a model shared across episodes (learning across them)
 DEFAULT_MODEL = "adjustment_bls.npz"
-ADJUSTMENTS = "adjustments"  # blackboard: adjustments made in the episode
-CONTACT_WRENCH = "contact_wrench"  # blackboard: the last first-contact wrench, in the hole frame
 
 
 class AdjustmentModel(Protocol):
@@ -167,7 +166,7 @@ class AdjustByContact(Skill):
         self.phase = "press"
         self.wrenches: list[np.ndarray] = []  # the first-contact wrench of each failed press
         self.actions: list[np.ndarray] = []  # the move after it
-        self.write(ADJUSTMENTS, 0)
+        self.write(ADJUSTMENTS.name, 0)
 
     def _height(self, tcp: Pose) -> float:
         return -insertion_depth(tcp, self.hole)
@@ -218,7 +217,7 @@ class AdjustByContact(Skill):
             self.arm.command_twist(np.zeros(6))
             return Status.RUNNING
         in_hole = np.mean(self.readings, axis=0)
-        self.write(CONTACT_WRENCH, in_hole)
+        self.write(CONTACT_WRENCH.name, in_hole)
         if len(self.actions) >= a["max_adjustments"]:
             return self.fail(f"not in after {len(self.actions)} adjustments (contact at {in_hole[2]:.1f} N)")
         step = self._model().predict(in_hole[None, :])[0]
@@ -231,7 +230,7 @@ class AdjustByContact(Skill):
             )
         self.wrenches.append(in_hole)
         self.actions.append(step)
-        self.write(ADJUSTMENTS, len(self.actions))
+        self.write(ADJUSTMENTS.name, len(self.actions))
         self.lift = Pose(tcp.position + (a["height"] - self._height(tcp)) * self.hole.z_axis, tcp.quaternion)
         self.start = target
         self.phase = "lift"

@@ -17,6 +17,7 @@ from typing import ClassVar
 import numpy as np
 from py_trees.common import Status
 
+from pegbt.core.entries import Entry
 from pegbt.core.fields import DAMPING, INERTIA, WRENCH, Field
 from pegbt.core.pose import Pose
 from pegbt.core.units import UnitError
@@ -28,6 +29,7 @@ from pegbt.skills.contact_state.labels import TABLE4_TORQUES
 from pegbt.skills.contact_state.window import INPUTS, WrenchWindow
 from pegbt.skills.controllers.admittance import Admittance
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
+from pegbt.skills.entries import ALIGN_TRIES, CONTACT_POINT, FT_WINDOW, RUNAWAY
 from pegbt.skills.geometry import axial_error, insertion_depth, tilt, upright
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
@@ -141,7 +143,7 @@ class AdmittanceState(Skill):
 
     base_params: ClassVar[dict[str, Field]] = {}
     # every state but S2 goes on from S2's contact point and F/T window
-    reads: ClassVar[tuple[str, ...]] = ("contact_point", "ft_window")
+    reads: ClassVar[tuple[Entry | str, ...]] = (CONTACT_POINT, FT_WINDOW)
     needs = frozenset({"arm", "wrist"})
     paper = "004 Fig. 4, eq. 9, Table 3"
 
@@ -254,7 +256,7 @@ class Contact(AdmittanceState):
         "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="C2: for this long"),
     }
     reads = ()
-    writes = ("contact_point", "ft_window", "align_tries")
+    writes = (CONTACT_POINT, FT_WINDOW, ALIGN_TRIES)
     needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S2"
 
@@ -353,8 +355,8 @@ class Align(ClassifiedState):
             "the axis) plus a turn across it: at 40 deg, transients on a 34.5 deg hole tripped it",
         ),
     }
-    reads = ("contact_point", "ft_window", "align_tries")
-    writes = ("contact_point", "align_tries", "runaway")
+    reads = (CONTACT_POINT, FT_WINDOW, ALIGN_TRIES)
+    writes = (CONTACT_POINT, ALIGN_TRIES, RUNAWAY)
     needs = frozenset({"arm", "wrist", "perception"})
     paper = "004 Fig. 4, S3"
 
@@ -508,7 +510,7 @@ class BackOff(AdmittanceState):
         ),
     }
     # optional keys: with Align stood in, or before any Align, there was no runaway
-    reads = (*AdmittanceState.reads, "runaway")
+    reads = (*AdmittanceState.reads, RUNAWAY)
     defaults = {"contact_point": None, "ft_window": None, "runaway": False}
     paper = "004 (recovery from S3)"
 

@@ -23,6 +23,7 @@ from pegbt.skills.controllers.pose_servo import PoseServo
 from pegbt.skills.dmp.assembly import AssemblyDMP, Mirror, in_hole_frame
 from pegbt.skills.dmp.demonstration import Demonstration, DemonstrationError, load_demonstration_set
 from pegbt.skills.dmp.dmp import Phase
+from pegbt.skills.entries import CONTACT_TILT, DEMONSTRATION_USED, PHASE
 from pegbt.skills.force_profile import ProfileDemonstration, ProfileModel, cartesian_force, concise, profile
 from pegbt.skills.geometry import insertion_depth, tilt
 from pegbt.skills.leaves.demonstration import resolve_demonstration
@@ -99,7 +100,7 @@ class ThreePointContact(Skill):
         "angle_tolerance": Field(float, "angle", default=0.01, range=(1e-5, 0.5), doc="placing: orientation error"),
         "max_speed": Field(float, "velocity", default=0.05, range=(1e-4, 1.0), doc="placing: speed limit"),
     }
-    writes = ("contact_tilt",)
+    writes = (CONTACT_TILT,)
     needs = frozenset({"arm", "wrist", "perception"})
 
     def initialise(self) -> None:
@@ -236,7 +237,7 @@ class GeneraliseInsertion(Skill):
             list, DAMPING, default=[120.0, 120.0, 300.0, 1.5, 1.5, 1.5], length=6, doc="in the perceived hole frame"
         ),
     }
-    writes = ("phase", "demonstration_used")
+    writes = (PHASE, DEMONSTRATION_USED)
     needs = frozenset({"arm", "wrist", "perception"})
 
     def initialise(self) -> None:

@@ -7,8 +7,9 @@ from typing import Any
 
 from py_trees.common import Status
 
+from pegbt.core.entries import Entry
 from pegbt.core.fields import Field
-from pegbt.skills.base import Condition, Skill
+from pegbt.skills.base import Condition, Skill, declared
 from pegbt.skills.registry import register
 
 
@@ -48,6 +49,11 @@ class Fail(Skill):
         return self.fail(self.args["reason"])
 
 
+def _type_of(params: Mapping[str, Any], name: str) -> type:
+    """The type of the entry a YAML value stands for (any, while the value is missing)."""
+    return type(params[name]) if name in params else object
+
+
 @register
 class SetBlackboard(Skill):
     """Write `value` under `key` on the blackboard, then SUCCESS."""
@@ -60,8 +66,8 @@ class SetBlackboard(Skill):
     }
 
     @classmethod
-    def keys_written(cls, params: Mapping[str, Any]) -> set[str]:
-        return {params["key"]}
+    def entries_written(cls, params: Mapping[str, Any]) -> dict[str, Entry]:
+        return declared([Entry(params["key"], _type_of(params, "value"))])  # a string value: a string entry
 
     def update(self) -> Status:
         self.write(self.args["key"], self.args["value"])
@@ -78,8 +84,8 @@ class CheckBlackboard(Condition):
     }
 
     @classmethod
-    def keys_read(cls, params: Mapping[str, Any]) -> set[str]:
-        return {params["key"]}
+    def entries_read(cls, params: Mapping[str, Any]) -> dict[str, Entry]:
+        return declared([Entry(params["key"], _type_of(params, "equals"))])
 
     def check(self) -> bool | str:
         key, expected = self.args["key"], self.args["equals"]

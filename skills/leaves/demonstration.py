@@ -22,14 +22,16 @@ from typing import Any
 import numpy as np
 from py_trees.common import Status
 
+from pegbt.core.entries import Entry
 from pegbt.core.fields import DAMPING, STIFFNESS, Field
 from pegbt.core.pose import Pose
 from pegbt.core.units import UnitError
-from pegbt.skills.base import Skill
+from pegbt.skills.base import Skill, declared
 from pegbt.skills.controllers.wrench_feedback import WrenchFeedback
 from pegbt.skills.dmp.cartesian import ORIENTATIONS, CartesianDMP, CartesianState, Displacement, continuous
 from pegbt.skills.dmp.demonstration import Demonstration, DemonstrationError, load_demonstration
 from pegbt.skills.dmp.dmp import PhaseFunction, PhaseSampler, derivatives
+from pegbt.skills.entries import ADAPTED_DEMONSTRATION, EXCEPTION_OFFSET, PHASE, WRENCH_ERROR
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
 
@@ -97,6 +99,9 @@ class InterruptedReplay:
     offsets: list[tuple[int, np.ndarray]]  # (samples taken before it, offset in world) per exception
 
 
+INTERRUPTED_REPLAY = Entry("interrupted_replay", InterruptedReplay, doc="a replay an exception stopped")
+
+
 @register
 class PlayDemonstration(Skill):
     """Replay a recorded demonstration as Cartesian DMPs at the perceived part pose, with
@@ -141,12 +146,12 @@ class PlayDemonstration(Skill):
             doc="continue the replay an exception stopped, shifted by the offset the exception strategies found",
         ),
     }
-    writes = ("phase", "wrench_error", "adapted_demonstration", "interrupted_replay", "exception_offset")
+    writes = (PHASE, WRENCH_ERROR, ADAPTED_DEMONSTRATION, INTERRUPTED_REPLAY, EXCEPTION_OFFSET)
     needs = frozenset({"arm", "wrist", "perception"})
 
     @classmethod
-    def keys_read(cls, params: Mapping[str, Any]) -> set[str]:
-        return {"interrupted_replay"} if params.get("resume") else set()
+    def entries_read(cls, params: Mapping[str, Any]) -> dict[str, Entry]:
+        return declared([INTERRUPTED_REPLAY] if params.get("resume") else [])
 
     def initialise(self) -> None:
         a = self.args

@@ -33,8 +33,8 @@ from pegbt.skills.controllers.hand import (
     shaping_forces,
     within_friction,
 )
+from pegbt.skills.entries import SLOT_OFFSET
 from pegbt.skills.geometry import estimated_axial_error
-from pegbt.skills.leaves.servo import SLOT_OFFSET
 from pegbt.skills.registry import register
 
 PALM_AXIS = np.array([0.0, 0.0, 1.0])  # z_c: the palm's z, the held peg's axis
@@ -252,12 +252,12 @@ class InHandReorient(InHandRotate):
         **{name: field for name, field in InHandRotate.params.items() if name != "angle"},
     }
     reads = (SLOT_OFFSET,)
-    defaults = {SLOT_OFFSET: 0.0}
+    defaults = {SLOT_OFFSET.name: 0.0}
     needs = frozenset({"hand", "arm", "perception"})
 
     def desired_turn(self) -> float:
         error = estimated_axial_error(
-            self.arm.tcp_pose(), self.perception.perceived_hole_pose(), self.read(SLOT_OFFSET)
+            self.arm.tcp_pose(), self.perception.perceived_hole_pose(), self.read(SLOT_OFFSET.name)
         )
         limit = self.args["max_angle"]
         return max(-limit, min(limit, -error))

@@ -29,9 +29,9 @@ from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.skills.base import Condition, Skill
 from pegbt.skills.controllers.force_position import HybridForcePosition
 from pegbt.skills.controllers.perturbation_patterns import Perturbation, push, rub, spiral, wiggle
+from pegbt.skills.entries import SLOT_OFFSET
 from pegbt.skills.geometry import axial_error, estimated_axial_error, inserted, insertion_depth, upright
 from pegbt.skills.leaves.conditions import MAX_TILT
-from pegbt.skills.leaves.servo import SLOT_OFFSET
 from pegbt.skills.registry import register
 
 REST = {"rest_speed": Field(float, "velocity", default=0.003, range=(1e-5, 1.0), doc="axial speed that means stopped")}
@@ -229,7 +229,7 @@ class TurnToKey(PerturbationStage):
     }
     reads = (SLOT_OFFSET,)
     writes = (SLOT_OFFSET,)
-    defaults = {SLOT_OFFSET: 0.0}
+    defaults = {SLOT_OFFSET.name: 0.0}
     hold_perceived_centre = False
     paper = "001 sec. III (axial error by torque)"
 
@@ -239,7 +239,7 @@ class TurnToKey(PerturbationStage):
     def initialise(self) -> None:
         super().initialise()
         self.base = self.target.quaternion
-        estimate = estimated_axial_error(self.arm.tcp_pose(), self.hole, self.read(SLOT_OFFSET))
+        estimate = estimated_axial_error(self.arm.tcp_pose(), self.hole, self.read(SLOT_OFFSET.name))
         self.direction = -1.0 if estimate > 0 else 1.0
         self.travel = 0.0  # sweep progress, advanced only while not caught
         self.caught: tuple[float, float, float] | None = None  # (turn, time, tab angle in the hole frame)
@@ -267,7 +267,7 @@ class TurnToKey(PerturbationStage):
         a = self.args
         if self.done():
             if self.caught is not None:
-                self.write(SLOT_OFFSET, self.caught[2])
+                self.write(SLOT_OFFSET.name, self.caught[2])
             return Status.SUCCESS
         if self.caught is not None and self.now - self.caught[1] > a["hold"]:
             self.caught = None  # a snag, not the slot
@@ -307,13 +307,13 @@ class AxialErrorBelow(Condition):
         )
     }
     reads = (SLOT_OFFSET,)
-    defaults = {SLOT_OFFSET: 0.0}
+    defaults = {SLOT_OFFSET.name: 0.0}
     needs = frozenset({"arm", "perception"})
     paper = "001 sec. III (when to reorient)"
 
     def check(self) -> bool | str:
         error = estimated_axial_error(
-            self.arm.tcp_pose(), self.perception.perceived_hole_pose(), self.read(SLOT_OFFSET)
+            self.arm.tcp_pose(), self.perception.perceived_hole_pose(), self.read(SLOT_OFFSET.name)
         )
         limit = self.args["max_axial_error"]
         return abs(error) <= limit or f"axial error {math.degrees(error):.1f} deg beyond {math.degrees(limit):g} deg"

@@ -25,6 +25,7 @@ from pegbt.skills.base import Condition, Skill
 from pegbt.skills.capabilities import CartesianArm, WristSensor
 from pegbt.skills.controllers.force_velocity import HybridForceVelocity
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
+from pegbt.skills.entries import CONTACT_HEIGHT, LOWEST_HEIGHT
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
 
@@ -165,7 +166,7 @@ class ForceApproach(PressingSkill):
         "settle": Field(float, "time", default=0.1, range=(0.0, 5.0), doc="how long the force must stay settled"),
         "max_travel": Field(float, "length", default=0.03, range=(1e-4, 1.0), doc="fail without a surface after this"),
     }
-    writes = ("contact_height",)
+    writes = (CONTACT_HEIGHT,)
 
     def initialise(self) -> None:
         super().initialise()
@@ -200,8 +201,8 @@ class SweepForLowest(PressingSkill):
         "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="depth below the surface that ends it"),
         "tolerance": Field(float, "length", default=0.0002, range=(1e-6, 0.01), doc="reach of each waypoint"),
     }
-    reads = ("contact_height",)
-    writes = ("lowest_height",)
+    reads = (CONTACT_HEIGHT,)
+    writes = (LOWEST_HEIGHT,)
 
     def initialise(self) -> None:
         super().initialise()
@@ -244,7 +245,7 @@ class PenetrationFound(Condition):
     params = {
         "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="below the surface that means a hole")
     }
-    reads = ("contact_height",)
+    reads = (CONTACT_HEIGHT,)
     needs = frozenset({"arm", "perception"})
     paper = "003 sec. 4 (verification)"
 
@@ -271,7 +272,7 @@ class StochasticSearch(PressingSkill):
         "max_time": Field(float, "time", default=20.0, range=(0.1, 600.0), doc="give up after this"),
         "seed": Field(int, default=0, range=(0, 2**31), doc="of the increments, mixed with the episode seed"),
     }
-    reads = ("contact_height",)
+    reads = (CONTACT_HEIGHT,)
 
     def initialise(self) -> None:
         super().initialise()
@@ -316,7 +317,7 @@ class SpiralSearch(PressingSkill):
         "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="fall below the contact height"),
         "tracking_gain": Field(float, "frequency", default=10.0, range=(0.0, 1e3), doc="pull back onto the path"),
     }
-    reads = ("contact_height",)
+    reads = (CONTACT_HEIGHT,)
 
     def initialise(self) -> None:
         super().initialise()

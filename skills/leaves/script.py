@@ -11,6 +11,7 @@ from typing import Any
 
 from py_trees.common import Status
 
+from pegbt.core.entries import Entry
 from pegbt.core.fields import Field, TextError
 from pegbt.core.script import (
     Program,
@@ -21,7 +22,7 @@ from pegbt.core.script import (
     run,
     shown,
 )
-from pegbt.skills.base import Condition, Skill
+from pegbt.skills.base import Condition, Skill, declared
 from pegbt.skills.registry import register
 
 _UNSET: Any = object()
@@ -43,12 +44,12 @@ class _ScriptLeaf(Skill):
     """What both leaves share: the blackboard keys are the parsed code's."""
 
     @classmethod
-    def keys_read(cls, params: Mapping[str, Any]) -> set[str]:
-        return set(params["code"].reads)
+    def entries_read(cls, params: Mapping[str, Any]) -> dict[str, Entry]:
+        return declared(params["code"].reads)  # a script knows no units: its entries agree with any
 
     @classmethod
-    def keys_written(cls, params: Mapping[str, Any]) -> set[str]:
-        return set(params["code"].writes)
+    def entries_written(cls, params: Mapping[str, Any]) -> dict[str, Entry]:
+        return declared(params["code"].writes)
 
 
 @register

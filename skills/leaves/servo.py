@@ -14,10 +14,9 @@ from pegbt.core.fields import Field
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.skills.base import Skill
 from pegbt.skills.controllers.pose_servo import PoseServo
+from pegbt.skills.entries import CONTACT_HEIGHT, SLOT_OFFSET
 from pegbt.skills.geometry import estimated_axial_error, tilted_onto, upright
 from pegbt.skills.registry import register
-
-SLOT_OFFSET = "slot_offset"  # blackboard: the key slot's turn from the perceived hole's +x (rad)
 
 
 class ServoToPose(Skill):
@@ -95,7 +94,7 @@ class Touch(Skill):
         "contact_force": Field(float, "force", default=3.0, range=(0.05, 100.0), doc="axial force that means contact"),
         "max_travel": Field(float, "length", default=0.02, range=(1e-4, 1.0), doc="fail without contact after this"),
     }
-    writes = ("contact_height",)
+    writes = (CONTACT_HEIGHT,)
     needs = frozenset({"arm", "wrist", "perception"})
 
     def initialise(self) -> None:
@@ -127,12 +126,12 @@ class Reorient(ServoToPose):
         "angle_tolerance": Field(float, "angle", default=0.005, range=(1e-5, 0.5), doc="axial error left when done"),
     }
     reads = (SLOT_OFFSET,)
-    defaults = {SLOT_OFFSET: 0.0}
+    defaults = {SLOT_OFFSET.name: 0.0}
 
     def goal(self) -> Pose:
         hole = self.perception.perceived_hole_pose()
         tcp = self.arm.tcp_pose()
-        self.error = estimated_axial_error(tcp, hole, self.read(SLOT_OFFSET))
+        self.error = estimated_axial_error(tcp, hole, self.read(SLOT_OFFSET.name))
         turn = quat_from_axis_angle(hole.z_axis, -self.error)
         return Pose(hole.transform_point(np.array([0.0, 0.0, self.args["height"]])), quat_mul(turn, upright(tcp, hole)))
 

@@ -11,11 +11,8 @@ from pegbt.core.fields import Field
 from pegbt.core.units import UnitError
 from pegbt.skills.base import Skill
 from pegbt.skills.capabilities import HoleReport
+from pegbt.skills.entries import HOLE_CONFIDENCE, HOLE_DIAMETER, HOLE_ESTIMATE
 from pegbt.skills.registry import register
-
-HOLE_ESTIMATE = "hole_estimate"  # blackboard: the located hole frame (a Pose, world)
-HOLE_CONFIDENCE = "hole_confidence"  # and its confidence in [0, 1]
-HOLE_DIAMETER = "hole_diameter"  # and its measured diameter (m)
 
 
 def _increasing(bounds: list[float]) -> list[float]:
@@ -71,9 +68,9 @@ class LocateHole(Skill):
             return self.fail(
                 f"hole found with confidence {location.confidence:.2f}, below {self.args['min_confidence']:g}"
             )
-        self.write(HOLE_ESTIMATE, location.pose)
-        self.write(HOLE_CONFIDENCE, location.confidence)
-        self.write(HOLE_DIAMETER, location.diameter)
+        self.write(HOLE_ESTIMATE.name, location.pose)
+        self.write(HOLE_CONFIDENCE.name, location.confidence)
+        self.write(HOLE_DIAMETER.name, location.diameter)
         perception = self.capability("perception")
         if isinstance(perception, HoleReport):
             perception.report(location.pose)

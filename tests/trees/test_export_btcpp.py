@@ -310,7 +310,10 @@ def test_the_models_carry_units_types_and_defaults() -> None:
     speed = touch.find("input_port[@name='speed']")
     default = REGISTRY.get("Touch").params["speed"].default
     assert speed.get("type") == "double" and float(speed.get("default")) == default and "[m/s]" in speed.text
-    assert touch.find("output_port[@name='contact_height']") is not None
+    height = touch.find("output_port[@name='contact_height']")
+    assert height.get("type") == "double" and "[m] in the perceived hole frame" in height.text
+    read = document.find("TreeNodesModel/Action[@ID='SpiralSearch']/input_port[@name='contact_height']")
+    assert read.get("type") == "double"  # the reader's port is typed by its own declaration, the same
     spiral = document.find(".//SpiralSearch")
     assert spiral.get("search_pitch") == "0.0006"  # "0.6 mm", in SI
     assert spiral.get("contact_height") == "{contact_height}"

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from pegbt.skills.bls.adjustment import delta
-from pegbt.skills.leaves.adjustment import CONTACT_WRENCH
+from pegbt.skills.entries import CONTACT_WRENCH
 from pegbt.trees.cells import open_cell
 from pegbt.trees.loader import load_tree
 from pegbt.trees.runner import run_episode
@@ -54,8 +54,8 @@ def collect(cell_ref: str = "large_hole", cell_params: dict[str, Any] | None = N
         tree = load_tree(COLLECT_TREE, params={"oa": oa, "alpha": alpha, "ob": OB})
         board = FinalBlackboard()
         run_episode(tree, cell, seed + index, observers=[board])
-        if CONTACT_WRENCH not in board.values:
+        if CONTACT_WRENCH.name not in board.values:
             raise RuntimeError(f"no contact at OA {oa * 1e3:g} mm, alpha {math.degrees(alpha):g} deg")
-        wrenches.append(np.asarray(board.values[CONTACT_WRENCH]))
+        wrenches.append(np.asarray(board.values[CONTACT_WRENCH.name]))
         deltas.append(delta(oa, alpha, OB))
     return Collected(np.array(wrenches), np.array(deltas))
