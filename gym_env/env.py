@@ -23,6 +23,7 @@ from gymnasium import spaces
 from py_trees.common import Status
 
 from pegbt.core.pose import Pose
+from pegbt.core.verdict import Outcome
 from pegbt.gym.residual import ActionKind, ResidualCell, ResidualEpisode
 from pegbt.sim.cell import MujocoCell
 from pegbt.sim.episode import MujocoEpisode
@@ -176,15 +177,15 @@ class CellEnv(gymnasium.Env[dict[str, np.ndarray], np.ndarray]):
             episode.arm.follow_up()
             over = not loop.advance()
         # without a tree the policy has reached the goal when the judge would call it success
-        reached = not self.with_tree and not over and episode.task.judge("SUCCESS").success
+        reached = not self.with_tree and not over and episode.task.judge(Outcome.SUCCESS).success
         observation = self._observation()
         truncated = over and bool(loop.stop_reason) and not loop.error and not episode.task.should_terminate_episode()
         info = self._info(reached)
         if over or reached:
             result = loop.result()
             if reached:  # policy.yaml runs on: the goal, which the judge confirmed, ends the episode
-                result = replace(result, status="SUCCESS", reason="")
-            info.update(is_success=result.status == "SUCCESS", episode=result)
+                result = replace(result, status=Outcome.SUCCESS, reason="")
+            info.update(is_success=result.success, episode=result)
         reward = float(self.compute_reward(observation["achieved_goal"], observation["desired_goal"], info))
         return observation, reward, (over or reached) and not truncated, truncated, info
 

@@ -12,7 +12,7 @@ import mujoco
 import numpy as np
 
 from pegbt.core.pose import Pose
-from pegbt.core.verdict import Verdict
+from pegbt.core.verdict import Outcome, Verdict
 from pegbt.sim.config import CellConfig
 from pegbt.sim.fixtures import peg_reach
 from pegbt.sim.handles import Ids, site_pose
@@ -32,10 +32,10 @@ class InsertionTask:
     def should_terminate_episode(self) -> str | None:
         return self._physics.fault
 
-    def judge(self, tree_status: str) -> Verdict:
+    def judge(self, tree_status: Outcome) -> Verdict:
         """Success when the tree succeeded and the peg is truly in; when the tree did not
         succeed the reason is left to the runner (the tree's own)."""
-        if tree_status != "SUCCESS":
+        if tree_status != Outcome.SUCCESS:
             return Verdict(False)
         if self.inserted():
             return Verdict(True)

@@ -29,7 +29,6 @@ def _mark(behaviour: Behaviour, spec: NodeSpec, path: str | None) -> Behaviour:
     behaviour.pegbt_path = path  # type: ignore[attr-defined]
     behaviour.pegbt_node = spec  # type: ignore[attr-defined]
     behaviour.pegbt_branch = False  # type: ignore[attr-defined]  # a parent fallback sets it afterwards
-    behaviour.pegbt_skipped = False  # type: ignore[attr-defined]  # set by the nodes that skip
     return behaviour
 
 

@@ -11,10 +11,10 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any, Protocol, TypeVar
 
-from pegbt.core.verdict import Verdict
+from pegbt.core.verdict import Outcome, Verdict
 from pegbt.skills.capabilities import Clock
 
-__all__ = ["Cell", "Episode", "EpisodeT_co", "Task", "Verdict"]
+__all__ = ["Cell", "Episode", "EpisodeT_co", "Outcome", "Task", "Verdict"]
 
 
 class Task(Protocol):
@@ -25,7 +25,7 @@ class Task(Protocol):
         """Why the episode must end now regardless of the tree (`physics: ...`), else None."""
         ...
 
-    def judge(self, tree_status: str) -> Verdict:
+    def judge(self, tree_status: Outcome) -> Verdict:
         """The episode's outcome once the tree has finished with `tree_status` (SUCCESS,
         FAILURE, or RUNNING when the episode was cut short)."""
         ...

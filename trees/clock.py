@@ -10,7 +10,7 @@ from typing import Any
 
 from pegbt.core.diagnostics import InputError
 from pegbt.core.fields import Field, check_mapping
-from pegbt.core.verdict import Verdict
+from pegbt.core.verdict import Outcome, Verdict
 from pegbt.core.yamlnodes import Node, from_plain
 
 CLOCK_FIELDS = {
@@ -38,8 +38,9 @@ class ClockTask:
     def should_terminate_episode(self) -> str | None:
         return None
 
-    def judge(self, tree_status: str) -> Verdict:
-        return Verdict(tree_status == "SUCCESS", "" if tree_status == "SUCCESS" else f"the tree ended {tree_status}")
+    def judge(self, tree_status: Outcome) -> Verdict:
+        succeeded = tree_status == Outcome.SUCCESS
+        return Verdict(succeeded, "" if succeeded else f"the tree ended {tree_status}")
 
     def metrics(self) -> dict[str, Any]:
         return {}

@@ -2,9 +2,10 @@
 runner and observers see ordinary py_trees nodes (docs/design.md, "Tree semantics").
 
 A tick is a generator, as in py_trees: it yields every node it ticked, children before their
-parent. A node a precondition skipped (BT.CPP's SKIPPED) has status INVALID and `pegbt_skipped`
-True; sequences, fallbacks and parallels step over it, and a composite whose children were all
-skipped is skipped itself. Finished children are stopped with INVALID when their composite
+parent. py_trees' Status has no SKIPPED: a node a precondition skipped (BT.CPP's SKIPPED, core's
+`Outcome.SKIPPED`) is one of pegbt's own (`Outcomes`) with status INVALID and `was_skipped` set,
+and `outcome(node)` says so; sequences, fallbacks and parallels step over it, and a composite
+whose children were all skipped is skipped itself. Finished children are stopped with INVALID when their composite
 starts again, as py_trees does, so a leaf's `terminate()` sees the same calls as before.
 """
 
@@ -18,26 +19,33 @@ import py_trees
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from pegbt.core.verdict import Outcome
 from pegbt.skills.base import KeyMap
 
 _RUNNING, _SUCCESS, _FAILURE, _INVALID = Status.RUNNING, Status.SUCCESS, Status.FAILURE, Status.INVALID
 
 
 def skipped(node: Behaviour) -> bool:
-    """The node's last tick skipped it (a `skip_if` that held, a `run_once` that has run)."""
-    return node.status is _INVALID and getattr(node, "pegbt_skipped", False)
+    """The node's last tick skipped it (a `skip_if` that held, a `run_once` that has run); only
+    pegbt's composites and decorators skip, never a leaf."""
+    return node.status is _INVALID and isinstance(node, Outcomes) and node.was_skipped
+
+
+def outcome(node: Behaviour) -> Outcome:
+    """How the node's last tick left it, SKIPPED included."""
+    return Outcome.SKIPPED if skipped(node) else Outcome(node.status.name)
 
 
 class Outcomes:
     """How pegbt's composites and decorators end a tick: take a status, or be skipped."""
 
-    pegbt_skipped = False
+    was_skipped = False
     status: Status
     stop: Callable[[Status], None]  # the node's own
 
     def finish(self, status: Status) -> Iterator[Behaviour]:
         """Take `status` (RUNNING, SUCCESS or FAILURE; a final one stops the node) and yield."""
-        self.pegbt_skipped = False
+        self.was_skipped = False
         if status is _RUNNING:
             self.status = status
         else:
@@ -46,7 +54,7 @@ class Outcomes:
 
     def skip(self) -> Iterator[Behaviour]:
         self.stop(_INVALID)
-        self.pegbt_skipped = True
+        self.was_skipped = True
         yield self  # type: ignore[misc]
 
     def run(self) -> Iterator[Behaviour]:

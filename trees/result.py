@@ -6,6 +6,8 @@ import fnmatch
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from pegbt.core.verdict import Outcome
+
 TIME_DECIMALS = 6  # a microsecond: finer than any control period, coarse enough to hide float noise
 
 
@@ -33,11 +35,11 @@ class EpisodeResult:
     cut short (time limit, the task ended it, an error), INVALID when it never ticked."""
 
     seed: int
-    status: str  # SUCCESS or FAILURE
+    status: Outcome  # SUCCESS or FAILURE; SKIPPED where the root was skipped
     reason: str
     sim_time_s: float
     wall_time_s: float
-    tree_status: str = "INVALID"
+    tree_status: Outcome = Outcome.INVALID
     stages: list[Stage] = field(default_factory=list)
     fallbacks_entered: list[str] = field(default_factory=list)
     peak_force_n: float | None = None
@@ -46,7 +48,7 @@ class EpisodeResult:
 
     @property
     def success(self) -> bool:
-        return self.status == "SUCCESS"
+        return self.status == Outcome.SUCCESS
 
     def visited(self, pattern: str = "*") -> list[str]:
         """Paths of the nodes that started, in the order they first started, matching a glob."""
@@ -75,8 +77,10 @@ class EpisodeResult:
     def from_json(cls, data: dict[str, Any]) -> EpisodeResult:
         """An episode read back from a results file (`pegbt run --resume`); raises KeyError or
         TypeError on a record that is not one."""
-        fields = {k: data[k] for k in ("seed", "status", "reason", "sim_time_s", "wall_time_s")}
-        episode = cls(**fields, tree_status=data.get("tree_status", "INVALID"))
+        fields = {k: data[k] for k in ("seed", "reason", "sim_time_s", "wall_time_s")}
+        episode = cls(
+            **fields, status=Outcome(data["status"]), tree_status=Outcome(data.get("tree_status", Outcome.INVALID))
+        )
         episode.stages = [Stage(**s) for s in data.get("stages", [])]
         episode.fallbacks_entered = list(data.get("fallbacks_entered", []))
         episode.peak_force_n = data.get("peak_force_n")

@@ -12,13 +12,16 @@ from collections.abc import Sequence
 from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.core.verdict import Outcome
 from pegbt.trees.grid import MAX_GRID_POINTS, Grid
 
 RESULTS_FORMAT = 1  # `config.format`; files written before it existed hold none and are format 1
 
 _TIME = {"type": "number", "minimum": 0}
 _COUNT = {"type": "integer", "minimum": 0}  # a seed, a combination's place
-_STATUS = {"enum": ["SUCCESS", "FAILURE", "RUNNING", "INVALID", "SKIPPED"]}
+_STATUS = {"enum": [outcome.value for outcome in Outcome]}  # the tree's
+# the episode's: the task's verdict, or nothing done at all (BT.CPP: the root was skipped)
+_EPISODE_STATUS = {"enum": [Outcome.SUCCESS.value, Outcome.FAILURE.value, Outcome.SKIPPED.value]}
 _DIGEST = {"type": ["string", "null"], "pattern": "^[0-9a-f]{64}$"}
 
 EPISODE_SCHEMA: dict[str, Any] = {
@@ -26,7 +29,7 @@ EPISODE_SCHEMA: dict[str, Any] = {
     "required": ["seed", "status", "reason", "sim_time_s", "wall_time_s"],
     "properties": {
         "seed": _COUNT,
-        "status": {"enum": ["SUCCESS", "FAILURE"]},
+        "status": _EPISODE_STATUS,
         "reason": {"type": "string", "maxLength": 10_000},
         "sim_time_s": _TIME,
         "wall_time_s": _TIME,

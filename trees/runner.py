@@ -14,11 +14,12 @@ from typing import Any, Generic, TypeVar
 from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
+from pegbt.core.verdict import Outcome
 from pegbt.skills.base import Context
 from pegbt.trees.build import Substitutions, build
 from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import check_cell
-from pegbt.trees.composites import skipped
+from pegbt.trees.composites import outcome, skipped
 from pegbt.trees.observers import Observer, PeakForce, Run, StageRecorder, TickWatcher, TraceRecorder, hooks
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.spec import NodeSpec, TreeSpec
@@ -86,7 +87,7 @@ class EpisodeLoop(Generic[EpisodeT]):
             self.episode = cell.episode(seed)
         except Exception as exc:  # noqa: BLE001 - a cell that cannot start this seed fails this episode only
             logger.warning("episode %d could not start\n%s", seed, traceback.format_exc())
-            self.early = EpisodeResult(seed, "FAILURE", f"error: the episode did not start: {exc}", 0.0, 0.0)
+            self.early = EpisodeResult(seed, Outcome.FAILURE, f"error: the episode did not start: {exc}", 0.0, 0.0)
             self.over = self.stopped = True
             return
         self.clock, self.task = self.episode.clock, self.episode.task
@@ -110,7 +111,7 @@ class EpisodeLoop(Generic[EpisodeT]):
         self.watcher = TickWatcher(self.ctx, self.observers)
         self.advanced, self.stoppers = hooks(self.observers, "advanced"), hooks(self.observers, "should_stop")
         self.end_time = 0.0
-        self.tree_status = "RUNNING"
+        self.tree_status = Outcome.RUNNING
         try:
             for observer in self.observers:
                 observer.episode_started(self.run)
@@ -170,8 +171,8 @@ class EpisodeLoop(Generic[EpisodeT]):
         try:
             self.end_time = self.clock.time
             done = root.status in _DONE
-            self.tree_status = root.status.name if done else "SKIPPED" if skipped(root) else "RUNNING"
-            if self.tree_status == "RUNNING":  # RUNNING, or INVALID when a tick broke off half-way
+            self.tree_status = outcome(root) if done or skipped(root) else Outcome.RUNNING
+            if self.tree_status is Outcome.RUNNING:  # RUNNING, or INVALID when a tick broke off half-way
                 try:
                     root.stop(Status.INVALID)
                 except Exception as exc:  # noqa: BLE001 - a leaf's terminate() must not end the batch
@@ -188,9 +189,9 @@ class EpisodeLoop(Generic[EpisodeT]):
         if self.early is not None:
             return self.early
         self.stop()
-        status, reason = "FAILURE", self.stop_reason or self.error
-        if self.tree_status == "SKIPPED" and not self.error:  # BT.CPP: a tree whose root was skipped did nothing
-            status, reason = "SKIPPED", "the root was skipped"
+        status, reason = Outcome.FAILURE, self.stop_reason or self.error
+        if self.tree_status is Outcome.SKIPPED and not self.error:  # BT.CPP: a tree whose root was skipped did nothing
+            status, reason = Outcome.SKIPPED, "the root was skipped"
         elif not self.error:
             try:
                 verdict = self.task.judge(self.tree_status)
@@ -198,7 +199,7 @@ class EpisodeLoop(Generic[EpisodeT]):
                 verdict, reason = None, _error_reason(exc, "error in the task's judge")
                 logger.warning("episode %d: the judge raised\n%s", self.seed, traceback.format_exc())
             if verdict is not None and verdict.success:
-                status = "SUCCESS"
+                status = Outcome.SUCCESS
             elif verdict is not None:
                 reason = self.stop_reason or _failure_reason(self.ctx, self.tree_status, verdict.reason)
         result = EpisodeResult(
@@ -217,15 +218,15 @@ class EpisodeLoop(Generic[EpisodeT]):
             for observer in self.observers:
                 observer.episode_ended(self.run, result)
         except Exception as exc:  # noqa: BLE001 - an observer's bug fails this episode, not the batch
-            result.status, result.reason = "FAILURE", _error_reason(exc, "error")
+            result.status, result.reason = Outcome.FAILURE, _error_reason(exc, "error")
             logger.warning("episode %d: an observer raised\n%s", self.seed, traceback.format_exc())
         return result
 
 
-def _failure_reason(ctx: Context, tree_status: str, verdict_reason: str) -> str:
+def _failure_reason(ctx: Context, tree_status: Outcome, verdict_reason: str) -> str:
     """Why a finished episode failed: the judge's word when the tree itself succeeded, else the
     last failure a node reported."""
-    if tree_status == "SUCCESS":
+    if tree_status is Outcome.SUCCESS:
         return verdict_reason or "the task judged the episode a failure"
     if not ctx.failures:
         return "the root failed"

@@ -139,3 +139,14 @@ def test_a_fifo_among_the_recorded_sources_is_refused_not_read(results, tmp_path
     _tampered(results, lambda data: data["config"]["sources"].update({str(fifo): "0" * 64}))
     assert main(["run", "--replay", str(results), "--quiet"]) == 2
     assert f"{fifo}: the source file of the results: not a regular file (a FIFO)" in capsys.readouterr().err
+
+
+def test_a_batch_whose_root_was_skipped_resumes(tmp_path) -> None:
+    skip = "skip_if: {condition: CheckBlackboard, with: {key: f, equals: 1}}"
+    tree = tmp_path / "skipped.yaml"
+    tree.write_text(f"pegbt: 1\nname: skipped\nblackboard: {{f: 1}}\nroot:\n  skill: Fail\n  {skip}\n")
+    out = tmp_path / "out.json"
+    assert main(["run", str(tree), "--cell", "clock", "--episodes", "2", "--json", str(out), "--quiet"]) == 0
+    assert {e["status"] for e in json.loads(out.read_text())["episodes"]} == {"SKIPPED"}
+    # the episode status the runner writes is one the schema reads back
+    assert main(["run", "--resume", str(out), "--quiet"]) == 0
