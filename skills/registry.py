@@ -11,6 +11,7 @@ Tests build their own: `SkillRegistry.default().with_skills(Probe)`.
 from __future__ import annotations
 
 import importlib
+import sys
 import warnings
 from collections.abc import Iterable, Iterator
 from importlib.metadata import entry_points
@@ -42,21 +43,31 @@ LEAF_MODULES = tuple(
 
 S = TypeVar("S", bound=type[Skill])
 
-_marked: dict[str, list[type[Skill]]] = {}  # module -> the leaf classes it marked, in order
+_MARK = "pegbt_registered"  # set on the class itself by @register: a subclass is not marked
 
 
 def register(cls: S) -> S:
     """Class decorator: mark a leaf for the registries that take in its module. It is used in
-    tree files under its class name."""
-    _marked.setdefault(cls.__module__, []).append(cls)
+    tree files under its class name. The mark is on the class: no table outside the registries."""
+    setattr(cls, _MARK, True)
     return cls
+
+
+def marked(prefix: str = "") -> Iterator[type[Skill]]:
+    """The leaves `@register` marked in the imported modules named `prefix` or below it (every
+    imported module: ""), module by module in import order, each in the order it defines them."""
+    for name, module in list(sys.modules.items()):
+        if prefix and name != prefix and not name.startswith(prefix + "."):
+            continue
+        for value in list(vars(module).values()):
+            if isinstance(value, type) and vars(value).get(_MARK) and value.__module__ == name:
+                yield value
 
 
 def leaves_providing(capability: str) -> list[type[Skill]]:
     """The leaves marked so far (those of imported modules) that provide `capability`
     (`Skill.provides`): what a diagnostic suggests putting in a tree."""
-    found = {cls for classes in _marked.values() for cls in classes if capability in cls.provides}
-    return sorted(found, key=lambda cls: cls.__name__)
+    return sorted({cls for cls in marked() if capability in cls.provides}, key=lambda cls: cls.__name__)
 
 
 class SkillRegistry:
@@ -113,10 +124,8 @@ class SkillRegistry:
     def add_module(self, module: str) -> None:
         """Import `module` and add every leaf it or its submodules marked with `@register`."""
         importlib.import_module(module)
-        for owner, classes in list(_marked.items()):
-            if owner == module or owner.startswith(module + "."):
-                for cls in classes:
-                    self.add(cls)
+        for cls in marked(module):
+            self.add(cls)
 
     def with_skills(self, *classes: type[Skill]) -> SkillRegistry:
         """A copy with `classes` added: a test's own leaves, leaving this registry as it was."""

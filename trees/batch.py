@@ -21,16 +21,17 @@ import signal
 import threading
 import time
 from collections import OrderedDict, deque
-from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping
+from collections.abc import Callable, Collection, Container, Hashable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Protocol
 
 from pegbt.core.diagnostics import InputError
+from pegbt.core.verdict import Outcome
 from pegbt.skills.registry import SkillRegistry
 from pegbt.trees.cell import Cell, Episode
-from pegbt.trees.cells import check_cell, open_cell
+from pegbt.trees.cells import cell_capabilities, check_capabilities, open_cell
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.loader import load_tree
 from pegbt.trees.result import BatchResult, EpisodeResult
@@ -68,47 +69,117 @@ class Job:
     sources: Digests = ()  # the driver's files; a worker whose copies differ fails the episode
 
 
-_opened: OrderedDict[tuple[str, tuple[tuple[str, str, str], ...] | None], tuple[TreeSpec, Cell[Episode], Digests]] = (
-    OrderedDict()
-)
+@dataclass(frozen=True)
+class RunPlan:
+    """A batch as the driver decides it, once (docs/design.md, "The loop"): the request, the
+    validated tree, the cell's name and capabilities known from its file (so a batch on workers
+    compiles no MuJoCo model in the driver), the digests of every file the tree and cell read,
+    the seeds, a sweep's combinations, the episodes a resumed batch already has, and the
+    results file's record of the run. `run_plan` runs it; the workers get its jobs."""
+
+    request: RunRequest
+    tree: TreeSpec
+    cell_ref: str | None
+    cell_name: str
+    capabilities: frozenset[str]
+    sources: Digests
+    seeds: Sequence[int]  # a sweep walks them once per combination: a range, not an iterator
+    points: Grid | None = None
+    previous: tuple[EpisodeResult, ...] = ()
+    config: Mapping[str, Any] = field(default_factory=dict)
+
+    def jobs(self) -> Iterator[Job]:
+        """Every episode still to run, lazily."""
+        done = {(point_key(e.grid), e.seed) for e in self.previous}
+        return sweep_jobs(self.request, self.seeds, self.points, done, self.sources)
 
 
-def _registry_key(registry: SkillRegistry | None) -> tuple[tuple[str, str, str], ...] | None:
+def plan_run(
+    request: RunRequest,
+    seeds: Sequence[int],
+    registry: SkillRegistry | None = None,
+    *,
+    points: Grid | None = None,
+    previous: Iterable[EpisodeResult] = (),
+) -> RunPlan:
+    """Load and validate the tree, hash its sources and check its leaves' needs against the
+    cell's capabilities from the cell file (InputError on bad input, before any worker starts)."""
+    tree = load_tree(request.tree_file, request.params, registry=registry, include_path=request.include_path)
+    cell_ref = request.cell or tree.cell
+    digests = run_digests(tree.sources, cell_ref)  # before the cell opens: what it reads is what was hashed
+    name, capabilities = cell_capabilities(cell_ref, request.cell_params)
+    check_capabilities(tree, name, capabilities)
+    return RunPlan(request, tree, cell_ref, name, capabilities, digests, seeds, points, tuple(previous))
+
+
+class OpenedRuns:
+    """The trees and cells one process has opened, by request and registry, the least recently
+    used closed past OPENED_PER_PROCESS (a sweep's combinations come one after another, so a
+    worker opens each cell once and its memory stays bounded). The driver's serial batch holds
+    one for its run; a worker process holds its own (`worker_runs`)."""
+
+    def __init__(self) -> None:
+        self._opened: OrderedDict[tuple[str, RegistryKey], tuple[TreeSpec, Cell[Episode], Digests]] = OrderedDict()
+
+    def add(self, request: RunRequest, registry: SkillRegistry | None, tree: TreeSpec, digests: Digests) -> None:
+        """A tree the caller validated, with its cell opened here: what the jobs of `request` run."""
+        self._keep(
+            (request.key(), _registry_key(registry)),
+            (tree, open_cell(_cell_ref(request, tree), request.cell_params), digests),
+        )
+
+    def open(self, request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec, Cell[Episode], Digests]:
+        """The tree, the cell and the digests of the files as this process read them."""
+        key = (request.key(), _registry_key(registry))
+        if key in self._opened:
+            self._opened.move_to_end(key)
+            return self._opened[key]
+        tree = load_tree(request.tree_file, request.params, registry=registry, include_path=request.include_path)
+        digests = run_digests(tree.sources, _cell_ref(request, tree))
+        return self._keep(key, (tree, open_cell(_cell_ref(request, tree), request.cell_params), digests))
+
+    def _keep(
+        self, key: tuple[str, RegistryKey], opened: tuple[TreeSpec, Cell[Episode], Digests]
+    ) -> tuple[TreeSpec, Cell[Episode], Digests]:
+        self._opened[key] = opened
+        while len(self._opened) > OPENED_PER_PROCESS:
+            self._opened.popitem(last=False)
+        return opened
+
+
+RegistryKey = tuple[tuple[str, str, str], ...] | None
+
+
+def _registry_key(registry: SkillRegistry | None) -> RegistryKey:
     """What a registry holds, by value: a registry that crossed into a worker is a new object."""
     if registry is None:
         return None
     return tuple((name, cls.__module__, cls.__qualname__) for name, cls in registry.items())
 
 
-def open_request(request: RunRequest, registry: SkillRegistry | None = None) -> tuple[TreeSpec, Cell[Episode]]:
-    """The validated tree and the cell of a request, loaded once per process and registry; the
-    least recently used is closed past OPENED_PER_PROCESS, so a sweep over many cells keeps a
-    worker's memory bounded."""
-    tree, cell, _ = _open(request, registry)
-    return tree, cell
+def _cell_ref(request: RunRequest, tree: TreeSpec) -> str | None:
+    return request.cell or tree.cell
 
 
-def _open(request: RunRequest, registry: SkillRegistry | None) -> tuple[TreeSpec, Cell[Episode], Digests]:
-    """`open_request`, with the digests of the files as this process read them."""
-    key = (request.key(), _registry_key(registry))
-    if key in _opened:
-        _opened.move_to_end(key)
-    else:
-        tree = load_tree(request.tree_file, request.params, registry=registry, include_path=request.include_path)
-        cell_ref = request.cell or tree.cell
-        digests = run_digests(tree.sources, cell_ref)  # before the cell opens: what it reads is what was hashed
-        _opened[key] = (tree, open_cell(cell_ref, request.cell_params), digests)
-        while len(_opened) > OPENED_PER_PROCESS:
-            _opened.popitem(last=False)
-    return _opened[key]
+_worker: OpenedRuns | None = None  # a worker process's own; the driver never makes one
 
 
-def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
-    """One episode, in whichever process runs it; its result carries the sweep's combination.
-    A worker whose tree or cell files are not the driver's (a Ray node's synced folder that lags,
-    a file edited while the batch runs) fails the episode with the reason instead of ticking it."""
+def worker_runs() -> OpenedRuns:
+    """The runs this worker process has opened (a pool's or a Ray task's process): state that
+    lives as long as the worker, made on its first job."""
+    global _worker
+    if _worker is None:
+        _worker = OpenedRuns()
+    return _worker
+
+
+def run_job(job: Job, registry: SkillRegistry | None = None, opened: OpenedRuns | None = None) -> EpisodeResult:
+    """One episode, in whichever process runs it (`opened`: the serial batch's runs, else the
+    worker's); its result carries the sweep's combination. A worker whose tree or cell files are
+    not the driver's (a Ray node's synced folder that lags, a file edited while the batch runs)
+    fails the episode with the reason instead of ticking it."""
     try:
-        tree, cell, digests = _open(job.request, registry)
+        tree, cell, digests = (opened or worker_runs()).open(job.request, registry)
     except InputError as exc:  # a sweep's combination the cell refuses as a whole (each value alone passed)
         what = "this combination" if job.point else "the tree and cell"
         return failed(job, f"error: cannot open {what}: {'; '.join(d.message for d in exc.diagnostics)}")
@@ -121,7 +192,7 @@ def run_job(job: Job, registry: SkillRegistry | None = None) -> EpisodeResult:
 
 def failed(job: Job, reason: str) -> EpisodeResult:
     """The result of an episode whose worker gave none back."""
-    return EpisodeResult(job.seed, "FAILURE", reason, 0.0, 0.0, grid=dict(job.point))
+    return EpisodeResult(job.seed, Outcome.FAILURE, reason, 0.0, 0.0, grid=dict(job.point))
 
 
 class WorkerLost(Exception):
@@ -302,46 +373,72 @@ def sweep_jobs(
         yield from (Job(combined, seed, point, sources) for seed in seeds if (key, seed) not in skip)
 
 
+class EpisodeSink(Protocol):
+    """What takes each episode as it finishes: the results file, the trace, the progress bar."""
+
+    def add(self, episode: EpisodeResult) -> None: ...
+
+
+def run_plan(
+    plan: RunPlan,
+    workers: int | None = 1,
+    sinks: Sequence[EpisodeSink] = (),
+    registry: SkillRegistry | None = None,
+    *,
+    backend: str = "local",
+    address: str | None = None,
+) -> BatchResult:
+    """Run the episodes `plan` has still to run, each handed to every sink as it finishes, and
+    return the finished batch: the plan's earlier episodes and these, sorted by combination
+    then seed, with the plan's config. Serially, the driver ticks the tree it validated and
+    opens each cell once; on workers, each worker loads its own and checks its files against
+    the plan's digests. Ctrl-C keeps the episodes already finished (`interrupted`)."""
+    jobs = plan.jobs()
+    if backend == "local" and (workers or 1) <= 1:
+        opened = OpenedRuns()
+        if plan.points is None:  # a sweep's jobs each have a request of their own
+            opened.add(plan.request, registry, plan.tree, plan.sources)
+        results: Iterator[EpisodeResult] = (run_job(job, registry, opened) for job in jobs)
+    else:
+        results = _in_backend(open_backend(backend, workers, registry, address), jobs)
+    done: list[EpisodeResult] = [*plan.previous]
+    interrupted = False
+    try:
+        for result in results:
+            done.append(result)
+            for sink in sinks:
+                sink.add(result)
+    except KeyboardInterrupt:
+        interrupted = True
+    finally:
+        close = getattr(results, "close", None)
+        if close is not None:
+            close()  # the backend's generator kills its workers when left early
+    episodes = sorted(done, key=episode_order(plan.points))
+    return BatchResult(plan.request.tree_file, plan.cell_name, episodes, interrupted, dict(plan.config))
+
+
+class _Callback:
+    def __init__(self, call: Callable[[EpisodeResult], None]) -> None:
+        self.add = call
+
+
 def run_batch(
     request: RunRequest,
-    seeds: Iterable[int],
+    seeds: Sequence[int],
     workers: int | None = 1,
     on_result: Callable[[EpisodeResult], None] | None = None,
     registry: SkillRegistry | None = None,
     *,
     points: Grid | None = None,
-    skip: Container[tuple[str, int]] = (),
     backend: str = "local",
     address: str | None = None,
 ) -> BatchResult:
-    """Episodes for `seeds` (drawn lazily; a sweep iterates them once per combination, so give
-    a range), for each sweep combination in `points` if any, but those in `skip`; sorted by
-    combination, then seed. Ctrl-C keeps the episodes already finished. The tree, the cell and
-    the cell's capabilities are checked here, before any worker starts, so bad input is an
-    InputError rather than a batch of failed episodes."""
-    tree, cell, sources = _open(request, registry)
-    check_cell(tree, cell)
-    batch = BatchResult(tree=request.tree_file, cell=cell.name, episodes=[])
-    jobs = sweep_jobs(request, seeds, points, skip, sources)
-    results: Iterator[EpisodeResult] = (
-        (run_job(job, registry) for job in jobs)
-        if backend == "local" and (workers or 1) <= 1
-        else _in_backend(open_backend(backend, workers, registry, address), jobs)
-    )
-    done: list[EpisodeResult] = []
-    try:
-        for result in results:
-            done.append(result)
-            if on_result is not None:
-                on_result(result)
-    except KeyboardInterrupt:
-        batch.interrupted = True
-    finally:
-        close = getattr(results, "close", None)
-        if close is not None:
-            close()  # the backend's generator kills its workers when left early
-    batch.episodes = sorted(done, key=episode_order(points))
-    return batch
+    """`run_plan` of the plan of `request` over `seeds` (for each sweep combination in `points`
+    if any), `on_result` called with each episode as it finishes."""
+    plan = plan_run(request, seeds, registry, points=points)
+    sinks = [_Callback(on_result)] if on_result is not None else []
+    return run_plan(plan, workers, sinks, registry, backend=backend, address=address)
 
 
 def episode_order(points: Grid | None) -> Callable[[EpisodeResult], tuple[int, int]]:

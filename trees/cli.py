@@ -24,6 +24,7 @@ import signal
 import sys
 import warnings
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from importlib.metadata import entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
@@ -31,7 +32,7 @@ from typing import TYPE_CHECKING, Any, NoReturn
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, rate, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
-from pegbt.core.files import LockedFile, check_outputs, write_atomically
+from pegbt.core.files import check_outputs, write_atomically
 from pegbt.trees.images import image_out
 
 if TYPE_CHECKING:
@@ -48,35 +49,6 @@ JOINT_TRIES = 64  # combinations tried for a swept value the cell refuses alone 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # one line and exit 2, like every other bad input
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
-
-
-def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: dict[str, list[Any]]) -> LockedFile:
-    """The trace file, created before the batch starts with its header record (a sweep's grid:
-    its records name their combination by its place in it, `point`), and locked for the run, so
-    that a second run on the same trace is refused instead of interleaving with this one."""
-    from pegbt.trees.batch import open_request
-    from pegbt.trees.results_schema import TRACE_FORMAT
-
-    _, cell = open_request(request, registry)
-    header = {
-        "type": "run",
-        "format": TRACE_FORMAT,
-        "tree": request.tree_file,
-        "cell": cell.name,
-        **({"grid": grid} if grid else {}),
-    }
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    return LockedFile.replace(path, (json.dumps(header) + "\n").encode())
-
-
-def _episode_record(result: Any) -> dict[str, Any]:
-    """The trace's last record of an episode: how it ended, the task's verdict included, which
-    the status records alone do not hold (a time limit, a success the task did not confirm)."""
-    written = result.to_json()
-    return {
-        "type": "episode",
-        **{key: written[key] for key in ("seed", "status", "reason", "tree_status", "sim_time_s")},
-    }
 
 
 # -- commands ---------------------------------------------------------------------------------
@@ -389,11 +361,11 @@ def _check_grid(grid: dict[str, list[Any]], cell_ref: str | None, cell_params: d
 def cmd_run(args: argparse.Namespace) -> int:
     """`pegbt run` and `pegbt sweep` (a run over a grid of cell parameters): one batch, on
     either backend, streamed into one results file."""
-    from pegbt.trees.batch import RunRequest, episode_order, open_request, run_batch
+    from pegbt.trees.batch import RunRequest, plan_run, run_plan
+    from pegbt.trees.console import EpisodeBar, episode_progress
     from pegbt.trees.console import console as output
-    from pegbt.trees.console import episode_progress
-    from pegbt.trees.grid import Grid, point_key
-    from pegbt.trees.results_file import ResultsWriter, partial_path, results_path, run_config
+    from pegbt.trees.grid import Grid
+    from pegbt.trees.results_file import ResultsWriter, TraceWriter, partial_path, results_path, run_config
     from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
 
@@ -438,8 +410,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         # (one another run holds is refused by check_outputs above)
         message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
         raise InputError([Diagnostic(str(partial_path(json_out)), 0, 0, message)])
-    tree, _ = open_request(request, args.registry)
-    cell_ref = request.cell or tree.cell
+    plan = plan_run(request, range(first, first + count), args.registry, points=points, previous=previous)
+    cell_ref, tree = plan.cell_ref, plan.tree
     if grid:
         _check_grid(grid, cell_ref, request.cell_params)
     cell_path = cell_file(cell_ref)
@@ -464,12 +436,11 @@ def cmd_run(args: argparse.Namespace) -> int:
         trace=args.trace,
         sources=tree.sources,
     )
-    finished = {(point_key(e.grid), e.seed) for e in previous}
+    plan = replace(plan, config=config)
     console = output(stderr=True)
-    successes = sum(e.success for e in previous)
     with _Stop() as stop:
         # the trace first: a partial file made before a trace that cannot be opened would stay
-        trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
+        trace = TraceWriter(args.trace, request.tree_file, plan.cell_name, grid) if args.trace else None
         try:
             writer = ResultsWriter(json_out, config, previous, resuming=bool(args.resume)) if json_out else None
         except InputError:
@@ -477,41 +448,14 @@ def cmd_run(args: argparse.Namespace) -> int:
                 trace.close()
             raise
         with episode_progress(console, disable=args.quiet) as progress:
-            task = progress.add_task(
-                "run", total=count * max(1, len(points or ())), completed=len(previous), ok=successes
-            )
-
-            def advance(result: Any) -> None:
-                nonlocal successes
-                successes += result.success
-                progress.update(task, advance=1, ok=successes)
-                if writer is not None:
-                    writer.add(result)
-                if trace is not None:  # streamed: a long batch never holds every sample in memory
-                    # a sweep's seeds repeat once per combination: its records name theirs
-                    tag = {"point": points.place(result.grid)} if points and result.grid else {}
-                    records = [*result.trace, _episode_record(result)]
-                    trace.append("".join(json.dumps(record | tag) + "\n" for record in records).encode())
-                    result.trace = []
-
+            total = count * max(1, len(points or ()))
+            sinks = [EpisodeBar(progress, total, previous), *(s for s in (writer, trace) if s is not None)]
             try:
-                batch = run_batch(
-                    request,
-                    range(first, first + count),  # lazy: --episodes 10**9 is fine
-                    workers,
-                    advance,
-                    args.registry,
-                    points=points,
-                    skip=finished,
-                    backend=args.backend,
-                    address=args.address,
-                )
+                batch = run_plan(plan, workers, sinks, args.registry, backend=args.backend, address=args.address)
             finally:
                 stop.raising = False  # a second signal now waits for the results to be written
                 if trace is not None:
                     trace.close()
-        batch.episodes = sorted([*previous, *batch.episodes], key=episode_order(points))
-        batch.config = config
         if writer is not None:
             writer.finish(batch)
         output().print(summary(batch))

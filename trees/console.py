@@ -4,8 +4,12 @@ reason stays one line that grep and a diff can find (rich would fold it at 80 co
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+from pegbt.trees.result import EpisodeResult
 
 UNWRAPPED = 10_000  # columns: no line the CLI prints comes near it
 
@@ -31,3 +35,15 @@ def episode_progress(console: Console, disable: bool = False) -> Progress:
         transient=True,
         disable=disable,
     )
+
+
+class EpisodeBar:
+    """The progress bar as a batch's sink: one step and the successes so far per episode."""
+
+    def __init__(self, progress: Progress, total: int, previous: Sequence[EpisodeResult]) -> None:
+        self.progress, self.successes = progress, sum(e.success for e in previous)
+        self.task = progress.add_task("run", total=total, completed=len(previous), ok=self.successes)
+
+    def add(self, episode: EpisodeResult) -> None:
+        self.successes += episode.success
+        self.progress.update(self.task, advance=1, ok=self.successes)

@@ -196,3 +196,35 @@ class ResultsWriter:
             raise InputError([Diagnostic(problem.path, 0, 0, message)]) from None
         self.partial.unlink(missing_ok=True)  # still locked: no other run takes the name meanwhile
         self.file.close()
+
+
+class TraceWriter:
+    """Streams `--trace`: created before the batch starts with its header record (a sweep's
+    grid: its records name their combination by its place in it, `point`), then each episode's
+    records as it finishes, and its last record, how it ended; locked for the run, so that a
+    second run on the same trace is refused instead of interleaving with this one. The cell's
+    name comes from the plan: the driver opens no cell for it."""
+
+    def __init__(self, out: str | Path, tree_file: str, cell_name: str, grid: dict[str, list[Any]]) -> None:
+        from pegbt.trees.results_schema import TRACE_FORMAT
+
+        header = {"type": "run", "format": TRACE_FORMAT, "tree": tree_file, "cell": cell_name}
+        header |= {"grid": grid} if grid else {}
+        self.points = Grid(grid) if grid else None
+        Path(out).parent.mkdir(parents=True, exist_ok=True)
+        self.file = LockedFile.replace(out, (json.dumps(header) + "\n").encode())
+
+    def add(self, episode: EpisodeResult) -> None:
+        """The episode's records, then dropped from it: a long batch never holds every sample."""
+        tag = {"point": self.points.place(episode.grid)} if self.points and episode.grid else {}
+        written = episode.to_json()
+        ended = {"type": "episode", **{key: written[key] for key in _ENDED}}  # the verdict, which status records lack
+        records = [*episode.trace, ended]
+        self.file.append("".join(json.dumps(record | tag) + "\n" for record in records).encode())
+        episode.trace = []
+
+    def close(self) -> None:
+        self.file.close()
+
+
+_ENDED = ("seed", "status", "reason", "tree_status", "sim_time_s")  # an episode's last trace record

@@ -30,7 +30,7 @@ What must hold on every release (a mechanism over a block of seeds) goes in a te
 from __future__ import annotations
 
 import fnmatch
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Mapping, MutableMapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -61,7 +61,7 @@ __all__ = [
 ]
 
 
-_cells: dict[str, Cell[Episode]] = {}
+_CELLS = pytest.StashKey[dict[str, Cell[Episode]]]()  # a test session's opened cells, on its config
 
 GOLDEN = "golden"  # the marker: @pytest.mark.golden(mujoco="X.Y.Z")
 
@@ -119,6 +119,7 @@ def run_tree(
     observers: Sequence[Observer[Any]] = (),  # the cell is named at run time: its episodes are not known here
     models: Mapping[str, Any] | None = None,
     stand_in_unserved: StandIn | None = None,
+    cells: MutableMapping[str, Cell[Episode]] | None = None,
 ) -> EpisodeResult:
     """Load `tree` with `registry` (default: `SkillRegistry.default()`), run one episode on
     `cell` (default: the tree's own, else `clock`) and seed, with `observers` attached and
@@ -127,20 +128,23 @@ def run_tree(
     or cell, a substitution glob that matches no node, or a blackboard key that nothing writes
     once the stand-ins are in. `stand_in_unserved` stands in for every leaf (a guard's condition
     too) that needs a capability the cell does not provide: a robot tree's logic on the clock
-    cell in one word, `stand_in_unserved=StandIn.succeed()`."""
+    cell in one word, `stand_in_unserved=StandIn.succeed()`. `cells` keeps the cells opened
+    for later calls (`pegbt_run`: one per test session, so a MuJoCo cell is built once)."""
     spec = load_tree(_resolve(tree, folder), _as_options(params, "--param"), blackboard, registry)
     cell_values = _as_options(cell_params, "--cell-param")
     reference = _resolve(cell, folder) if cell is not None and _is_file(cell) else cell or spec.cell or "clock"
     key = repr((str(reference), sorted(cell_values.items())))
-    if key not in _cells:  # building a MuJoCo cell once per test session keeps the suite quick
-        _cells[key] = open_cell(str(reference), cell_values)
+    opened = cells if cells is not None else {}
+    if key not in opened:
+        opened[key] = open_cell(str(reference), cell_values)
+    run_cell = opened[key]
     substitutions = tuple((substitute or {}).items())
     if stand_in_unserved is not None:
-        served = _cells[key].capabilities
+        served = run_cell.capabilities
         unserved = [n.path for n in spec.root.walk() if n.leaf is not None and n.leaf.needed(n.params) - served]
         substitutions += tuple((path, stand_in_unserved) for path in unserved)
     _check_substitutions(spec, substitutions, set(blackboard or {}))
-    return run_episode(spec, _cells[key], seed, substitutions, trace, blackboard, observers, models)
+    return run_episode(spec, run_cell, seed, substitutions, trace, blackboard, observers, models)
 
 
 def _is_file(reference: str) -> bool:
@@ -191,11 +195,12 @@ def pegbt_run(request: pytest.FixtureRequest) -> Callable[..., EpisodeResult]:
     """Run a tree on a cell and seed and return the EpisodeResult (see `run_tree`); relative
     paths resolve against the test file's folder."""
     folder = Path(request.path).parent
+    cells = request.config.stash.setdefault(_CELLS, {})  # building a MuJoCo cell once a session keeps the suite quick
 
     def run(*args: Any, **kwargs: Any) -> EpisodeResult:
         __tracebackhide__ = True  # a bad tree is the test's input: pytest shows the lines, not pegbt's frames
         try:
-            return run_tree(*args, folder=folder, **kwargs)
+            return run_tree(*args, folder=folder, cells=cells, **kwargs)
         except InputError as exc:
             if not any(" needs " in d.message for d in exc.diagnostics):
                 raise

@@ -154,9 +154,6 @@ class DemonstrationSet(str):
     profiles: ProfileModel
 
 
-_sets: dict[Path, tuple[list[Demonstration], np.ndarray, ProfileModel]] = {}
-
-
 def profile_demonstration(demo: Demonstration, task: np.ndarray) -> ProfileDemonstration:
     """A demonstration's {F_z, F_p, F_p-a, T_p} on the phase of its own DMP (tau = its duration)."""
     _, quaternions = in_hole_frame(demo)
@@ -172,18 +169,18 @@ def task_parameters(demo: Demonstration) -> np.ndarray:
 
 
 def _load_set(name: str) -> DemonstrationSet:
-    """The `demos` field's parser: a bad folder or file is a load-time error at the parameter."""
+    """The `demos` field's parser: a bad folder or file is a load-time error at the parameter.
+    Read and fitted on every load, which a run does once per process: a file edited since
+    is never stale."""
     folder = resolve_demonstration(name).resolve()
     try:
-        if folder not in _sets:
-            demos = load_demonstration_set(folder)
-            tasks = np.array([task_parameters(d) for d in demos])
-            model = ProfileModel.fit([profile_demonstration(d, t) for d, t in zip(demos, tasks, strict=True)])
-            _sets[folder] = (demos, tasks, model)
+        demos = load_demonstration_set(folder)
+        tasks = np.array([task_parameters(d) for d in demos])
+        model = ProfileModel.fit([profile_demonstration(d, t) for d, t in zip(demos, tasks, strict=True)])
     except DemonstrationError as exc:
         raise UnitError(str(exc)) from None
     loaded = DemonstrationSet(name)
-    loaded.demonstrations, loaded.tasks, loaded.profiles = _sets[folder]
+    loaded.demonstrations, loaded.tasks, loaded.profiles = demos, tasks, model
     return loaded
 
 

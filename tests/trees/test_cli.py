@@ -518,3 +518,20 @@ def test_a_bad_param_override_is_one_line_naming_the_option(capsys) -> None:
     (line,) = capsys.readouterr().err.splitlines()
     assert line.startswith("--param push=10 mm: SpiralSearch: push_force: '10 mm' is a length, expected a force")
     assert line.endswith(f"(read at {tree}:19:26, {tree}:22:21)")
+
+
+def test_a_batch_on_workers_compiles_no_model_in_the_driver(tmp_path: Path) -> None:
+    """The plan knows the cell's name and capabilities from its file: only the workers open it."""
+    tree, out = ROOT / "trees" / "round_hole_insertion.yaml", tmp_path / "out.json"
+    run = [str(tree), "--workers", "2", "--episodes", "2", "--quiet", "--json", str(out), "--trace", str(out) + ".t"]
+    code = (
+        "import sys; from pegbt.trees.cli import main\n"
+        f"code = main(['run', *{run!r}, '--cell-param', 'time_limit=0.1 s'])\n"
+        "print(code, 'mujoco' in sys.modules)\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False, timeout=600)
+    assert done.stdout.split()[-2:] == ["0", "False"], done.stderr
+    episodes = json.loads(out.read_text())["episodes"]
+    assert [e["seed"] for e in episodes] == [0, 1] and all(e["status"] == "FAILURE" for e in episodes)
+    header = json.loads((tmp_path / "out.json.t").read_text().splitlines()[0])
+    assert header["cell"] == "round_hole"

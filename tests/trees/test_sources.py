@@ -5,9 +5,10 @@ the reason instead of ticking a tree the driver never validated."""
 from __future__ import annotations
 
 import shutil
+from dataclasses import replace
 from pathlib import Path
 
-from pegbt.trees.batch import RunRequest, open_request, run_batch
+from pegbt.trees.batch import RunRequest, plan_run, run_plan
 from pegbt.trees.loader import load_tree
 from pegbt.trees.sources import first_difference, run_digests, sha256
 
@@ -34,13 +35,13 @@ def test_a_tree_records_every_file_it_read_with_its_digest(tmp_path) -> None:
 def test_a_worker_whose_include_differs_from_the_drivers_fails_every_episode_with_the_reason(tmp_path) -> None:
     folder = _examples(tmp_path)
     request = RunRequest(str(folder / "logic.yaml"))
-    open_request(request)  # the driver reads and validates the files
+    plan = plan_run(request, range(3))  # the driver reads and validates the files
     part = folder / "parts" / "recover.yaml"
     part.write_text(part.read_text() + "\n# edited after the driver read it\n")
-    batch = run_batch(request, range(3), workers=2)  # spawned workers read the files anew
+    batch = run_plan(plan, workers=2)  # spawned workers read the files anew
     assert [e.status for e in batch.episodes] == ["FAILURE"] * 3
     assert all("recover.yaml differs from the driver's copy" in e.reason for e in batch.episodes)
-    serial = run_batch(request, range(2))  # the driver's own process ticks what it validated
+    serial = run_plan(replace(plan, seeds=range(2)))  # the driver's own process ticks what it validated
     assert all(e.success for e in serial.episodes)
 
 
