@@ -1,7 +1,7 @@
 """The `arm` capability of a MuJoCo episode: the CartesianArm protocol over the embodiment's
 driver (the floating end effector's `sim.embodiment.ArmDriver` or a UR5e's
 `sim.joint_arm.JointArmDriver`), with the wrist's range about the peg axis
-(`sim.wrist.WristLimit`). It reads the tcp and commands the driver; `turn_tcp` alone also turns
+(`sim.wrist.WristLimit`). It reads the tcp and commands the driver; `turn_tool` alone also turns
 the tcp site in the episode's own model (an in-hand rotation)."""
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from pegbt.sim.config import CellConfig
 from pegbt.sim.embodiment import ArmDriver
 from pegbt.sim.handles import Ids, site_pose
 from pegbt.sim.joint_arm import JointArmDriver
+from pegbt.sim.sensors import SimWristSensor
 from pegbt.sim.wrist import WristLimit
 
 Frame = str | Pose  # `world`, `tcp`, or a frame given by its world pose
@@ -30,8 +31,10 @@ class SimArm:
         ids: Ids,
         driver: ArmDriver | JointArmDriver,
         config: CellConfig,
+        sensor: SimWristSensor,
     ) -> None:
         self._model, self._data, self._tcp, self._driver = model, data, ids.tcp, driver
+        self._sensor = sensor  # between the flange and the tool: its readings turn with the tool frame
         self._pose: Pose | None = None  # the tcp pose at `_pose_time`: leaves ask for it several times a tick
         self._pose_time = 0.0
         self.control_period = config.control_period
@@ -51,11 +54,11 @@ class SimArm:
             self._pose, self._pose_time = pose, time
         return self._pose
 
-    def turn_tcp(self, angle: float) -> None:
+    def turn_tool(self, angle: float) -> None:
         """The tcp (a hand's grasp frame) turned by `angle` about its own z axis against the
         flange: the held peg turned in the hand. The site turns in the episode's own model, the
-        servos' setpoint with it (so nothing moves), and the wrist's range keeps counting the
-        flange's turn."""
+        servos' setpoint with it (so nothing moves), the wrist's range keeps counting the
+        flange's turn, and the wrist sensor reads in the turned frame."""
         turn = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), angle)
         self._model.site_quat[self._tcp] = quat_mul(self._model.site_quat[self._tcp], turn)
         self._model.site_sameframe[self._tcp] = 0  # MuJoCo skips site_quat for a site compiled on its body's frame
@@ -63,6 +66,7 @@ class SimArm:
         self._wrist.start = quat_mul(self._wrist.start, turn)
         mujoco.mj_kinematics(self._model, self._data)
         self.forget_pose()
+        self._sensor.turn_tcp(angle)
 
     def forget_pose(self) -> None:
         """The peg was moved without a step (a teleport): read the tcp afresh."""

@@ -169,7 +169,7 @@ class ArmDriver:
 
     def turn_setpoint(self, turn: np.ndarray) -> None:
         """Turn the setpoint by the quaternion `turn` in its own frame, with the tcp it tracks
-        (`SimArm.turn_tcp`), the gears following so that commands keep their frame."""
+        (`SimArm.turn_tool`), the gears following so that commands keep their frame."""
         pose = self.fold_setpoint() if self.twist_mode else self.setpoint()
         self._place(Pose(pose.position, quat_mul(pose.quaternion, turn)), self.axes)
 

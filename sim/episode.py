@@ -28,7 +28,7 @@ from pegbt.sim.hand_driver import SimHand
 from pegbt.sim.handles import Ids
 from pegbt.sim.holder import Holder
 from pegbt.sim.joint_arm import JointArmDriver
-from pegbt.sim.perception import LocatedHoleEstimate, SimHoleEstimate, perceive
+from pegbt.sim.perception import SimHoleEstimate, perceive
 from pegbt.sim.physics import FAULTS, Physics, SimClock
 from pegbt.sim.randomise import randomise_world, start_pose, streams
 from pegbt.sim.sensors import SimWristSensor
@@ -60,31 +60,28 @@ class MujocoEpisode:
         hole = self.task.true_hole_pose()
         moves = config.fixture.mount == "compliant" or self.holder is not None
         follows = config.perception.follows_mount and moves
-        perception: SimHoleEstimate | LocatedHoleEstimate = SimHoleEstimate(
+        # drawn on a camera cell too, whose estimate is the one LocateHole provides: seeds stay as they were
+        perception = SimHoleEstimate(
             perceive(config.perception, hole, rng["perception"]), self.task.true_hole_pose if follows else None
         )
-        if config.perception.kind == "camera":  # the error model's draw is still taken: seeds stay as they were
-            perception = LocatedHoleEstimate()
-        elif config.random.start_from == "perceived":
+        if config.random.start_from == "perceived":  # never on a camera cell (the cell file refuses it)
             hole = perception.perceived_hole_pose()
         start = start_pose(config, hole, rng["peg"])
         if ids.hand is not None:
             start = self._stand_peg(start)
         self.set_tcp_pose(start)
         self._wrist = SimWristSensor(self.model, self.data, ids, config, rng["sensor"])
-        self._arm = SimArm(self.model, self.data, ids, self._driver, config)
-        self.capabilities: dict[str, Any] = {
-            Capability.ARM: self._arm,
-            Capability.WRIST: self._wrist,
-            Capability.PERCEPTION: perception,
-        }
+        self._arm = SimArm(self.model, self.data, ids, self._driver, config, self._wrist)
+        self.capabilities: dict[str, Any] = {Capability.ARM: self._arm, Capability.WRIST: self._wrist}
+        if config.perception.kind != "camera":
+            self.capabilities[Capability.PERCEPTION] = perception
         if ids.hand is not None:
-            self.capabilities[Capability.HAND] = SimHand(self.model, self.data, ids.hand, self._turn_tcp)
+            self.capabilities[Capability.HAND] = SimHand(self.model, self.data, ids.hand)
         if self.holder is not None:
             assert ids.holder is not None  # the holder was made from them
             self.capabilities[Capability.HOLDING_ARM] = self.holder
             if ids.holder.hand is not None:
-                left = SimHand(self.model, self.data, ids.holder.hand, self.holder.turn_grasp)
+                left = SimHand(self.model, self.data, ids.holder.hand)
                 self.capabilities[Capability.LEFT_HAND] = left
         self._cameras = [
             SimCamera(self.model, self.data, int(camera_id), camera, self.clock, rng["camera"])
@@ -134,12 +131,6 @@ class MujocoEpisode:
             d.qpos[joints] = [0.0, *hand.rest_flexion]  # abduction 0, then the flexions
         self.model.geom_friction[ids.hand.tip_geoms, 0] = hand.tip_friction  # randomise_world set every geom's
         return pose
-
-    def _turn_tcp(self, angle: float) -> None:
-        """The hand measured the held peg turning in its grasp: the grasp frame turns with it."""
-        assert self._arm is not None  # the hand is made after the arm
-        self._arm.turn_tcp(angle)
-        self._wrist.turn_tcp(angle)
 
     def inject_fault(self, kind: str) -> None:
         """Break the physics for fault-handling tests: a NaN velocity, a NaN control (MuJoCo

@@ -5,7 +5,6 @@ What a real hand's driver knows from its own model, nothing of the held object."
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import mujoco
@@ -25,10 +24,8 @@ class HandIds:
 
 
 class SimHand:
-    def __init__(
-        self, model: mujoco.MjModel, data: mujoco.MjData, ids: HandIds, on_turn: Callable[[float], None]
-    ) -> None:
-        self._model, self._data, self._ids, self._on_turn = model, data, ids, on_turn
+    def __init__(self, model: mujoco.MjModel, data: mujoco.MjData, ids: HandIds) -> None:
+        self._model, self._data, self._ids = model, data, ids
         self.fingers = len(ids.tips)
         self.joints_per_finger = len(ids.dofs) // self.fingers
         self.joint_friction = ids.friction
@@ -71,6 +68,3 @@ class SimHand:
 
     def command_joint_torques(self, torques: np.ndarray) -> None:
         self._data.ctrl[self._ids.motors] = torques
-
-    def object_turned(self, angle: float) -> None:
-        self._on_turn(angle)

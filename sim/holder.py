@@ -159,7 +159,7 @@ class Holder:
         assert self._target is not None  # set by `place`
         return self._target
 
-    def turn_grasp(self, angle: float) -> None:
+    def turn_tool(self, angle: float) -> None:
         """The hand measured the held part turning in its grasp by `angle` about the grasp
         frame's z (001 eq. 11): the grasp frame turns with it, the eq. 15 target too."""
         turn = quat_from_axis_angle(np.array([0.0, 0.0, 1.0]), angle)

@@ -170,7 +170,7 @@ class JointArmDriver:
 
     def turn_setpoint(self, turn: np.ndarray) -> None:
         """Turn the setpoint by the quaternion `turn` in its own frame, with the tcp it tracks
-        (`SimArm.turn_tcp`: the grasp frame turned in the hand), so that the pose error and
+        (`SimArm.turn_tool`: the grasp frame turned in the hand), so that the pose error and
         the joints stay as they are; the floating arm's `ArmDriver.turn_setpoint`."""
         mujoco.mju_mulQuat(self.target_quat, self.target_quat.copy(), np.asarray(turn, float))
 

@@ -59,25 +59,3 @@ class SimHoleEstimate:
         for array in (estimate.position, estimate.quaternion):
             array.setflags(write=False)
         return estimate
-
-
-class LocatedHoleEstimate:
-    """The HoleEstimate capability of a cell whose perception is its camera
-    (`sensors.perception.kind: camera`, 002 sec. 2): the pose a localising leaf (`LocateHole`)
-    found in a camera frame and reported, the latest report in force. Before any report there is
-    no estimate, and asking for one is an error naming the leaf that makes it."""
-
-    def __init__(self) -> None:
-        self._estimate: Pose | None = None
-
-    def report(self, estimate: Pose) -> None:
-        """Take `estimate` (the hole frame in world, as located) as perception's from now on."""
-        estimate = Pose(estimate.position.copy(), estimate.quaternion.copy())
-        for array in (estimate.position, estimate.quaternion):
-            array.setflags(write=False)
-        self._estimate = estimate
-
-    def perceived_hole_pose(self) -> Pose:
-        if self._estimate is None:
-            raise RuntimeError("perception kind camera: no hole located yet (LocateHole reports it)")
-        return self._estimate

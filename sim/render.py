@@ -108,10 +108,9 @@ def render_cell(
     try:
         pixels, project, right, front = scene_view(cell, episode, width, height, distance)
         true_hole = episode.task.true_hole_pose()
-        try:
-            perceived: Pose | None = episode.capabilities[Capability.PERCEPTION].perceived_hole_pose()
-        except RuntimeError:  # a camera cell's perception: nothing located before a tree has looked
-            perceived = None
+        # a camera cell has no estimate before a tree's LocateHole has looked
+        perception = episode.capabilities.get(Capability.PERCEPTION)
+        perceived: Pose | None = perception.perceived_hole_pose() if perception is not None else None
     finally:
         episode.close()
     fixture, target = cell.config.fixture, cell.config.target_hole

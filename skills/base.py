@@ -48,13 +48,16 @@ class Context:
     in place of the ones leaves would load (role -> model; data generators put an oracle here)."""
 
     clock: Clock
-    capabilities: Mapping[str, Any] = field(default_factory=dict)
+    capabilities: dict[str, Any] = field(default_factory=dict)  # the cell's, and those leaves provided
     blackboard: dict[str, Any] = field(default_factory=dict)
     seed: int = 0  # the episode's: leaves that draw random numbers mix it into their own seed
     # bounded: a condition failing on every tick of a long episode must not grow memory
     failures: deque[tuple[float, str, str]] = field(default_factory=lambda: deque(maxlen=256))
     models: Mapping[str, Any] = field(default_factory=dict)
     commander: Any = None  # the leaf whose arm command is in force (None: holding)
+
+    def __post_init__(self) -> None:
+        self.cell_capabilities = frozenset(self.capabilities)  # a leaf's provision never replaces these
 
     def report_failure(self, path: str, reason: str) -> None:
         self.failures.append((self.clock.time, path, reason))
@@ -210,9 +213,19 @@ class Skill(py_trees.behaviour.Behaviour):
 
     def capability(self, name: str) -> Any:
         """The provider of a declared capability; the runner refuses, before anything ticks, a
-        cell that lacks one a leaf of the tree needs."""
+        cell that lacks one a leaf of the tree needs (and no leaf provides)."""
         assert name in self.needed(self.args), f"{type(self).__name__} uses '{name}' without declaring it in `needs`"
-        return self.ctx.capabilities[name]
+        provider = self.ctx.capabilities.get(name)
+        if provider is None:
+            raise LookupError(f"no '{name}' yet: the cell has none, and no leaf that provides it has run")
+        return provider
+
+    def provide(self, name: str, provider: Any) -> None:
+        """Establish a capability this leaf declares in `provides`, for the leaves after it,
+        where the cell has none of its own (a camera cell's hole estimate: `LocateHole`'s)."""
+        assert name in self.provides, f"{type(self).__name__} provides '{name}' without declaring it in `provides`"
+        if name not in self.ctx.cell_capabilities:
+            self.ctx.capabilities[name] = provider
 
     @property
     def arm(self) -> CartesianArm:

@@ -80,6 +80,13 @@ class CartesianArm(Protocol):
         calls it when it stops, so that a halted leaf never leaves its last command running."""
         ...
 
+    def turn_tool(self, angle: float) -> None:
+        """The tool frame turned by `angle` (rad) about its own z against the flange: a tool-offset
+        change (a robot controller's set-TCP), as when the fingers measured the held object
+        turning in the grasp (001 eq. 11). Nothing moves; poses and readings are of the turned
+        frame from now on."""
+        ...
+
 
 class ArmView:
     """An arm that passes everything on to another: the base of the views that change what a
@@ -103,6 +110,9 @@ class ArmView:
 
     def tcp_twist(self) -> np.ndarray:
         return self._arm.tcp_twist()
+
+    def turn_tool(self, angle: float) -> None:
+        self._arm.turn_tool(angle)
 
 
 @runtime_checkable
@@ -128,13 +138,20 @@ class HoleEstimate(Protocol):
         ...
 
 
-@runtime_checkable
-class HoleReport(Protocol):
-    """Perception that a localising leaf feeds: a cell whose hole estimate comes from its camera
-    (`sensors.perception.kind: camera`) takes the pose `LocateHole` found (002 sec. 2) as
-    `perceived_hole_pose()` from then on."""
+class LocatedHole:
+    """The hole estimate a localising leaf provides (`LocateHole`, 002 sec. 2) on a cell that has
+    none of its own (`sensors.perception.kind: camera`): the pose it located, from then on."""
 
-    def report(self, estimate: Pose) -> None: ...
+    __slots__ = ("_pose",)
+
+    def __init__(self, pose: Pose) -> None:
+        pose = Pose(pose.position.copy(), pose.quaternion.copy())
+        for array in (pose.position, pose.quaternion):
+            array.setflags(write=False)
+        self._pose = pose
+
+    def perceived_hole_pose(self) -> Pose:
+        return self._pose
 
 
 @runtime_checkable
@@ -186,11 +203,6 @@ class Hand(Protocol):
         """The joint torques that hold the fingers' own weight in their present posture."""
         ...
 
-    def object_turned(self, angle: float) -> None:
-        """The held object turned by `angle` (rad) about the palm's z axis in the grasp, as the
-        fingers measured it (001 eq. 11): a carrier whose `tcp` is the grasp frame turns it too."""
-        ...
-
 
 @runtime_checkable
 class HoldingArm(Protocol):
@@ -207,6 +219,11 @@ class HoldingArm(Protocol):
 
     def hold_at(self, target: Pose) -> None:
         """Regulate the grasp frame to `target` under eq. 15 until the next command."""
+        ...
+
+    def turn_tool(self, angle: float) -> None:
+        """The grasp frame turned by `angle` about its z (its hand measured the held part turning,
+        001 eq. 11): the eq. 15 target turns with it, nothing moves."""
         ...
 
 

@@ -22,7 +22,7 @@ from pegbt.sim.cell import MujocoCell
 from pegbt.sim.episode import MujocoEpisode
 from pegbt.sim.hand_driver import SimHand
 from pegbt.sim.holder import Holder
-from pegbt.sim.perception import LocatedHoleEstimate, SimHoleEstimate
+from pegbt.sim.perception import SimHoleEstimate
 from pegbt.sim.physics import SimClock
 from pegbt.sim.sensors import SimWristSensor
 from pegbt.sim.task import InsertionTask
@@ -33,7 +33,6 @@ from pegbt.skills.capabilities import (
     Hand,
     HoldingArm,
     HoleEstimate,
-    HoleReport,
     WristSensor,
 )
 from pegbt.trees.cell import Cell, Episode, Task
@@ -50,8 +49,8 @@ def _wrist(provider: SimWristSensor) -> WristSensor:
     return provider
 
 
-def _perception(provider: SimHoleEstimate | LocatedHoleEstimate) -> HoleEstimate:
-    return provider  # from the cell's error model, or what LocateHole reported on a camera cell
+def _perception(provider: SimHoleEstimate) -> HoleEstimate:
+    return provider  # from the cell's error model (a camera cell's is LocateHole's LocatedHole)
 
 
 def _camera(provider: SimCamera) -> Camera:
@@ -80,10 +79,6 @@ CAPABILITY_CHECKS: dict[str, Callable[..., object]] = {
     "left_hand": _left_hand,
 }
 """Capability name -> its check (argument: the MuJoCo provider; result: the protocol)."""
-
-
-def _located_hole_report(perception: LocatedHoleEstimate) -> HoleReport:
-    return perception  # what LocateHole feeds its estimate into
 
 
 # --- the cells' contracts ---------------------------------------------------------------------

@@ -93,7 +93,7 @@ class EpisodeLoop(Generic[EpisodeT]):
         self.clock, self.task = self.episode.clock, self.episode.task
         self.ctx = Context(
             self.clock,
-            self.episode.capabilities,
+            dict(self.episode.capabilities),  # leaves that provide one add to this, not to the episode's
             {**tree.blackboard, **(blackboard or {})},
             seed,
             models=dict(models or {}),

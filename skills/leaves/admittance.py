@@ -298,15 +298,14 @@ class Align(ClassifiedState):
             range=(0.0, 0.05),
             doc="the tries from `outer_try` on after a contact start their spiral this far out instead "
             "of at the centre, so that they reach the perception's error beyond what one try covers "
-            "in `align_time` (pi r^2 = pitch x speed x time: 3.9 mm in 6 s at 1 mm and 8 mm/s); 0: "
-            "every try from the centre",
+            "in `align_time` (pi r^2 = pitch x speed x time); 0: every try from the centre",
         ),
         "outer_try": Field(
             int,
             default=3,
             range=(1, 100),
             doc="the first try after a contact that starts `retry_radius` out: the earlier ones search "
-            "near the centre first (every 2nd try out lost 22 episodes of seeds 0-99 to the time limit)",
+            "near the centre first",
         ),
         "centring_gain": Field(
             float,
@@ -352,7 +351,7 @@ class Align(ClassifiedState):
             range=(0.0, math.pi),
             doc="runaway tilt against the perceived hole axis: Align fails when the peg axis is further "
             "than this from it. Above the steepest start (S1 leaves the peg vertical, up to 35 deg off "
-            "the axis) plus a turn across it: at 40 deg, transients on a 34.5 deg hole tripped it",
+            "the axis) plus a turn across it",
         ),
     }
     reads = (CONTACT_POINT, FT_WINDOW, ALIGN_TRIES)

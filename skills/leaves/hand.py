@@ -48,6 +48,7 @@ HAND_SIDE = Field(
     doc="which hand: right holds the peg (capability hand), left the holding arm's (left_hand)",
 )
 HAND_CAPABILITY = {"right": "hand", "left": "left_hand"}
+CARRIER_CAPABILITY = {"right": "arm", "left": "holding_arm"}  # the arm each hand is on: its tool frame is the grasp
 GRASP_FORCE = Field(
     float, "force", default=20.0, range=(0.0, 200.0), doc="001 eq. 6 f_grasp: the fingertip forces' magnitudes summed"
 )
@@ -184,8 +185,8 @@ class InHandRotate(HandSkill):
     control law eq. 14): the blind grasp's forces plus tangential ones that break the moment
     equilibrium and keep the force equilibrium. The angle is measured from the first fingertip's
     lever h_1 (eq. 11), scaled for the fingertips rolling on the object
-    (`controllers.hand.object_turn`); the turn measured is reported to the hand, so a grasp
-    frame follows it."""
+    (`controllers.hand.object_turn`); the turn measured turns the tool frame of the arm the hand
+    is on (`turn_tool`), so the grasp frame follows the object."""
 
     paper = "001 sec. III.B, eq. 7-11, 14"
     params = {
@@ -233,11 +234,16 @@ class InHandRotate(HandSkill):
         self.command(grasp + within_friction(turn, grasp, a["max_tangential"]))
         return Status.RUNNING
 
+    @classmethod
+    def needed(cls, params: Mapping[str, Any]) -> frozenset[str]:
+        """And the arm the hand is on, whose tool frame the turn is."""
+        return super().needed(params) | {CARRIER_CAPABILITY[params.get("hand", HAND_SIDE.default)]}
+
     def terminate(self, new_status: Status) -> None:
-        """Report the turn the fingers made, finished or not: the object turned by it."""
+        """The turn the fingers made, finished or not, is the tool frame's: the object turned by it."""
         if not self.reported:
             self.reported = True
-            self.hand.object_turned(self.turned)
+            self.capability(CARRIER_CAPABILITY[self.args.get("hand", HAND_SIDE.default)]).turn_tool(self.turned)
         super().terminate(new_status)
 
 

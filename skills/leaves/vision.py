@@ -10,7 +10,7 @@ from py_trees.common import Status
 from pegbt.core.fields import Field
 from pegbt.core.units import UnitError
 from pegbt.skills.base import Skill
-from pegbt.skills.capabilities import HoleReport
+from pegbt.skills.capabilities import LocatedHole
 from pegbt.skills.entries import HOLE_CONFIDENCE, HOLE_DIAMETER, HOLE_ESTIMATE
 from pegbt.skills.registry import register
 
@@ -51,7 +51,7 @@ class LocateHole(Skill):
         ),
     }
     writes = (HOLE_ESTIMATE, HOLE_CONFIDENCE, HOLE_DIAMETER)
-    needs = frozenset({"camera", "perception"})
+    needs = frozenset({"camera"})
     provides = frozenset({"perception"})  # on a `sensors.perception.kind: camera` cell, the estimate is this leaf's
     finishes_at_once = True
 
@@ -71,9 +71,7 @@ class LocateHole(Skill):
         self.write(HOLE_ESTIMATE.name, location.pose)
         self.write(HOLE_CONFIDENCE.name, location.confidence)
         self.write(HOLE_DIAMETER.name, location.diameter)
-        perception = self.capability("perception")
-        if isinstance(perception, HoleReport):
-            perception.report(location.pose)
+        self.provide("perception", LocatedHole(location.pose))
         tilt = math.degrees(math.acos(min(1.0, float(location.pose.z_axis[2]))))
         self.reason = f"hole of {location.diameter * 1e3:.1f} mm, {tilt:.1f} deg from vertical"
         return Status.SUCCESS

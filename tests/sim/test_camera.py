@@ -130,15 +130,13 @@ def test_a_tree_that_needs_a_camera_is_refused_on_a_cell_without_one():
     with pytest.raises(InputError) as refused:
         run_episode(tree, open_cell("round_hole"), 0)
     assert [str(d) for d in refused.value.diagnostics] == [
-        f"{TREE}:18:7: LocateHole needs a hole estimate (perception) and an RGB-D "
-        "camera, but cell 'round_hole' lacks an RGB-D camera"
+        f"{TREE}:18:7: LocateHole needs an RGB-D camera, but cell 'round_hole' has none"
     ]
 
 
-def test_without_a_located_hole_camera_perception_says_what_is_missing():
+def test_a_camera_cell_has_no_hole_estimate_until_a_leaf_provides_one():
     episode = load_cell("large_hole").episode(0)
     try:
-        with pytest.raises(RuntimeError, match="no hole located yet"):
-            episode.capabilities["perception"].perceived_hole_pose()
+        assert "perception" not in episode.capabilities and "camera" in episode.capabilities
     finally:
         episode.close()

@@ -125,7 +125,7 @@ def test_an_in_hand_turn_turns_the_grasp_frame_and_not_the_arm(kind, tmp_path, m
     cell = load_cell("keyhole_hand", {"embodiment.kind": kind})
     turned, twin = cell.episode(3), cell.episode(3)
     start = turned.capabilities["arm"].tcp_pose()
-    turned.capabilities["hand"].object_turned(math.radians(40.0))
+    turned.capabilities["arm"].turn_tool(math.radians(40.0))
     for ep in (turned, twin):
         ep.capabilities["arm"].hold()
         for _ in range(25):
