@@ -1,6 +1,7 @@
 """The wrist force/torque sensor as a skill sees it (docs/design.md, "Frames, units, signs"):
-gravity compensation (004 eq. 1-2), moved to the tcp, with the cell's bias, noise, sample rate
-and filter; `SimWristSensor` is the `wrist` capability."""
+gravity compensation (004 eq. 1-2), moved to the tcp, with the cell's bias, noise and sample
+rate; `SimWristSensor` is the `wrist` capability. Its readings are raw, as a real sensor's: the
+filter the cell declares is the skills' (`pegbt.skills.filters`)."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import math
 import mujoco
 import numpy as np
 
+from pegbt.core.filtering import WrenchFilterSpec
 from pegbt.core.vectors import cross3
 from pegbt.sim.config import CellConfig, ForceSensorConfig
 from pegbt.sim.handles import Ids
@@ -48,45 +50,9 @@ def to_tcp(
     return np.concatenate([f, t])
 
 
-class WrenchFilter:
-    """No filter, a moving mean over the last `window` samples (004 filters its F/T windows by
-    their mean), or a Kalman filter per channel with a random-walk model (filterpy)."""
-
-    def __init__(self, config: ForceSensorConfig) -> None:
-        self.kind = config.filter
-        self.window = np.zeros((max(config.window, 1), 6))
-        self.count = 0
-        if self.kind == "kalman":
-            from filterpy.kalman import KalmanFilter  # imports scipy: only when asked for
-
-            kf = KalmanFilter(dim_x=6, dim_z=6)
-            kf.F = np.eye(6)
-            kf.H = np.eye(6)
-            var = np.array([config.noise[0]] * 3 + [config.noise[1]] * 3) ** 2
-            kf.R = np.diag(var)
-            kf.Q = np.diag(var * config.process_noise**2)
-            kf.P = np.diag(var)
-            self.kf = kf
-
-    def __call__(self, wrench: np.ndarray) -> np.ndarray:
-        if self.kind == "moving_mean":
-            self.window[self.count % len(self.window)] = wrench
-            self.count += 1
-            held = min(self.count, len(self.window))
-            return self.window[:held].sum(axis=0) / held  # np.mean's arithmetic, without its overhead
-        if self.kind == "kalman":
-            if self.count == 0:
-                self.kf.x = wrench.copy()
-            self.count += 1
-            self.kf.predict()
-            self.kf.update(wrench)
-            return self.kf.x.copy()
-        return wrench
-
-
 class ForceSensor:
     """Samples the true contact wrench at the sensor's rate and adds bias and Gaussian noise in
-    the sensor frame, as a real transducer would; the filter runs on the samples."""
+    the sensor frame, as a real transducer would; a filter is the skills' (`filtering`)."""
 
     def __init__(self, config: ForceSensorConfig, rng: np.random.Generator) -> None:
         self.config = config
@@ -95,8 +61,8 @@ class ForceSensor:
         self.std = np.array([config.noise[0]] * 3 + [config.noise[1]] * 3)
         # A zeroed sensor keeps no offset; otherwise the drift (F_0, T_0 of 004) stays in.
         self.bias = np.zeros(6) if config.compensate_bias else np.asarray(config.bias, float)
-        self.filter = WrenchFilter(config)
         self.next_sample = 0.0
+        self.sampled_at = -math.inf  # none yet
         self.value = np.zeros(6)
 
     def due(self, time: float) -> bool:
@@ -108,8 +74,8 @@ class ForceSensor:
         if not self.due(time):
             return False
         self.next_sample = (math.floor(time / self.period + 1e-9) + 1) * self.period
-        noisy = true_wrench_sensor + self.bias + self.std * self.rng.standard_normal(6)
-        self.value = self.filter(noisy)
+        self.value = true_wrench_sensor + self.bias + self.std * self.rng.standard_normal(6)
+        self.sampled_at = time
         return True
 
 
@@ -138,7 +104,15 @@ class SimWristSensor:
         self._gravity = model.opt.gravity
         self._reading = np.zeros(6)
         self._tare = np.zeros(6)
+        ft = config.force_sensor
+        self.filtering = (
+            None if ft.filter == "none" else WrenchFilterSpec(ft.filter, ft.window, ft.noise, ft.process_noise)
+        )
         self.update()
+
+    @property
+    def sampled_at(self) -> float:
+        return self._sensor.sampled_at
 
     def update(self) -> None:
         """Sample if a sample is due at the data's time; the episode calls it after each period."""

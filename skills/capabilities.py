@@ -20,6 +20,7 @@ from typing import Literal, Protocol, runtime_checkable
 import numpy as np
 
 from pegbt.core.capability_names import Capability
+from pegbt.core.filtering import WrenchFilterSpec
 from pegbt.core.pose import Pose
 from pegbt.core.rgbd import RGBDFrame
 
@@ -117,11 +118,23 @@ class ArmView:
 
 @runtime_checkable
 class WristSensor(Protocol):
-    """A wrist force/torque sensor between the arm's flange and the peg."""
+    """A wrist force/torque sensor between the arm's flange and the peg. A cell hands over its
+    readings raw; the filter it declares (`filtering`) is the skills' (`pegbt.skills.filters`),
+    which the runner puts between it and the leaves."""
 
     def wrench(self) -> np.ndarray:
         """Latest reading: the wrench (N, N m) the environment exerts on the peg, in `tcp`,
-        gravity-compensated (004 eq. 1-2), with the sensor's bias, noise, sample rate and filter."""
+        gravity-compensated (004 eq. 1-2), with the sensor's bias, noise and sample rate."""
+        ...
+
+    @property
+    def sampled_at(self) -> float:
+        """When the latest reading was taken (the cell's clock): a filter takes each sample once."""
+        ...
+
+    @property
+    def filtering(self) -> WrenchFilterSpec | None:
+        """The filter the cell declares for these readings (None: none, or applied already)."""
         ...
 
     def zero(self) -> None:

@@ -419,6 +419,8 @@ def run_plan(
 
 
 class _Callback:
+    """`run_batch`'s `on_result` as a sink."""
+
     def __init__(self, call: Callable[[EpisodeResult], None]) -> None:
         self.add = call
 

@@ -16,6 +16,7 @@ from py_trees.common import Status
 
 from pegbt.core.verdict import Outcome
 from pegbt.skills.base import Context
+from pegbt.skills.filters import FilteredWrist
 from pegbt.trees.build import Substitutions, build
 from pegbt.trees.cell import Cell, Episode
 from pegbt.trees.cells import check_cell
@@ -91,9 +92,15 @@ class EpisodeLoop(Generic[EpisodeT]):
             self.over = self.stopped = True
             return
         self.clock, self.task = self.episode.clock, self.episode.task
+        capabilities = dict(self.episode.capabilities)  # leaves that provide one add to this, not to the episode's
+        wrist = capabilities.get("wrist")
+        # the cell's declared filter, on the skills side: stepped once a period, as samples come
+        self.filtered = FilteredWrist(wrist, wrist.filtering) if wrist is not None and wrist.filtering else None
+        if self.filtered is not None:
+            capabilities["wrist"] = self.filtered
         self.ctx = Context(
             self.clock,
-            dict(self.episode.capabilities),  # leaves that provide one add to this, not to the episode's
+            capabilities,
             {**tree.blackboard, **(blackboard or {})},
             seed,
             models=dict(models or {}),
@@ -149,6 +156,8 @@ class EpisodeLoop(Generic[EpisodeT]):
             return False
         try:
             self.episode.advance()
+            if self.filtered is not None:
+                self.filtered.step()
             for hook in self.advanced:
                 hook(self.run)
             self.stop_reason = self.task.should_terminate_episode() or next(

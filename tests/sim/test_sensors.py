@@ -3,14 +3,21 @@ the arm's twist tracking and hold, and the perception error model."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
+from pegbt.core.filtering import WrenchFilterSpec
 from pegbt.core.pose import Pose, quat_from_tilt, quat_mul
 from pegbt.sim import load_cell
 from pegbt.sim.cellfile import load_cell_config
 from pegbt.sim.perception import perceive
-from pegbt.sim.sensors import WrenchFilter
+from pegbt.skills.filters import FilteredWrist
+from pegbt.trees.loader import load_tree
+from pegbt.trees.runner import EpisodeLoop
+
+LOGIC = Path(__file__).resolve().parents[2] / "examples" / "logic.yaml"
 
 
 def _press_on_face(ep, tilt: float) -> None:
@@ -88,14 +95,21 @@ def test_the_arm_tracks_a_twist_and_holds(round_cell):
     assert np.linalg.norm(stopped - start - moved) < 1e-3  # stopped where it was, not back at the start
 
 
-def test_filters_reduce_noise():
-    config = load_cell_config("round_hole").force_sensor
-    rng = np.random.default_rng(0)
-    raw = 0.06 * rng.standard_normal((400, 6))
-    for kind in ("moving_mean", "kalman"):
-        filt = WrenchFilter(type(config)(**{**config.__dict__, "filter": kind, "window": 8}))
-        out = np.array([filt(x) for x in raw])[50:]
-        assert out.std() < 0.6 * raw.std(), kind
+def test_the_cell_s_filter_runs_on_the_skills_side_on_every_fresh_sample():
+    """A moving-mean cell's wrist hands over raw readings; the leaves' context holds the filter
+    stage, stepped once a period, whose reading is the mean of the last samples."""
+    cell = load_cell("round_hole", {"sensors.force_torque.filter": "moving_mean", "sensors.force_torque.window": 4})
+    loop = EpisodeLoop(load_tree(LOGIC), cell, 0)
+    raw, filtered = loop.episode.capabilities["wrist"], loop.ctx.capabilities["wrist"]
+    assert isinstance(filtered, FilteredWrist) and raw.filtering == WrenchFilterSpec(
+        "moving_mean", 4, (0.06, 0.0015), 0.3
+    )
+    samples = [raw.wrench()]
+    for _ in range(6):
+        loop.advance()
+        samples.append(raw.wrench())
+    assert np.allclose(filtered.wrench(), np.mean(samples[-4:], axis=0), rtol=1e-12, atol=1e-15)
+    loop.stop()
 
 
 def test_perception_error_bounded_and_larger_at_the_edge():

@@ -392,8 +392,14 @@ def test_observers_that_override_no_hook_cost_nothing_per_tick(run, tree_file) -
 class _Wrist:
     """A wrist whose force grows with time: |f| = 5 t N."""
 
+    filtering = None
+
     def __init__(self, clock) -> None:
         self.clock = clock
+
+    @property
+    def sampled_at(self) -> float:
+        return self.clock.time
 
     def wrench(self) -> np.ndarray:
         t = self.clock.time
