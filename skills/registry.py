@@ -60,7 +60,8 @@ def marked(prefix: str = "") -> Iterator[type[Skill]]:
         if prefix and name != prefix and not name.startswith(prefix + "."):
             continue
         for value in list(vars(module).values()):
-            if isinstance(value, type) and vars(value).get(_MARK) and value.__module__ == name:
+            # type(), not isinstance(): a foreign module's lazy proxy must not be asked its __class__
+            if issubclass(type(value), type) and vars(value).get(_MARK) and value.__module__ == name:
                 yield value
 
 
