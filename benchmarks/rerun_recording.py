@@ -28,14 +28,11 @@ from typing import Any
 from benchmarks._common import publish
 from pegbt.trees.batch import RunRequest, open_request
 from pegbt.trees.rerun_log import RerunLog
+from pegbt.trees.results_file import episode_records
 from pegbt.trees.runner import run_episode
 from pegbt.trees.trace_file import encode
 
 VARIANTS = ("plain", "trace", "scene")
-
-
-def _episode_record(result: Any) -> dict[str, Any]:
-    return {"type": "episode", "seed": result.seed, "status": result.status, "reason": result.reason}
 
 
 def measure(tree_file: str, seeds: Sequence[int], repeats: int) -> dict[str, Any]:
@@ -54,7 +51,7 @@ def measure(tree_file: str, seeds: Sequence[int], repeats: int) -> dict[str, Any
                 start = time.process_time()
                 results[variant] = run_episode(tree, cell, seed, trace=variant != "plain", scene=variant == "scene")
                 walls[variant].append(time.process_time() - start)
-            records = [*results["scene"].trace, _episode_record(results["scene"])]
+            records = episode_records(results["scene"])
             with tempfile.TemporaryDirectory() as folder:
                 rrd = Path(folder) / "episode.rrd"
                 start = time.process_time()
@@ -66,7 +63,7 @@ def measure(tree_file: str, seeds: Sequence[int], repeats: int) -> dict[str, Any
         ticks_per_episode.append(ticks)
         for name, values in walls.items():
             per_tick[name].append(1e6 * statistics.median(values) / ticks)
-        trace = [*results["trace"].trace, _episode_record(results["trace"])]
+        trace = episode_records(results["trace"])
         sizes["trace_json"].append(len(encode("t.jsonl", trace)))
         sizes["trace_gz"].append(len(encode("t.jsonl.gz", trace)))
         sizes["scene_json"].append(len(encode("t.jsonl", records)))

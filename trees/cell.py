@@ -12,10 +12,10 @@ from collections.abc import Mapping
 from typing import Any, Protocol, TypeVar, runtime_checkable
 
 from pegbt.core.pose import Pose
-from pegbt.core.verdict import Verdict
+from pegbt.core.verdict import Outcome, Verdict
 from pegbt.skills.capabilities import Clock
 
-__all__ = ["Cell", "Episode", "EpisodeT_co", "HoleTask", "Task", "Verdict"]
+__all__ = ["Cell", "Episode", "EpisodeT_co", "HoleTask", "Outcome", "Task", "Verdict"]
 
 
 class Task(Protocol):
@@ -26,7 +26,7 @@ class Task(Protocol):
         """Why the episode must end now regardless of the tree (`physics: ...`), else None."""
         ...
 
-    def judge(self, tree_status: str) -> Verdict:
+    def judge(self, tree_status: Outcome) -> Verdict:
         """The episode's outcome once the tree has finished with `tree_status` (SUCCESS,
         FAILURE, or RUNNING when the episode was cut short)."""
         ...

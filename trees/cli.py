@@ -25,6 +25,7 @@ import signal
 import sys
 import warnings
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from importlib.metadata import entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
@@ -32,7 +33,7 @@ from typing import TYPE_CHECKING, Any, NoReturn
 from pegbt.core.arguments import add_cell_params, assignments, fps, frame_size, positive_int, rate, seed, speed
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
-from pegbt.core.files import LockedFile, check_outputs, write_atomically
+from pegbt.core.files import check_outputs, write_atomically
 from pegbt.trees import groot_options
 from pegbt.trees.completion import SHELLS, complete_if_asked, shellcode
 from pegbt.trees.images import image_out
@@ -51,37 +52,6 @@ JOINT_TRIES = 64  # combinations tried for a swept value the cell refuses alone 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # one line and exit 2, like every other bad input
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
-
-
-def _open_trace(path: str, request: Any, registry: SkillRegistry | None, grid: dict[str, list[Any]]) -> LockedFile:
-    """The trace file, created before the batch starts with its header record (a sweep's grid:
-    its records name their combination by its place in it, `point`), and locked for the run, so
-    that a second run on the same trace is refused instead of interleaving with this one."""
-    from pegbt.trees.batch import open_request, request_record
-    from pegbt.trees.results_schema import TRACE_FORMAT
-    from pegbt.trees.trace_file import encode
-
-    _, cell = open_request(request, registry)
-    header = {
-        "type": "run",
-        "format": TRACE_FORMAT,
-        "tree": request.tree_file,
-        "cell": cell.name,
-        "request": request_record(request),  # what `pegbt render` re-runs an episode of the trace from
-        **({"grid": grid} if grid else {}),
-    }
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    return LockedFile.replace(path, encode(path, [header]))
-
-
-def _episode_record(result: Any) -> dict[str, Any]:
-    """The trace's last record of an episode: how it ended, the task's verdict included, which
-    the status records alone do not hold (a time limit, a success the task did not confirm)."""
-    written = result.to_json()
-    return {
-        "type": "episode",
-        **{key: written[key] for key in ("seed", "status", "reason", "tree_status", "sim_time_s")},
-    }
 
 
 # -- commands ---------------------------------------------------------------------------------
@@ -453,15 +423,14 @@ def _open_recording(args: argparse.Namespace, tree_name: str, cell_ref: str | No
 def cmd_run(args: argparse.Namespace) -> int:
     """`pegbt run` and `pegbt sweep` (a run over a grid of cell parameters): one batch, on
     either backend, streamed into one results file."""
-    from pegbt.trees.batch import RunRequest, episode_order, open_request, run_batch
+    from pegbt.trees.batch import EpisodeSink, RunRequest, plan_run, run_plan
+    from pegbt.trees.console import EpisodeBar, episode_progress
     from pegbt.trees.console import console as output
-    from pegbt.trees.console import episode_progress
-    from pegbt.trees.grid import Grid, point_key
+    from pegbt.trees.grid import Grid
     from pegbt.trees.live import live_view
-    from pegbt.trees.results_file import ResultsWriter, partial_path, results_path, run_config
+    from pegbt.trees.results_file import ResultsWriter, TraceWriter, partial_path, results_path, run_config
     from pegbt.trees.sources import cell_file
     from pegbt.trees.summary import summary
-    from pegbt.trees.trace_file import encode
 
     if args.resume and args.replay:
         raise InputError([Diagnostic(args.resume, 0, 0, "--resume and --replay: one or the other")])
@@ -509,8 +478,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         # (one another run holds is refused by check_outputs above)
         message = f"holds the episodes of a batch that broke off: `pegbt run --resume {json_out}`, or remove it"
         raise InputError([Diagnostic(str(partial_path(json_out)), 0, 0, message)])
-    tree, _ = open_request(request, args.registry)
-    cell_ref = request.cell or tree.cell
+    plan = plan_run(request, range(first, first + count), args.registry, points=points, previous=previous)
+    cell_ref, tree = plan.cell_ref, plan.tree
     if grid:
         _check_grid(grid, cell_ref, request.cell_params)
     cell_path = cell_file(cell_ref)
@@ -535,15 +504,14 @@ def cmd_run(args: argparse.Namespace) -> int:
         trace=args.trace,
         sources=tree.sources,
     )
-    finished = {(point_key(e.grid), e.seed) for e in previous}
+    plan = replace(plan, config=config)
     console = output(stderr=True)
-    successes = sum(e.success for e in previous)
     live = live_view(args.live, args.live_speed, console)  # None off a terminal: nothing extra printed
     with _Stop() as stop, groot_options.observers(args, tree, args.registry) as watching:
         # the recording and the trace first: a partial file made before either fails would stay
         recording_log = _open_recording(args, tree.name, cell_ref) if recording else None
         try:
-            trace = _open_trace(args.trace, request, args.registry, grid) if args.trace else None
+            trace = TraceWriter(args.trace, request, plan.cell_name, grid) if args.trace else None
         except InputError:
             if recording_log is not None:
                 recording_log.abandon()
@@ -557,36 +525,17 @@ def cmd_run(args: argparse.Namespace) -> int:
                 recording_log.abandon()
             raise
         with episode_progress(console, disable=args.quiet) as progress:
-            task = progress.add_task(
-                "run", total=count * max(1, len(points or ())), completed=len(previous), ok=successes
-            )
-
-            def advance(result: Any) -> None:
-                nonlocal successes
-                successes += result.success
-                progress.update(task, advance=1, ok=successes)
-                if writer is not None:
-                    writer.add(result)
-                # streamed: a long batch never holds every sample in memory; a sweep's seeds
-                # repeat once per combination: its records name theirs
-                point = points.place(result.grid) if points and result.grid else None
-                records = [*result.trace, _episode_record(result)]
-                if trace is not None:
-                    tag = {} if point is None else {"point": point}
-                    trace.append(encode(args.trace, (record | tag for record in records)))
-                if recording_log is not None:
-                    recording_log.add(records, point)
-                result.trace = []
-
+            total = count * max(1, len(points or ()))
+            # the recording reads an episode's trace records before the trace writer drops them
+            recorder = recording_log.sink(points, drop=trace is None) if recording_log is not None else None
+            sinks: list[EpisodeSink] = [EpisodeBar(progress, total, previous)]
+            sinks += [sink for sink in (writer, recorder, trace) if sink is not None]
             try:
-                batch = run_batch(
-                    request,
-                    range(first, first + count),  # lazy: --episodes 10**9 is fine
+                batch = run_plan(
+                    plan,
                     workers,
-                    advance,
+                    sinks,
                     args.registry,
-                    points=points,
-                    skip=finished,
                     backend=args.backend,
                     address=args.address,
                     observers=watching,
@@ -600,8 +549,6 @@ def cmd_run(args: argparse.Namespace) -> int:
                     trace.close()
                 if recording_log is not None:
                     recording_log.close()
-        batch.episodes = sorted([*previous, *batch.episodes], key=episode_order(points))
-        batch.config = config
         if writer is not None:
             writer.finish(batch)
         output().print(summary(batch))

@@ -37,6 +37,9 @@ from typing import Any
 import numpy as np
 
 from pegbt.core.diagnostics import Diagnostic, InputError
+from pegbt.trees.grid import Grid
+from pegbt.trees.result import EpisodeResult
+from pegbt.trees.results_file import episode_records
 
 __all__ = ["APPLICATION_ID", "STATUS_COLOURS", "TIMELINE", "RerunLog", "entity", "episode_key", "rerun_from_trace"]
 
@@ -127,6 +130,12 @@ class RerunLog:
             self.abandon()
 
     # -- one episode ----------------------------------------------------------------------------
+
+    def sink(self, points: Grid | None, drop: bool) -> _EpisodeSink:
+        """This recording as a batch's sink: each finished episode's trace records (with its
+        combination's place in `points`), dropped from the episode after when `drop` (no trace
+        writer comes after it)."""
+        return _EpisodeSink(self, points, drop)
 
     def add(self, records: Iterable[dict[str, Any]], point: int | None = None) -> None:
         """Log one episode from its trace records (status, sample, scene, frame, blackboard,
@@ -495,3 +504,16 @@ def rerun_from_trace(
             except (ValueError, zlib.error) as exc:  # records that pass their schema and still do not fit
                 raise InputError([Diagnostic(str(trace), 0, 0, f"episode {seed_of}: {exc}")]) from None
     return len(episodes)
+
+
+class _EpisodeSink:
+    """`RerunLog.sink`."""
+
+    def __init__(self, log: RerunLog, points: Grid | None, drop: bool) -> None:
+        self.log, self.points, self.drop = log, points, drop
+
+    def add(self, episode: EpisodeResult) -> None:
+        point = self.points.place(episode.grid) if self.points and episode.grid else None
+        self.log.add(episode_records(episode), point)
+        if self.drop:
+            episode.trace = []

@@ -21,11 +21,12 @@ from typing import Any
 
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.files import MAX_RESULTS_BYTES, LockedFile, read_text, write_atomically
-from pegbt.trees.batch import RunRequest, episode_order
+from pegbt.trees.batch import RunRequest, episode_order, request_record
 from pegbt.trees.grid import Grid, point_key
 from pegbt.trees.result import BatchResult, EpisodeResult
 from pegbt.trees.results_schema import RESULTS_FORMAT, check_results, loads
 from pegbt.trees.sources import cell_file, sha256
+from pegbt.trees.trace_file import encode
 
 PARTIAL_SUFFIX = ".partial.jsonl"
 
@@ -196,3 +197,45 @@ class ResultsWriter:
             raise InputError([Diagnostic(problem.path, 0, 0, message)]) from None
         self.partial.unlink(missing_ok=True)  # still locked: no other run takes the name meanwhile
         self.file.close()
+
+
+class TraceWriter:
+    """Streams `--trace`: created before the batch starts with its header record (a sweep's
+    grid: its records name their combination by its place in it, `point`), then each episode's
+    records as it finishes, and its last record, how it ended; locked for the run, so that a
+    second run on the same trace is refused instead of interleaving with this one. The cell's
+    name comes from the plan: the driver opens no cell for it."""
+
+    def __init__(self, out: str | Path, request: RunRequest, cell_name: str, grid: dict[str, list[Any]]) -> None:
+        from pegbt.trees.results_schema import TRACE_FORMAT
+
+        header = {
+            "type": "run",
+            "format": TRACE_FORMAT,
+            "tree": request.tree_file,
+            "cell": cell_name,
+            "request": request_record(request),  # what `pegbt render` re-runs an episode of the trace from
+        }
+        header |= {"grid": grid} if grid else {}
+        self.out, self.points = out, Grid(grid) if grid else None
+        Path(out).parent.mkdir(parents=True, exist_ok=True)
+        self.file = LockedFile.replace(out, encode(out, [header]))  # gzip for a .gz name (trace_file)
+
+    def add(self, episode: EpisodeResult) -> None:
+        """The episode's records, then dropped from it: a long batch never holds every sample."""
+        tag = {"point": self.points.place(episode.grid)} if self.points and episode.grid else {}
+        self.file.append(encode(self.out, (record | tag for record in episode_records(episode))))
+        episode.trace = []
+
+    def close(self) -> None:
+        self.file.close()
+
+
+_ENDED = ("seed", "status", "reason", "tree_status", "sim_time_s")  # an episode's last trace record
+
+
+def episode_records(episode: EpisodeResult) -> list[dict[str, Any]]:
+    """An episode's trace records, then its last, how it ended: the task's verdict included,
+    which the status records alone do not hold (a time limit, a success the task did not confirm)."""
+    written = episode.to_json()
+    return [*episode.trace, {"type": "episode", **{key: written[key] for key in _ENDED}}]

@@ -23,6 +23,7 @@ from pegbt.skills.controllers.pose_servo import PoseServo
 from pegbt.skills.dmp.assembly import AssemblyDMP, Mirror, in_hole_frame
 from pegbt.skills.dmp.demonstration import Demonstration, DemonstrationError, load_demonstration_set
 from pegbt.skills.dmp.dmp import Phase
+from pegbt.skills.entries import CONTACT_TILT, DEMONSTRATION_USED, PHASE
 from pegbt.skills.force_profile import ProfileDemonstration, ProfileModel, cartesian_force, concise, profile
 from pegbt.skills.geometry import insertion_depth, tilt
 from pegbt.skills.leaves.demonstration import resolve_demonstration
@@ -99,7 +100,7 @@ class ThreePointContact(Skill):
         "angle_tolerance": Field(float, "angle", default=0.01, range=(1e-5, 0.5), doc="placing: orientation error"),
         "max_speed": Field(float, "velocity", default=0.05, range=(1e-4, 1.0), doc="placing: speed limit"),
     }
-    writes = ("contact_tilt",)
+    writes = (CONTACT_TILT,)
     needs = frozenset({"arm", "wrist", "perception"})
 
     def initialise(self) -> None:
@@ -153,9 +154,6 @@ class DemonstrationSet(str):
     profiles: ProfileModel
 
 
-_sets: dict[Path, tuple[list[Demonstration], np.ndarray, ProfileModel]] = {}
-
-
 def profile_demonstration(demo: Demonstration, task: np.ndarray) -> ProfileDemonstration:
     """A demonstration's {F_z, F_p, F_p-a, T_p} on the phase of its own DMP (tau = its duration)."""
     _, quaternions = in_hole_frame(demo)
@@ -171,18 +169,18 @@ def task_parameters(demo: Demonstration) -> np.ndarray:
 
 
 def _load_set(name: str) -> DemonstrationSet:
-    """The `demos` field's parser: a bad folder or file is a load-time error at the parameter."""
+    """The `demos` field's parser: a bad folder or file is a load-time error at the parameter.
+    Read and fitted on every load, which a run does once per process: a file edited since
+    is never stale."""
     folder = resolve_demonstration(name).resolve()
     try:
-        if folder not in _sets:
-            demos = load_demonstration_set(folder)
-            tasks = np.array([task_parameters(d) for d in demos])
-            model = ProfileModel.fit([profile_demonstration(d, t) for d, t in zip(demos, tasks, strict=True)])
-            _sets[folder] = (demos, tasks, model)
+        demos = load_demonstration_set(folder)
+        tasks = np.array([task_parameters(d) for d in demos])
+        model = ProfileModel.fit([profile_demonstration(d, t) for d, t in zip(demos, tasks, strict=True)])
     except DemonstrationError as exc:
         raise UnitError(str(exc)) from None
     loaded = DemonstrationSet(name)
-    loaded.demonstrations, loaded.tasks, loaded.profiles = _sets[folder]
+    loaded.demonstrations, loaded.tasks, loaded.profiles = demos, tasks, model
     return loaded
 
 
@@ -236,7 +234,7 @@ class GeneraliseInsertion(Skill):
             list, DAMPING, default=[120.0, 120.0, 300.0, 1.5, 1.5, 1.5], length=6, doc="in the perceived hole frame"
         ),
     }
-    writes = ("phase", "demonstration_used")
+    writes = (PHASE, DEMONSTRATION_USED)
     needs = frozenset({"arm", "wrist", "perception"})
 
     def initialise(self) -> None:

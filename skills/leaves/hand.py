@@ -33,8 +33,8 @@ from pegbt.skills.controllers.hand import (
     shaping_forces,
     within_friction,
 )
+from pegbt.skills.entries import SLOT_OFFSET
 from pegbt.skills.geometry import estimated_axial_error
-from pegbt.skills.leaves.servo import SLOT_OFFSET
 from pegbt.skills.registry import register
 
 PALM_AXIS = np.array([0.0, 0.0, 1.0])  # z_c: the palm's z, the held peg's axis
@@ -48,6 +48,7 @@ HAND_SIDE = Field(
     doc="which hand: right holds the peg (capability hand), left the holding arm's (left_hand)",
 )
 HAND_CAPABILITY = {"right": "hand", "left": "left_hand"}
+CARRIER_CAPABILITY = {"right": "arm", "left": "holding_arm"}  # the arm each hand is on: its tool frame is the grasp
 GRASP_FORCE = Field(
     float, "force", default=20.0, range=(0.0, 200.0), doc="001 eq. 6 f_grasp: the fingertip forces' magnitudes summed"
 )
@@ -184,8 +185,8 @@ class InHandRotate(HandSkill):
     control law eq. 14): the blind grasp's forces plus tangential ones that break the moment
     equilibrium and keep the force equilibrium. The angle is measured from the first fingertip's
     lever h_1 (eq. 11), scaled for the fingertips rolling on the object
-    (`controllers.hand.object_turn`); the turn measured is reported to the hand, so a grasp
-    frame follows it."""
+    (`controllers.hand.object_turn`); the turn measured turns the tool frame of the arm the hand
+    is on (`turn_tool`), so the grasp frame follows the object."""
 
     paper = "001 sec. III.B, eq. 7-11, 14"
     params = {
@@ -233,11 +234,16 @@ class InHandRotate(HandSkill):
         self.command(grasp + within_friction(turn, grasp, a["max_tangential"]))
         return Status.RUNNING
 
+    @classmethod
+    def needed(cls, params: Mapping[str, Any]) -> frozenset[str]:
+        """And the arm the hand is on, whose tool frame the turn is."""
+        return super().needed(params) | {CARRIER_CAPABILITY[params.get("hand", HAND_SIDE.default)]}
+
     def terminate(self, new_status: Status) -> None:
-        """Report the turn the fingers made, finished or not: the object turned by it."""
+        """The turn the fingers made, finished or not, is the tool frame's: the object turned by it."""
         if not self.reported:
             self.reported = True
-            self.hand.object_turned(self.turned)
+            self.capability(CARRIER_CAPABILITY[self.args.get("hand", HAND_SIDE.default)]).turn_tool(self.turned)
         super().terminate(new_status)
 
 
@@ -252,12 +258,12 @@ class InHandReorient(InHandRotate):
         **{name: field for name, field in InHandRotate.params.items() if name != "angle"},
     }
     reads = (SLOT_OFFSET,)
-    defaults = {SLOT_OFFSET: 0.0}
+    defaults = {SLOT_OFFSET.name: 0.0}
     needs = frozenset({"hand", "arm", "perception"})
 
     def desired_turn(self) -> float:
         error = estimated_axial_error(
-            self.arm.tcp_pose(), self.perception.perceived_hole_pose(), self.read(SLOT_OFFSET)
+            self.arm.tcp_pose(), self.perception.perceived_hole_pose(), self.read(SLOT_OFFSET.name)
         )
         limit = self.args["max_angle"]
         return max(-limit, min(limit, -error))
