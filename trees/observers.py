@@ -50,6 +50,7 @@ from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
 from pegbt.core.capability_names import Capability
+from pegbt.core.pose import Pose
 from pegbt.core.vectors import norm
 from pegbt.skills.base import Context
 from pegbt.trees.cell import Cell, Episode, EpisodeT_co, HoleTask
@@ -58,7 +59,7 @@ from pegbt.trees.result import EpisodeResult, Stage
 if TYPE_CHECKING:
     from pegbt.trees.spec import TreeSpec
 
-__all__ = ["Observer", "PeakForce", "Run", "StageRecorder", "TickWatcher", "TraceRecorder"]
+__all__ = ["Observer", "PeakForce", "Run", "StageRecorder", "TickWatcher", "TraceRecorder", "perceived_hole"]
 
 # module constants: the per-node path of every tick compares against them
 _RUNNING, _FAILURE, _INVALID = Status.RUNNING, Status.FAILURE, Status.INVALID
@@ -263,13 +264,11 @@ class TraceRecorder(Observer[Episode]):
         self.seed: int | None = None
         self._holes: dict[str, list[float]] = {}
         self._hole_task: HoleTask | None = None
-        self._perception: Any = None
 
     def episode_started(self, run: Run[Episode]) -> None:
         self.seed = run.seed
         task = run.episode.task
         self._hole_task = task if isinstance(task, HoleTask) else None
-        self._perception = run.episode.capabilities.get(Capability.PERCEPTION)
         self.advanced(run)
 
     def status_changed(self, now: float, path: str, old: Status, new: Status, reason: str) -> None:
@@ -305,9 +304,20 @@ class TraceRecorder(Observer[Episode]):
         holes: dict[str, list[float]] = {}
         if self._hole_task is not None:
             holes["true"] = np.asarray(self._hole_task.true_hole_pose().position).tolist()
-        if self._perception is not None:
-            with suppress(RuntimeError):  # a camera's perception before anything located the hole
-                holes["perceived"] = np.asarray(self._perception.perceived_hole_pose().position).tolist()
+        perceived = perceived_hole(run)
+        if perceived is not None:
+            holes["perceived"] = np.asarray(perceived.position).tolist()
         if holes and _moved(holes, self._holes):
             self._holes = holes
             self.records.append({"seed": self.seed, "type": "hole", "t": run.ctx.clock.time, **holes})
+
+
+def perceived_hole(run: Run[Any]) -> Pose | None:
+    """The hole pose the skills are told now: the tree's perception (the cell's, or the one a leaf
+    provided, as `LocateHole` does on a camera cell), or None without one or before it has one."""
+    perception = run.ctx.capabilities.get(Capability.PERCEPTION)
+    if perception is None:
+        return None
+    with suppress(RuntimeError):  # a camera's perception before anything located the hole
+        return perception.perceived_hole_pose()
+    return None

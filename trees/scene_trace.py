@@ -22,7 +22,6 @@ Reading the truth here is allowed: observers may, skills never may (pegbt.trees.
 from __future__ import annotations
 
 import base64
-import contextlib
 import copy
 import zlib
 from typing import Any
@@ -30,7 +29,7 @@ from typing import Any
 import numpy as np
 from py_trees.behaviour import Behaviour
 
-from pegbt.trees.observers import Observer, Run
+from pegbt.trees.observers import Observer, Run, perceived_hole
 
 __all__ = ["SCENE_RECORDS", "SceneRecorder", "blackboard_text"]
 
@@ -166,9 +165,7 @@ class SceneRecorder(Observer[Any]):
             return
         rows = [self._data.xpos[self._bodies], self._data.xquat[self._bodies]]  # one rounding for the lot
         hole = episode.task.true_hole_pose()
-        perceived = None
-        with contextlib.suppress(AttributeError, RuntimeError):  # none, or a camera cell before its hole is located
-            perceived = episode.capabilities["perception"].perceived_hole_pose()
+        perceived = perceived_hole(run)
         poses = [np.hstack(rows), *(_row(p) for p in (hole, perceived) if p is not None)]
         command = getattr(episode.capabilities.get("arm"), "last_command", None)
         if command is not None:
