@@ -49,6 +49,7 @@ nav:
   - User guide:
       - Layout: guide/layout.md
       - Tree files: guide/tree-files.md
+      - Blackboard entries: guide/blackboard-entries.md
       - The CLI: guide/cli.md
       - Cells: guide/cells.md
       - Capabilities, the task and observers: guide/capabilities.md
