@@ -10,7 +10,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from pegbt.trees.results_file import versions
+from pegbt.trees.results.results_file import versions
 
 RESULTS = Path(__file__).parent / "results"
 # Markdown tables as each run wrote them; the site shows the JSON's figures (docs/gen_pages.py)

@@ -26,7 +26,9 @@ from py_trees.common import Status
 
 from pegbt.skills.contact_state.labels import N_CLASSES
 from pegbt.skills.leaves.admittance import Align, Contact
-from pegbt.trees.decorators import Decorator
+from pegbt.trees.engine.decorators import Decorator
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer, Run
 from pegbt.trees.learning.contact_state.data import (
     GeneratorSettings,
     WindowRecorder,
@@ -34,8 +36,6 @@ from pegbt.trees.learning.contact_state.data import (
     hole_axis_in_tcp,
     off_class,
 )
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run
 
 if TYPE_CHECKING:  # mujoco loads with the cell
     from pegbt.sim.cell import MujocoCell

@@ -49,8 +49,8 @@ _opened: dict[tuple, tuple] = {}
 
 
 def _open(key: tuple, params: dict[str, Any], cell: str, cell_params: dict[str, Any]) -> tuple:
-    from pegbt.trees.cells import open_cell
-    from pegbt.trees.loader import load_tree
+    from pegbt.trees.engine.loader import load_tree
+    from pegbt.trees.runs.cell_choice import open_cell
 
     if key not in _opened:
         _opened[key] = (load_tree(TREE, params), open_cell(cell, cell_params))
@@ -61,9 +61,9 @@ def _search(seed: int) -> dict[str, Any]:
     """One search from the cell's random start; the truth is read when ThreePointContact ends."""
     from py_trees.common import Status
 
-    from pegbt.trees.observers import Observer
-    from pegbt.trees.runner import run_episode
-    from pegbt.trees.standins import StandIn
+    from pegbt.trees.engine.observers import Observer
+    from pegbt.trees.engine.runner import run_episode
+    from pegbt.trees.engine.standins import StandIn
 
     class SearchEnd(Observer):
         in_mouth: bool | None = None
@@ -93,8 +93,8 @@ def _search(seed: int) -> dict[str, Any]:
 
 def _insertion(job: tuple[str, int, str, int]) -> dict[str, Any]:
     """One insertion; the replay runs without the exception strategies (it is compared alone)."""
-    from pegbt.trees.runner import run_episode
-    from pegbt.trees.standins import StandIn
+    from pegbt.trees.engine.runner import run_episode
+    from pegbt.trees.engine.standins import StandIn
 
     peg, tilt, method, seed = job
     cell_params = {"random.peg_tilt": [f"{tilt} deg", f"{tilt} deg"]}
@@ -211,7 +211,7 @@ def _load() -> str:
 
 
 def main(argv: list[str] | None = None) -> None:
-    from pegbt.trees.console import console, episode_progress
+    from pegbt.trees.cli.console import console, episode_progress
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=80, help="insertion episodes per group (000: 80)")

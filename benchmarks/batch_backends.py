@@ -24,8 +24,8 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks._common import write_result
-from pegbt.trees.batch import RunRequest, run_batch
-from pegbt.trees.result import BatchResult
+from pegbt.trees.results.result import BatchResult
+from pegbt.trees.runs.batch import RunRequest, run_batch
 
 ROOT = Path(__file__).resolve().parents[1]
 PHYSICS = RunRequest(str(ROOT / "trees" / "round_hole_insertion.yaml"))

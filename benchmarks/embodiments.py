@@ -25,10 +25,10 @@ import numpy as np
 
 from benchmarks._common import HISTORY, machine, publish
 from pegbt.sim import load_cell
-from pegbt.trees.batch import RunRequest, run_batch
-from pegbt.trees.console import console, episode_progress
-from pegbt.trees.failures import group_failures
-from pegbt.trees.result import EpisodeResult
+from pegbt.trees.cli.console import console, episode_progress
+from pegbt.trees.results.failures import group_failures
+from pegbt.trees.results.result import EpisodeResult
+from pegbt.trees.runs.batch import RunRequest, run_batch
 
 ROOT = Path(__file__).resolve().parents[1]
 TABLE = HISTORY / "embodiments_table.md"

@@ -44,10 +44,10 @@ def perception(error_mm: float) -> dict[str, float]:
 
 def _episode(job: tuple[str, float, bool, str, int]) -> dict[str, Any]:
     """One episode in a worker: the tree and cell are built once per process and group."""
-    from pegbt.trees.cells import open_cell
-    from pegbt.trees.loader import load_tree
-    from pegbt.trees.runner import run_episode
-    from pegbt.trees.standins import StandIn
+    from pegbt.trees.engine.loader import load_tree
+    from pegbt.trees.engine.runner import run_episode
+    from pegbt.trees.engine.standins import StandIn
+    from pegbt.trees.runs.cell_choice import open_cell
 
     cell_name, error_mm, exceptions, search, seed = job
     key = (cell_name, error_mm, search)

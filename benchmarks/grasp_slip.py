@@ -15,10 +15,10 @@ from py_trees.behaviour import Behaviour
 from py_trees.common import Status
 
 from pegbt.core.pose import Pose
-from pegbt.sim.wrist import turn_about_axis
+from pegbt.sim.wrist_range import turn_about_axis
 from pegbt.skills.geometry import tilt
 from pegbt.skills.leaves.hand import InHandRotate, SecureGrasp
-from pegbt.trees.observers import Observer
+from pegbt.trees.engine.observers import Observer
 
 
 @dataclass

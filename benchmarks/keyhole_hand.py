@@ -33,7 +33,7 @@ from typing import Any
 from benchmarks._common import HISTORY, failure_lines, machine, publish
 from benchmarks.grasp_slip import GraspSlip
 from benchmarks.perturbation_insertion import seconds, table_i_case, table_i_rows
-from pegbt.trees.result import EpisodeResult
+from pegbt.trees.results.result import EpisodeResult
 
 ROOT = Path(__file__).resolve().parents[1]
 CELL_PARAMS = {"random.peg_axial": ["0 deg", "180 deg"]}  # 001: 0-180 deg, stated here as in the issue
@@ -188,7 +188,7 @@ def markdown(summary: dict[str, Any], command: str, bench: TableI = KEYHOLE_HAND
 
 
 def main(argv: list[str] | None = None, bench: TableI = KEYHOLE_HAND, doc: str | None = __doc__) -> int:
-    from pegbt.trees.console import console, episode_progress
+    from pegbt.trees.cli.console import console, episode_progress
 
     parser = argparse.ArgumentParser(description=(doc or "").splitlines()[0])
     parser.add_argument("--episodes", type=int, default=100)

@@ -63,10 +63,10 @@ _opened: dict[tuple, tuple] = {}
 
 def _episode(job: tuple[str, str, tuple[float, float], int]) -> dict[str, Any]:
     """One episode in a worker; the tree and cell are built once per process and group."""
-    from pegbt.trees.cells import open_cell
-    from pegbt.trees.loader import load_tree
-    from pegbt.trees.runner import run_episode
-    from pegbt.trees.standins import StandIn
+    from pegbt.trees.engine.loader import load_tree
+    from pegbt.trees.engine.runner import run_episode
+    from pegbt.trees.engine.standins import StandIn
+    from pegbt.trees.runs.cell_choice import open_cell
 
     peg, variant, (shift_x, shift_y), seed = job
     cell_name, demo = PEGS[peg]

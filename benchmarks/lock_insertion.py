@@ -33,7 +33,7 @@ import numpy as np
 from benchmarks._common import HISTORY, write_result
 from pegbt.core.fields import parse_assignment
 from pegbt.core.pose import quat_from_axis_angle, quat_mul, quat_to_matrix
-from pegbt.trees.batch import RunRequest, run_batch
+from pegbt.trees.runs.batch import RunRequest, run_batch
 
 TREE = str(Path(__file__).resolve().parents[1] / "trees" / "lock_insertion.yaml")
 TABLE5 = {"case1": (-25, -17), "case2": (-18, 30), "case3": (23, -20), "case4": (25, 8)}  # (alpha, beta) deg

@@ -16,8 +16,8 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from benchmarks._common import HISTORY, failure_lines, machine, publish
-from pegbt.trees.batch import RunRequest, run_batch
-from pegbt.trees.result import EpisodeResult
+from pegbt.trees.results.result import EpisodeResult
+from pegbt.trees.runs.batch import RunRequest, run_batch
 
 ROOT = Path(__file__).resolve().parents[1]
 TREE = ROOT / "trees" / "perturbation_insertion.yaml"

@@ -19,12 +19,12 @@ from pathlib import Path
 
 from benchmarks._common import write_result
 from pegbt.core.arguments import frame_size
-from pegbt.trees.batch import RunRequest, open_request
-from pegbt.trees.cli import main
-from pegbt.trees.overlay import overlay, trace_axes
-from pegbt.trees.runner import run_episode
-from pegbt.trees.video import VideoOptions, render_trace
-from pegbt.trees.watch import Watch
+from pegbt.trees.cli.main import main
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.runs.batch import RunRequest, open_request
+from pegbt.trees.watching.overlay import overlay, trace_axes
+from pegbt.trees.watching.video import VideoOptions, render_trace
+from pegbt.trees.watching.watch import Watch
 
 TREE = str(Path(__file__).resolve().parents[1] / "trees" / "lock_insertion.yaml")
 SEED = 0

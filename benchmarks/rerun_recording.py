@@ -3,14 +3,14 @@
     python -m benchmarks.rerun_recording [--episodes 8] [--repeats 3] [--tree trees/lock_insertion.yaml] [--out FILE]
 
 For each seed the episode is run, alternately, without a trace, with the trace (`--trace`)
-and with the trace and what a recording needs (`--rerun`: pegbt.trees.scene_trace); the
-recording is then written from the records (pegbt.trees.rerun_log), as `pegbt run --rerun`
+and with the trace and what a recording needs (`--rerun`: pegbt.trees.watching.scene_trace); the
+recording is then written from the records (pegbt.trees.watching.rerun_log), as `pegbt run --rerun`
 does after each episode. Per tick: the median over the repeats of each episode's CPU time
 (`time.process_time`, every thread of this process: rerun-sdk encodes and writes in threads of
 its own) divided by its control periods, then the mean over the episodes. CPU time rather than
 wall time, because the machine is shared: another process's load lengthens the wall time of
 whichever variant it falls on, not this process's CPU time. Sizes per episode: the
-records as JSON Lines and as the compact form (`.gz`, pegbt.trees.trace_file), and the .rrd.
+records as JSON Lines and as the compact form (`.gz`, pegbt.trees.results.trace_file), and the .rrd.
 The machine is shared: the load average is recorded beside the figures.
 """
 
@@ -26,11 +26,11 @@ from pathlib import Path
 from typing import Any
 
 from benchmarks._common import publish
-from pegbt.trees.batch import RunRequest, open_request
-from pegbt.trees.rerun_log import RerunLog
-from pegbt.trees.results_file import episode_records
-from pegbt.trees.runner import run_episode
-from pegbt.trees.trace_file import encode
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.results.results_file import episode_records
+from pegbt.trees.results.trace_file import encode
+from pegbt.trees.runs.batch import RunRequest, open_request
+from pegbt.trees.watching.rerun_log import RerunLog
 
 VARIANTS = ("plain", "trace", "scene")
 

@@ -51,11 +51,11 @@ import mujoco
 import numpy as np
 
 from benchmarks._common import write_result
-from pegbt.trees.batch import RunRequest, run_batch
-from pegbt.trees.cells import open_cell
-from pegbt.trees.loader import SHIPPED_DIR, load_tree
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.loader import SHIPPED_DIR, load_tree
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.runs.batch import RunRequest, run_batch
+from pegbt.trees.runs.cell_choice import open_cell
 
 PARTS = ("tree", "leaves", "controllers", "classifier", "sensors", "arm", "cell", "observers", "setup", "runner")
 
@@ -171,15 +171,15 @@ class _TimeTheRoot(Observer):
 def instrument(profiler: PartProfiler) -> None:
     """Wrap the functions of each part (see the module docstring)."""
     import pegbt.skills.controllers as controllers
-    import pegbt.trees.runner as runner
+    import pegbt.trees.engine.runner as runner
     from pegbt.sim.arm import SimArm
     from pegbt.sim.cell import MujocoCell
     from pegbt.sim.perception import SimHoleEstimate
     from pegbt.sim.physics import Physics
-    from pegbt.sim.sensors import SimWristSensor
+    from pegbt.sim.wrist_sensor import SimWristSensor
     from pegbt.skills.contact_state.classifier import ContactStateClassifier
     from pegbt.skills.registry import SkillRegistry
-    from pegbt.trees import observers
+    from pegbt.trees.engine import observers
 
     for module_name in (
         "admittance",
@@ -300,7 +300,7 @@ STARTUP = """
 import atexit, json, sys, time
 import pegbt.sim.episode as episode
 import pegbt.skills.contact_state.classifier as classifier
-from pegbt.trees import cli
+from pegbt.trees.cli import main as cli
 out, first, loads = sys.argv[1], [], [0]
 advance, construct = episode.MujocoEpisode.advance, classifier.ContactStateClassifier.__init__
 def first_advance(self):

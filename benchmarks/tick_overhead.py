@@ -22,10 +22,10 @@ from py_trees.behaviour import Behaviour
 from benchmarks._common import write_result
 from pegbt.skills.base import Context
 from pegbt.skills.leaves.builtin import CheckBlackboard, Fail, Succeed, Wait
-from pegbt.trees.build import build
-from pegbt.trees.clock import TickClock
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import StageRecorder, TickWatcher, TraceRecorder
+from pegbt.trees.engine.build import build
+from pegbt.trees.engine.clock import TickClock
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import StageRecorder, TickWatcher, TraceRecorder
 
 BRANCH = """
     - reactive_sequence:

@@ -42,12 +42,12 @@ from benchmarks._common import HISTORY, write_result
 from benchmarks.lock_insertion import fresh_seed
 from pegbt.core.pose import Pose
 from pegbt.skills.leaves.adjustment import ROLE, load_model
-from pegbt.trees.batch import RunRequest, run_batch
-from pegbt.trees.cells import open_cell
-from pegbt.trees.console import console, episode_progress
+from pegbt.trees.cli.console import console, episode_progress
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import run_episode
 from pegbt.trees.learning.bls.data import EXACT_PERCEPTION, collect
-from pegbt.trees.loader import load_tree
-from pegbt.trees.runner import run_episode
+from pegbt.trees.runs.batch import RunRequest, run_batch
+from pegbt.trees.runs.cell_choice import open_cell
 from pegbt.trees.testing import FinalBlackboard
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,5 +1,5 @@
 """argparse value types shared by the `pegbt` command line and the commands plug-ins add to it
-(the `pegbt.commands` entry points, see `pegbt.trees.cli`). In core so that a plug-in in any
+(the `pegbt.commands` entry points, see `pegbt.trees.cli.main`). In core so that a plug-in in any
 layer (a skill family's training command) parses its options as the CLI does without importing
 `pegbt.trees`."""
 
@@ -73,7 +73,7 @@ def frame_size(text: str) -> tuple[int, int]:
 
 
 def fps(text: str) -> float:
-    """Video frames per second, above 0 (each format has its own top, see pegbt.trees.video)."""
+    """Video frames per second, above 0 (each format has its own top, see pegbt.trees.watching.video)."""
     try:
         value = float(text)
     except ValueError:

@@ -27,11 +27,11 @@ from pegbt.core.verdict import Outcome
 from pegbt.gym.residual import ActionKind, ResidualCell, ResidualEpisode
 from pegbt.sim.cell import MujocoCell
 from pegbt.sim.episode import MujocoEpisode
-from pegbt.trees.cell import Episode
-from pegbt.trees.cells import open_cell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer
-from pegbt.trees.runner import EpisodeLoop
+from pegbt.trees.engine.cell_contract import Episode
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer
+from pegbt.trees.engine.runner import EpisodeLoop
+from pegbt.trees.runs.cell_choice import open_cell
 
 POLICY_TREE = Path(__file__).with_name("policy.yaml")
 NEEDS = frozenset({"arm", "wrist", "perception"})  # what the observation reads

@@ -26,7 +26,7 @@ import numpy as np
 from pegbt.core.pose import Pose
 from pegbt.core.vectors import rotate6
 from pegbt.skills.capabilities import ArmView, CartesianArm, Clock, Frame
-from pegbt.trees.cell import Cell, Episode, Task
+from pegbt.trees.engine.cell_contract import Cell, Episode, Task
 
 ActionKind = Literal["twist", "wrench"]
 _ZERO = np.zeros(6)

@@ -11,11 +11,11 @@ import numpy as np
 
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import ArmDriver
+from pegbt.sim.floating_effector import ArmDriver
 from pegbt.sim.handles import Ids, site_pose
 from pegbt.sim.joint_arm import JointArmDriver
-from pegbt.sim.sensors import SimWristSensor
-from pegbt.sim.wrist import WristLimit
+from pegbt.sim.wrist_range import WristLimit
+from pegbt.sim.wrist_sensor import SimWristSensor
 
 Frame = str | Pose  # `world`, `tcp`, or a frame given by its world pose
 
@@ -41,7 +41,7 @@ class SimArm:
         self.wrist_range = config.embodiment.wrist_range
         self._wrist = WristLimit(self.tcp_pose().quaternion, self.wrist_range)
         # the command in force, as given: ("twist" | "wrench", components, their axes as world
-        # columns); kept for a recording (pegbt.trees.scene_trace), which converts it to world
+        # columns); kept for a recording (pegbt.trees.watching.scene_trace), which converts it to world
         self.last_command: tuple[str, np.ndarray, np.ndarray] | None = None
 
     def tcp_pose(self) -> Pose:

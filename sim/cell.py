@@ -1,4 +1,4 @@
-"""A MuJoCo assembly cell (the `Cell` contract of `pegbt.trees.cell`, structurally): one compiled
+"""A MuJoCo assembly cell (the `Cell` contract of `pegbt.trees.engine.cell_contract`, structurally): one compiled
 model per cell file, never changed, and one `MujocoEpisode` per seed, each over its own copy."""
 
 from __future__ import annotations

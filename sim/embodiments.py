@@ -20,7 +20,7 @@ import numpy as np
 
 from pegbt.sim import ur5e
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import ArmDriver, ArmHandles, add_floating_arm
+from pegbt.sim.floating_effector import ArmDriver, ArmHandles, add_floating_arm
 from pegbt.sim.handles import FloatingIds, Ids
 from pegbt.sim.inertia_shaping import InertiaShaping
 from pegbt.sim.joint_arm import JointArmDriver

@@ -1,4 +1,4 @@
-"""One seeded episode of a MuJoCo cell (the `Episode` contract of `pegbt.trees.cell`,
+"""One seeded episode of a MuJoCo cell (the `Episode` contract of `pegbt.trees.engine.cell_contract`,
 structurally): it composes the parts, each with one job, over its own copy of the cell's model
 and its own data, so that episodes of one cell may advance side by side.
 
@@ -31,8 +31,8 @@ from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.perception import SimHoleEstimate, perceive
 from pegbt.sim.physics import FAULTS, Physics, SimClock
 from pegbt.sim.randomise import randomise_world, start_pose, streams
-from pegbt.sim.sensors import SimWristSensor
 from pegbt.sim.task import InsertionTask
+from pegbt.sim.wrist_sensor import SimWristSensor
 
 
 class MujocoEpisode:

@@ -18,8 +18,8 @@ from pegbt.sim.hand_driver import HandIds
 from pegbt.sim.ur5e import JointArmHandles
 
 if TYPE_CHECKING:
-    from pegbt.sim.embodiment import ArmHandles
-    from pegbt.sim.hand import HandHandles
+    from pegbt.sim.floating_effector import ArmHandles
+    from pegbt.sim.hand_model import HandHandles
     from pegbt.sim.holder import HolderHandles
     from pegbt.sim.world import CellHandles
 

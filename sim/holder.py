@@ -25,7 +25,7 @@ from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.sim import ur5e
 from pegbt.sim.config import CellConfig, FixtureConfig
 from pegbt.sim.fixtures import FixtureHandles, add_part_stand, part_thickness
-from pegbt.sim.hand import HandHandles
+from pegbt.sim.hand_model import HandHandles
 from pegbt.sim.handles import HolderIds, site_pose
 from pegbt.sim.joint_arm import JointArmDriver
 from pegbt.sim.tool import mount_fingers

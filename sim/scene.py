@@ -2,7 +2,7 @@
 capsules, spheres, ellipsoids, planes, meshes) in the body's frame, read from the episode's own
 compiled model (after the seeded randomisation moved the hole), and the world poses of the
 bodies that move. Plain lists and numbers, so that they go into a trace as they are and a
-recording can be rebuilt from the trace alone (pegbt.trees.scene_trace, pegbt.trees.rerun_log)."""
+recording can be rebuilt from the trace alone (pegbt.trees.watching.scene_trace, pegbt.trees.watching.rerun_log)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The judge of an insertion episode (the `Task` contract of `pegbt.trees.cell`, structurally):
+"""The judge of an insertion episode (the `Task` contract of `pegbt.trees.engine.cell_contract`, structurally):
 termination on a physics fault, the verdict on the tree's outcome against the true insertion,
 metrics, and the privileged ground truth that tests, data generators and benchmarks may read
 and skills never see (docs/design.md, "The task and judge")."""

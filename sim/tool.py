@@ -14,7 +14,7 @@ import numpy as np
 from pegbt.core.pose import quat_from_axis_angle
 from pegbt.sim.config import HandConfig, PegConfig
 from pegbt.sim.fixtures import PegHandles, add_free_peg, add_peg
-from pegbt.sim.hand import HandHandles, add_hand
+from pegbt.sim.hand_model import HandHandles, add_hand
 
 
 @dataclass(frozen=True)

@@ -11,9 +11,9 @@ import numpy as np
 from pegbt.core.pose import quat_from_axis_angle, quat_from_tilt, quat_mul
 from pegbt.sim.camera import add_camera
 from pegbt.sim.config import CellConfig
-from pegbt.sim.embodiment import ArmHandles
 from pegbt.sim.embodiments import add_embodiment
 from pegbt.sim.fixtures import FixtureHandles, add_fixture, add_table
+from pegbt.sim.floating_effector import ArmHandles
 from pegbt.sim.handles import Ids, resolve_ids
 from pegbt.sim.holder import HolderHandles, add_holder
 from pegbt.sim.tool import ToolHandles

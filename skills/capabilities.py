@@ -10,7 +10,7 @@ along the peg away from the tip; the `hole` frame has its origin at the hole's e
 +z out of the hole, so insertion moves along -z.
 
 None of these reads the simulator's truth: success and ground truth belong to the episode's task
-(`pegbt.trees.cell.Task`), which skills never see.
+(`pegbt.trees.engine.cell_contract.Task`), which skills never see.
 """
 
 from __future__ import annotations

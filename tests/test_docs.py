@@ -62,7 +62,7 @@ def test_every_skill_and_condition_is_in_the_reference_with_its_parameters(pages
 def test_every_cell_parameter_and_every_command_is_in_the_reference(pages: dict[str, str]) -> None:
     from pegbt.core.fields import flatten
     from pegbt.sim.cellfile import SCHEMA
-    from pegbt.trees.cli import build_parser
+    from pegbt.trees.cli.main import build_parser
 
     for path, _field in flatten(SCHEMA):
         assert f"| `{path}` |" in pages["reference/cell-params.md"], path

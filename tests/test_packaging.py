@@ -79,7 +79,7 @@ def test_wheel_imports_and_runs_from_a_fresh_venv(wheel: Path, tmp_path: Path) -
     script = (
         "import pegbt, pegbt.skills, pegbt.sim, pegbt.trees, pegbt.gym;"
         "from pegbt.skills.registry import SkillRegistry;"
-        "from pegbt.trees.loader import load_tree;"
+        "from pegbt.trees.engine.loader import load_tree;"
         "import importlib.resources as r;"
         "tree = load_tree(str(r.files('pegbt.trees') / 'round_hole_insertion.yaml'), registry=SkillRegistry.default());"
         "print(pegbt.__file__); print(tree.node_count)"

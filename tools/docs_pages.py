@@ -2,7 +2,7 @@
 the site is built (`make docs`): an MkDocs hook (mkdocs.yml `hooks:`) adds them to the site as
 virtual files, so nothing generated lands in docs/ or in git, and a page can never be stale.
 
-- reference/: every skill and condition (trees/skill_info.py, as `pegbt skills NAME` shows them),
+- reference/: every skill and condition (trees/cli/skill_info.py, as `pegbt skills NAME` shows them),
   every cell parameter (`pegbt cell params`), the tree-file format (`pegbt schema`), the CLI
   (argparse's own help of every command), the results-file and trace schemas.
 - results/: each paper's figures from benchmarks/results/*.json, rendered by the benchmark's own
@@ -42,7 +42,7 @@ def table(header: tuple[str, ...], rows: list[tuple[str, ...]]) -> list[str]:
 
 def skills_page() -> str:
     from pegbt.skills.registry import SkillRegistry
-    from pegbt.trees.skill_info import doc_of, facts_of, family_of
+    from pegbt.trees.cli.skill_info import doc_of, facts_of, family_of
 
     registry = SkillRegistry.default()
     leaves = sorted(registry.items())
@@ -76,7 +76,7 @@ def skills_page() -> str:
 def cell_params_page() -> str:
     from pegbt.core.fields import flatten
     from pegbt.sim.cellfile import SCHEMA
-    from pegbt.trees.clock import CLOCK_FIELDS
+    from pegbt.trees.engine.clock import CLOCK_FIELDS
 
     def rows(schema: Any) -> list[tuple[str, ...]]:
         return [
@@ -109,7 +109,7 @@ def cell_params_page() -> str:
 
 
 def tree_format_page() -> str:
-    from pegbt.trees.schema import tree_schema
+    from pegbt.trees.engine.schema import tree_schema
 
     schema = tree_schema()
     node = schema["$defs"]["node"]
@@ -126,7 +126,7 @@ def tree_format_page() -> str:
     lines = [
         "# Tree-file format",
         "",
-        "Generated from the JSON Schema `pegbt schema` writes (`pegbt.trees.schema.tree_schema`), the one "
+        "Generated from the JSON Schema `pegbt schema` writes (`pegbt.trees.engine.schema.tree_schema`), the one "
         "editors use (yaml-language-server) to complete and check tree files; the semantics are in "
         "[Tree files](../guide/tree-files.md). The validator (`pegbt validate`) checks more than the schema "
         "can say: units, ranges, includes, blackboard keys, capabilities.",
@@ -195,7 +195,7 @@ def _all_parsers(parser: argparse.ArgumentParser, prefix: str) -> Iterator[tuple
 
 
 def cli_page() -> str:
-    from pegbt.trees.cli import build_parser
+    from pegbt.trees.cli.main import build_parser
 
     before = os.environ.get("COLUMNS")
     os.environ["COLUMNS"] = HELP_COLUMNS
@@ -220,12 +220,12 @@ def cli_page() -> str:
 
 
 def schemas_page() -> str:
-    from pegbt.trees.results_schema import _TRACE_RECORDS, TRACE_FORMAT, results_schema
+    from pegbt.trees.results.results_schema import _TRACE_RECORDS, TRACE_FORMAT, results_schema
 
     lines = [
         "# Results-file and trace schemas",
         "",
-        "Generated from `pegbt.trees.results_schema`, the schemas `pegbt report`, `--resume` and "
+        "Generated from `pegbt.trees.results.results_schema`, the schemas `pegbt report`, `--resume` and "
         "`--replay` validate a file against before they use it. `pegbt schema --results` writes the "
         "first.",
         "",

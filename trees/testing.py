@@ -40,15 +40,15 @@ from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.yamlnodes import load_value
 from pegbt.skills.base import Context
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.build import Substitutions
-from pegbt.trees.cell import Cell, Episode
-from pegbt.trees.cells import open_cell
-from pegbt.trees.loader import SHIPPED, blackboard_problems, load_tree
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.result import EpisodeResult
-from pegbt.trees.runner import run_episode
-from pegbt.trees.spec import NodeSpec, TreeSpec
-from pegbt.trees.standins import StandIn
+from pegbt.trees.engine.build import Substitutions
+from pegbt.trees.engine.cell_contract import Cell, Episode
+from pegbt.trees.engine.loader import SHIPPED, blackboard_problems, load_tree
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.engine.spec import NodeSpec, TreeSpec
+from pegbt.trees.engine.standins import StandIn
+from pegbt.trees.results.result import EpisodeResult
+from pegbt.trees.runs.cell_choice import open_cell
 
 __all__ = [
     "FinalBlackboard",
@@ -123,7 +123,7 @@ def run_tree(
 ) -> EpisodeResult:
     """Load `tree` with `registry` (default: `SkillRegistry.default()`), run one episode on
     `cell` (default: the tree's own, else `clock`) and seed, with `observers` attached and
-    `models` given to the leaves (see `pegbt.trees.runner.run_episode`). Relative file paths
+    `models` given to the leaves (see `pegbt.trees.engine.runner.run_episode`). Relative file paths
     resolve against `folder` (default: the working directory). Raises InputError for a bad tree
     or cell, a substitution glob that matches no node, or a blackboard key that nothing writes
     once the stand-ins are in. `stand_in_unserved` stands in for every leaf (a guard's condition

@@ -13,7 +13,7 @@ from pegbt.core.diagnostics import InputError
 from pegbt.core.script import ScriptSyntaxError, tokenize
 from pegbt.core.yamlnodes import load_text, load_value
 
-PEGBT = [sys.executable, "-m", "pegbt.trees.cli"]
+PEGBT = [sys.executable, "-m", "pegbt.trees.cli.main"]
 
 
 @pytest.mark.parametrize(("text", "value"), [("1e3", 1000.0), ("1.0e300", 1e300), ("-2E-3", -0.002), ("'1e3'", "1e3")])

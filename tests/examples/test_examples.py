@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
 from pegbt.trees.testing import StandIn, assert_fallback_entered, assert_never_reached, assert_status, assert_visited
 
 ROOT = Path(__file__).resolve().parents[2]

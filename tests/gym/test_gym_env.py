@@ -19,7 +19,7 @@ from gymnasium.vector import SyncVectorEnv  # noqa: E402
 
 import pegbt.gym  # noqa: E402, F401  (registers pegbt/Cell-v0)
 from pegbt.gym import CellEnv  # noqa: E402
-from pegbt.trees.cells import open_cell  # noqa: E402
+from pegbt.trees.runs.cell_choice import open_cell  # noqa: E402
 from pegbt.trees.testing import run_tree  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -194,7 +194,9 @@ def test_nothing_outside_pegbt_gym_imports_gymnasium() -> None:
                 if isinstance(node, ast.ImportFrom) and node.module:
                     names = [node.module]
                 assert not any(n.split(".")[0] == "gymnasium" for n in names), f"{path}:{node.lineno}"
-    script = "import sys\nfrom pegbt.trees.cli import main\ntry:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+    script = (
+        "import sys\nfrom pegbt.trees.cli.main import main\ntry:\n    main(['--help'])\nexcept SystemExit:\n    pass\n"
+    )
     script += "assert 'gymnasium' not in sys.modules"
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
     assert out.returncode == 0, out.stderr

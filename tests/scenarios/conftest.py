@@ -12,8 +12,8 @@ from typing import Any
 
 from py_trees.common import Status
 
-from pegbt.trees.observers import Observer, PeakForce, Run
-from pegbt.trees.result import EpisodeResult
+from pegbt.trees.engine.observers import Observer, PeakForce, Run
+from pegbt.trees.results.result import EpisodeResult
 
 
 class TaskAtEnd(Observer):

@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from pegbt.core.pose import Pose
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.result import EpisodeResult
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.results.result import EpisodeResult
 
 SEARCH = """\
 pegbt: 1
@@ -88,7 +88,7 @@ def test_the_demonstrator_records_the_skill_from_the_three_point_contact(tmp_pat
 
 
 def test_a_bad_demonstration_set_is_refused_where_the_tree_names_it(tmp_path: Path, capsys) -> None:
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
 
     (tmp_path / "empty").mkdir()
     assert main(["validate", TREE, "--param", f"demos={tmp_path / 'empty'}"]) == 2

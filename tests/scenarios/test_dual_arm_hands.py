@@ -19,7 +19,7 @@ from py_trees.common import Status
 from benchmarks.grasp_slip import GraspSlip
 from pegbt.core.diagnostics import InputError
 from pegbt.sim.cellfile import CELLS_DIR, load_cell_config
-from pegbt.trees.observers import Observer, Run
+from pegbt.trees.engine.observers import Observer, Run
 from pegbt.trees.testing import assert_status, assert_visited
 
 TREES = Path(__file__).resolve().parents[2] / "trees"
@@ -76,7 +76,7 @@ def test_a_keyhole_at_150_deg_needs_two_reorientations_and_ends_inserted_on_the_
 def test_left_hand_leaves_on_a_cell_without_a_second_hand_are_refused_where_they_are_written(capsys) -> None:
     """`hand: left` makes a hand leaf need `left_hand`, `LiftPart` needs `holding_arm`: on the
     one-arm hand cell `pegbt validate` refuses each leaf at its file:line:col, and nothing runs."""
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
 
     tree = str(TREES / "dual_arm_keyhole.yaml")
     assert main(["validate", tree, "--cell", "keyhole_hand"]) == 2

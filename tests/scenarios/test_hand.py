@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from benchmarks.grasp_slip import GraspSlip
-from pegbt.trees.observers import Observer
+from pegbt.trees.engine.observers import Observer
 from pegbt.trees.testing import assert_status, assert_visited
 
 TREE = "hand_grasp_lift.yaml"
@@ -92,7 +92,7 @@ def test_a_small_axial_error_is_not_reoriented(pegbt_run) -> None:
 
 
 def test_a_hand_tree_is_refused_on_a_cell_without_a_hand(capsys) -> None:
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
 
     assert main(["validate", HAND_TREE, "--cell", "keyhole"]) == 2
     assert "PreShape needs a dexterous hand" in capsys.readouterr().err

@@ -12,9 +12,9 @@ import pytest
 
 from pegbt.sim import load_cell
 from pegbt.skills.dmp.demonstration import load_demonstration
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.engine.standins import StandIn
 from pegbt.trees.learning.lfd.ilc import learn
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.standins import StandIn
 from pegbt.trees.testing import FinalBlackboard, assert_never_reached, assert_status
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -110,7 +110,7 @@ def replay_phase(reason: str) -> float:
 
 
 def test_a_bad_demonstration_file_is_a_load_error_naming_it(tmp_path: Path, capsys) -> None:
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
 
     bad = tmp_path / "bad.npz"
     bad.write_text("not an archive")

@@ -78,7 +78,7 @@ def test_the_force_guard_stops_the_tree(pegbt_run) -> None:
 
 
 def test_a_physics_fault_fails_its_episode_and_the_batch_goes_on() -> None:
-    from pegbt.trees.batch import RunRequest, run_batch
+    from pegbt.trees.runs.batch import RunRequest, run_batch
 
     # a 1 um penetration bound: the first firm contact counts as a fault
     request = RunRequest(TREE, cell="round_hole", cell_params={"physics.penetration_limit": "0.001 mm"})
@@ -91,7 +91,7 @@ def test_a_physics_fault_fails_its_episode_and_the_batch_goes_on() -> None:
 
 
 def test_workers_give_the_results_of_a_serial_run_with_physics() -> None:
-    from pegbt.trees.batch import RunRequest, run_batch
+    from pegbt.trees.runs.batch import RunRequest, run_batch
 
     request = RunRequest(TREE, cell_params={"time_limit": "1.5 s"})
     serial, parallel = run_batch(request, range(3)), run_batch(request, range(3), workers=2)

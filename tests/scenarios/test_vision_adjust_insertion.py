@@ -13,10 +13,10 @@ import pytest
 from pegbt.core.diagnostics import InputError
 from pegbt.core.pose import Pose
 from pegbt.skills.leaves.adjustment import load_model
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer, Run
 from pegbt.trees.learning.bls.data import EXACT_PERCEPTION
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.result import EpisodeResult
+from pegbt.trees.results.result import EpisodeResult
 from pegbt.trees.testing import FinalBlackboard, assert_status, assert_visited
 
 ROOT = Path(__file__).resolve().parents[2]

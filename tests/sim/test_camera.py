@@ -14,9 +14,9 @@ from pegbt.core.diagnostics import InputError
 from pegbt.core.pose import Pose
 from pegbt.sim import cell_capabilities, load_cell
 from pegbt.sim.cellfile import load_cell_config
-from pegbt.trees.cells import open_cell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.runs.cell_choice import open_cell
 
 CELL = """\
 pegcell: 1

@@ -6,7 +6,7 @@ import matplotlib.image
 import numpy as np
 import pytest
 
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
 
 
 def test_cell_show_names_the_clearance(capsys) -> None:

@@ -12,7 +12,7 @@ import pytest
 
 from pegbt.core.diagnostics import InputError
 from pegbt.sim.cellfile import cell_names, load_cell_config
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
 
 SHIPPED = {"round_hole", "large_hole", "large_hole_small", "keyhole", "inclined_lock", "cranfield"}
 
@@ -138,7 +138,7 @@ def test_geometry_that_cannot_work_is_refused_at_its_value(tmp_path, capsys, old
     path = tmp_path / "cell.yaml"
     path.write_text(ROUND_HOLE.replace(old, new, 1))
     done = subprocess.run(  # as a user runs it, in a process of its own
-        [sys.executable, "-m", "pegbt.trees.cli", "cell", "validate", str(path)], capture_output=True, text=True
+        [sys.executable, "-m", "pegbt.trees.cli.main", "cell", "validate", str(path)], capture_output=True, text=True
     )
     assert done.returncode == 2
     assert "Traceback" not in done.stderr

@@ -1,4 +1,4 @@
-"""`pegbt.trees.conformance`, which mypy checks, covers the capabilities table: one check per
+"""`pegbt.trees.engine.conformance`, which mypy checks, covers the capabilities table: one check per
 name, its result the name's protocol and its argument the class a MuJoCo episode provides under
 the name. mypy then proves each provider satisfies its protocol; here, that the checks are the
 right ones and none is missing."""
@@ -11,7 +11,7 @@ import pytest
 
 from pegbt.sim import load_cell
 from pegbt.skills.capabilities import CAPABILITIES
-from pegbt.trees.conformance import CAPABILITY_CHECKS
+from pegbt.trees.engine.conformance import CAPABILITY_CHECKS
 
 # between them every capability: the dual-arm hand cell all but the camera, the camera cell its
 # camera and the located hole estimate (its perception is what LocateHole reports)

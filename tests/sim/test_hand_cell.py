@@ -13,7 +13,7 @@ import pytest
 from pegbt.core.diagnostics import InputError
 from pegbt.sim import cell_capabilities, load_cell
 from pegbt.sim.cellfile import CELLS_DIR, load_cell_config
-from pegbt.sim.wrist import turn_about_axis
+from pegbt.sim.wrist_range import turn_about_axis
 
 
 @pytest.fixture(scope="module")

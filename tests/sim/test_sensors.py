@@ -14,8 +14,8 @@ from pegbt.sim import load_cell
 from pegbt.sim.cellfile import load_cell_config
 from pegbt.sim.perception import perceive
 from pegbt.skills.filters import FilteredWrist
-from pegbt.trees.loader import load_tree
-from pegbt.trees.runner import EpisodeLoop
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import EpisodeLoop
 
 LOGIC = Path(__file__).resolve().parents[2] / "examples" / "logic.yaml"
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from pegbt import sim
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
-from pegbt.sim.wrist import WristLimit, turn_about_axis
+from pegbt.sim.wrist_range import WristLimit, turn_about_axis
 
 Z = np.array([0.0, 0.0, 1.0])
 

@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from pegbt.trees.cli import main
-from pegbt.trees.summary import wilson
+from pegbt.trees.cli.main import main
+from pegbt.trees.results.summary import wilson
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = str(ROOT / "trees" / "round_hole_insertion.yaml")

@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from pegbt.core.diagnostics import InputError
-from pegbt.trees.loader import load_tree
+from pegbt.trees.engine.loader import load_tree
 
 BROKEN = Path(__file__).parent / "broken"
 CASES = sorted(BROKEN.glob("*.yaml"))

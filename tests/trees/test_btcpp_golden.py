@@ -14,7 +14,7 @@ from typing import Any
 import pytest
 import yaml
 
-from pegbt.trees.btcpp_reference import (
+from pegbt.trees.interop.btcpp_reference import (
     CORPUS,
     DIFFERENCES,
     GOLDEN,

@@ -12,8 +12,8 @@ import pytest
 from py_trees.common import Status
 
 from pegbt.skills.base import Skill
-from pegbt.trees.batch import RunRequest, run_batch
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
+from pegbt.trees.runs.batch import RunRequest, run_batch
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
@@ -37,7 +37,7 @@ def test_validate_ok_and_broken(capsys) -> None:
 )
 def test_validate_imports_neither_torch_nor_mujoco(args: list[str]) -> None:
     code = (
-        f"import sys; from pegbt.trees.cli import main; rc = main(['validate', *{args!r}]);"
+        f"import sys; from pegbt.trees.cli.main import main; rc = main(['validate', *{args!r}]);"
         "print(rc, 'torch' in sys.modules, 'mujoco' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
@@ -48,7 +48,7 @@ def test_a_lock_insertion_episode_classifies_without_importing_torch() -> None:
     """The lock tree's S3-S5 classify with numpy alone: a whole `pegbt run` episode, in a fresh
     process, leaves torch unimported (it took about 2 s before the first classification)."""
     code = (
-        "import sys; from pegbt.trees.cli import main\n"
+        "import sys; from pegbt.trees.cli.main import main\n"
         "from pegbt.skills.contact_state import classifier\n"
         "predict, calls = classifier.ContactStateClassifier.predict, []\n"
         "classifier.ContactStateClassifier.predict = lambda self, w: calls.append(1) or predict(self, w)\n"
@@ -77,7 +77,7 @@ def test_a_bad_contact_state_model_is_a_bad_input_at_its_parameter(tmp_path: Pat
 
 def test_help_lists_the_plugin_commands_and_imports_neither_torch_nor_mujoco() -> None:
     code = (
-        "import sys\ntry:\n from pegbt.trees.cli import main; main(['--help'])\n"
+        "import sys\ntry:\n from pegbt.trees.cli.main import main; main(['--help'])\n"
         "except SystemExit: pass\nprint('torch' in sys.modules, 'mujoco' in sys.modules)"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
@@ -86,7 +86,7 @@ def test_help_lists_the_plugin_commands_and_imports_neither_torch_nor_mujoco() -
 
 
 def test_the_contact_state_command_comes_from_its_entry_point(capsys) -> None:
-    from pegbt.trees.cli import build_parser
+    from pegbt.trees.cli.main import build_parser
     from pegbt.trees.learning.contact_state.command import train_contact_state_command
 
     args = build_parser().parse_args(["train", "contact-state", "--epochs", "3", "--cell-param", "time_limit=5"])
@@ -100,7 +100,7 @@ def test_the_contact_state_command_comes_from_its_entry_point(capsys) -> None:
 def test_plugin_commands_run_and_a_broken_one_only_warns(tmp_path, monkeypatch, capsys) -> None:
     from importlib.metadata import EntryPoint
 
-    from pegbt.trees import cli
+    from pegbt.trees.cli import main as cli
 
     (tmp_path / "pegbt_test_command.py").write_text(
         "def add(subparsers):\n"
@@ -305,7 +305,7 @@ def test_the_schema_accepts_the_shipped_trees_and_rejects_typos(tmp_path) -> Non
     import jsonschema
     import yaml
 
-    from pegbt.trees.schema import tree_schema
+    from pegbt.trees.engine.schema import tree_schema
 
     validator = jsonschema.Draft202012Validator(tree_schema())
     for tree in [ROOT / "examples" / "logic.yaml", *sorted((ROOT / "trees").glob("**/*.yaml"))]:
@@ -315,7 +315,7 @@ def test_the_schema_accepts_the_shipped_trees_and_rejects_typos(tmp_path) -> Non
     assert list(validator.iter_errors(typo))
 
 
-PEGBT = [sys.executable, "-m", "pegbt.trees.cli"]
+PEGBT = [sys.executable, "-m", "pegbt.trees.cli.main"]
 
 
 def _pegbt(*args: str) -> subprocess.CompletedProcess[str]:
@@ -447,7 +447,7 @@ def test_run_tables_group_failures_with_measured_values_elided(registry, tree_fi
 
 
 def test_failure_groups_keep_numbers_where_they_do_not_differ() -> None:
-    from pegbt.trees.failures import FailureGroup, group_failures
+    from pegbt.trees.results.failures import FailureGroup, group_failures
 
     groups = group_failures(
         [
@@ -489,7 +489,7 @@ def test_the_progress_bar_shows_the_time_left() -> None:
 
     from rich.console import Console
 
-    from pegbt.trees.console import episode_progress
+    from pegbt.trees.cli.console import episode_progress
 
     screen = Console(file=io.StringIO(), force_terminal=True, width=120)
     with episode_progress(screen) as progress:
@@ -525,7 +525,7 @@ def test_a_batch_on_workers_compiles_no_model_in_the_driver(tmp_path: Path) -> N
     tree, out = ROOT / "trees" / "round_hole_insertion.yaml", tmp_path / "out.json"
     run = [str(tree), "--workers", "2", "--episodes", "2", "--quiet", "--json", str(out), "--trace", str(out) + ".t"]
     code = (
-        "import sys; from pegbt.trees.cli import main\n"
+        "import sys; from pegbt.trees.cli.main import main\n"
         f"code = main(['run', *{run!r}, '--cell-param', 'time_limit=0.1 s'])\n"
         "print(code, 'mujoco' in sys.modules)\n"
     )

@@ -1,4 +1,4 @@
-"""Shell completion (trees/completion.py): asked the way bash and zsh ask, through argcomplete's
+"""Shell completion (trees/cli/completion.py): asked the way bash and zsh ask, through argcomplete's
 environment protocol in a subprocess of the installed `pegbt`, it completes commands, options,
 tree files, cell names and skill names; `pegbt completion bash|zsh` prints the shell's hook."""
 
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
 
 pytest.importorskip("argcomplete")
 ROOT = Path(__file__).resolve().parents[2]

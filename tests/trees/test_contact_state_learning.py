@@ -36,7 +36,7 @@ def test_pegbt_train_contact_state_is_reproducible_by_seed(tmp_path) -> None:
     """Two runs with one seed write the same model file, byte for byte, which loads without
     torch; the metrics beside it name both held-out protocols."""
     from pegbt.skills.contact_state.classifier import load
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
 
     sizes = ["--episodes", "2", "--fig3-episodes", "3", "--test-episodes", "2", "--epochs", "2", "--seed", "7"]
     for name in ("a.npz", "b.npz"):
@@ -55,7 +55,7 @@ def test_convert_writes_an_earlier_torch_model_through_the_training_export(tmp_p
     import torch
 
     from pegbt.skills.contact_state.networks import build
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
     from pegbt.trees.learning.contact_state.train import save
 
     def convert(source: str, out: str) -> int:
@@ -83,9 +83,9 @@ def test_the_tree_protocol_records_what_the_lock_trees_own_states_meet() -> None
     states run, and the episode ends once Fit is done (C4), with the tree's own parameters."""
     from pegbt.sim import load_cell
     from pegbt.skills.contact_state.classifier import ROLE
+    from pegbt.trees.engine.loader import load_tree
+    from pegbt.trees.engine.runner import run_episode
     from pegbt.trees.learning.contact_state.data import ContactStateOracle, GeneratorSettings, WindowRecorder
-    from pegbt.trees.loader import load_tree
-    from pegbt.trees.runner import run_episode
 
     settings = GeneratorSettings()
     tree = load_tree(settings.tree)

@@ -16,9 +16,9 @@ from pegbt.core.fields import Field
 from pegbt.skills.base import Skill
 from pegbt.skills.entries import CONTACT_HEIGHT
 from pegbt.skills.registry import SkillRegistry, register
-from pegbt.trees.clock import ClockCell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.clock import ClockCell
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import run_episode
 from pegbt.trees.testing import assert_status
 
 ROUND_HOLE = Path(__file__).parents[2] / "trees" / "round_hole_insertion.yaml"

@@ -20,10 +20,10 @@ from py_trees.ports import PortInformation, PortsMixin
 
 from pegbt.core.units import DIMENSIONS, parse_quantity
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.cli import main
-from pegbt.trees.export_btcpp import BOOLEANS, SI_UNITS, export_btcpp, text, write_btcpp
-from pegbt.trees.loader import load_tree
-from pegbt.trees.spec import NodeSpec, TreeSpec
+from pegbt.trees.cli.main import main
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.spec import NodeSpec, TreeSpec
+from pegbt.trees.interop.btcpp_export import BOOLEANS, SI_UNITS, export_btcpp, text, write_btcpp
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = sorted((ROOT / "trees").glob("*.yaml"))
@@ -463,7 +463,7 @@ def test_every_kind_and_modifier_round_trips(tmp_path: Path) -> None:
 def test_pegbt_export_writes_the_xml_and_the_project_without_torch(tmp_path: Path) -> None:
     out, tree = tmp_path / "lock.xml", str(ROOT / "trees/lock_insertion.yaml")
     code = (
-        "import sys; from pegbt.trees.cli import main; "
+        "import sys; from pegbt.trees.cli.main import main; "
         f"code = main(['export', {tree!r}, '--format', 'btcpp', '-o', {str(out)!r}]); "
         "assert 'torch' not in sys.modules; sys.exit(code)"
     )

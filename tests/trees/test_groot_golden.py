@@ -16,12 +16,12 @@ from typing import Any
 
 import pytest
 
-from pegbt.trees.btcpp_tree import BtTree, builtin_models, instantiate
-from pegbt.trees.btlog import MAGIC, encode
+from pegbt.trees.interop.btcpp_tree import BtTree, builtin_models, instantiate
+from pegbt.trees.interop.btlog import MAGIC, encode
 
 zmq = pytest.importorskip("zmq")
 
-from pegbt.trees.groot_server import GrootServer  # noqa: E402 - needs pyzmq
+from pegbt.trees.interop.groot_server import GrootServer  # noqa: E402 - needs pyzmq
 
 HARNESS = Path(__file__).resolve().parents[2] / "tools" / "btcpp" / "groot"
 CASES = sorted(p.name for p in (HARNESS / "cases").iterdir())

@@ -15,15 +15,15 @@ from typing import Any
 
 import pytest
 
-from pegbt.trees.batch import RunRequest, open_request, run_batch
-from pegbt.trees.btcpp_tree import FAILURE, IDLE, RUNNING, SUCCESS, StatusMirror, bt_tree
-from pegbt.trees.btlog import MAGIC, BtlogRecorder
-from pegbt.trees.cli import main
-from pegbt.trees.groot_protocol import MAX_REQUEST_BYTES, GrootState, msgpack
+from pegbt.trees.cli.main import main
+from pegbt.trees.interop.btcpp_tree import FAILURE, IDLE, RUNNING, SUCCESS, StatusMirror, bt_tree
+from pegbt.trees.interop.btlog import MAGIC, BtlogRecorder
+from pegbt.trees.interop.groot_protocol import MAX_REQUEST_BYTES, GrootState, msgpack
+from pegbt.trees.runs.batch import RunRequest, open_request, run_batch
 
 zmq = pytest.importorskip("zmq")
 
-from pegbt.trees.groot_server import MAX_FRAME_BYTES, GrootServer, beyond_loopback  # noqa: E402
+from pegbt.trees.interop.groot_server import MAX_FRAME_BYTES, GrootServer, beyond_loopback  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
@@ -270,7 +270,7 @@ def test_a_port_in_use_exits_2_and_beyond_loopback_warns(capsys: Any) -> None:
 def test_the_groot2_basic_table_counts_the_nodes_bt_cpp_builds() -> None:
     """docs/guide/groot.md's table of shipped trees against the exports' node counts."""
     from pegbt.skills.registry import SkillRegistry
-    from pegbt.trees.loader import load_tree
+    from pegbt.trees.engine.loader import load_tree
 
     registry = SkillRegistry.default()
     rows = re.findall(r"^\| `([^`]+)` \| (\d+) \| (yes|no) \|$", (ROOT / "docs/guide/groot.md").read_text(), re.M)
@@ -283,9 +283,10 @@ def test_the_groot2_basic_table_counts_the_nodes_bt_cpp_builds() -> None:
 
 def test_off_imports_nothing_of_it_and_on_without_pyzmq_is_a_clear_exit_2(monkeypatch: Any, capsys: Any) -> None:
     code = (
-        "import sys; from pegbt.trees.cli import main\n"
+        "import sys; from pegbt.trees.cli.main import main\n"
         f"rc = main(['run', {LOGIC!r}, '--cell', 'clock', '--quiet'])\n"
-        "print(rc, [m for m in ('zmq', 'pegbt.trees.groot_server', 'pegbt.trees.btcpp_tree') if m in sys.modules])"
+        "heavy = ('zmq', 'pegbt.trees.interop.groot_server', 'pegbt.trees.interop.btcpp_tree')\n"
+        "print(rc, [m for m in heavy if m in sys.modules])"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.splitlines()[-1] == "0 []"

@@ -15,8 +15,8 @@ from pegbt.core.fields import Field
 from pegbt.skills import registry as registry_module
 from pegbt.skills.base import Skill
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees import loader as loader_module
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
+from pegbt.trees.engine import loader as loader_module
 
 ROOT = Path(__file__).resolve().parents[2]
 HEADER = "pegbt: 1\nname: t\n"
@@ -30,7 +30,7 @@ def _refused(capsys: pytest.CaptureFixture[str], args: list[str], in_process: bo
         err = capsys.readouterr().err
     else:
         done = subprocess.run(
-            [sys.executable, "-m", "pegbt.trees.cli", *args], cwd=ROOT, capture_output=True, text=True, timeout=60
+            [sys.executable, "-m", "pegbt.trees.cli.main", *args], cwd=ROOT, capture_output=True, text=True, timeout=60
         )
         assert done.returncode == 2, done.stderr
         err = done.stderr
@@ -86,7 +86,7 @@ def test_a_fifo_as_tree_is_refused_without_blocking(tmp_path) -> None:
     fifo = tmp_path / "tree.yaml"
     os.mkfifo(fifo)
     done = subprocess.run(
-        [sys.executable, "-m", "pegbt.trees.cli", "validate", str(fifo)],
+        [sys.executable, "-m", "pegbt.trees.cli.main", "validate", str(fifo)],
         capture_output=True,
         text=True,
         timeout=60,

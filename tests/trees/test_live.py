@@ -19,9 +19,9 @@ from pathlib import Path
 
 from rich.console import Console
 
-from pegbt.trees.batch import RunRequest, open_request
-from pegbt.trees.live import LiveView, sparkline
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.runs.batch import RunRequest, open_request
+from pegbt.trees.watching.live import LiveView, sparkline
 
 ROOT = Path(__file__).resolve().parents[2]
 LOCK = str(ROOT / "trees" / "lock_insertion.yaml")
@@ -36,7 +36,7 @@ def _in_terminal(args: list[str], columns: int = 140, rows: int = 40, limit: flo
     env = {k: v for k, v in os.environ.items() if k not in ("COLUMNS", "LINES", "NO_COLOR", "TTY_INTERACTIVE")}
     env.update(TERM="xterm-256color", MUJOCO_GL="egl")
     process = subprocess.Popen(
-        [sys.executable, "-m", "pegbt.trees.cli", *args], stdin=follower, stdout=follower, stderr=follower, env=env
+        [sys.executable, "-m", "pegbt.trees.cli.main", *args], stdin=follower, stdout=follower, stderr=follower, env=env
     )
     os.close(follower)
     chunks, deadline = [], time.monotonic() + limit
@@ -91,7 +91,7 @@ def test_live_paces_to_real_time() -> None:
 
 def test_in_a_pipe_live_prints_nothing_extra() -> None:
     def run(*extra: str) -> subprocess.CompletedProcess[str]:
-        command = [sys.executable, "-m", "pegbt.trees.cli", "run", LOCK, "--cell-param", "time_limit=0.5", *extra]
+        command = [sys.executable, "-m", "pegbt.trees.cli.main", "run", LOCK, "--cell-param", "time_limit=0.5", *extra]
         return subprocess.run(
             command, capture_output=True, text=True, check=True, env={**os.environ, "MUJOCO_GL": "egl"}
         )

@@ -18,7 +18,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
-PEGBT = [sys.executable, "-m", "pegbt.trees.cli"]
+PEGBT = [sys.executable, "-m", "pegbt.trees.cli.main"]
 SLOW = "pegbt: 1\nname: slow\nroot:\n  skill: Wait\n  with: {duration: 20000 s}\n"
 
 
@@ -156,7 +156,7 @@ def test_path_edge_cases_are_one_line(tmp_path) -> None:
 def test_a_model_or_demonstration_a_tree_names_is_an_input_too(tmp_path) -> None:
     """The files leaf parameters name (Field.file) are among the tree's sources: no output lands
     on them, and the results record their digests for --resume."""
-    from pegbt.trees.loader import load_tree
+    from pegbt.trees.engine.loader import load_tree
 
     lock, lfd = ROOT / "trees" / "lock_insertion.yaml", ROOT / "trees" / "lfd_cranfield.yaml"
     model = ROOT / "skills" / "models" / "contact_state_1dcnn_gru.npz"

@@ -69,7 +69,7 @@ def test_assertions_explain_what_happened(pegbt_run) -> None:
 
 
 def test_pegbt_run_takes_a_registry_and_observers(pegbt_run, registry, tree_file) -> None:
-    from pegbt.trees.observers import Observer
+    from pegbt.trees.engine.observers import Observer
 
     class Ticks(Observer):
         count = 0

@@ -16,8 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from pegbt.trees.batch import RunRequest, run_batch
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
+from pegbt.trees.runs.batch import RunRequest, run_batch
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
@@ -30,7 +30,7 @@ def _plain(episodes) -> list[dict]:
 def test_help_validate_and_local_runs_never_import_ray(tmp_path) -> None:
     code = (
         "import sys, contextlib, io\n"
-        "from pegbt.trees.cli import main\n"
+        "from pegbt.trees.cli.main import main\n"
         "with contextlib.redirect_stdout(io.StringIO()), contextlib.suppress(SystemExit):\n"
         "    main(['--help'])\n"
         f"assert main(['validate', {LOGIC!r}]) == 0\n"
@@ -103,7 +103,7 @@ def test_the_address_probe_knows_a_ray_head_from_any_other_listener(ray_instance
     import socket
 
     from pegbt.core.diagnostics import InputError
-    from pegbt.trees.ray_backend import CONNECT_S, _check_reachable
+    from pegbt.trees.runs.ray_backend import CONNECT_S, _check_reachable
 
     _check_reachable(ray_instance.get_runtime_context().gcs_address)
     with socket.create_server(("127.0.0.1", 0)) as silent:

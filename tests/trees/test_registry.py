@@ -10,10 +10,10 @@ import pytest
 from pegbt.core.diagnostics import InputError
 from pegbt.skills import registry as registry_module
 from pegbt.skills.registry import ENTRY_POINT_GROUP, SkillRegistry
-from pegbt.trees.clock import ClockCell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.runner import run_episode
-from pegbt.trees.schema import tree_schema
+from pegbt.trees.engine.clock import ClockCell
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.engine.schema import tree_schema
 from pegbt.trees.testing import assert_status
 
 PLUGIN = '''

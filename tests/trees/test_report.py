@@ -9,8 +9,8 @@ from pathlib import Path
 import matplotlib.image
 import numpy as np
 
-from pegbt.trees.cli import main
-from pegbt.trees.report import read_episode, read_trace, span_labels, stage_spans
+from pegbt.trees.cli.main import main
+from pegbt.trees.results.trace_plot import read_episode, read_trace, span_labels, stage_spans
 
 ROOT = Path(__file__).resolve().parents[2]
 TREE = str(ROOT / "trees" / "round_hole_insertion.yaml")
@@ -86,7 +86,7 @@ def _write_retried_trace(path: Path) -> Path:
 
 
 def test_a_retry_is_told_apart_and_the_tip_path_marks_both_holes(tmp_path) -> None:
-    from pegbt.trees.report import report_figure
+    from pegbt.trees.results.trace_plot import report_figure
 
     trace = _write_retried_trace(tmp_path / "t.jsonl")
     spans = stage_spans(read_episode(trace).statuses, "/t/*")
@@ -132,7 +132,7 @@ def _write_trace(path: Path, with_episode_record: bool = True) -> Path:
 def test_the_report_names_the_episode_and_shows_zero_length_stages_and_the_tip_path(tmp_path) -> None:
     from matplotlib.colors import to_rgba
 
-    from pegbt.trees.report import report_figure
+    from pegbt.trees.results.trace_plot import report_figure
 
     fig = report_figure(_write_trace(tmp_path / "t.jsonl"))
     assert fig._suptitle.get_text() == (

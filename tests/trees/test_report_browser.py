@@ -19,7 +19,7 @@ from typing import Any
 
 import pytest
 
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
 GIVE_UP = Path(__file__).parent / "reports" / "give_up.yaml"

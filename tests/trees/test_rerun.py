@@ -19,13 +19,13 @@ import pytest
 rr = pytest.importorskip("rerun", reason="the rerun extra: pip install 'pegbt[rerun]'")
 import pyarrow as pa  # noqa: E402 - rerun-sdk's own dependency, there only with it
 
-from pegbt.trees.batch import RunRequest, open_request  # noqa: E402
-from pegbt.trees.cli import main  # noqa: E402
-from pegbt.trees.report import read_episode  # noqa: E402
-from pegbt.trees.rerun_log import TIMELINE, entity  # noqa: E402
-from pegbt.trees.runner import run_episode  # noqa: E402
-from pegbt.trees.scene_trace import SCENE_RECORDS  # noqa: E402
-from pegbt.trees.trace_file import trace_text  # noqa: E402
+from pegbt.trees.cli.main import main  # noqa: E402
+from pegbt.trees.engine.runner import run_episode  # noqa: E402
+from pegbt.trees.results.trace_file import trace_text  # noqa: E402
+from pegbt.trees.results.trace_plot import read_episode  # noqa: E402
+from pegbt.trees.runs.batch import RunRequest, open_request  # noqa: E402
+from pegbt.trees.watching.rerun_log import TIMELINE, entity  # noqa: E402
+from pegbt.trees.watching.scene_trace import SCENE_RECORDS  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 LOCK = str(ROOT / "trees" / "lock_insertion.yaml")

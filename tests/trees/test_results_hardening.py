@@ -14,11 +14,11 @@ from pathlib import Path
 
 import pytest
 
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
-PEGBT = [sys.executable, "-m", "pegbt.trees.cli"]
+PEGBT = [sys.executable, "-m", "pegbt.trees.cli.main"]
 AS_ROOT = hasattr(os, "geteuid") and os.geteuid() == 0  # root writes into read-only folders
 SLOW = "pegbt: 1\nname: slow\nroot:\n  skill: Wait\n  with: {duration: 20000 s}\n"
 LONG = ("--cell-param", "time_limit=20000")  # 2.5 million ticks of the clock cell: many seconds of wall time
@@ -167,7 +167,7 @@ def test_results_record_the_configuration_with_clean_times(tmp_path) -> None:
 
 def test_torch_stays_out_of_the_configuration_unless_the_run_imported_it(tmp_path) -> None:
     out = tmp_path / "r.json"
-    code = f"from pegbt.trees.cli import main; main(['run', {LOGIC!r}, '--json', {str(out)!r}, '--quiet'])"
+    code = f"from pegbt.trees.cli.main import main; main(['run', {LOGIC!r}, '--json', {str(out)!r}, '--quiet'])"
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
     assert "torch" not in json.loads(out.read_text())["config"]["versions"]
 

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from pegbt.trees.cli import main
+from pegbt.trees.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = ROOT / "examples" / "logic.yaml"
@@ -100,7 +100,7 @@ def test_the_schema_pegbt_prints_accepts_what_pegbt_writes(results, tmp_path) ->
 
 
 def test_a_trace_pegbt_writes_passes_its_schema_and_a_tampered_one_does_not(tmp_path, capsys) -> None:
-    from pegbt.trees.results_schema import TRACE_FORMAT, trace_record_problem
+    from pegbt.trees.results.results_schema import TRACE_FORMAT, trace_record_problem
 
     trace = tmp_path / "t.jsonl"
     assert main(["run", str(LOGIC), "--episodes", "2", "--trace", str(trace), "--quiet"]) == 0

@@ -14,12 +14,12 @@ from pegbt.core.pose import Pose
 from pegbt.core.verdict import Verdict
 from pegbt.skills.base import Condition, Skill
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.cell import Cell
-from pegbt.trees.clock import ClockCell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run, hooks
-from pegbt.trees.result import EpisodeResult
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.cell_contract import Cell
+from pegbt.trees.engine.clock import ClockCell
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer, Run, hooks
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.results.result import EpisodeResult
 from pegbt.trees.testing import (
     StandIn,
     assert_fallback_entered,
@@ -292,7 +292,7 @@ def test_an_exception_in_a_leaf_names_the_node_and_where_its_file_wrote_it(regis
 
 
 def test_an_exception_outside_every_node_is_still_an_error(tree_file, monkeypatch) -> None:
-    from pegbt.trees.clock import ClockEpisode
+    from pegbt.trees.engine.clock import ClockEpisode
 
     def broken(self) -> None:
         raise OSError("the cell went away")

@@ -12,11 +12,11 @@ import pytest
 
 from pegbt.core.diagnostics import InputError
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.cli import main
-from pegbt.trees.clock import ClockCell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.result import EpisodeResult
-from pegbt.trees.runner import run_episode
+from pegbt.trees.cli.main import main
+from pegbt.trees.engine.clock import ClockCell
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.results.result import EpisodeResult
 from pegbt.trees.testing import FinalBlackboard, assert_status
 
 

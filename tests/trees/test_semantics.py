@@ -10,10 +10,10 @@ import pytest
 
 from pegbt.core.diagnostics import InputError
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.clock import ClockCell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.result import EpisodeResult
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.clock import ClockCell
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.results.result import EpisodeResult
 from pegbt.trees.testing import FinalBlackboard, assert_never_reached, assert_status, assert_visited
 
 TICK = 0.008
@@ -416,7 +416,7 @@ def test_a_guard_written_on_an_include_reads_the_including_scope(run, tmp_path) 
 
 
 def test_validate_warns_on_a_reactive_node_with_two_children_that_can_run(tree_file, capsys) -> None:
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
 
     two = tree_file(
         "reactive_sequence:\n  - skill: Wait\n    with: {duration: 1 s}\n  - skill: Wait\n    with: {duration: 2 s}\n"
@@ -435,7 +435,7 @@ def test_validate_warns_on_a_reactive_node_with_two_children_that_can_run(tree_f
 
 
 def test_validate_warns_when_a_default_read_misses_a_key_another_scope_writes(tmp_path, capsys) -> None:
-    from pegbt.trees.cli import main
+    from pegbt.trees.cli.main import main
 
     _write(tmp_path, "turn.yaml", "pegbt: 1\nname: turn\nroot:\n  skill: TurnToKey\n")
     tree = _write(

@@ -8,9 +8,9 @@ import shutil
 from dataclasses import replace
 from pathlib import Path
 
-from pegbt.trees.batch import RunRequest, plan_run, run_plan
-from pegbt.trees.loader import load_tree
-from pegbt.trees.sources import first_difference, run_digests, sha256
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.sources import first_difference, run_digests, sha256
+from pegbt.trees.runs.batch import RunRequest, plan_run, run_plan
 
 ROOT = Path(__file__).resolve().parents[2]
 

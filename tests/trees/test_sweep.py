@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 
 from pegbt.core.diagnostics import InputError
-from pegbt.trees.batch import Job, RunRequest, WorkerLost, _stream
-from pegbt.trees.cli import main
-from pegbt.trees.grid import Grid
-from pegbt.trees.result import EpisodeResult
+from pegbt.trees.cli.main import main
+from pegbt.trees.results.result import EpisodeResult
+from pegbt.trees.runs.batch import Job, RunRequest, WorkerLost, _stream
+from pegbt.trees.runs.grid import Grid
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
@@ -159,7 +159,7 @@ def test_a_value_given_twice_is_refused() -> None:
 def test_a_combination_the_cell_refuses_only_as_a_whole_fails_its_own_episodes(tmp_path) -> None:
     """Each swept value passes alone; together a 10 mm peg and a 6 mm tip chamfer do not fit.
     The sweep starts at once and that combination's episodes fail with the cell's reason."""
-    from pegbt.trees.batch import run_job
+    from pegbt.trees.runs.batch import run_job
 
     point = {"peg.size": "10 mm", "peg.chamfer": "6 mm"}
     request = RunRequest(str(ROOT / "trees" / "round_hole_insertion.yaml"), cell_params=point)

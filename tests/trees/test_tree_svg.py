@@ -1,4 +1,4 @@
-"""The tree in the batch report (`trees/tree_svg.py`): every node of the tree file drawn with its
+"""The tree in the batch report (`trees/results/tree_svg.py`): every node of the tree file drawn with its
 outcomes, one that never started too; a failure's node linked both ways; the fallback branches;
 the tree made from the results' paths when the file changed; integer episode axes and stage
 names short enough to read."""
@@ -10,11 +10,11 @@ from collections import Counter
 from html.parser import HTMLParser
 from pathlib import Path
 
-from pegbt.trees.batch_report import histogram_figure, short_names
-from pegbt.trees.cli import main
-from pegbt.trees.result import EpisodeResult
-from pegbt.trees.summary import StageRow
-from pegbt.trees.tree_svg import NEVER, OUTCOMES, from_paths, node_id, render_svg
+from pegbt.trees.cli.main import main
+from pegbt.trees.results.batch_report import histogram_figure, short_names
+from pegbt.trees.results.result import EpisodeResult
+from pegbt.trees.results.summary import StageRow
+from pegbt.trees.results.tree_svg import NEVER, OUTCOMES, from_paths, node_id, render_svg
 
 GIVE_UP = (Path(__file__).parent / "reports" / "give_up.yaml").read_text()
 ROOT_PATH = "/give_up_demo"

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from pegbt.trees.cli import main
-from pegbt.trees.video import HOLD_S, frame_count
+from pegbt.trees.cli.main import main
+from pegbt.trees.watching.video import HOLD_S, frame_count
 
 imageio = pytest.importorskip("imageio.v3", reason="pegbt[video] is not installed")
 

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.core.diagnostics import InputError
-from pegbt.trees.btcpp_reference import (
+from pegbt.trees.interop.btcpp_reference import (
     CORPUS,
     GOLDEN,
     GOLDEN_FORMAT,

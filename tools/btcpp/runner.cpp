@@ -375,7 +375,7 @@ std::vector<BT::TreeNodeManifest> readModels(const std::string& file)
 }
 
 // ---------------------------------------------------------------------------------------------
-// the record: pegbt's stages (trees/observers.py, StageRecorder) from BT.CPP's nodes
+// the record: pegbt's stages (trees/engine/observers.py, StageRecorder) from BT.CPP's nodes
 
 std::string json_string(const std::string& text)
 {

@@ -15,14 +15,14 @@ from pathlib import Path
 from typing import Any
 
 from pegbt.skills.registry import SkillRegistry
-from pegbt.trees.btcpp_tree import BtTree, instantiate
-from pegbt.trees.btlog import BtlogRecorder
-from pegbt.trees.cells import open_cell
-from pegbt.trees.export_btcpp import write_btcpp
-from pegbt.trees.groot_protocol import GrootState
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.interop.btcpp_export import write_btcpp
+from pegbt.trees.interop.btcpp_tree import BtTree, instantiate
+from pegbt.trees.interop.btlog import BtlogRecorder
+from pegbt.trees.interop.groot_protocol import GrootState
+from pegbt.trees.runs.cell_choice import open_cell
 
 
 def header(kind: str, request_id: int) -> dict[str, str]:

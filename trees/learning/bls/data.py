@@ -15,9 +15,9 @@ import numpy as np
 
 from pegbt.skills.bls.adjustment import delta
 from pegbt.skills.entries import CONTACT_WRENCH
-from pegbt.trees.cells import open_cell
-from pegbt.trees.loader import load_tree
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.runs.cell_choice import open_cell
 from pegbt.trees.testing import FinalBlackboard
 
 COLLECT_TREE = Path(__file__).resolve().parent / "collect.yaml"

@@ -2,9 +2,9 @@
 classifier (Table 1), write the model (an .npz, pegbt.skills.contact_state.classifier) and its
 metrics; or, with `--convert`, write a torch model file of an earlier pegbt as that .npz.
 
-A paper's own command, so it reaches the CLI as a plug-in, not as code in `pegbt.trees.cli`:
+A paper's own command, so it reaches the CLI as a plug-in, not as code in `pegbt.trees.cli.main`:
 pyproject.toml names `add` under the entry point group `pegbt.commands` (the protocol is in the
-`pegbt.trees.cli` docstring). `add` imports only argparse helpers, since it runs on every start
+`pegbt.trees.cli.main` docstring). `add` imports only argparse helpers, since it runs on every start
 of `pegbt`, `--help` included; torch, rich and the cell load in the handler. Like a benchmark,
 the handler is an application: it opens a MuJoCo cell (`pegbt.sim`) for the data generator, which
 no leaf may do.
@@ -68,7 +68,7 @@ def train_contact_state_command(args: argparse.Namespace) -> int:
     if Path(args.out).suffix != ".npz":  # the model's own kind, and .json is its training record's
         raise InputError([Diagnostic(args.out, 0, 0, "--out: a model file ends in .npz")])
     from pegbt.core.files import check_outputs
-    from pegbt.trees.sources import cell_file
+    from pegbt.trees.engine.sources import cell_file
 
     outputs = {"--out": args.out, "the training record beside --out": str(Path(args.out).with_suffix(".json"))}
     if args.convert is not None:

@@ -43,13 +43,13 @@ from pegbt.skills.contact_state.labels import N_CLASSES, correction_rotation, la
 from pegbt.skills.contact_state.window import INPUTS
 from pegbt.skills.leaves.admittance import AdmittanceState, Align, Fit
 from pegbt.skills.leaves.servo import ApproachHole
-from pegbt.trees.cell import Cell
-from pegbt.trees.decorators import Decorator
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.runner import run_episode
-from pegbt.trees.spec import TreeSpec
-from pegbt.trees.standins import StandIn
+from pegbt.trees.engine.cell_contract import Cell
+from pegbt.trees.engine.decorators import Decorator
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.engine.spec import TreeSpec
+from pegbt.trees.engine.standins import StandIn
 
 if TYPE_CHECKING:  # labels come from a MuJoCo task's truth; mujoco loads only with a cell
     from pegbt.sim.episode import MujocoEpisode

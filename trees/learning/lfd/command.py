@@ -13,7 +13,7 @@ from typing import Any
 from pegbt.core.arguments import add_cell_params, assignments, positive_int, seed
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.files import check_outputs, write_with
-from pegbt.trees.images import image_out
+from pegbt.trees.results.images import image_out
 
 LFD_TREE = str(Path(__file__).resolve().parents[2] / "lfd_cranfield.yaml")
 
@@ -76,7 +76,7 @@ def _demonstration(path: str) -> Any:
 
 def _inputs(*files: str | Path | None, cell: str | None = None) -> list[str | Path]:
     """The files a command reads: those named, and the cell's file (a named cell's too)."""
-    from pegbt.trees.sources import cell_file
+    from pegbt.trees.engine.sources import cell_file
 
     return [f for f in (*files, cell_file(cell) if cell else None) if f is not None]
 
@@ -84,8 +84,8 @@ def _inputs(*files: str | Path | None, cell: str | None = None) -> list[str | Pa
 def record_command(args: argparse.Namespace) -> int:
     """Record one demonstration and write it; exit 1 (nothing written) when the peg did not end inserted."""
     from pegbt.sim import load_cell
+    from pegbt.trees.engine.loader import load_tree
     from pegbt.trees.learning.lfd.demonstrate import GUIDED_TREE, TEACHER, Teacher, record
-    from pegbt.trees.loader import load_tree
 
     by_hand = args.source == TEACHER
     check_outputs({"-o": args.out}, _inputs(None if by_hand else args.source, cell=args.cell))
@@ -155,8 +155,8 @@ def ilc_command(args: argparse.Namespace) -> int:
     """Run ILC over repeated executions on one part pose; write the last adapted trajectory and the plot."""
     from pegbt.sim import load_cell
     from pegbt.skills.leaves.demonstration import resolve_demonstration
+    from pegbt.trees.engine.loader import load_tree
     from pegbt.trees.learning.lfd.ilc import learn, plot
-    from pegbt.trees.loader import load_tree
 
     params = assignments(args.param, "--param")
     start = args.demo or params.pop("demo", None)

@@ -1,7 +1,7 @@
 """Demonstrations on a cell (003 sec. 2): a recorder that samples what 003 eq. 1-2 acquire, and a
 teacher that stands in for the human of kinesthetic guiding.
 
-Both are observers (`pegbt.trees.observers`), outside the tree as a person is outside the robot's
+Both are observers (`pegbt.trees.engine.observers`), outside the tree as a person is outside the robot's
 program: the tree the robot runs during a demonstration by hand is `trees/learning/lfd/guided.yaml`, which
 commands nothing. The teacher sees the part as a person does, so it reads the true part pose from
 the episode's task (ground truth, which no leaf may read), and moves the peg only through the
@@ -28,11 +28,11 @@ import numpy as np
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_mul
 from pegbt.core.vectors import clip_norm
 from pegbt.skills.dmp.demonstration import Demonstration
-from pegbt.trees.cell import Cell
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.result import EpisodeResult
-from pegbt.trees.runner import run_episode
-from pegbt.trees.spec import TreeSpec
+from pegbt.trees.engine.cell_contract import Cell
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.engine.spec import TreeSpec
+from pegbt.trees.results.result import EpisodeResult
 
 if TYPE_CHECKING:  # the recorder and teacher read a MuJoCo task's truth; mujoco loads only with a cell
     from pegbt.sim.episode import MujocoEpisode

@@ -14,11 +14,11 @@ from typing import Any
 
 from pegbt.core.files import write_with
 from pegbt.skills.dmp.demonstration import Demonstration
-from pegbt.trees.cell import Cell, Episode
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run
-from pegbt.trees.result import EpisodeResult
-from pegbt.trees.runner import run_episode
+from pegbt.trees.engine.cell_contract import Cell, Episode
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer, Run
+from pegbt.trees.engine.runner import run_episode
+from pegbt.trees.results.result import EpisodeResult
 
 REPLAY = "*/replay"  # the PlayDemonstration node of trees/lfd_cranfield.yaml, whose time is reported
 

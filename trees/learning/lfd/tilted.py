@@ -24,10 +24,10 @@ import numpy as np
 from pegbt.core.pose import Pose, quat_from_axis_angle, quat_from_tilt, quat_mul
 from pegbt.skills.assembly_angle import AssemblyAngle
 from pegbt.skills.leaves.assembly_angle import searching_state
-from pegbt.trees.cell import Cell
+from pegbt.trees.engine.cell_contract import Cell
+from pegbt.trees.engine.loader import load_tree
+from pegbt.trees.engine.observers import Observer, Run
 from pegbt.trees.learning.lfd.demonstrate import GUIDED_TREE, Style, minimum_jerk, record
-from pegbt.trees.loader import load_tree
-from pegbt.trees.observers import Observer, Run
 
 if TYPE_CHECKING:  # the teacher reads a MuJoCo task's truth; mujoco loads only with a cell
     from pegbt.sim.episode import MujocoEpisode

@@ -1,0 +1,1 @@
+"""The `pegbt` command line and what only it prints."""

@@ -1,0 +1,2 @@
+"""Batches and their backends: which cell a run uses, seeds and sweep grids, local worker processes and
+Ray."""
