@@ -17,6 +17,7 @@ its handler. A plug-in that fails to load is a warning, never the end of the CLI
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import itertools
 import json
@@ -143,6 +144,24 @@ def _camera_distance(text: str) -> float:
     if not 0.01 <= value <= 20.0:
         raise argparse.ArgumentTypeError(f"a camera distance from 0.01 to 20 m, got {value:g}")
     return value
+
+
+RERUN_SCHEMES = ("rerun", "rerun+http", "rerun+https")  # what rerun-sdk's GrpcSink connects to
+
+
+def _rerun_url(text: str) -> str:
+    """A Rerun viewer's URL: `--rerun-connect bad` is a message, not rerun-sdk's traceback."""
+    from urllib.parse import urlsplit
+
+    try:
+        parts = urlsplit(text)
+        parts.port  # noqa: B018 - raises for a port that is no number
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc}") from None
+    if parts.scheme not in RERUN_SCHEMES or not parts.hostname:
+        schemes = ", ".join(f"{scheme}://" for scheme in RERUN_SCHEMES)
+        raise argparse.ArgumentTypeError(f"{text!r}: a viewer's URL starts {schemes} and names its host")
+    return text
 
 
 def cmd_cell_render(args: argparse.Namespace) -> int:
@@ -415,9 +434,19 @@ def _open_recording(args: argparse.Namespace, tree_name: str, cell_ref: str | No
     """The Rerun recording of `--rerun` / `--rerun-connect` (pegbt.trees.rerun_log)."""
     from pegbt.trees.rerun_log import RerunLog
 
-    if args.rerun:
-        Path(args.rerun).parent.mkdir(parents=True, exist_ok=True)
     return RerunLog(f"{tree_name} on {cell_ref or 'clock'}", args.rerun, args.rerun_connect)
+
+
+def _end_recording(log: Any, kind: type[BaseException] | None) -> bool:
+    """Close the recording once the results are written (abandon it after an error: RerunLog's
+    policy). A recording that fails is one warning line: it never decides whether the results
+    are kept, nor hides the error that ended the run."""
+    try:
+        log.__exit__(kind, None, None)
+    except InputError as exc:
+        for diagnostic in exc.diagnostics:
+            print(f"warning: the recording: {diagnostic}", file=sys.stderr)
+    return False  # an exception that ended the run goes on
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -507,22 +536,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     plan = replace(plan, config=config)
     console = output(stderr=True)
     live = live_view(args.live, args.live_speed, console)  # None off a terminal: nothing extra printed
-    with _Stop() as stop, groot_options.observers(args, tree, args.registry) as watching:
+    with (
+        _Stop() as stop,
+        groot_options.observers(args, tree, args.registry) as watching,
+        contextlib.ExitStack() as after_results,  # left first: the recording ends after the results are written
+    ):
         # the recording and the trace first: a partial file made before either fails would stay
         recording_log = _open_recording(args, tree.name, cell_ref) if recording else None
-        try:
-            trace = TraceWriter(args.trace, request, plan.cell_name, grid) if args.trace else None
-        except InputError:
-            if recording_log is not None:
-                recording_log.abandon()
-            raise
+        if recording_log is not None:
+            after_results.push(lambda kind, *_: _end_recording(recording_log, kind))
+        trace = TraceWriter(args.trace, request, plan.cell_name, grid) if args.trace else None
         try:
             writer = ResultsWriter(json_out, config, previous, resuming=bool(args.resume)) if json_out else None
         except InputError:
             if trace is not None:
                 trace.close()
-            if recording_log is not None:
-                recording_log.abandon()
             raise
         with episode_progress(console, disable=args.quiet) as progress:
             total = count * max(1, len(points or ()))
@@ -547,8 +575,6 @@ def cmd_run(args: argparse.Namespace) -> int:
                     live.close()
                 if trace is not None:
                     trace.close()
-                if recording_log is not None:
-                    recording_log.close()
         if writer is not None:
             writer.finish(batch)
         output().print(summary(batch))
@@ -652,6 +678,7 @@ def build_parser() -> argparse.ArgumentParser:
         )
         sub.add_argument(
             "--rerun-connect",
+            type=_rerun_url,
             metavar="URL",
             help="stream the recording live to a Rerun viewer (rerun+http://HOST:PORT/proxy; `rerun` listens on 9876)",
         )

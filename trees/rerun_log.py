@@ -59,6 +59,8 @@ PATH_RADIUS = 0.0004  # m, the line of the tool's path
 FORCE_SERIES, TORQUE_SERIES = ["fx", "fy", "fz"], ["tx", "ty", "tz"]
 TWIST_SERIES = ["vx", "vy", "vz", "wx", "wy", "wz"]
 WRENCH_SERIES = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+CONNECT_TIMEOUT_S = 5.0  # to reach the viewer of --rerun-connect before any work
+FLUSH_TIMEOUT_S = 60.0  # for the viewer to take the last of the recording; the file is moved into place anyway
 
 
 def episode_key(seed: int, point: int | None) -> str:
@@ -89,30 +91,51 @@ class RerunLog:
         except ImportError:
             raise InputError([Diagnostic("--rerun", 0, 0, "needs rerun-sdk: pip install 'pegbt[rerun]'")]) from None
         self.rr, self.rrb = rr, rrb
+        self._connect = connect
         self.stream = rr.RecordingStream(APPLICATION_ID, send_properties=True)
         sinks: list[Any] = []
         # the file is written beside its name and moved there on close (also after Ctrl-C, with
         # the episodes finished), so that the name never holds half a recording
         self._save = Path(save) if save is not None else None
         self._temporary = self._save and self._save.with_name(f".{self._save.name}.{os.getpid()}.tmp")
-        if self._temporary is not None:
-            sinks.append(rr.FileSink(str(self._temporary)))
+        if self._save is not None and self._temporary is not None:
+            try:
+                self._save.parent.mkdir(parents=True, exist_ok=True)
+                sinks.append(rr.FileSink(str(self._temporary)))
+            except (OSError, RuntimeError) as exc:  # rerun's own file errors are RuntimeErrors
+                raise InputError([Diagnostic(str(self._save), 0, 0, f"cannot write: {_why(exc)}")]) from None
         if connect is not None:
-            sinks.append(rr.GrpcSink(connect))
+            _check_listening(connect)
+            try:
+                sinks.append(rr.GrpcSink(connect))
+            except RuntimeError as exc:
+                raise InputError([Diagnostic("--rerun-connect", 0, 0, f"{connect}: {exc}")]) from None
         self.stream.set_sinks(*sinks)
         self.stream.send_recording_name(name)
         self.tabs: list[Any] = []
 
     def close(self) -> None:
-        if len(self.tabs) > 1:
-            self._send_blueprint()
-        self.stream.flush()
-        self.stream.disconnect()
+        """Finish the recording: the file moved into place even when the viewer is gone (its
+        error raised after, as an InputError)."""
+        problem = None
+        try:
+            if len(self.tabs) > 1:
+                self._send_blueprint()
+            self.stream.flush(timeout_sec=FLUSH_TIMEOUT_S if self._connect else 1e38)
+        except RuntimeError as exc:  # a viewer that went away, or one too slow to take it all
+            where = f"--rerun-connect {self._connect}" if self._connect else f"--rerun {self._save}"
+            problem = Diagnostic(where, 0, 0, str(exc))
+        # the flushed file moved into place before the viewer's sink is let go (rerun-sdk may
+        # wait on a viewer that stopped answering); the file sink keeps its descriptor for the end
         if self._save is not None and self._temporary is not None:
             try:
                 os.replace(self._temporary, self._save)
             except OSError as exc:
+                self.stream.disconnect()
                 raise InputError([Diagnostic(str(self._save), 0, 0, f"cannot write: {exc.strerror}")]) from None
+        self.stream.disconnect()
+        if problem is not None:
+            raise InputError([problem])
 
     def __enter__(self) -> RerunLog:
         return self
@@ -378,6 +401,26 @@ class RerunLog:
             views.append(rrb.Vertical(*plots))
         shares = [2, 3, 2][-len(views) :]  # the tree the widest
         return rrb.Horizontal(*views, column_shares=shares, name=f"episode {key}")
+
+
+def _why(exc: BaseException) -> str:
+    return exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+
+
+def _check_listening(url: str) -> None:
+    """Refuse, before any work, a viewer URL nothing listens at (rerun-sdk would only say so
+    when the recording is flushed, seconds after the batch)."""
+    import socket
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(url)
+    if parts.hostname is None or parts.port is None:  # the scheme's default port: left to rerun-sdk
+        return
+    try:
+        socket.create_connection((parts.hostname, parts.port), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as exc:
+        message = f"{url}: no Rerun viewer listening ({_why(exc)}); start one with `rerun`"
+        raise InputError([Diagnostic("--rerun-connect", 0, 0, message)]) from None
 
 
 def _shape(rr: Any, geom: dict[str, Any]) -> Any:

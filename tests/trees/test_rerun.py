@@ -256,3 +256,53 @@ def test_an_arm_cell_moves_every_link(tmp_path) -> None:
     frames, counted = sum(r["type"] == "frame" for r in trace), rows(rrd)
     assert all(counted[entity("0", "cell", link)] == frames for link in links)
     assert any(g["shape"] == "capsule" for g in scene["geoms"])
+
+
+LOGIC = str(ROOT / "examples" / "logic.yaml")
+
+
+def test_a_viewer_url_is_checked_before_any_work(tmp_path, capsys) -> None:
+    results = tmp_path / "r.json"
+    with pytest.raises(SystemExit) as bad:
+        main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun-connect", "bad"])
+    assert bad.value.code == 2
+    assert "a viewer's URL starts rerun://" in capsys.readouterr().err
+    url = f"rerun+http://127.0.0.1:{_free_port()}/proxy"  # nothing listens there
+    assert main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun-connect", url]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert "no Rerun viewer listening" in line
+    assert list(tmp_path.iterdir()) == []  # refused before any file was made
+
+
+def test_a_recording_that_fails_to_close_is_a_warning_after_the_results(tmp_path, monkeypatch, capsys) -> None:
+    def failing_flush(self: Any, **_: Any) -> None:  # what rerun-sdk raises when a viewer has gone
+        raise RuntimeError("gRPC has been unable to connect for 7s")
+
+    monkeypatch.setattr(rr.RecordingStream, "flush", failing_flush)
+    results, rrd = tmp_path / "r.json", tmp_path / "x.rrd"
+    assert main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun", str(rrd)]) == 0
+    assert json.loads(results.read_text())["episodes"]
+    assert "warning: the recording: --rerun " in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json", "x.rrd"]  # no temporary left
+
+
+def test_a_run_that_fails_abandons_its_recording(tmp_path, monkeypatch) -> None:
+    from pegbt.trees import cli
+
+    def broken(*_: Any, **__: Any) -> None:
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr("pegbt.trees.batch.run_plan", broken)
+    with pytest.raises(ZeroDivisionError):
+        cli.main(["run", LOGIC, "--quiet", "--rerun", str(tmp_path / "x.rrd")])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_recording_makes_its_folder(tmp_path, capsys) -> None:
+    trace = tmp_path / "t.jsonl"
+    assert main(["run", LOGIC, "--quiet", "--trace", str(trace)]) == 0
+    assert main(["report", str(trace), "--rerun", str(tmp_path / "sub" / "dir" / "x.rrd")]) == 0
+    assert (tmp_path / "sub" / "dir" / "x.rrd").is_file()
+    (tmp_path / "file").write_text("")
+    assert main(["report", str(trace), "--rerun", str(tmp_path / "file" / "x.rrd")]) == 2
+    assert "cannot write" in capsys.readouterr().err
