@@ -27,6 +27,7 @@ the same data.
 from __future__ import annotations
 
 import base64
+import contextlib
 import os
 import zlib
 from collections import defaultdict
@@ -38,6 +39,7 @@ import numpy as np
 
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.trees.grid import Grid
+from pegbt.trees.loader import MAX_DEPTH, MAX_NODES
 from pegbt.trees.result import EpisodeResult
 from pegbt.trees.results_file import episode_records
 
@@ -212,7 +214,10 @@ class RerunLog:
         for body, pose in scene.get("fixed", {}).items():
             log(entity(key, "cell", body), rr.Transform3D(translation=pose[:3], quaternion=_xyzw(pose)), static=True)
         moved = [f for f in frames if "poses" in f]
-        for index, body in enumerate(scene.get("moving", ())):
+        moving = scene.get("moving", ())
+        if any(len(f["poses"]) != len(moving) for f in moved):
+            raise ValueError(f"a frame's poses are not one per moving body of the scene ({len(moving)})")
+        for index, body in enumerate(moving):
             poses = np.array([f["poses"][index] for f in moved], float)
             self._poses(entity(key, "cell", body), moved, poses)
         for which in ("hole", "perceived"):
@@ -474,37 +479,55 @@ def _project(image: dict[str, Any], point: Sequence[float]) -> list[float] | Non
 
 def _tree_layout(ids: list[str], edges: list[list[str]]) -> dict[str, list[float]]:
     """A tidy top-down drawing of the tree, as a behaviour-tree editor draws it: the leaves
-    side by side in the file's order, each parent centred over its children, a row per depth."""
+    side by side in the file's order, each parent centred over its children, a row per depth.
+    The edges must form a tree over `ids` no larger than a loaded tree can be (ValueError)."""
+    if len(ids) > MAX_NODES:
+        raise ValueError(f"a tree of {len(ids):,} nodes: a tree has at most {MAX_NODES:,}")
+    known = set(ids)
     children: dict[str, list[str]] = defaultdict(list)
-    for parent, child in edges:
+    parent_of: dict[str, str] = {}
+    for edge in edges:
+        if len(edge) != 2 or not all(node in known for node in edge):
+            raise ValueError(f"the scene's edge {edge} joins nodes it does not name")
+        parent, child = edge
+        if child in parent_of:
+            raise ValueError(f"the scene's node {child} has two parents")
+        parent_of[child] = parent
         children[parent].append(child)
-    has_parent = {child for _, child in edges}
     positions: dict[str, list[float]] = {}
     next_leaf = 0
-
-    def place(node: str, depth: int) -> float:
-        nonlocal next_leaf
-        below = [place(child, depth + 1) for child in children[node] if child not in positions]
-        if below:
-            x = (below[0] + below[-1]) / 2
-        else:
-            x, next_leaf = next_leaf * NODE_SPACING[0], next_leaf + 1
-        positions[node] = [x, depth * NODE_SPACING[1]]
-        return x
-
-    for root in (node for node in ids if node not in has_parent):
-        place(root, 0)
+    for root in (node for node in ids if node not in parent_of):
+        # depth first, iteratively: a node is placed once all its children are
+        stack: list[tuple[str, int, bool]] = [(root, 0, False)]
+        while stack:
+            node, depth, expanded = stack.pop()
+            if depth >= MAX_DEPTH:
+                raise ValueError(f"the tree is nested deeper than {MAX_DEPTH} levels")
+            below = children[node]
+            if expanded or not below:
+                if below:
+                    x = (positions[below[0]][0] + positions[below[-1]][0]) / 2
+                else:
+                    x, next_leaf = next_leaf * NODE_SPACING[0], next_leaf + 1
+                positions[node] = [x, depth * NODE_SPACING[1]]
+                continue
+            stack.append((node, depth, True))
+            stack.extend((child, depth + 1, False) for child in reversed(below))
+    if len(positions) != len(known):  # a node never reached from a root sits on a cycle
+        raise ValueError("the scene's edges hold a cycle: not a tree")
     return positions
 
 
 def _edges_from_paths(paths: list[str]) -> list[list[str]]:
     """Parent-child edges from node paths alone (a trace recorded without a scene): each node's
     parent is the longest other path it continues (`/a/b` of `/a/b/c` and of `/a/b@guard`)."""
+    known = set(paths)
     edges = []
     for path in paths:
-        parents = [p for p in paths if path.startswith((p + "/", p + "@"))]
-        if parents:
-            edges.append([max(parents, key=len), path])
+        cuts = (i for i in range(len(path) - 1, 0, -1) if path[i] in "/@")
+        parent = next((path[:i] for i in cuts if path[:i] in known), None)
+        if parent is not None:
+            edges.append([parent, path])
     return edges
 
 
@@ -516,37 +539,53 @@ def rerun_from_trace(
     trace: str | Path, save: str | Path | None, connect: str | None = None, seed: int | None = None
 ) -> int:
     """A recording of every episode of a trace (either form), or of those with `seed`;
-    returns how many episodes."""
+    returns how many episodes. Each episode is logged when its last record (`episode`) is read
+    and then let go: a trace is written an episode at a time, so only one is held."""
     from pegbt.trees.results_schema import loads, trace_record_problem
     from pegbt.trees.trace_file import trace_text
 
     text = trace_text(trace)
-    episodes: dict[tuple[int | None, int], list[dict[str, Any]]] = {}
     header: dict[str, Any] = {}
-    for number, line in enumerate(text.splitlines(), 1):
-        try:
-            record = loads(line)
-        except ValueError:
-            if number == len(text.splitlines()) and not text.endswith("\n"):
-                break  # cut off mid-write: the episodes before it are whole
-            raise InputError([Diagnostic(str(trace), number, 1, "not a trace record")]) from None
-        problem = trace_record_problem(record)
-        if problem:
-            raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
-        if record.get("type") == "run":
-            header = record
-        elif "seed" in record and seed in (None, record["seed"]):
-            episodes.setdefault((record.get("point"), record["seed"]), []).append(record)
-    if not episodes:
-        raise InputError([Diagnostic(str(trace), 0, 0, "holds no episode" + ("" if seed is None else f" {seed}"))])
-    name = f"{Path(str(header.get('tree', 'pegbt'))).stem} on {header.get('cell', '?')}"
-    with RerunLog(name, save, connect) as log:
-        for (point, seed_of), records in episodes.items():
+    open_episodes: dict[tuple[int | None, int], list[dict[str, Any]]] = {}
+    logged = 0
+    with contextlib.ExitStack() as stack:
+        log: RerunLog | None = None
+
+        def add(key: tuple[int | None, int], records: list[dict[str, Any]]) -> None:
+            nonlocal log, logged
+            if log is None:  # opened at the first episode: a trace without one makes no file
+                name = f"{Path(str(header.get('tree', 'pegbt'))).stem} on {header.get('cell', '?')}"
+                log = stack.enter_context(RerunLog(name, save, connect))
             try:
-                log.add(records, point)
-            except (ValueError, zlib.error) as exc:  # records that pass their schema and still do not fit
-                raise InputError([Diagnostic(str(trace), 0, 0, f"episode {seed_of}: {exc}")]) from None
-    return len(episodes)
+                log.add(records, key[0])
+            except (ValueError, KeyError, IndexError, zlib.error) as exc:  # records that fit their schema, not the tree
+                why = f"a record lacks {exc}" if isinstance(exc, KeyError) else str(exc)
+                raise InputError([Diagnostic(str(trace), 0, 0, f"episode {key[1]}: {why}")]) from None
+            logged += 1
+
+        lines = text.splitlines()
+        for number, line in enumerate(lines, 1):
+            try:
+                record = loads(line)
+            except ValueError:
+                if number == len(lines) and not text.endswith("\n"):
+                    break  # cut off mid-write: the episodes before it are whole
+                raise InputError([Diagnostic(str(trace), number, 1, "not a trace record")]) from None
+            problem = trace_record_problem(record)
+            if problem:
+                raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
+            if record.get("type") == "run":
+                header = record
+            elif "seed" in record and seed in (None, record["seed"]):
+                key = (record.get("point"), record["seed"])
+                open_episodes.setdefault(key, []).append(record)
+                if record.get("type") == "episode":
+                    add(key, open_episodes.pop(key))
+        for key, records in open_episodes.items():  # cut off before its end: what it has
+            add(key, records)
+        if not logged:
+            raise InputError([Diagnostic(str(trace), 0, 0, "holds no episode" + ("" if seed is None else f" {seed}"))])
+    return logged
 
 
 class _EpisodeSink:

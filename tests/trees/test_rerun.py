@@ -306,3 +306,64 @@ def test_a_recording_makes_its_folder(tmp_path, capsys) -> None:
     (tmp_path / "file").write_text("")
     assert main(["report", str(trace), "--rerun", str(tmp_path / "file" / "x.rrd")]) == 2
     assert "cannot write" in capsys.readouterr().err
+
+
+def _hostile(tmp_path: Path, name: str, records: list[dict[str, Any]]) -> Path:
+    trace = tmp_path / f"{name}.jsonl"
+    end = {"type": "episode", "seed": 0, "status": "SUCCESS", "reason": "", "t": 0.1}
+    trace.write_text("".join(json.dumps(r) + "\n" for r in [{"type": "run", "tree": "t", "cell": "c"}, *records, end]))
+    return trace
+
+
+def _scene(nodes: list[str], edges: list[list[str]], **more: Any) -> dict[str, Any]:
+    return {
+        "type": "scene",
+        "seed": 0,
+        "t": 0.0,
+        "guards": [],
+        "nodes": [{"path": p, "name": p} for p in nodes],
+        "edges": edges,
+    } | more
+
+
+@pytest.mark.parametrize(
+    ("name", "records", "message"),
+    [
+        ("chain", [_scene([f"/n{i}" for i in range(5000)], [[f"/n{i}", f"/n{i + 1}"] for i in range(4999)])], "deeper"),
+        ("cycle", [_scene(["/a", "/b", "/c"], [["/a", "/b"], ["/b", "/c"], ["/c", "/b"]])], "two parents"),
+        ("loop", [_scene(["/a", "/b"], [["/a", "/b"], ["/b", "/a"]])], "cycle"),
+        ("stranger", [_scene(["/a"], [["/a", "/z"]])], "does not name"),
+        (
+            "poses",
+            [
+                _scene(["/a"], [], moving=["peg"]),
+                {
+                    "type": "frame",
+                    "seed": 0,
+                    "t": 0.0,
+                    "hole": [0, 0, 0, 1, 0, 0, 0],
+                    "poses": [[0, 0, 0, 1, 0, 0, 0]] * 2,
+                },
+            ],
+            "one per moving body",
+        ),
+        (
+            "wide",
+            [{"type": "status", "seed": 0, "t": 0.0, "path": f"/r/n{i}", "new": "RUNNING"} for i in range(10_001)],
+            "at most",
+        ),
+    ],
+)
+def test_a_hostile_trace_is_one_line(tmp_path, capsys, name, records, message) -> None:
+    trace = _hostile(tmp_path, name, records)
+    assert main(["report", str(trace), "--rerun", str(tmp_path / "x.rrd")]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert message in line, line
+    assert not (tmp_path / "x.rrd").exists()
+
+
+def test_parent_edges_from_paths_alone() -> None:
+    from pegbt.trees.rerun_log import _edges_from_paths
+
+    paths = ["/a", "/a/b", "/a/b/c", "/a/b@guard", "/a/bc"]
+    assert _edges_from_paths(paths) == [["/a", "/a/b"], ["/a/b", "/a/b/c"], ["/a/b", "/a/b@guard"], ["/a", "/a/bc"]]
