@@ -37,6 +37,11 @@ def seed(text: str) -> int:
     return _whole(text, 0, "a seed is")
 
 
+def grid_index(text: str) -> int:
+    """A combination's place in a sweep's grid, a whole number of at least 0 (`--point`)."""
+    return _whole(text, 0, "a place in the grid is")
+
+
 def rate(text: str) -> float:
     """A rate in [0, 1], written `0.95` or `95%` (`--require`)."""
     try:

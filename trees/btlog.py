@@ -78,16 +78,19 @@ class BtlogRecorder(Observer[Episode]):
         return write_atomically(out, encode(self.tree, self.transitions))
 
 
-def convert_trace(trace: str | Path, out: str | Path, seed: int | None = None, registry: Any = None) -> Path:
+def convert_trace(
+    trace: str | Path, out: str | Path, seed: int | None = None, registry: Any = None, point: int | None = None
+) -> Path:
     """`pegbt report TRACE --out OUT.btlog`: one episode of a `--trace` (the first, or `seed`'s)
     as a .btlog of the tree the trace names, loaded with its defaults (a run with `--param`
-    that changed the tree's nodes has status records this tree lacks: refused)."""
+    that changed the tree's nodes has status records this tree lacks: refused); in a sweep's
+    trace, of the combination `point`."""
     from pegbt.skills.registry import SkillRegistry
     from pegbt.trees.btcpp_tree import bt_tree
     from pegbt.trees.loader import load_tree
     from pegbt.trees.report import read_episode
 
-    episode = read_episode(trace, seed)
+    episode = read_episode(trace, seed, point)
     tree_file = episode.header.get("tree")
     if not isinstance(tree_file, str) or not episode.statuses:
         what = "no run record naming its tree" if not isinstance(tree_file, str) else "no status records"

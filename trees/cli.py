@@ -31,7 +31,17 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
-from pegbt.core.arguments import add_cell_params, assignments, fps, frame_size, positive_int, rate, seed, speed
+from pegbt.core.arguments import (
+    add_cell_params,
+    assignments,
+    fps,
+    frame_size,
+    grid_index,
+    positive_int,
+    rate,
+    seed,
+    speed,
+)
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
 from pegbt.core.files import check_outputs, write_atomically
@@ -186,22 +196,22 @@ def cmd_report(args: argparse.Namespace) -> int:
         return _report_rerun(args)
     if args.out is None:
         raise InputError([Diagnostic("pegbt report", 0, 0, "--out FILE, or --rerun OUT.rrd")])
-    if Path(args.out).suffix == ".btlog":  # Groot2's log viewer replays the episode
-        from pegbt.trees.btlog import convert_trace
-
-        check_outputs({"--out": args.out}, [args.trace])
-        print(f"wrote {convert_trace(args.trace, args.out, args.seed, args.registry)}")
-        return EXIT_OK
     if Path(args.out).suffix.lower() in REPORT_PAGES:
         check_outputs({"--out": args.out}, [args.trace, *([args.with_trace] if args.with_trace else [])])
         out = write_report(args.trace, args.out, trace=args.with_trace)
         print(f"wrote {out}")
         return EXIT_OK
-    if is_results_file(args.trace):
+    if is_results_file(args.trace):  # an episode's plot or .btlog comes from a trace
         message = f"a results file: its report is --out FILE{' or FILE'.join(REPORT_PAGES)}"
         raise InputError([Diagnostic(args.trace, 0, 0, message)])
+    if Path(args.out).suffix == ".btlog":  # Groot2's log viewer replays the episode
+        from pegbt.trees.btlog import convert_trace
+
+        check_outputs({"--out": args.out}, [args.trace])
+        print(f"wrote {convert_trace(args.trace, args.out, args.seed, args.registry, args.point)}")
+        return EXIT_OK
     path = image_out({"--out": args.out}, [args.trace])
-    out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages)
+    out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages, point=args.point)
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -672,6 +682,11 @@ def build_parser() -> argparse.ArgumentParser:
     add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 
+    def point_option(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument(
+            "--point", type=grid_index, metavar="K", help="a sweep's trace: the combination, its place in the grid"
+        )
+
     def rerun_options(sub: argparse.ArgumentParser) -> None:
         sub.add_argument(
             "--rerun", metavar="OUT.rrd", help="write the episodes as a Rerun recording (pegbt[rerun]; see docs/guide)"
@@ -751,6 +766,7 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument(
         "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"
     )
+    point_option(report)
     rerun_options(report)
     report.set_defaults(func=cmd_report)
 
@@ -763,9 +779,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("trace", metavar="TRACE", help="a --trace file of `pegbt run`")
     render.add_argument("-o", "--out", required=True, metavar="OUT.mp4|OUT.gif")
     render.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
-    render.add_argument(
-        "--point", type=seed, metavar="K", help="a sweep's trace: the combination, its place in the grid"
-    )
+    point_option(render)
     render.add_argument(
         "--camera", default="overview", help="'overview' (as `pegbt cell render`) or a camera of the cell by name"
     )

@@ -86,12 +86,29 @@ def read_episode(trace: str | Path, seed: int | None = None, point: int | None =
             raise InputError([Diagnostic(str(trace), number, 1, f"not a trace record: {problem}")])
         if kind == "run":
             episode.header = record
+            _check_point(str(trace), record.get("grid"), point)
             continue
         if kind == "episode":
             episode.verdict = record
         elif kind in EPISODE_RECORDS:
             {"status": episode.statuses, "sample": episode.samples, "hole": episode.holes}[kind].append(record)
     return episode
+
+
+def _check_point(trace: str, grid: dict[str, list[Any]] | None, point: int | None) -> None:
+    """A sweep's trace holds each seed once per combination: its episode needs `--point`, one in
+    the grid (a trace of one run takes none)."""
+    from pegbt.trees.grid import Grid
+
+    if not grid:
+        if point is not None:
+            raise InputError([Diagnostic(trace, 1, 1, "--point: not a sweep's trace (its header has no grid)")])
+        return
+    size = len(Grid(grid))
+    if point is None or point >= size:
+        given = "" if point is None else f" (got {point})"
+        message = f"a sweep's trace: --point 0 to {size - 1} names the combination{given}"
+        raise InputError([Diagnostic(trace, 1, 1, message)])
 
 
 def read_trace(trace: str | Path, seed: int | None = None) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
@@ -163,11 +180,13 @@ def _title(episode: TraceEpisode, trace: str | Path) -> str:
     return "\n".join([line, *textwrap.wrap(reason, 110)])
 
 
-def plot_trace(trace: str | Path, out: str | Path, seed: int | None = None, stages: str | None = None) -> Path:
+def plot_trace(
+    trace: str | Path, out: str | Path, seed: int | None = None, stages: str | None = None, point: int | None = None
+) -> Path:
     """Write the report of one episode of `trace` to `out` (its extension gives the format)."""
     import matplotlib.pyplot as plt
 
-    fig = report_figure(trace, seed, stages)
+    fig = report_figure(trace, seed, stages, point)
     try:
         return write_with(out, lambda temporary: fig.savefig(temporary, dpi=110))
     finally:

@@ -153,11 +153,7 @@ def _rerun_request(trace: str, episode: TraceEpisode, point: int | None) -> RunR
         raise InputError([Diagnostic(trace, 1, 1, message)])
     request = request_from_record(header["request"], trace=True)
     grid = header.get("grid")
-    if grid:
-        if point is None:
-            raise InputError(
-                [Diagnostic(trace, 1, 1, f"a sweep's trace: --point 0 to {len(Grid(grid)) - 1} names the combination")]
-            )
+    if grid and point is not None:  # read_episode refused a sweep's trace without one, or past its grid
         request = RunRequest(**{**request.__dict__, "cell_params": request.cell_params | Grid(grid)[point]})
     return request
 

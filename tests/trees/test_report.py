@@ -178,3 +178,60 @@ def test_pegbt_run_ends_each_episode_of_a_trace_with_its_verdict(tmp_path) -> No
         }
         for s in (0, 1)
     ]
+
+
+LOGIC = str(ROOT / "examples" / "logic.yaml")
+
+
+def test_a_sweeps_trace_is_reported_one_combination_at_a_time(tmp_path, capsys) -> None:
+    trace = tmp_path / "sweep.jsonl"
+    grid = ["--grid", "time_limit=[0.5, 5]", "--grid", "control_period=[8 ms, 16 ms]"]
+    assert main(["sweep", LOGIC, "--cell", "round_hole", *grid, "--trace", str(trace), "--quiet"]) == 0
+    capsys.readouterr()
+    for out in ("x.btlog", "x.png"):
+        assert main(["report", str(trace), "--out", str(tmp_path / out)]) == 2
+        (line,) = capsys.readouterr().err.splitlines()
+        assert "a sweep's trace: --point 0 to 3 names the combination" in line
+        assert main(["report", str(trace), "--out", str(tmp_path / out), "--point", "4"]) == 2
+        assert "(got 4)" in capsys.readouterr().err
+        assert main(["report", str(trace), "--out", str(tmp_path / out), "--point", "3"]) == 0
+    episode = read_episode(trace, point=1)
+    times = [r["t"] for r in episode.statuses]
+    assert times == sorted(times) and {r.get("point") for r in episode.statuses} == {1}
+    assert main(["render", str(trace), "-o", str(tmp_path / "x.gif"), "--point", "9"]) == 2
+    assert "(got 9)" in capsys.readouterr().err
+
+
+def test_a_point_is_a_place_in_the_grid(tmp_path, capsys) -> None:
+    for command in (["report", "t.jsonl", "--out", "x.png"], ["render", "t.jsonl", "-o", "x.gif"]):
+        try:
+            main([*command, "--point", "-1"])
+        except SystemExit as exit:
+            assert exit.code == 2
+        assert "a place in the grid is at least 0" in capsys.readouterr().err
+
+
+def test_a_results_file_for_a_btlog_is_told_where_its_report_goes(tmp_path, capsys) -> None:
+    results = tmp_path / "r.json"
+    assert main(["run", LOGIC, "--quiet", "--json", str(results)]) == 0
+    capsys.readouterr()
+    assert main(["report", str(results), "--out", str(tmp_path / "x.btlog")]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert "a results file: its report is --out FILE.html or FILE.md" in line
+
+
+def test_a_run_trace_reports_every_way(tmp_path, capsys) -> None:
+    """The round trip through the CLI: a trace (either form) of `pegbt run` reads back as a
+    plot, a .btlog and a recording."""
+    for name in ("t.jsonl", "t.jsonl.gz"):
+        trace = tmp_path / name
+        # on a cell with sensors: the plot has samples to show
+        assert main(["run", LOGIC, "--cell", "round_hole", "--quiet", "--episodes", "2", "--trace", str(trace)]) == 0
+        assert main(["report", str(trace), "--out", str(tmp_path / f"{name}.png")]) == 0
+        assert main(["report", str(trace), "--out", str(tmp_path / f"{name}.btlog")]) == 0
+        try:
+            import rerun  # noqa: F401 - the rerun extra
+        except ImportError:
+            continue
+        assert main(["report", str(trace), "--rerun", str(tmp_path / f"{name}.rrd")]) == 0
+        assert "wrote 2 episodes" in capsys.readouterr().out
