@@ -6,11 +6,13 @@ it). The answers are trees/groot_protocol.py's; this module holds the ZeroMQ soc
 `pegbt[groot]` extra, imported here alone) and the thread that answers while the episode runs.
 
 The sockets bind to 127.0.0.1 unless `--groot-bind` names another address (BT.CPP binds every
-interface). Each request is read frame by frame, at most MAX_FRAME_BYTES a frame (ZeroMQ drops a
-peer that sends a larger one) and MAX_PARTS frames kept, so no request holds more memory than
-that; one larger than a request needs, malformed or of a type pegbt does not serve gets an error
-reply. Watching changes nothing in the episode: the observer only reads (the status changes,
-and after each tick a copy of the blackboard's top level for the server's thread).
+interface; an IPv6 address is bracketed, as ZeroMQ needs it). ZeroMQ takes in a whole multipart
+message before the socket gives any of it: MAX_FRAME_BYTES (ZMQ_MAXMSGSIZE, beyond which ZeroMQ
+drops the peer) bounds each frame, not how many frames a peer sends, so a request's memory is
+bounded per frame only. Of a request, MAX_PARTS frames are kept; one larger than a request
+needs, malformed or of a type pegbt does not serve gets an error reply. Watching changes nothing
+in the episode: the observer only reads (the status changes, and after each tick a copy of the
+blackboard's top level for the server's thread).
 """
 
 from __future__ import annotations
@@ -45,6 +47,13 @@ def beyond_loopback(address: str) -> bool:
         return True
 
 
+def _is_ipv6(address: str) -> bool:
+    try:
+        return ipaddress.ip_address(address).version == 6
+    except ValueError:
+        return False
+
+
 class GrootServer(Observer[Episode]):
     """Serves Groot2 the tree and the status of the episode running; `close()` (or `with`)
     stops the thread and the sockets. One server watches every episode of a run in turn."""
@@ -57,11 +66,14 @@ class GrootServer(Observer[Episode]):
             raise InputError([Diagnostic("--groot", 0, 0, message)]) from None
         self._zmq = zmq
         self.state = GrootState(tree)
-        self.addresses = (f"tcp://{bind}:{port}", f"tcp://{bind}:{port + 1}")
+        ipv6 = _is_ipv6(bind)
+        host = f"[{bind}]" if ipv6 else bind  # tcp://::1:1667 would not parse
+        self.addresses = (f"tcp://{host}:{port}", f"tcp://{host}:{port + 1}")
         self._context = zmq.Context()
         self._server = self._context.socket(zmq.REP)
         self._publisher = self._context.socket(zmq.PUB)
         for sock in (self._server, self._publisher):
+            sock.setsockopt(zmq.IPV6, int(ipv6))  # ZeroMQ sockets are IPv4 only unless told
             sock.setsockopt(zmq.LINGER, 0)
             sock.setsockopt(zmq.SNDTIMEO, _SEND_TIMEOUT_MS)
         self._server.setsockopt(zmq.MAXMSGSIZE, MAX_FRAME_BYTES)

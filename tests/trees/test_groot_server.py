@@ -53,10 +53,11 @@ def logic_tree() -> Any:
 class Client:
     """A REQ socket that gives up after a few seconds instead of hanging the test."""
 
-    def __init__(self, port: int) -> None:
+    def __init__(self, port: int, host: str = "127.0.0.1") -> None:
         self.socket = zmq.Context.instance().socket(zmq.REQ)
         self.socket.setsockopt(zmq.LINGER, 0)
-        self.socket.connect(f"tcp://127.0.0.1:{port}")
+        self.socket.setsockopt(zmq.IPV6, int(":" in host))
+        self.socket.connect(f"tcp://{host}:{port}")
 
     def ask(self, *frames: bytes) -> list[bytes]:
         self.socket.send_multipart(list(frames))
@@ -312,3 +313,14 @@ def test_a_trace_whose_nodes_the_tree_lacks_is_refused(tmp_path: Path, capsys: A
     out = tmp_path / "x.btlog"
     assert main(["report", str(trace), "--out", str(out)]) == 2
     assert "node /logic_demo/Gone is not in" in capsys.readouterr().err and not out.exists()
+
+
+def test_an_ipv6_address_is_bracketed_and_served() -> None:
+    port = free_port_pair()
+    with GrootServer(logic_tree(), port, "::1") as server:
+        assert server.addresses == (f"tcp://[::1]:{port}", f"tcp://[::1]:{port + 1}")
+        client = Client(port, "[::1]")
+        try:
+            assert b"Request not recognized" in b"".join(client.ask(bytes([2, ord("Z"), 0, 0, 0, 0])))
+        finally:
+            client.close()
