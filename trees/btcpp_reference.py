@@ -34,6 +34,21 @@ def corpus_trees(root: Path) -> list[Path]:
     return [*sorted(p for p in corpus.glob("*.yaml") if p.name != DIFFERENCES), root / "examples" / "logic.yaml"]
 
 
+def shipped_trees(root: Path) -> list[Path]:
+    """Every file under trees/ of a checkout at `root` that loads as a tree of its own (parts
+    that only load when included with params are left out): the trees BT.CPP must load."""
+    from pegbt.core.diagnostics import InputError
+
+    found = []
+    for file in sorted((root / "trees").rglob("*.yaml")):
+        try:
+            exported(file)
+        except InputError:
+            continue
+        found.append(file)
+    return found
+
+
 def exported(tree_file: str | Path) -> str:
     """The export of `tree_file` as the text the runner loads."""
     registry = SkillRegistry.default()

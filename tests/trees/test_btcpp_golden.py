@@ -24,11 +24,12 @@ from pegbt.trees.btcpp_reference import (
     digest,
     exported,
     pegbt_outcome,
+    shipped_trees,
 )
 
 ROOT = Path(__file__).resolve().parents[2]
 RECORDED: dict[str, Any] = json.loads((ROOT / CORPUS / GOLDEN).read_text())
-DIFFERENT: dict[str, str] = yaml.safe_load((ROOT / CORPUS / DIFFERENCES).read_text())
+DIFFERENT: dict[str, dict[str, Any]] = yaml.safe_load((ROOT / CORPUS / DIFFERENCES).read_text())
 REGENERATE = "the export changed since the goldens were made: `make btcpp-golden BTCPP_SRC=...`"
 
 
@@ -52,8 +53,13 @@ def test_pegbt_runs_as_btcpp_does(name: str) -> None:
     found = differences(pegbt_outcome(ROOT / name), golden)
     if Path(name).stem in DIFFERENT:
         assert found, f"{name} now runs as BT.CPP does: take it out of differences.yaml and the guide"
+        assert found == DIFFERENT[Path(name).stem]["found"], f"{name} differs from BT.CPP otherwise than recorded"
     else:
         assert not found, f"{name}: " + "; ".join(found)
+
+
+def test_the_shipped_trees_are_the_ones_the_goldens_were_made_from() -> None:
+    assert {str(p.relative_to(ROOT)) for p in shipped_trees(ROOT)} == set(RECORDED["shipped"])
 
 
 @pytest.mark.parametrize("name", sorted(RECORDED["shipped"]))

@@ -21,7 +21,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from pegbt.core.diagnostics import InputError
 from pegbt.trees.btcpp_reference import (
     CORPUS,
     GOLDEN,
@@ -33,23 +32,11 @@ from pegbt.trees.btcpp_reference import (
     exported,
     models,
     pegbt_outcome,
+    shipped_trees,
 )
 
 ROOT = Path(__file__).resolve().parents[2]
 TIMEOUT_S = 600  # the whole corpus takes about a second in the runner
-
-
-def shipped_trees() -> list[Path]:
-    """Every file under trees/ that loads as a tree of its own (parts that only load when
-    included with params are left out)."""
-    found = []
-    for file in sorted((ROOT / "trees").rglob("*.yaml")):
-        try:
-            exported(file)
-        except InputError:
-            continue
-        found.append(file)
-    return found
 
 
 def run_runner(runner: Path, files: list[Path], folder: Path, load_only: bool) -> dict[str, dict[str, Any]]:
@@ -85,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     with tempfile.TemporaryDirectory() as folder:
         corpus = run_runner(args.runner, corpus_trees(ROOT), Path(folder), load_only=False)
-        shipped = run_runner(args.runner, shipped_trees(), Path(folder), load_only=True)
+        shipped = run_runner(args.runner, shipped_trees(ROOT), Path(folder), load_only=True)
     golden = {
         "format": GOLDEN_FORMAT,
         "btcpp": {"version": args.version, "commit": args.commit},
