@@ -256,3 +256,114 @@ def test_an_arm_cell_moves_every_link(tmp_path) -> None:
     frames, counted = sum(r["type"] == "frame" for r in trace), rows(rrd)
     assert all(counted[entity("0", "cell", link)] == frames for link in links)
     assert any(g["shape"] == "capsule" for g in scene["geoms"])
+
+
+LOGIC = str(ROOT / "examples" / "logic.yaml")
+
+
+def test_a_viewer_url_is_checked_before_any_work(tmp_path, capsys) -> None:
+    results = tmp_path / "r.json"
+    with pytest.raises(SystemExit) as bad:
+        main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun-connect", "bad"])
+    assert bad.value.code == 2
+    assert "a viewer's URL starts rerun://" in capsys.readouterr().err
+    url = f"rerun+http://127.0.0.1:{_free_port()}/proxy"  # nothing listens there
+    assert main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun-connect", url]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert "no Rerun viewer listening" in line
+    assert list(tmp_path.iterdir()) == []  # refused before any file was made
+
+
+def test_a_recording_that_fails_to_close_is_a_warning_after_the_results(tmp_path, monkeypatch, capsys) -> None:
+    def failing_flush(self: Any, **_: Any) -> None:  # what rerun-sdk raises when a viewer has gone
+        raise RuntimeError("gRPC has been unable to connect for 7s")
+
+    monkeypatch.setattr(rr.RecordingStream, "flush", failing_flush)
+    results, rrd = tmp_path / "r.json", tmp_path / "x.rrd"
+    assert main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun", str(rrd)]) == 0
+    assert json.loads(results.read_text())["episodes"]
+    assert "warning: the recording: --rerun " in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["r.json", "x.rrd"]  # no temporary left
+
+
+def test_a_run_that_fails_abandons_its_recording(tmp_path, monkeypatch) -> None:
+    from pegbt.trees.cli import main as cli
+
+    def broken(*_: Any, **__: Any) -> None:
+        raise ZeroDivisionError("a bug")
+
+    monkeypatch.setattr("pegbt.trees.runs.batch.run_plan", broken)
+    with pytest.raises(ZeroDivisionError):
+        cli.main(["run", LOGIC, "--quiet", "--rerun", str(tmp_path / "x.rrd")])
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_recording_makes_its_folder(tmp_path, capsys) -> None:
+    trace = tmp_path / "t.jsonl"
+    assert main(["run", LOGIC, "--quiet", "--trace", str(trace)]) == 0
+    assert main(["report", str(trace), "--rerun", str(tmp_path / "sub" / "dir" / "x.rrd")]) == 0
+    assert (tmp_path / "sub" / "dir" / "x.rrd").is_file()
+    (tmp_path / "file").write_text("")
+    assert main(["report", str(trace), "--rerun", str(tmp_path / "file" / "x.rrd")]) == 2
+    assert "cannot write" in capsys.readouterr().err
+
+
+def _hostile(tmp_path: Path, name: str, records: list[dict[str, Any]]) -> Path:
+    trace = tmp_path / f"{name}.jsonl"
+    end = {"type": "episode", "seed": 0, "status": "SUCCESS", "reason": "", "t": 0.1}
+    trace.write_text("".join(json.dumps(r) + "\n" for r in [{"type": "run", "tree": "t", "cell": "c"}, *records, end]))
+    return trace
+
+
+def _scene(nodes: list[str], edges: list[list[str]], **more: Any) -> dict[str, Any]:
+    return {
+        "type": "scene",
+        "seed": 0,
+        "t": 0.0,
+        "guards": [],
+        "nodes": [{"path": p, "name": p} for p in nodes],
+        "edges": edges,
+    } | more
+
+
+@pytest.mark.parametrize(
+    ("name", "records", "message"),
+    [
+        ("chain", [_scene([f"/n{i}" for i in range(5000)], [[f"/n{i}", f"/n{i + 1}"] for i in range(4999)])], "deeper"),
+        ("cycle", [_scene(["/a", "/b", "/c"], [["/a", "/b"], ["/b", "/c"], ["/c", "/b"]])], "two parents"),
+        ("loop", [_scene(["/a", "/b"], [["/a", "/b"], ["/b", "/a"]])], "cycle"),
+        ("stranger", [_scene(["/a"], [["/a", "/z"]])], "does not name"),
+        (
+            "poses",
+            [
+                _scene(["/a"], [], moving=["peg"]),
+                {
+                    "type": "frame",
+                    "seed": 0,
+                    "t": 0.0,
+                    "hole": [0, 0, 0, 1, 0, 0, 0],
+                    "poses": [[0, 0, 0, 1, 0, 0, 0]] * 2,
+                },
+            ],
+            "one per moving body",
+        ),
+        (
+            "wide",
+            [{"type": "status", "seed": 0, "t": 0.0, "path": f"/r/n{i}", "new": "RUNNING"} for i in range(10_001)],
+            "at most",
+        ),
+    ],
+)
+def test_a_hostile_trace_is_one_line(tmp_path, capsys, name, records, message) -> None:
+    trace = _hostile(tmp_path, name, records)
+    assert main(["report", str(trace), "--rerun", str(tmp_path / "x.rrd")]) == 2
+    (line,) = capsys.readouterr().err.splitlines()
+    assert message in line, line
+    assert not (tmp_path / "x.rrd").exists()
+
+
+def test_parent_edges_from_paths_alone() -> None:
+    from pegbt.trees.watching.rerun_log import _edges_from_paths
+
+    paths = ["/a", "/a/b", "/a/b/c", "/a/b@guard", "/a/bc"]
+    assert _edges_from_paths(paths) == [["/a", "/a/b"], ["/a/b", "/a/b/c"], ["/a/b", "/a/b@guard"], ["/a", "/a/bc"]]

@@ -17,6 +17,7 @@ its handler. A plug-in that fails to load is a warning, never the end of the CLI
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import itertools
 import json
@@ -30,7 +31,17 @@ from importlib.metadata import entry_points
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, NoReturn
 
-from pegbt.core.arguments import add_cell_params, assignments, fps, frame_size, positive_int, rate, seed, speed
+from pegbt.core.arguments import (
+    add_cell_params,
+    assignments,
+    fps,
+    frame_size,
+    grid_index,
+    positive_int,
+    rate,
+    seed,
+    speed,
+)
 from pegbt.core.diagnostics import Diagnostic, InputError
 from pegbt.core.fields import parse_assignment
 from pegbt.core.files import check_outputs, write_atomically
@@ -145,6 +156,24 @@ def _camera_distance(text: str) -> float:
     return value
 
 
+RERUN_SCHEMES = ("rerun", "rerun+http", "rerun+https")  # what rerun-sdk's GrpcSink connects to
+
+
+def _rerun_url(text: str) -> str:
+    """A Rerun viewer's URL: `--rerun-connect bad` is a message, not rerun-sdk's traceback."""
+    from urllib.parse import urlsplit
+
+    try:
+        parts = urlsplit(text)
+        parts.port  # noqa: B018 - raises for a port that is no number
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc}") from None
+    if parts.scheme not in RERUN_SCHEMES or not parts.hostname:
+        schemes = ", ".join(f"{scheme}://" for scheme in RERUN_SCHEMES)
+        raise argparse.ArgumentTypeError(f"{text!r}: a viewer's URL starts {schemes} and names its host")
+    return text
+
+
 def cmd_cell_render(args: argparse.Namespace) -> int:
     os.environ.setdefault("MUJOCO_GL", "egl")  # headless: no display on a cell computer or in CI
     from pegbt.sim import load_cell
@@ -167,22 +196,22 @@ def cmd_report(args: argparse.Namespace) -> int:
         return _report_rerun(args)
     if args.out is None:
         raise InputError([Diagnostic("pegbt report", 0, 0, "--out FILE, or --rerun OUT.rrd")])
-    if Path(args.out).suffix == ".btlog":  # Groot2's log viewer replays the episode
-        from pegbt.trees.interop.btlog import convert_trace
-
-        check_outputs({"--out": args.out}, [args.trace])
-        print(f"wrote {convert_trace(args.trace, args.out, args.seed, args.registry)}")
-        return EXIT_OK
     if Path(args.out).suffix.lower() in REPORT_PAGES:
         check_outputs({"--out": args.out}, [args.trace, *([args.with_trace] if args.with_trace else [])])
         out = write_report(args.trace, args.out, trace=args.with_trace)
         print(f"wrote {out}")
         return EXIT_OK
-    if is_results_file(args.trace):
+    if is_results_file(args.trace):  # an episode's plot or .btlog comes from a trace
         message = f"a results file: its report is --out FILE{' or FILE'.join(REPORT_PAGES)}"
         raise InputError([Diagnostic(args.trace, 0, 0, message)])
+    if Path(args.out).suffix == ".btlog":  # Groot2's log viewer replays the episode
+        from pegbt.trees.interop.btlog import convert_trace
+
+        check_outputs({"--out": args.out}, [args.trace])
+        print(f"wrote {convert_trace(args.trace, args.out, args.seed, args.registry, args.point)}")
+        return EXIT_OK
     path = image_out({"--out": args.out}, [args.trace])
-    out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages)
+    out = plot_trace(args.trace, path, seed=args.seed, stages=args.stages, point=args.point)
     print(f"wrote {out}")
     return EXIT_OK
 
@@ -415,9 +444,19 @@ def _open_recording(args: argparse.Namespace, tree_name: str, cell_ref: str | No
     """The Rerun recording of `--rerun` / `--rerun-connect` (pegbt.trees.watching.rerun_log)."""
     from pegbt.trees.watching.rerun_log import RerunLog
 
-    if args.rerun:
-        Path(args.rerun).parent.mkdir(parents=True, exist_ok=True)
     return RerunLog(f"{tree_name} on {cell_ref or 'clock'}", args.rerun, args.rerun_connect)
+
+
+def _end_recording(log: Any, kind: type[BaseException] | None) -> bool:
+    """Close the recording once the results are written (abandon it after an error: RerunLog's
+    policy). A recording that fails is one warning line: it never decides whether the results
+    are kept, nor hides the error that ended the run."""
+    try:
+        log.__exit__(kind, None, None)
+    except InputError as exc:
+        for diagnostic in exc.diagnostics:
+            print(f"warning: the recording: {diagnostic}", file=sys.stderr)
+    return False  # an exception that ended the run goes on
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -507,22 +546,21 @@ def cmd_run(args: argparse.Namespace) -> int:
     plan = replace(plan, config=config)
     console = output(stderr=True)
     live = live_view(args.live, args.live_speed, console)  # None off a terminal: nothing extra printed
-    with _Stop() as stop, groot_options.observers(args, tree, args.registry) as watching:
+    with (
+        _Stop() as stop,
+        groot_options.observers(args, tree, args.registry) as watching,
+        contextlib.ExitStack() as after_results,  # left first: the recording ends after the results are written
+    ):
         # the recording and the trace first: a partial file made before either fails would stay
         recording_log = _open_recording(args, tree.name, cell_ref) if recording else None
-        try:
-            trace = TraceWriter(args.trace, request, plan.cell_name, grid) if args.trace else None
-        except InputError:
-            if recording_log is not None:
-                recording_log.abandon()
-            raise
+        if recording_log is not None:
+            after_results.push(lambda kind, *_: _end_recording(recording_log, kind))
+        trace = TraceWriter(args.trace, request, plan.cell_name, grid) if args.trace else None
         try:
             writer = ResultsWriter(json_out, config, previous, resuming=bool(args.resume)) if json_out else None
         except InputError:
             if trace is not None:
                 trace.close()
-            if recording_log is not None:
-                recording_log.abandon()
             raise
         with episode_progress(console, disable=args.quiet) as progress:
             total = count * max(1, len(points or ()))
@@ -547,8 +585,6 @@ def cmd_run(args: argparse.Namespace) -> int:
                     live.close()
                 if trace is not None:
                     trace.close()
-                if recording_log is not None:
-                    recording_log.close()
         if writer is not None:
             writer.finish(batch)
         output().print(summary(batch))
@@ -646,12 +682,18 @@ def build_parser() -> argparse.ArgumentParser:
     add_cell_params(cell_render)
     cell_render.set_defaults(func=cmd_cell_render)
 
+    def point_option(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument(
+            "--point", type=grid_index, metavar="K", help="a sweep's trace: the combination, its place in the grid"
+        )
+
     def rerun_options(sub: argparse.ArgumentParser) -> None:
         sub.add_argument(
             "--rerun", metavar="OUT.rrd", help="write the episodes as a Rerun recording (pegbt[rerun]; see docs/guide)"
         )
         sub.add_argument(
             "--rerun-connect",
+            type=_rerun_url,
             metavar="URL",
             help="stream the recording live to a Rerun viewer (rerun+http://HOST:PORT/proxy; `rerun` listens on 9876)",
         )
@@ -724,6 +766,7 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument(
         "--with-trace", metavar="TRACE", help="a batch report's trace, for its episode plots (default: the run's own)"
     )
+    point_option(report)
     rerun_options(report)
     report.set_defaults(func=cmd_report)
 
@@ -736,9 +779,7 @@ def build_parser() -> argparse.ArgumentParser:
     render.add_argument("trace", metavar="TRACE", help="a --trace file of `pegbt run`")
     render.add_argument("-o", "--out", required=True, metavar="OUT.mp4|OUT.gif")
     render.add_argument("--seed", type=seed, help="which episode of the trace (default: the first)")
-    render.add_argument(
-        "--point", type=seed, metavar="K", help="a sweep's trace: the combination, its place in the grid"
-    )
+    point_option(render)
     render.add_argument(
         "--camera", default="overview", help="'overview' (as `pegbt cell render`) or a camera of the cell by name"
     )
