@@ -8,13 +8,21 @@ that fails). Per group: success rate, mean simulated time of the successes, the 
 exception branch took where it ran, and which branch inserted the peg. Writes
 benchmarks/results/exception_strategies.json and docs/exception_strategies_table.md.
 
+`--search` picks the search: stochastic_search (003 eq. 18, random increments), stochastic_points
+(pegbt's points in the circle) or spiral_search; `--errors` the error bounds (mm); `--seed` the
+first seed of every group (development used 0-49; report a fresh block); `--out` elsewhere than
+benchmarks/results/ (no table then).
+
     python -m benchmarks.exception_strategies [--episodes 50] [--workers 2] [--search stochastic_search]
+        [--errors 0 2 5] [--seed S]
 """
 
 from __future__ import annotations
 
 import argparse
 import multiprocessing
+import os
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -95,13 +103,13 @@ def summarise(episodes: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def markdown(groups: list[dict[str, Any]], episodes: int, search: str, wall_s: float) -> str:
+def markdown(groups: list[dict[str, Any]], command: str, wall_s: float, load: str) -> str:
     def num(value: float | None, fmt: str) -> str:
         return "-" if value is None else format(value, fmt)
 
     lines = [
-        f"Measured by `python -m benchmarks.exception_strategies --episodes {episodes} --search {search}` "
-        f"({wall_s:.0f} s wall on this machine). Times are simulated seconds; 'exception time' is the mean "
+        f"Measured by `{command}` ({wall_s:.0f} s wall on a shared 2-core machine, load average {load} at the "
+        "start). Times are simulated seconds; 'exception time' is the mean "
         "duration of the recovery branch (exception strategies and the second insertion) where it ran.",
         "",
         "| peg | error | exceptions | success | mean time (s) | exception time (s) | branch that inserted |",
@@ -122,12 +130,19 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=50, help="episodes per group (003: 50)")
     parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--search", default="stochastic_search", choices=("stochastic_search", "spiral_search"))
-    parser.add_argument("--out", default=None, help="JSON path (default benchmarks/results/)")
+    parser.add_argument(
+        "--search", default="stochastic_search", choices=("stochastic_search", "stochastic_points", "spiral_search")
+    )
+    parser.add_argument("--errors", type=float, nargs="+", default=list(ERRORS_MM), help="error bounds, mm")
+    parser.add_argument("--seed", type=int, default=0, help="first seed of every group")
+    parser.add_argument("--out", default=None, help="JSON path (default benchmarks/results/); no table then")
     args = parser.parse_args(argv)
 
-    grid = [(peg, e, x) for peg in PEGS for e in ERRORS_MM for x in (False, True)]
-    jobs = [(PEGS[peg], e, x, args.search, seed) for peg, e, x in grid for seed in range(args.episodes)]
+    grid = [(peg, e, x) for peg in PEGS for e in args.errors for x in (False, True)]
+    seeds = range(args.seed, args.seed + args.episodes)
+    jobs = [(PEGS[peg], e, x, args.search, seed) for peg, e, x in grid for seed in seeds]
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    command = " ".join(["python -m benchmarks.exception_strategies", *(sys.argv[1:] if argv is None else argv)])
     started = time.monotonic()
     with ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
         results = list(pool.map(_episode, jobs, chunksize=max(1, args.episodes // 2)))
@@ -138,13 +153,21 @@ def main(argv: list[str] | None = None) -> None:
         groups.append({"peg": peg, "error_mm": e, "exceptions": x, "summary": summarise(episodes), "runs": episodes})
     path = write_result(
         "exception_strategies",
-        {"episodes_per_group": args.episodes, "search": args.search, "wall_s": wall_s, "groups": groups},
+        {
+            "command": command,
+            "episodes_per_group": args.episodes,
+            "seed": args.seed,
+            "search": args.search,
+            "wall_s": wall_s,
+            "groups": groups,
+        },
         args.out,
     )
-    table = markdown(groups, args.episodes, args.search, wall_s)
-    TABLE.write_text(table)
+    table = markdown(groups, command, wall_s, load)
     print(table)
-    print(f"wrote {path} and {TABLE}")
+    if args.out is None:
+        TABLE.write_text(table)
+    print(f"wrote {path}" + ("" if args.out else f" and {TABLE}"))
 
 
 if __name__ == "__main__":

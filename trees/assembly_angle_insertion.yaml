@@ -14,6 +14,7 @@ params:
   force_compliance: 2.0e-4             # eq. 34 as a compliance, m/N
   torque_compliance: 0.1               # eq. 36 on c, rad/(N m)
   stopping_gain: 0.1                   # alpha_e of eq. 38, 1/N
+  phase_stopping: phase                # eq. 38 slows the phase alone; time: pegbt's whole-DMP time scaling
   mu: 0.7                              # eq. 33: task similarity D against accuracy R
   force_limit: "50 N"
   push: "10 N"
@@ -29,6 +30,7 @@ root:
             force_compliance: "${force_compliance}"
             torque_compliance: "${torque_compliance}"
             stopping_gain: "${stopping_gain}"
+            phase_stopping: "${phase_stopping}"
             mu: "${mu}"
       name: tilted
     - sequence:

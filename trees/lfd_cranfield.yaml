@@ -12,6 +12,7 @@ params:
   force_compliance: [2.0e-4, 2.0e-4, 2.0e-4]   # K_s1 (003 eq. 8), m/N
   torque_compliance: [0.02, 0.02, 0.02]        # K_s2 (003 eq. 9), rad/(N m)
   stopping_gain: 0.5                   # alpha_e (003 eq. 15), 1/N; 0: no phase stopping
+  phase_stopping: phase                # eq. 15 slows the phase alone; time: pegbt's whole-DMP time scaling
   ilc: false
   max_error: "8 N"                     # the combined error (eq. 16) that stops replay for the exceptions
   force_limit: "50 N"
@@ -29,6 +30,7 @@ root:
             force_compliance: "${force_compliance}"
             torque_compliance: "${torque_compliance}"
             stopping_gain: "${stopping_gain}"
+            phase_stopping: "${phase_stopping}"
             ilc: "${ilc}"
             max_error: "${max_error}"
           timeout: "30 s"
@@ -49,6 +51,7 @@ root:
             force_compliance: "${force_compliance}"
             torque_compliance: "${torque_compliance}"
             stopping_gain: "${stopping_gain}"
+            phase_stopping: "${phase_stopping}"
             ilc: "${ilc}"
             max_error: "${max_error}"
             resume: true

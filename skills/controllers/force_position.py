@@ -9,7 +9,10 @@ that is, the task-space wrench at the tcp
 
     F = [[Omega, 0], [0, I]] K_p dx + blockdiag(R_h, R_h) w - D xdot
 
-(gravity and friction compensation are the robot's business). Sigma selects the hole-frame
+(gravity and friction compensation are the robot's business). One departure, declared: 001's
+damping -D qdot is in joint space; here it is -D xdot, a Cartesian damping diagonal in the hole
+frame, since the arms take task-space impedance commands (the joint-torque arm of
+`sim.joint_arm` maps it through J^T); the two agree only where J^T D_x J equals D. Sigma selects the hole-frame
 axes whose position is regulated; the push axis is left to the feed-forward perturbation w
 (given in the hole frame), and K_p is low so that w can move the peg and the peg stays
 compliant. The paper pushes along its x and takes Sigma = diag(0, 1, 1); the hole frame here

@@ -25,11 +25,17 @@ import numpy as np
 from pegbt.core.pose import quat_conj, quat_mul, quat_to_matrix
 from pegbt.skills.assembly_angle import HALF_PI, AssemblyAngle
 from pegbt.skills.dmp.demonstration import Demonstration
-from pegbt.skills.dmp.dmp import DMP, DMPState
+from pegbt.skills.dmp.dmp import DMP, DMPState, Stopping
 
 C_FLOOR = math.radians(0.5)  # below this tilt the lean direction, and so xi_b, is noise: it is held
 XI_LIMIT = 1.0 - 1e-6  # |tanh xi| stays below 1: a b on the bound itself has no finite xi
-SCALED = np.array([False, False, False, True, True])  # eq. 10's (g - x_0) f(s): the angles stretch
+# eq. 10's (g - x_0) f(s), per dof (x, y, z, c, xi_b): z and the angles stretch as eq. 10 writes it.
+# x and y do not: the goal is built from the contact so that g - x_0 across the axis is the chosen
+# demonstration's own lateral offset from its goal, whose sub-millimetre size makes the ratio
+# ill-conditioned (over the shipped 50 demonstrations it ranges -0.33 to 1.46, a near-zero
+# demonstrated amplitude over a residual in-bore offset); unscaled, they replay the demonstrated
+# lateral shape, which is what the ratio of 1 that the construction aims at would give.
+SCALED = np.array([False, False, True, True, True])
 
 
 def exogenous(b: float, c: float) -> float:
@@ -149,6 +155,7 @@ class AssemblyState:
         torque: float = 0.0,
         error: float = 0.0,
         stopping_gain: float = 0.0,
+        stopping: Stopping = "phase",
     ) -> tuple[np.ndarray, AssemblyAngle]:
         """Advance one period with 000's feedback terms F_ext on the position (eq. 35) and T_ext
         on c (eq. 37), the phase slowed by the error (eq. 38)."""
@@ -156,5 +163,5 @@ class AssemblyState:
         if force is not None:
             coupling[:3] = force
         coupling[3] = torque
-        self.state.step(dt, error, stopping_gain, coupling)
+        self.state.step(dt, error, stopping_gain, coupling, stopping)
         return self.position, self.angle

@@ -19,7 +19,7 @@ from typing import Literal
 import numpy as np
 
 from pegbt.core.pose import Pose, quat_conj, quat_mul, quat_to_rotvec, rotvec_to_quat
-from pegbt.skills.dmp.dmp import ALPHA_Z, BETA_Z, DMP, DMPState, Phase, derivatives, regress
+from pegbt.skills.dmp.dmp import ALPHA_Z, BETA_Z, DMP, DMPState, Phase, Stopping, derivatives, regress, time_scale
 
 Orientation = Literal["components", "quaternion"]
 ORIENTATIONS: tuple[Orientation, ...] = ("components", "quaternion")
@@ -63,7 +63,7 @@ class QuaternionDMP:
         return cls(phase, regress(phase.features(phase.at(times - times[0])), forcing), q[0].copy(), goal.copy())
 
     def step(self, q: np.ndarray, eta: np.ndarray, goal: np.ndarray, x: float, dt: float, slow: float):
-        """One semi-implicit Euler step at phase x, slowed by `slow` = 1 + alpha_e e (003 eq. 15)."""
+        """One semi-implicit Euler step at phase x, `slow` dividing tau (1 as 003 eq. 15 has it; `time_scale`)."""
         tau = self.phase.tau
         forcing = (self.phase.features(x) @ self.weights)[0]
         eta = eta + dt * (ALPHA_Z * (BETA_Z * rotation_between(goal, q) - eta) + forcing) / (tau * slow)
@@ -133,14 +133,14 @@ class CartesianState:
     def x(self) -> float:
         return self.state.x
 
-    def step(self, dt: float, error: float = 0.0, stopping_gain: float = 0.0) -> Pose:
-        """The next pose (003 eq. 3-5, slowed by eq. 15); a quaternion from components is
-        renormalised (003 sec. 3.1)."""
+    def step(self, dt: float, error: float = 0.0, stopping_gain: float = 0.0, stopping: Stopping = "phase") -> Pose:
+        """The next pose (003 eq. 3-5, the phase slowed by eq. 15; `stopping` as `DMPState.step`);
+        a quaternion from components is renormalised (003 sec. 3.1)."""
         x = self.state.x
-        y = self.state.step(dt, error, stopping_gain)
+        y = self.state.step(dt, error, stopping_gain, stopping=stopping)
         if self.dmp.orientation is None:
             return Pose(y[:3], _unit(y[3:]))
-        slow = 1.0 + stopping_gain * error
+        slow = time_scale(error, stopping_gain, stopping)
         goal = self.dmp.orientation.goal
         self.quaternion, self.eta = self.dmp.orientation.step(self.quaternion, self.eta, goal, x, dt, slow)
         self.quaternion = _unit(self.quaternion)

@@ -4,18 +4,25 @@ numpy only, so that every paper's primitive (003's Cartesian DMPs, 000's DC-DMPs
     tau dz/dt = alpha_z (beta_z (g - y) - z) + f(x)                 (003 eq. 3)
     tau dy/dt = z                                                    (003 eq. 4)
     tau dx/dt = -alpha_x x                                           (003 eq. 5)
-    tau dx/dt = -alpha_x x / (1 + alpha_e e)                         (003 eq. 15, phase stopping)
+    tau dx/dt = -alpha_x x / (1 + alpha_e e)                         (003 eq. 15, 000 eq. 38)
     f(x) = sum_i w_i Psi_i(x) x / sum_i Psi_i(x)                     (003 eq. 6)
     Psi_i(x) = exp(-h_i (x - c_i)^2)                                 (003 eq. 7)
 
 The weights come from the demonstration by linear least squares over its samples (003 eq. 17,
 Ude et al. 2010); the goal g is the last sample. The same regression on the same kernels, without
 the factor x, learns any signal as a function of the phase (`PhaseFunction`: 003's F_d(x), M_d(x)).
+
+Phase stopping (`STOPPING`): the papers replace only the phase equation (003 eq. 15, 000 eq. 38),
+so eq. 3-4 run at their own pace while x waits: y settles where the attractor balances the
+forcing term frozen at that phase ("phase", the default). pegbt's earlier form, kept as the named option "time",
+divides all of eq. 3-5 by (1 + alpha_e e): the whole movement is time-scaled and halts with the
+phase. docs/design.md ("Phase stopping") gives both measured.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Literal, get_args
 
 import numpy as np
 
@@ -24,6 +31,8 @@ BETA_Z = ALPHA_Z / 4.0
 ALPHA_X = 2.0  # the phase at the demonstration's end is exp(-2)
 AMPLITUDE_FLOOR = 1e-6  # a demonstrated g - y_0 below this is no amplitude to scale by
 RIDGE = 1e-8  # a whisker of regularisation keeps kernels with no sample under them at zero
+Stopping = Literal["phase", "time"]  # what the error slows: the phase alone (003 eq. 15) or all of eq. 3-5
+STOPPING: tuple[str, ...] = get_args(Stopping)
 
 
 @dataclass(frozen=True)
@@ -140,14 +149,19 @@ class DMPState:
         return self.z / self.dmp.phase.tau
 
     def step(
-        self, dt: float, error: float = 0.0, stopping_gain: float = 0.0, coupling: np.ndarray | float = 0.0
+        self,
+        dt: float,
+        error: float = 0.0,
+        stopping_gain: float = 0.0,
+        coupling: np.ndarray | float = 0.0,
+        stopping: Stopping = "phase",
     ) -> np.ndarray:
-        """Advance by dt (semi-implicit Euler); the combined error e slows the phase and, with
-        it, the whole movement, since time enters eq. 3-4 only through the phase (eq. 15).
-        `coupling` is an external term added to tau dz/dt: 000's sensory feedback F_ext, T_ext
-        (000 eq. 35, 37)."""
+        """Advance by dt (semi-implicit Euler). The combined error e slows the phase (003 eq. 15,
+        000 eq. 38); with `stopping` "time" it slows eq. 3-4 by the same factor too (pegbt's
+        whole-system time scaling, see the module's docstring). `coupling` is an external term
+        added to tau dz/dt: 000's sensory feedback F_ext, T_ext (000 eq. 35, 37)."""
         d, tau = self.dmp, self.dmp.phase.tau
-        slow = 1.0 + stopping_gain * error
+        slow = time_scale(error, stopping_gain, stopping)
         drive = d.alpha_z * (d.beta_z * (self.goal - self.y) - self.z) + self.scale * d.forcing(self.x) + coupling
         dz = drive / (tau * slow)
         self.z = self.z + dt * dz
@@ -155,6 +169,14 @@ class DMPState:
         self.x = self.x + dt * d.phase.rate(self.x, error, stopping_gain)
         self.time += dt
         return self.y.copy()
+
+
+def time_scale(error: float, stopping_gain: float, stopping: Stopping) -> float:
+    """The factor dividing tau in eq. 3-4: 1 as the papers have it ("phase": only eq. 5 becomes
+    eq. 15), 1 + alpha_e e under pegbt's "time" scaling."""
+    if stopping not in STOPPING:
+        raise ValueError(f"phase stopping is one of {', '.join(STOPPING)}, not {stopping!r}")
+    return 1.0 + stopping_gain * error if stopping == "time" else 1.0
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from pegbt.skills.base import Skill
 from pegbt.skills.controllers.pose_servo import PoseServo
 from pegbt.skills.dmp.assembly import AssemblyDMP, Mirror, in_hole_frame
 from pegbt.skills.dmp.demonstration import Demonstration, DemonstrationError, load_demonstration_set
-from pegbt.skills.dmp.dmp import Phase
+from pegbt.skills.dmp.dmp import STOPPING, Phase
 from pegbt.skills.force_profile import ProfileDemonstration, ProfileModel, cartesian_force, concise, profile
 from pegbt.skills.geometry import insertion_depth, tilt
 from pegbt.skills.leaves.demonstration import resolve_demonstration
@@ -225,6 +225,9 @@ class GeneraliseInsertion(Skill):
             float, None, default=0.1, range=(0.0, 10.0), doc="eq. 36 on c, rad/(N m): more torque holds the turn back"
         ),
         "stopping_gain": Field(float, None, default=0.1, range=(0.0, 1e3), doc="alpha_e of eq. 38, 1/N; 0: none"),
+        "phase_stopping": Field(
+            str, default="phase", choices=STOPPING, doc="slow the phase alone (eq. 38) or all of eq. 10-12 (pegbt's)"
+        ),
         "stiffness": Field(
             list,
             STIFFNESS,
@@ -286,6 +289,7 @@ class GeneraliseInsertion(Skill):
             torque=self.gain * a["torque_compliance"] * torque_error,  # eq. 36-37
             error=float(np.linalg.norm(force_error)),
             stopping_gain=a["stopping_gain"],  # eq. 38
+            stopping=a["phase_stopping"],
         )
         axis = AssemblyAngle.of_axis(self.mirror(angle.axis))
         orientation = orientation_along(axis, self.hole, tcp.quaternion)

@@ -29,7 +29,7 @@ from pegbt.skills.base import Skill
 from pegbt.skills.controllers.wrench_feedback import WrenchFeedback
 from pegbt.skills.dmp.cartesian import ORIENTATIONS, CartesianDMP, CartesianState, Displacement, continuous
 from pegbt.skills.dmp.demonstration import Demonstration, DemonstrationError, load_demonstration
-from pegbt.skills.dmp.dmp import PhaseFunction, PhaseSampler, derivatives
+from pegbt.skills.dmp.dmp import STOPPING, PhaseFunction, PhaseSampler, derivatives
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
 
@@ -121,6 +121,9 @@ class PlayDemonstration(Skill):
         "torque_weight": Field(float, "length", default=0.1, range=(0.0, 10.0), doc="rho of eq. 16: m"),
         "stopping_gain": Field(
             float, None, default=0.5, range=(0.0, 1e3), doc="alpha_e of eq. 15, 1/N; 0: no phase stopping"
+        ),
+        "phase_stopping": Field(
+            str, default="phase", choices=STOPPING, doc="slow the phase alone (eq. 15) or all of eq. 3-5 (pegbt's)"
         ),
         "ilc": Field(bool, default=False, doc="sample the corrected trajectory on the phase grid (sec. 3.3)"),
         "stiffness": Field(
@@ -218,7 +221,9 @@ class PlayDemonstration(Skill):
                 f"(above {a['max_error']:g} N): exception"
             )
         self.arm.command_wrench(np.zeros(6), reference, self.stiffness, self.damping, "world")
-        self.pose = self.rollout.step(self.arm.control_period, error.combined, a["stopping_gain"])  # eq. 3-5, 15
+        self.pose = self.rollout.step(
+            self.arm.control_period, error.combined, a["stopping_gain"], a["phase_stopping"]
+        )  # eq. 3-5, 15
         return Status.RUNNING
 
     def _finish(self) -> Status:

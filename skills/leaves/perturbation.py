@@ -210,7 +210,8 @@ class Insert(PerturbationStage):
 
 @register
 class TurnToKey(PerturbationStage):
-    """When rubbing has not seated the key: the axial error from the torque about the peg axis.
+    """pegbt's own stage, not one of 001's: when rubbing has not seated the key, the axial error
+    from the torque about the peg axis.
     Under the push, the peg is turned about its axis, first the way perception says, out to
     `sweep` and over to the other side; while the key tab slides on the face the torque is the
     friction's, and when the tab drops into its slot the slot's wall stops the turn and the
@@ -231,7 +232,9 @@ class TurnToKey(PerturbationStage):
     writes = (SLOT_OFFSET,)
     defaults = {SLOT_OFFSET: 0.0}
     hold_perceived_centre = False
-    paper = "001 sec. III (axial error by torque)"
+    # not a stage of 001: its four stages (eq. 23-26) leave the axial error to the in-hand
+    # rotation before them (sec. III); this torque-caught turn is pegbt's own stage
+    paper = "pegbt's own stage (001 sec. III names the axial error; eq. 19's push)"
 
     def pattern(self) -> Perturbation:
         return push(self.args["push_force"])

@@ -7,7 +7,8 @@ They are 003's exception strategies (section 4, Fig. 4-5) and the blind spiral s
 - SweepForLowest: a line +-d along x or y under a constant contact force, then back to where the
   tip was lowest (003 "Verification", Fig. 4);
 - PenetrationFound: the verification verdict, the lowest point is below the surface;
-- StochasticSearch: straight moves to random points within a circle (003 eq. 18, Fig. 5);
+- StochasticSearch: straight moves by random increments drawn within a circle (003 eq. 18, Fig. 5),
+  or (pegbt's variant) to random points within that circle around the perceived hole;
 - SpiralSearch: an Archimedean spiral in the surface plane until the peg drops into the hole.
 """
 
@@ -27,6 +28,8 @@ from pegbt.skills.controllers.force_velocity import HybridForceVelocity
 from pegbt.skills.controllers.spiral import ArchimedeanSpiral
 from pegbt.skills.registry import register
 from pegbt.skills.timing import HeldFor
+
+WALKS = ("increments", "points")  # StochasticSearch: 003 eq. 18's random walk, or pegbt's points in the circle
 
 
 class SurfaceContact:
@@ -259,16 +262,25 @@ class PenetrationFound(Condition):
 
 @register
 class StochasticSearch(PressingSkill):
-    """Straight moves under a constant contact force to random points within a circle of
-    `diameter` around the perceived hole (003 eq. 18, Fig. 5) until the tip drops `drop` below
-    `contact_height`, or `max_time` has passed."""
+    """Straight moves under a constant contact force until the tip drops `drop` below
+    `contact_height`, or `max_time` has passed. `walk`:
+
+    - "increments" (003 eq. 18, Fig. 5, the default): each move adds a random increment epsilon,
+      drawn uniformly in a circle of `diameter`, to where the tip is: a random walk from the
+      verification's end, with no bound of its own;
+    - "points" (pegbt's variant): each move goes to a random point drawn uniformly in the circle
+      of `diameter` around the perceived hole, so the search never leaves it.
+
+    003 reports 25 s as the *mean* extra time its exception strategies took; `max_time` is a bound
+    pegbt adds (003 gives none): past it the search fails and the tree's next fallback decides."""
 
     params = {
         **PressingSkill.params,
         "diameter": Field(float, "length", default=0.015, range=(1e-4, 0.2), doc="search circle (003: 1.5 cm)"),
         "speed": Field(float, "velocity", default=0.02, range=(1e-4, 0.2), doc="speed of the moves"),
         "drop": Field(float, "length", default=0.001, range=(1e-5, 0.05), doc="fall below the surface that ends it"),
-        "max_time": Field(float, "time", default=20.0, range=(0.1, 600.0), doc="give up after this"),
+        "walk": Field(str, default="increments", choices=WALKS, doc="003's increments, or points in the circle"),
+        "max_time": Field(float, "time", default=20.0, range=(0.1, 600.0), doc="give up after this (pegbt's)"),
         "seed": Field(int, default=0, range=(0, 2**31), doc="of the increments, mixed with the episode seed"),
     }
     reads = ("contact_height",)
@@ -282,7 +294,8 @@ class StochasticSearch(PressingSkill):
         self.deadline = self.now
 
     def increment(self) -> np.ndarray:
-        """epsilon (003 eq. 18): uniform over the circle of the search diameter."""
+        """epsilon (003 eq. 18): uniform over the circle of the search diameter (the "points"
+        variant draws its points from the same circle, centred on the perceived hole)."""
         radius = 0.5 * self.args["diameter"] * math.sqrt(self.rng.uniform())
         angle = self.rng.uniform(0.0, 2.0 * math.pi)
         return np.array([radius * math.cos(angle), radius * math.sin(angle)])
@@ -294,9 +307,10 @@ class StochasticSearch(PressingSkill):
         if sunk >= a["drop"]:
             return Status.SUCCESS
         if self.now - self.started >= a["max_time"]:
-            return self.fail(f"no hole within the {a['diameter'] * 1e3:g} mm search circle after {a['max_time']:g} s")
+            where = "by increments within" if a["walk"] == "increments" else "within"
+            return self.fail(f"no hole {where} the {a['diameter'] * 1e3:g} mm search circle after {a['max_time']:g} s")
         if norm(self.goal - tip[:2]) <= 2e-4 or self.now > self.deadline:  # reached, or held up
-            self.goal = self.increment()
+            self.goal = self.increment() + (tip[:2] if a["walk"] == "increments" else 0.0)
             self.deadline = self.now + 1.5 * norm(self.goal - tip[:2]) / a["speed"] + 0.5
         self.move(_towards(tip[:2], self.goal, a["speed"]), sunk)
         return Status.RUNNING

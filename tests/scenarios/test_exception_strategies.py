@@ -32,21 +32,24 @@ def test_an_offset_within_the_sweep_is_found_by_the_verification(pegbt_run) -> N
     assert result.peak_force_n is not None and result.peak_force_n < FORCE_LIMIT
 
 
-def test_an_offset_beyond_the_sweep_but_within_the_circle_is_found_by_the_search(pegbt_run) -> None:
-    result = pegbt_run(TREE, seed=0, cell_params=offset(0.0065))
+def test_an_offset_beyond_the_sweep_but_within_the_circle_is_found_by_the_bounded_search(pegbt_run) -> None:
+    # pegbt's "points" variant; 003's random walk (the default) may wander off first (seed 0 does)
+    result = pegbt_run(TREE, seed=0, params={"search": "stochastic_points"}, cell_params=offset(0.0065))
     assert_status(result, "SUCCESS")
     assert [s.status for s in result.stages_of(f"{BRANCHES}/verification")] == ["FAILURE"]
-    assert_fallback_entered(result, f"{BRANCHES}/stochastic_search")
-    assert [s.status for s in result.stages_of(f"{BRANCHES}/stochastic_search")] == ["SUCCESS"]
+    assert_fallback_entered(result, f"{BRANCHES}/stochastic_points")
+    assert [s.status for s in result.stages_of(f"{BRANCHES}/stochastic_points")] == ["SUCCESS"]
     assert [s.status for s in result.stages_of("*/insert_again")] == ["SUCCESS"]
     assert result.peak_force_n is not None and result.peak_force_n < FORCE_LIMIT
 
 
-def test_an_offset_beyond_the_circle_fails_in_time_and_says_why(pegbt_run) -> None:
-    result = pegbt_run(TREE, seed=0, cell_params=offset(0.010))
+def test_an_offset_beyond_the_circle_fails_the_bounded_search_in_time_and_says_why(pegbt_run) -> None:
+    # pegbt's "points" variant never leaves the 15 mm circle around the perceived hole
+    result = pegbt_run(TREE, seed=0, params={"search": "stochastic_points"}, cell_params=offset(0.010))
     assert_status(result, "FAILURE")
     assert result.reason == (
-        f"{BRANCHES}/stochastic_search/StochasticSearch: no hole within the 15 mm search circle after 25 s"
+        f"{BRANCHES}/stochastic_points/stochastic_search/StochasticSearch: "
+        "no hole within the 15 mm search circle after 25 s"
     )
     assert_never_reached(result, "*/insert_again")
     # the tree's bound: approach 4 s + nominal 5 s + verification 3 + 6 + 6 s + search 3 + 25 s,

@@ -45,14 +45,23 @@ class PhaseLog(Observer):
         return float(np.polyfit(t[inside], x[inside], 1)[0])
 
 
+@pytest.mark.parametrize("stopping", ["phase", "time"])
 @pytest.mark.parametrize(("cell", "demo"), [("cranfield", "round"), ("cranfield_square", "square")])
-def test_a_demonstration_from_one_plate_pose_inserts_on_a_shifted_one(pegbt_run, cell: str, demo: str) -> None:
+def test_a_demonstration_from_one_plate_pose_inserts_on_a_shifted_one(
+    pegbt_run, cell: str, demo: str, stopping: str
+) -> None:
+    """Under either phase stopping; pegbt's time scaling halts the reference with the phase, so
+    the replay alone inserts. Under 003's form (the phase alone slowed) the reference runs on to
+    the frozen forcing term's equilibrium while the phase waits, and the round peg at seed 2 is
+    held above the 8 N / 0.5 s exception threshold: the exception branch finishes the insertion."""
     recorded = load_demonstration(ROOT / "skills" / "models" / f"cranfield_{demo}_demo.npz")
     moved = load_cell(cell, EXACT).episode(2).task.true_hole_pose()
     assert np.linalg.norm(moved.position - recorded.part_pose.position) > 0.03  # 3 cm or more away, and turned
-    result = pegbt_run(TREE, cell=cell, seed=2, cell_params=EXACT, params={"demo": f"cranfield_{demo}_demo.npz"})
+    params = {"demo": f"cranfield_{demo}_demo.npz", "phase_stopping": stopping}
+    result = pegbt_run(TREE, cell=cell, seed=2, cell_params=EXACT, params=params)
     assert_status(result, "SUCCESS")
-    assert_never_reached(result, "*/recover*")
+    if stopping == "time":
+        assert_never_reached(result, "*/recover*")
 
 
 def test_phase_stopping_slows_the_phase_while_the_peg_is_blocked_and_resumes(pegbt_run) -> None:
@@ -78,8 +87,10 @@ def test_phase_stopping_slows_the_phase_while_the_peg_is_blocked_and_resumes(peg
 
 
 def test_ilc_reduces_the_wrench_error_over_three_iterations(tmp_path: Path) -> None:
+    # under pegbt's time-scaled phase stopping: with 003's form the first replay at this seed is
+    # interrupted by the exception threshold and samples no whole trajectory (docs/design.md)
     cell = load_cell("cranfield", EXACT)
-    history, adapted = learn(TREE, cell, 3, "cranfield_round_demo.npz", 3, tmp_path)
+    history, adapted = learn(TREE, cell, 3, "cranfield_round_demo.npz", 3, tmp_path, {"phase_stopping": "time"})
     errors = [step.wrench_error for step in history]
     assert all(e is not None for e in errors) and errors[0] > errors[1] > errors[2]
     assert adapted is not None and len(adapted.times) == len(load_demonstration(tmp_path / "iteration_0.npz").times)

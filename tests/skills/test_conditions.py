@@ -69,6 +69,42 @@ def test_a_torque_error_alone_trips_the_guard() -> None:
     assert node.check() is not True
 
 
+class _Walker(StochasticSearch):
+    """The search's own update() over a tip that goes wherever it is sent (no physics)."""
+
+    def __init__(self, walk: str) -> None:
+        self.args = {"diameter": 0.015, "speed": 1.0, "drop": 0.001, "max_time": 1e9, "walk": walk}
+        self.rng, self.surface, self.started, self.deadline = np.random.default_rng(5), 0.0, 0.0, 0.0
+        self.goal, self.position = np.zeros(2), np.zeros(3)
+        self.contact = self  # tip() below
+        self.goals: list[np.ndarray] = []
+
+    def tip(self) -> np.ndarray:
+        return self.position.copy()
+
+    @property
+    def now(self) -> float:
+        return 0.0
+
+    def move(self, velocity: np.ndarray, sunk: float) -> None:
+        self.position[:2] = self.goal  # arrives at once: the next update draws again
+        self.goals.append(self.goal.copy())
+
+
+@pytest.mark.parametrize("walk", ["increments", "points"])
+def test_003s_search_walks_by_increments_and_pegbts_variant_stays_in_the_circle(walk: str) -> None:
+    search = _Walker(walk)
+    for _ in range(400):
+        assert search.update() == Status.RUNNING
+    goals = np.array(search.goals)
+    steps = np.linalg.norm(np.diff(goals, axis=0), axis=1)
+    reach = np.linalg.norm(goals, axis=1).max()
+    if walk == "increments":  # eq. 18: p += epsilon, |epsilon| <= 7.5 mm; a walk leaves the circle
+        assert steps.max() <= 0.0075 + 1e-12 and reach > 0.015
+    else:  # points anywhere in the circle: steps up to its diameter, never beyond its radius
+        assert reach <= 0.0075 and steps.max() > 0.0075
+
+
 def test_the_increments_fill_the_search_circle_uniformly() -> None:
     search = StochasticSearch.__new__(StochasticSearch)
     search.args = {"diameter": 0.015}

@@ -44,6 +44,28 @@ def test_phase_stopping_slows_the_phase_with_the_error() -> None:
     assert phase.rate(0.5, error=10.0, stopping_gain=0.5) == pytest.approx(nominal / 6.0)  # 003 eq. 15
 
 
+def test_phase_stopping_as_the_papers_write_it_slows_the_phase_alone() -> None:
+    """003 eq. 15 / 000 eq. 38 replace eq. 5 only: under a large error the phase waits while eq.
+    3-4 go on (to g plus the frozen forcing term over alpha_z beta_z); pegbt's "time" option
+    halts the whole movement with the phase."""
+    times = np.arange(0.0, 2.0, 0.008)
+    dmp = DMP.fit(times, _rest_to_rest(times), kernels=30)
+    runs = {}
+    for stopping in ("phase", "time"):
+        state = dmp.rollout()
+        for _ in range(50):
+            state.step(0.008)
+        x0, y0 = state.x, state.y.copy()
+        for _ in range(200):
+            state.step(0.008, error=1e4, stopping_gain=1.0, stopping=stopping)
+        runs[stopping] = (x0 - state.x, np.linalg.norm(state.y - y0))
+    assert runs["phase"][0] < 1e-3 and runs["time"][0] < 1e-3  # all but stopped (unslowed: 0.6)
+    assert runs["phase"][1] > 0.005  # eq. 3-4 went on to the frozen forcing's equilibrium, ~1 cm away
+    assert runs["time"][1] < 1e-4  # time-scaled: y stopped with x
+    with pytest.raises(ValueError, match="phase stopping is one of phase, time"):
+        dmp.rollout().step(0.008, stopping="both")  # type: ignore[arg-type]
+
+
 def test_samples_are_taken_on_the_phase_grid_however_slow_the_phase() -> None:
     phase = Phase(tau=1.0)
     grid = phase.at(np.linspace(0.0, 1.0, 11))

@@ -7,6 +7,7 @@ params:
   force_compliance: 2.0e-4
   torque_compliance: 0.1
   stopping_gain: 0.1
+  phase_stopping: phase
   mu: 0.7
 root:
   sequence:
@@ -17,6 +18,7 @@ root:
         force_compliance: "${force_compliance}"
         torque_compliance: "${torque_compliance}"
         stopping_gain: "${stopping_gain}"
+        phase_stopping: "${phase_stopping}"
         mu: "${mu}"
       timeout: "12 s"
     - condition: Inserted

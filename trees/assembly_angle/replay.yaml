@@ -11,11 +11,12 @@ params:
   force_compliance: 2.0e-4
   torque_compliance: 0.1
   stopping_gain: 0.1
+  phase_stopping: phase
   mu: 0.7
 root:
   sequence:
     - skill: PlayDemonstration
-      with: {demo: "${demo}", max_error: "1000 N"}
+      with: {demo: "${demo}", max_error: "1000 N", phase_stopping: "${phase_stopping}"}
       timeout: "12 s"
     - condition: Inserted
       with: {depth: "${depth}"}
