@@ -13,12 +13,22 @@ trees/assembly_angle_insertion.yaml:
   demonstration replay (`--param insertion=replay`) on the same episodes: success of the whole
   tree, of the insertion method alone (no exception strategy entered), time and peak force.
 
+`--methods` picks among generalise, replay and generalise-time (GeneraliseInsertion with
+pegbt's whole-DMP time scaling in place of eq. 38's phase stopping).
+
+`--protocol paper` runs 000's experiment (sec. 4.2-4.3) instead: 80 episodes per peg of the method
+alone (ThreePointContact then GeneraliseInsertion; the spiral fallback stood in by a failure), the
+initial tilt 20, 40 or 50 deg in turn by seed, any azimuth (every quadrant), plus the search's 50;
+it writes benchmarks/results/assembly_angle_paper.json and docs/assembly_angle_table_paper.md.
+Both protocols regenerate docs/papers/000.md (what differs, and what the cells cannot reproduce).
+
 Seeds: episode i of every group has seed `--seed` + i. Development used block 0-79 (`--seed 0`);
-the reported block is the fresh one of the measuring day, 1000 x MMDD (`--seed` defaults to it),
-measured once after the last change. Writes benchmarks/results/assembly_angle.json and
+the reported block is a fresh one (`--seed` defaults to the day's, 1000 x MMDD), measured once
+after the last change. Writes benchmarks/results/assembly_angle.json and
 docs/assembly_angle_table.md.
 
-    python -m benchmarks.assembly_angle [--episodes 80] [--search-episodes 50] [--workers 2] [--seed S]
+    python -m benchmarks.assembly_angle [--protocol pegbt|paper] [--episodes 80] [--search-episodes 50]
+        [--methods generalise replay] [--workers 2] [--seed S]
 """
 
 from __future__ import annotations
@@ -26,6 +36,7 @@ from __future__ import annotations
 import argparse
 import datetime
 import multiprocessing
+import sys
 import time
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -34,14 +45,25 @@ from typing import Any
 import numpy as np
 
 from benchmarks._common import write_result
+from benchmarks._papers import PROTOCOLS, Comparison, Row, percent, publish_comparison, result_path
 from benchmarks.lock_insertion import fresh_seed
 
 ROOT = Path(__file__).resolve().parents[1]
 TREE = str(ROOT / "trees" / "assembly_angle_insertion.yaml")
-TABLE = ROOT / "docs" / "assembly_angle_table.md"
+TABLES = {"pegbt": ROOT / "docs" / "assembly_angle_table.md", "paper": ROOT / "docs" / "assembly_angle_table_paper.md"}
 PEGS = {"stiff": "round_hole", "soft": "round_hole_soft"}
 TILTS = (20, 40, 50)
-METHODS = {"generalise": "000: DMPs, DC-DMPs, RBF reference, correction", "replay": "003: one demonstration replayed"}
+METHODS = {
+    "generalise": "000: DMPs, DC-DMPs, RBF reference, correction",
+    "replay": "003: one demonstration replayed",
+    "generalise-time": "000, with pegbt's time scaling for eq. 38",
+}
+METHOD_PARAMS: dict[str, dict[str, Any]] = {
+    "generalise": {"insertion": "generalise"},
+    "replay": {"insertion": "replay"},
+    "generalise-time": {"insertion": "generalise", "phase_stopping": "time"},
+}
+PAPER_EPISODES = 80  # 000 sec. 4.2.2, 4.3: 80 sets per peg
 SEARCH_NODE = "/assembly/tilted/ThreePointContact"
 FALLBACK = "/assembly/recover"
 
@@ -91,18 +113,20 @@ def _search(seed: int) -> dict[str, Any]:
     }
 
 
-def _insertion(job: tuple[str, int, str, int]) -> dict[str, Any]:
-    """One insertion; the replay runs without the exception strategies (it is compared alone)."""
+def _insertion(job: tuple[str, str, int, str, int]) -> dict[str, Any]:
+    """One insertion; the replay runs without the exception strategies (it is compared alone), and
+    so does every method under 000's protocol."""
     from pegbt.trees.runner import run_episode
     from pegbt.trees.standins import StandIn
 
-    peg, tilt, method, seed = job
+    protocol, peg, tilt, method, seed = job
     cell_params = {"random.peg_tilt": [f"{tilt} deg", f"{tilt} deg"]}
-    tree, cell = _open((peg, tilt, method), {"insertion": method}, PEGS[peg], cell_params)
-    alone = () if method == "generalise" else ((FALLBACK, StandIn.fail(reason="compared alone")),)
+    tree, cell = _open((peg, tilt, method), METHOD_PARAMS[method], PEGS[peg], cell_params)
+    with_fallback = protocol == "pegbt" and method != "replay"
+    alone = () if with_fallback else ((FALLBACK, StandIn.fail(reason="compared alone")),)
     result = run_episode(tree, cell, seed, alone)
-    stage = result.stages_of(f"/assembly/tilted/{method}")
-    fallback = method == "generalise" and bool(result.stages_of(FALLBACK))
+    stage = result.stages_of(f"/assembly/tilted/{METHOD_PARAMS[method]['insertion']}")
+    fallback = with_fallback and bool(result.stages_of(FALLBACK))
     success = result.status == "SUCCESS"
     return {
         "peg": peg,
@@ -167,12 +191,17 @@ def markdown(data: dict[str, Any]) -> str:
 
     first = data["seed"]
     lines = [
-        f"Measured by `python -m benchmarks.assembly_angle --episodes {data['episodes_per_group']} "
-        f"--replay-episodes {data['replay_episodes']} --search-episodes {data['search']['episodes']} --seed {first}` "
-        f"({data['wall_s']:.0f} s wall, {data['machine_load']}): seeds from {first} in every group, "
-        f"{first}-{first + data['search']['episodes'] - 1} for the search. The replay runs without the exception "
-        "strategies (the method alone); GeneraliseInsertion with them, as the tree ships, 'insertion alone' "
-        "counting only the episodes that needed none. Times are simulated seconds (means of the successes).",
+        f"Measured by `{data['command']}` ({data['wall_s']:.0f} s wall on a shared 2-core machine, "
+        f"{data['machine_load']}): seeds from {first} in every group, "
+        f"{first}-{first + data['search']['episodes'] - 1} for the search. "
+        + (
+            "000's protocol: the method alone (no exception strategy), the tilt 20, 40, 50 deg in turn by seed "
+            "(seed - first seed modulo 3), 80 episodes per peg."
+            if data["protocol"] == "paper"
+            else "The replay runs without the exception strategies (the method alone); GeneraliseInsertion with "
+            "them, as the tree ships, 'insertion alone' counting only the episodes that needed none."
+        )
+        + " Times are simulated seconds (means of the successes).",
         "",
         f"Search (000 sec. 4.2.1, 000: 88 %): three-point contact reached in "
         f"{data['search']['successes']} of {data['search']['episodes']} random poses "
@@ -210,30 +239,119 @@ def _load() -> str:
     return f"load average {one:.1f} / {five:.1f} at the start"
 
 
+def headline(data: dict[str, Any]) -> dict[str, str]:
+    """The figures docs/papers/000.md sets beside 000's (`COMPARISON`), by key."""
+    search = data["search"]
+    found = {"search": percent(search["successes"], search["episodes"])}
+    for peg in PEGS:
+        for method in METHODS:
+            runs = [e for g in data["groups"] if (g["peg"], g["method"]) == (peg, method) for e in g["runs"]]
+            if runs:
+                found[f"{peg}_{method}"] = percent(sum(e["success"] for e in runs), len(runs))
+                found[f"{peg}_{method}_alone"] = percent(sum(e["method_success"] for e in runs), len(runs))
+    return found
+
+
+COMPARISON = Comparison(
+    paper="000",
+    title="Generalization of orientation trajectories and force-torque profiles for learning human assembly skill",
+    benchmark="assembly_angle",
+    rows=(
+        Row("three-point-contact search", "88 % (50)", "search"),
+        Row("stiff peg, the method alone", "93.75 % (80, aluminium)", "stiff_generalise_alone"),
+        Row("stiff peg, the tree (exception fallback kept)", "- (pegbt's tree)", "stiff_generalise"),
+        Row("stiff peg, eq. 38 as pegbt's time scaling, alone", "- (pegbt's variant)", "stiff_generalise-time_alone"),
+        Row("soft peg, the method alone", "86.25 % (80, silicone sleeve)", "soft_generalise_alone"),
+        Row("soft peg, the tree (exception fallback kept)", "- (pegbt's tree)", "soft_generalise"),
+        Row("stiff peg, 003's single-demonstration replay", "Table 1 (compared methods [22, 24])", "stiff_replay"),
+    ),
+    differences=(
+        (
+            "embodiment",
+            "UR-type arm with a wrist F/T sensor, 125 Hz",
+            "the cell's impedance-controlled arm, 125 Hz",
+            "the same",
+        ),
+        (
+            "peg and hole",
+            "25 mm in 25.3 mm (0.15 mm radial)",
+            "25 mm in 25.3 mm, 0.5 mm chamfer, 40 mm deep",
+            "the same",
+        ),
+        (
+            "soft peg",
+            "3D-printed core with a silicone sleeve: deformation and adhesion",
+            "a compliant contact layer (10-20 kN/m, 2 mm) on a rigid peg: no deformation of the shape, no adhesion",
+            "the same",
+        ),
+        (
+            "initial pose",
+            "dragged by hand to a random pose; 20, 40, 50 deg tilt in every quadrant",
+            "20, 40, 50 deg "
+            "in turn, any azimuth, tip 0-3 mm off and 3-8 mm above the perceived hole, vision error as the cell's",
+            "each tilt a group of its own, otherwise the same",
+        ),
+        (
+            "method",
+            "search, then the generalised insertion",
+            "the same, no fallback",
+            "with 003's spiral search as a fallback after a failed insertion",
+        ),
+        ("success", "the peg inserted", "38 mm deep (bore 40 mm) and within 3 deg", "the same"),
+        ("trials", "50 searches; 80 insertions per peg", "50 searches; 80 insertions per peg", "per tilt group"),
+    ),
+    unreproducible=(
+        "The silicone peg: MuJoCo 4.2's flex bodies could model a deformable sleeve, but a calibrated one is out of "
+        "reach here: 000 gives no modulus, thickness or adhesion data to calibrate against; the contact with a "
+        "0.15 mm radial clearance would need a flex mesh finer than the clearance (sub-0.1 mm elements over a "
+        "25 mm peg), orders of magnitude slower than the rigid cell on a 2-core machine; and MuJoCo has no "
+        "surface adhesion between contacting bodies (its adhesion actuators pull along the contact normal, not the "
+        "stick of silicone). The soft peg is the compliant-contact stand-in, so its figure is not the 86.25 % "
+        "comparison.",
+        "The human dragging the robot to a random start: the cell draws the start pose from the ranges above.",
+        "The vision system that 'fuzzily' locates the hole: the cell's error model stands in for it.",
+    ),
+)
+
+
 def main(argv: list[str] | None = None) -> None:
     from pegbt.trees.console import console, episode_progress
 
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--protocol", choices=PROTOCOLS, default="pegbt", help="000's experiment or pegbt's own")
     parser.add_argument("--episodes", type=int, default=80, help="insertion episodes per group (000: 80)")
     parser.add_argument(
         "--replay-episodes", type=int, default=40, help="of each group for the 003 replay (its first seeds)"
     )
     parser.add_argument("--search-episodes", type=int, default=50, help="search episodes (000: 50)")
+    parser.add_argument(
+        "--methods", nargs="+", choices=list(METHODS), default=["generalise", "replay"], help="pegbt protocol only"
+    )
+    parser.add_argument("--pegs", nargs="+", choices=list(PEGS), default=list(PEGS))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=fresh_seed(datetime.date.today()), help="first seed of every group")
-    parser.add_argument("--out", default=None, help="JSON path (default benchmarks/results/)")
+    parser.add_argument("--out", default=None, help="JSON path (default benchmarks/results/); no tables then")
     args = parser.parse_args(argv)
 
     load = _load()
     started = time.monotonic()
-    counts = {"generalise": args.episodes, "replay": min(args.replay_episodes, args.episodes)}
-    jobs = [
-        (peg, tilt, method, seed)
-        for peg in PEGS
-        for tilt in TILTS
-        for method in METHODS
-        for seed in range(args.seed, args.seed + counts[method])
-    ]
+    if args.protocol == "paper":
+        methods, counts = ["generalise"], {"generalise": args.episodes}
+        jobs = [
+            ("paper", peg, TILTS[i % len(TILTS)], "generalise", args.seed + i)
+            for peg in args.pegs
+            for i in range(args.episodes)
+        ]
+    else:
+        methods = args.methods
+        counts = {m: min(args.replay_episodes, args.episodes) if m == "replay" else args.episodes for m in methods}
+        jobs = [
+            ("pegbt", peg, tilt, method, seed)
+            for peg in args.pegs
+            for tilt in TILTS
+            for method in methods
+            for seed in range(args.seed, args.seed + counts[method])
+        ]
     searches = list(range(args.seed, args.seed + args.search_episodes))
     insertions: list[dict[str, Any]] = []
     found: list[dict[str, Any]] = []
@@ -256,16 +374,20 @@ def main(argv: list[str] | None = None) -> None:
     groups = []
     for peg in PEGS:
         for tilt in TILTS:
-            for method in METHODS:
+            for method in methods:
                 runs = sorted(
                     (e for e in insertions if (e["peg"], e["tilt_deg"], e["method"]) == (peg, tilt, method)),
                     key=lambda e: e["seed"],
                 )
-                group = {"peg": peg, "tilt_deg": tilt, "method": method}
-                groups.append({**group, "summary": summarise(runs), "runs": runs})
+                if runs:
+                    group = {"peg": peg, "tilt_deg": tilt, "method": method}
+                    groups.append({**group, "summary": summarise(runs), "runs": runs})
     data = {
+        "protocol": args.protocol,
+        "command": " ".join(["python -m benchmarks.assembly_angle", *(sys.argv[1:] if argv is None else argv)]),
+        "seeds": f"{args.seed}-{args.seed + max([*counts.values(), args.search_episodes]) - 1}",
         "episodes_per_group": args.episodes,
-        "replay_episodes": counts["replay"],
+        "replay_episodes": counts.get("replay", 0),
         "seed": args.seed,
         "wall_s": wall_s,
         "machine_load": load,
@@ -279,12 +401,15 @@ def main(argv: list[str] | None = None) -> None:
         "groups": groups,
         "prediction": profile,
     }
-    path = write_result("assembly_angle", data, args.out)
+    data["headline"] = headline(data)
+    path = write_result("assembly_angle", data, result_path("assembly_angle", args.protocol, args.out))
     table = markdown(data)
-    if args.out is None:
-        TABLE.write_text(table)
     print(table)
-    print(f"wrote {path}" + ("" if args.out else f" and {TABLE}"))
+    if args.out is None:
+        TABLES[args.protocol].write_text(table)
+        print(f"wrote {path}, {TABLES[args.protocol]} and {publish_comparison(COMPARISON)}")
+    else:
+        print(f"wrote {path}")
 
 
 if __name__ == "__main__":
