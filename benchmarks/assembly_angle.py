@@ -298,7 +298,12 @@ COMPARISON = Comparison(
             "with 003's spiral search as a fallback after a failed insertion",
         ),
         ("success", "the peg inserted", "38 mm deep (bore 40 mm) and within 3 deg", "the same"),
-        ("trials", "50 searches; 80 insertions per peg", "50 searches; 80 insertions per peg", "per tilt group"),
+        (
+            "trials",
+            "50 searches; 80 insertions per peg",
+            "`--search-episodes` (000: 50), `--episodes` per peg (000: 80): the counts are in the rows",
+            "`--episodes` per tilt group",
+        ),
     ),
     unreproducible=(
         "The silicone peg: MuJoCo 4.2's flex bodies could model a deformable sleeve, but a calibrated one is out of "

@@ -267,7 +267,7 @@ COMPARISON = Comparison(
             "the same, plus pegbt's points in the circle (d-points)",
         ),
         ("success", "the peg inserted", "25 mm deep and within 3 deg", "the same"),
-        ("trials", "50 per group", "50 per group", "50 per group"),
+        ("trials", "50 per group", "`--episodes` per group (003: 50): the counts are in the rows", "the same"),
     ),
     unreproducible=(
         "The shaft: no Cranfield shaft is modelled (its clearance and length are not in the paper's text); the "

@@ -221,7 +221,8 @@ class Field:
         elif self.type is bool:
             schema = {"anyOf": [{"type": "boolean"}, substitution]}
         elif self.type is str:
-            schema = {"enum": list(self.choices)} if self.choices else {"type": "string"}
+            # a choice may also come from a tree parameter, as any other field's value may
+            schema = {"anyOf": [{"enum": list(self.choices)}, substitution]} if self.choices else {"type": "string"}
         elif self.type is list:
             schema = {"anyOf": [{"type": "array", "items": {"type": ["number", "string"]}}, substitution]}
             if self.length:

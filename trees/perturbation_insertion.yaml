@@ -26,8 +26,8 @@ root:
     - sequence:  # where the stages' own recovery ends: the hole beyond the spiral's reach (003)
         - condition: AxialErrorBelow  # a key the wrist could not turn needs no search
           with: {max_axial_error: "${rub_range}"}
-        - include: exceptions/stochastic_search.yaml
-          with: {push_force: "${push_force}"}
+        - include: exceptions/stochastic_search.yaml  # pegbt's points in the circle: this branch is pegbt's
+          with: {push_force: "${push_force}", walk: points}
         - include: perturbation/stages.yaml
           with: {push_force: "${push_force}"}
           remap: {slot_offset: slot_offset}

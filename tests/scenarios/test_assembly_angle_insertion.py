@@ -93,7 +93,7 @@ def test_a_bad_demonstration_set_is_refused_where_the_tree_names_it(tmp_path: Pa
     (tmp_path / "empty").mkdir()
     assert main(["validate", TREE, "--param", f"demos={tmp_path / 'empty'}"]) == 2
     message = capsys.readouterr().err
-    assert "generalise.yaml:15:16: GeneraliseInsertion: demos:" in message
+    assert "generalise.yaml:16:16: GeneraliseInsertion: demos:" in message
     assert message.rstrip().endswith("empty: holds no demonstration (*.npz)")
     stray = tmp_path / "stray.npz"
     stray.write_text("x")
