@@ -1,13 +1,15 @@
 """Like for like with the papers (issue 28): each paper's headline figures beside pegbt's under
 the paper's protocol (`--protocol paper`) and under pegbt's own, as one generated page per paper,
 docs/papers/<paper>.md, with what differs between the three and what the simulation cannot
-reproduce. A benchmark declares its `Comparison` once; after a run it calls `publish_comparison`,
-which reads whatever results of both protocols exist (results/<benchmark>.json for pegbt's,
-results/<benchmark>_paper.json for the paper's) and rewrites the page."""
+reproduce. A benchmark declares its `Comparison` once; after a run (or with `--page`, without
+one) it calls `publish_comparison`, which reads whatever results of both protocols exist
+(results/<benchmark>.json for pegbt's, results/<benchmark>_paper.json for the paper's), derives
+pegbt's figures from each by the comparison's `headline`, and rewrites the page."""
 
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -21,8 +23,8 @@ MISSING = "not measured"
 
 @dataclass(frozen=True)
 class Row:
-    """One headline: what it is, the paper's figure as printed, and the key under which each
-    protocol's result lists pegbt's (`headline` of the JSON); a key a protocol lacks is '-'."""
+    """One headline: what it is, the paper's figure as printed, and the key under which the
+    comparison's `headline` finds pegbt's in each protocol's result; a key it lacks is '-'."""
 
     figure: str
     paper: str
@@ -37,6 +39,7 @@ class Comparison:
     rows: tuple[Row, ...]
     differences: tuple[tuple[str, str, str, str], ...]  # (condition, paper, pegbt paper protocol, pegbt own)
     unreproducible: tuple[str, ...]  # conditions the simulation cannot reproduce, each with why
+    headline: Callable[[dict[str, Any]], dict[str, str]]  # a result's figures by row key
 
     def results(self, protocol: str) -> Path:
         return RESULTS / (f"{self.benchmark}_paper.json" if protocol == "paper" else f"{self.benchmark}.json")
@@ -57,7 +60,7 @@ def _load(path: Path) -> dict[str, Any] | None:
     if not path.is_file():
         return None
     data = json.loads(path.read_text())
-    return data if "headline" in data else None  # a result from before issue 28 has no headline
+    return data if "protocol" in data else None  # a result from before issue 28 names no protocol
 
 
 def _provenance(protocol: str, data: dict[str, Any] | None) -> str:
@@ -77,7 +80,9 @@ def markdown(comparison: Comparison) -> str:
 
     def cell(protocol: str, key: str) -> str:
         data = found[protocol]
-        return MISSING if data is None else str(data["headline"].get(key, "-"))
+        return MISSING if data is None else figures[protocol].get(key, "-")
+
+    figures = {p: comparison.headline(data) if data is not None else {} for p, data in found.items()}
 
     c = comparison
     lines = [

@@ -140,6 +140,7 @@ def _insertion(job: tuple[str, str, int, str, int]) -> dict[str, Any]:
         "insertion_s": (stage[0].end_s or result.sim_time_s) - stage[0].start_s if stage else None,
         "peak_force_n": result.peak_force_n,
         "reason": result.reason,
+        "insertion_reason": stage[0].reason if stage else None,  # why the method itself failed
     }
 
 
@@ -196,7 +197,7 @@ def markdown(data: dict[str, Any]) -> str:
         f"{first}-{first + data['search']['episodes'] - 1} for the search. "
         + (
             "000's protocol: the method alone (no exception strategy), the tilt 20, 40, 50 deg in turn by seed "
-            "(seed - first seed modulo 3), 80 episodes per peg."
+            f"(seed - first seed modulo 3), {data['episodes_per_group']} episodes per peg and method (000: 80)."
             if data["protocol"] == "paper"
             else "The replay runs without the exception strategies (the method alone); GeneraliseInsertion with "
             "them, as the tree ships, 'insertion alone' counting only the episodes that needed none."
@@ -247,7 +248,8 @@ def headline(data: dict[str, Any]) -> dict[str, str]:
         for method in METHODS:
             runs = [e for g in data["groups"] if (g["peg"], g["method"]) == (peg, method) for e in g["runs"]]
             if runs:
-                found[f"{peg}_{method}"] = percent(sum(e["success"] for e in runs), len(runs))
+                if data["protocol"] == "pegbt":  # the paper's protocol has no fallback to count
+                    found[f"{peg}_{method}"] = percent(sum(e["success"] for e in runs), len(runs))
                 found[f"{peg}_{method}_alone"] = percent(sum(e["method_success"] for e in runs), len(runs))
     return found
 
@@ -268,7 +270,7 @@ COMPARISON = Comparison(
     differences=(
         (
             "embodiment",
-            "UR-type arm with a wrist F/T sensor, 125 Hz",
+            "a UR10 with a wrist F/T sensor, 125 Hz",
             "the cell's impedance-controlled arm, 125 Hz",
             "the same",
         ),
@@ -316,6 +318,7 @@ COMPARISON = Comparison(
         "The human dragging the robot to a random start: the cell draws the start pose from the ranges above.",
         "The vision system that 'fuzzily' locates the hole: the cell's error model stands in for it.",
     ),
+    headline=headline,
 )
 
 
@@ -330,25 +333,34 @@ def main(argv: list[str] | None = None) -> None:
     )
     parser.add_argument("--search-episodes", type=int, default=50, help="search episodes (000: 50)")
     parser.add_argument(
-        "--methods", nargs="+", choices=list(METHODS), default=["generalise", "replay"], help="pegbt protocol only"
+        "--methods",
+        nargs="+",
+        choices=list(METHODS),
+        help="default: generalise and replay (pegbt), generalise (paper)",
     )
     parser.add_argument("--pegs", nargs="+", choices=list(PEGS), default=list(PEGS))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seed", type=int, default=fresh_seed(datetime.date.today()), help="first seed of every group")
     parser.add_argument("--out", default=None, help="JSON path (default benchmarks/results/); no tables then")
+    parser.add_argument("--page", action="store_true", help="only rewrite docs/papers/000.md from the results")
     args = parser.parse_args(argv)
+    if args.page:
+        print(f"wrote {publish_comparison(COMPARISON)}")
+        return
 
     load = _load()
     started = time.monotonic()
     if args.protocol == "paper":
-        methods, counts = ["generalise"], {"generalise": args.episodes}
+        methods = args.methods or ["generalise"]
+        counts = {m: args.episodes for m in methods}
         jobs = [
-            ("paper", peg, TILTS[i % len(TILTS)], "generalise", args.seed + i)
+            ("paper", peg, TILTS[i % len(TILTS)], method, args.seed + i)
             for peg in args.pegs
+            for method in methods
             for i in range(args.episodes)
         ]
     else:
-        methods = args.methods
+        methods = args.methods or ["generalise", "replay"]
         counts = {m: min(args.replay_episodes, args.episodes) if m == "replay" else args.episodes for m in methods}
         jobs = [
             ("pegbt", peg, tilt, method, seed)
@@ -406,7 +418,6 @@ def main(argv: list[str] | None = None) -> None:
         "groups": groups,
         "prediction": profile,
     }
-    data["headline"] = headline(data)
     path = write_result("assembly_angle", data, result_path("assembly_angle", args.protocol, args.out))
     table = markdown(data)
     print(table)

@@ -21,7 +21,8 @@ yaw.
 workspace centre, 3.5 mm at its edge, clipped at 5 mm), then ILC (sec. 3.3): `--ilc-iterations`
 executions on each of `--ilc-seeds` part poses with exact perception, the wrench error and the
 replay time per iteration. Writes benchmarks/results/lfd.json and docs/lfd_table.md.
-`--protocol paper`: 003's experiment as far as the cells allow (`PAPER_PERCEPTION`, variants b-d;
+`--protocol paper`: 003's experiment as far as the cells allow (`PAPER_PERCEPTION`, variants b-d,
+and pegbt's c-time, d-time, d-points beside them;
 docs/papers/003.md says what differs). Writes benchmarks/results/lfd_paper.json and
 docs/lfd_table_paper.md. Both regenerate docs/papers/003.md.
 
@@ -72,7 +73,7 @@ LABELS = {
 }
 GROUPS = {
     "pegbt": [(peg, variant) for peg in PEGS for variant in VARIANTS],
-    "paper": [(peg, variant) for peg in PEGS for variant in ("b", "c", "d")],
+    "paper": [(peg, variant) for peg in PEGS for variant in ("b", "c", "d", "c-time", "d-time", "d-points")],
 }
 # 003 sec. 4-5: the vision error is "up to 5 mm", larger at the edges of the workspace (Fig. 7);
 # the paper gives the bound, not the distribution. Read as the 2-sigma bound at the workspace
@@ -207,10 +208,11 @@ def markdown(data: dict[str, Any]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def headline(groups: list[dict[str, Any]], demo_s: dict[str, float]) -> dict[str, str]:
+def headline(data: dict[str, Any]) -> dict[str, str]:
     """The figures docs/papers/003.md sets beside 003's (`COMPARISON`), by key."""
     found: dict[str, str] = {}
-    for g in groups:
+    demo_s = data["demo_s"]
+    for g in data["groups"]:
         s, key = g["summary"], f"{g['peg']}_{g['variant']}"
         found[key] = percent(s["successes"], s["episodes"])
         if s["mean_exception_s"] is not None:
@@ -236,9 +238,11 @@ COMPARISON = Comparison(
         Row("insertion time with phase stopping, round peg", "6.7 s mean, shaft (demonstration 5 s)", "round_c_time"),
         Row("round, (c) with pegbt's time scaling for eq. 15", "- (pegbt's variant)", "round_c-time"),
         Row("round, (d) with pegbt's time scaling for eq. 15", "- (pegbt's variant)", "round_d-time"),
+        Row("square, (d) with pegbt's time scaling for eq. 15", "- (pegbt's variant)", "square_d-time"),
         Row("round, (d) with pegbt's search by points in the circle", "- (pegbt's variant)", "round_d-points"),
         Row("square, (d) with pegbt's search by points in the circle", "- (pegbt's variant)", "square_d-points"),
     ),
+    headline=headline,
     differences=(
         (
             "embodiment",
@@ -299,7 +303,11 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--ilc-seeds", type=int, default=3, help="part poses for ILC (seeds from --seed; pegbt only)")
     parser.add_argument("--ilc-iterations", type=int, default=5)
     parser.add_argument("--out", default=None, help="JSON path (default benchmarks/results/); no tables then")
+    parser.add_argument("--page", action="store_true", help="only rewrite docs/papers/003.md from the results")
     args = parser.parse_args(argv)
+    if args.page:
+        print(f"wrote {publish_comparison(COMPARISON)}")
+        return
 
     grid = GROUPS[args.protocol]
     seeds = list(range(args.seed, args.seed + args.episodes))
@@ -329,7 +337,6 @@ def main(argv: list[str] | None = None) -> None:
         "machine_load": f"{load} at the start",
         "demo_s": demo_s,
         "groups": groups,
-        "headline": headline(groups, demo_s),
         "ilc_iterations": args.ilc_iterations,
         "ilc": runs,
     }

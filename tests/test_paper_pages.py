@@ -21,13 +21,15 @@ def _comparison() -> Comparison:
         rows=(Row("alone", "93.75 %", "alone"), Row("tree", "-", "tree")),
         differences=(("clearance", "0.3 mm", "0.3 mm", "0.3 mm"),),
         unreproducible=("silicone: no adhesion model",),
+        headline=lambda data: data["figures"],
     )
 
 
 def _result(headline: dict[str, str], command: str) -> dict[str, object]:
     versions = {"mujoco": "4.2.0", "numpy": "2.4.6", "pegbt": "0.2.0"}
     machine = {"cores": 2, "load_average": [9.5, 8.0, 7.0], "versions": versions}
-    return {"headline": headline, "command": command, "seeds": "1221100-1221179", "wall_s": 12.0, "machine": machine}
+    run = {"command": command, "seeds": "1221100-1221179", "wall_s": 12.0, "machine": machine}
+    return {"protocol": "p", "figures": headline, **run}
 
 
 def test_the_page_sets_each_protocols_figure_beside_the_papers(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -43,7 +45,7 @@ def test_the_page_sets_each_protocols_figure_beside_the_papers(tmp_path: Path, m
     assert "| alone | 93.75 % | 90.0 % (72/80) | 95.0 % (19/20) |" in markdown(_comparison())
 
 
-def test_a_result_without_a_headline_counts_as_not_measured(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_result_without_a_protocol_counts_as_not_measured(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(_papers, "RESULTS", tmp_path)
     (tmp_path / "bench.json").write_text(json.dumps({"groups": []}))  # written before issue 28
     assert "| alone | 93.75 % | not measured | not measured |" in markdown(_comparison())
