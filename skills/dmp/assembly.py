@@ -29,13 +29,16 @@ from pegbt.skills.dmp.dmp import DMP, DMPState, Stopping
 
 C_FLOOR = math.radians(0.5)  # below this tilt the lean direction, and so xi_b, is noise: it is held
 XI_LIMIT = 1.0 - 1e-6  # |tanh xi| stays below 1: a b on the bound itself has no finite xi
-# eq. 10's (g - x_0) f(s), per dof (x, y, z, c, xi_b): z and the angles stretch as eq. 10 writes it.
-# x and y do not: the goal is built from the contact so that g - x_0 across the axis is the chosen
-# demonstration's own lateral offset from its goal, whose sub-millimetre size makes the ratio
-# ill-conditioned (over the shipped 50 demonstrations it ranges -0.33 to 1.46, a near-zero
-# demonstrated amplitude over a residual in-bore offset); unscaled, they replay the demonstrated
-# lateral shape, which is what the ratio of 1 that the construction aims at would give.
-SCALED = np.array([False, False, True, True, True])
+# eq. 10's (g - x_0) f(s), per dof (x, y, z, c, xi_b): the angles stretch as eq. 10 writes it;
+# the positions do not. x and y: the goal is built from the contact so that g - x_0 across the
+# axis is the chosen demonstration's own lateral offset from its goal, whose sub-millimetre size
+# makes the ratio ill-conditioned (over the shipped 50 demonstrations it ranges -0.33 to 1.46, a
+# near-zero demonstrated amplitude over a residual in-bore offset). z: applied as written, it
+# stretches the demonstrated depth profile (the slow descent while the peg turns) by the ratio of
+# the new start's depth to the demonstrated one, which from starts outside the demonstrations'
+# 30-40 deg jams the peg: 50 deg, development seeds 0-7, 4/8 inserted with z scaled, 8/8 without
+# (issue 28; docs/design.md). Unscaled, the positions replay the demonstrated shape.
+SCALED = np.array([False, False, False, True, True])
 
 
 def exogenous(b: float, c: float) -> float:
