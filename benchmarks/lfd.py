@@ -267,8 +267,8 @@ COMPARISON = Comparison(
         (
             "search",
             "random increments within a 1.5 cm circle (eq. 18), no bound given",
-            "eq. 18's random walk, stopped after 25 s",
-            "the same, plus pegbt's points in the circle (d-points)",
+            "eq. 18's random walk, stopped after 25 s (pegbt's bound); pegbt's points in the circle as (d-points)",
+            "the same",
         ),
         ("success", "the peg inserted", "25 mm deep and within 3 deg", "the same"),
         ("trials", "50 per group", "`--episodes` per group (003: 50): the counts are in the rows", "the same"),
