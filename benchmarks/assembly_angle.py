@@ -311,7 +311,7 @@ COMPARISON = Comparison(
         "The silicone peg: MuJoCo 4.2's flex bodies could model a deformable sleeve, but a calibrated one is out of "
         "reach here: 000 gives no modulus, thickness or adhesion data to calibrate against; the contact with a "
         "0.15 mm radial clearance would need a flex mesh finer than the clearance (sub-0.1 mm elements over a "
-        "25 mm peg), orders of magnitude slower than the rigid cell on a 2-core machine; and MuJoCo has no "
+        "25 mm peg), far slower than the rigid cell on a 2-core machine (not tried); and MuJoCo has no "
         "surface adhesion between contacting bodies (its adhesion actuators pull along the contact normal, not the "
         "stick of silicone). The soft peg is the compliant-contact stand-in, so its figure is not the 86.25 % "
         "comparison.",
