@@ -66,6 +66,9 @@ nav:
       - Reports: guide/reports.md
   - How-to, by paper:
       - papers/index.md
+      - "Like for like with the papers": papers/like-for-like.md
+      - "000 like for like": papers/000-like-for-like.md
+      - "003 like for like": papers/003-like-for-like.md
       - "000: tilted insertion from demonstrations": papers/000-assembly-angle.md
       - "001: four-stage perturbation insertion": papers/001-perturbation.md
       - "001: the write-up": perturbation_insertion.md

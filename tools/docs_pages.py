@@ -278,11 +278,10 @@ def _data_only(module: str, key: str | None = None) -> Renderer:
     return lambda data, _command: str(_module(module).markdown(data[key] if key else data))
 
 
-def _exception_strategies(data: dict[str, Any], _command: str) -> str:
+def _exception_strategies(data: dict[str, Any], command: str) -> str:
+    load = data.get("load") or data.get("machine", {}).get("load") or "not recorded"
     return str(
-        _module("exception_strategies").markdown(
-            data["groups"], data["episodes_per_group"], data["search"], data["wall_s"]
-        )
+        _module("exception_strategies").markdown(data["groups"], data.get("command") or command, data["wall_s"], load)
     )
 
 

@@ -7,7 +7,10 @@ cell: ../sim/cells/cranfield.yaml
 params:
   force_limit: "50 N"
   push: "10 N"
-  search: stochastic_search   # or spiral_search: the file under exceptions/
+  # the file under exceptions/: stochastic_points (pegbt's random points in 003's circle), or
+  # stochastic_search (003 eq. 18's random walk: 80/84 % against 96/100 % under 003's protocol,
+  # docs/papers/003-like-for-like.md), or spiral_search
+  search: stochastic_points
   sweep: "4 mm"               # d_x = d_y of the verification
   depth: "26 mm"              # along the perceived axis: 1 mm past the cells' 25 mm success depth (bores 30 mm)
   insert_stiffness: ["200 N/m", "200 N/m", 0, "2 N m/rad", "2 N m/rad", "2 N m/rad"]

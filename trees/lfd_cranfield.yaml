@@ -12,11 +12,15 @@ params:
   force_compliance: [2.0e-4, 2.0e-4, 2.0e-4]   # K_s1 (003 eq. 8), m/N
   torque_compliance: [0.02, 0.02, 0.02]        # K_s2 (003 eq. 9), rad/(N m)
   stopping_gain: 0.5                   # alpha_e (003 eq. 15), 1/N; 0: no phase stopping
+  phase_stopping: phase                # eq. 15 slows the phase alone; time: pegbt's whole-DMP time scaling
   ilc: false
   max_error: "8 N"                     # the combined error (eq. 16) that stops replay for the exceptions
   force_limit: "50 N"
   push: "10 N"
-  search: stochastic_search            # or spiral_search: the file under exceptions/
+  # the file under exceptions/: stochastic_points (pegbt's random points in 003's circle), or
+  # stochastic_search (003 eq. 18's random walk: 80/84 % against 96/100 % under 003's protocol,
+  # docs/papers/003-like-for-like.md), or spiral_search
+  search: stochastic_points
   sweep: "4 mm"
   depth: "26 mm"                       # along the perceived axis: 1 mm past the 25 mm success depth
 root:
@@ -29,6 +33,7 @@ root:
             force_compliance: "${force_compliance}"
             torque_compliance: "${torque_compliance}"
             stopping_gain: "${stopping_gain}"
+            phase_stopping: "${phase_stopping}"
             ilc: "${ilc}"
             max_error: "${max_error}"
           timeout: "30 s"
@@ -49,6 +54,7 @@ root:
             force_compliance: "${force_compliance}"
             torque_compliance: "${torque_compliance}"
             stopping_gain: "${stopping_gain}"
+            phase_stopping: "${phase_stopping}"
             ilc: "${ilc}"
             max_error: "${max_error}"
             resume: true
