@@ -26,6 +26,14 @@ def _whole(text: str, minimum: int, name: str) -> int:
     return value
 
 
+def number(text: str, expected: str) -> float:
+    """A decimal number; `expected` says, in the refusal, what was asked for ("a distance in m")."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected {expected}, got {text!r}") from None
+
+
 def positive_int(text: str) -> int:
     """A whole number of at least 1 (`--episodes`, `--workers`, `--epochs`)."""
     return _whole(text, 1, "expected")
@@ -56,10 +64,7 @@ def rate(text: str) -> float:
 def speed(text: str) -> float:
     """A playback speed, times real time, above 0 and at most MAX_SPEED, or `inf` (as fast as
     it runs; `--live-speed`, `pegbt render --speed`)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a speed like 1, 0.5 or 10 (times real), got {text!r}") from None
+    value = number(text, "a speed like 1, 0.5 or 10 (times real)")
     if not (0.0 < value <= MAX_SPEED or value == float("inf")):
         raise argparse.ArgumentTypeError(f"a speed above 0 and at most {MAX_SPEED:g} (or inf), got {text!r}")
     return value
@@ -79,10 +84,7 @@ def frame_size(text: str) -> tuple[int, int]:
 
 def fps(text: str) -> float:
     """Video frames per second, above 0 (each format has its own top, see pegbt.trees.watching.video)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected frames per second like 25, got {text!r}") from None
+    value = number(text, "frames per second like 25")
     if not 0.0 < value < float("inf"):
         raise argparse.ArgumentTypeError(f"frames per second above 0, got {text!r}")
     return value

@@ -8,7 +8,6 @@ from unordered maps. The replies are asked of pegbt's server over a real loopbac
 from __future__ import annotations
 
 import json
-import socket
 import struct
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -22,6 +21,7 @@ from pegbt.trees.interop.btlog import MAGIC, encode
 zmq = pytest.importorskip("zmq")
 
 from pegbt.trees.interop.groot_server import GrootServer  # noqa: E402 - needs pyzmq
+from tests.trees.conftest import free_port_pair  # noqa: E402
 
 HARNESS = Path(__file__).resolve().parents[2] / "tools" / "btcpp" / "groot"
 CASES = sorted(p.name for p in (HARNESS / "cases").iterdir())
@@ -80,21 +80,6 @@ def uid_transitions(tree: BtTree, case: dict[str, Any]) -> list[tuple[int, int, 
     """The case's transitions as (microseconds, uid, previous, new), by pegbt's UIDs."""
     uids = {node.path: node.uid for node in tree.nodes()}
     return [(t["t_us"], uids[t["path"]], t["prev"], t["new"]) for t in case["transitions"]]
-
-
-def free_port_pair() -> int:
-    for _ in range(50):
-        with socket.socket() as probe:
-            probe.bind(("127.0.0.1", 0))
-            port = probe.getsockname()[1]
-        if port < 65535:
-            with socket.socket() as second:
-                try:
-                    second.bind(("127.0.0.1", port + 1))
-                except OSError:
-                    continue
-            return port
-    raise RuntimeError("no two consecutive free ports")
 
 
 def test_the_golden_files_name_their_bt_cpp_commit() -> None:

@@ -24,25 +24,13 @@ from pegbt.trees.runs.batch import RunRequest, open_request, run_batch
 zmq = pytest.importorskip("zmq")
 
 from pegbt.trees.interop.groot_server import MAX_FRAME_BYTES, GrootServer, beyond_loopback  # noqa: E402
+from tests.trees.conftest import free_port_pair  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 LOGIC = str(ROOT / "examples" / "logic.yaml")
 WIDE = str(ROOT / "tools" / "btcpp" / "groot" / "trees" / "wide.yaml")
 PHYSICS = str(ROOT / "trees" / "round_hole_insertion.yaml")
 HEADER_S = bytes([2, ord("S")]) + struct.pack("<I", 77)
-
-
-def free_port_pair() -> int:
-    for _ in range(50):
-        with socket.socket() as probe, socket.socket() as second:
-            probe.bind(("127.0.0.1", 0))
-            port = probe.getsockname()[1]
-            try:
-                second.bind(("127.0.0.1", port + 1))
-            except OSError:
-                continue
-        return port
-    raise RuntimeError("no two consecutive free ports")
 
 
 def logic_tree() -> Any:

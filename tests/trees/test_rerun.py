@@ -26,6 +26,7 @@ from pegbt.trees.results.trace_plot import read_episode  # noqa: E402
 from pegbt.trees.runs.batch import RunRequest, open_request  # noqa: E402
 from pegbt.trees.watching.rerun_log import TIMELINE, entity  # noqa: E402
 from pegbt.trees.watching.scene_trace import SCENE_RECORDS  # noqa: E402
+from tests.trees.conftest import free_port  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 LOCK = str(ROOT / "trees" / "lock_insertion.yaml")
@@ -164,15 +165,9 @@ def test_a_camera_cell_records_its_frames_with_the_located_hole(tmp_path) -> Non
     assert labels == ["true hole", "perceived hole"]
 
 
-def _free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return int(probe.getsockname()[1])
-
-
 @pytest.mark.filterwarnings("ignore:RRD file has no footer")  # a live stream has no end to put one at
 def test_the_recording_streams_live_to_a_viewer_server(tmp_path) -> None:
-    port, saved = _free_port(), tmp_path / "received.rrd"
+    port, saved = free_port(), tmp_path / "received.rrd"
     server = subprocess.Popen(
         [str(RERUN), "--bind", "127.0.0.1", "--port", str(port), "--save", str(saved)],
         env={"RERUN_ANALYTICS": "0", "PATH": "/usr/bin:/bin"},
@@ -267,7 +262,7 @@ def test_a_viewer_url_is_checked_before_any_work(tmp_path, capsys) -> None:
         main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun-connect", "bad"])
     assert bad.value.code == 2
     assert "a viewer's URL starts rerun://" in capsys.readouterr().err
-    url = f"rerun+http://127.0.0.1:{_free_port()}/proxy"  # nothing listens there
+    url = f"rerun+http://127.0.0.1:{free_port()}/proxy"  # nothing listens there
     assert main(["run", LOGIC, "--quiet", "--json", str(results), "--rerun-connect", url]) == 2
     (line,) = capsys.readouterr().err.splitlines()
     assert "no Rerun viewer listening" in line

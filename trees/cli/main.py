@@ -37,6 +37,7 @@ from pegbt.core.arguments import (
     fps,
     frame_size,
     grid_index,
+    number,
     positive_int,
     rate,
     seed,
@@ -147,10 +148,7 @@ def _pixels(text: str) -> int:
 
 def _camera_distance(text: str) -> float:
     """A camera distance in m, above 1 cm and at most 20 m."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a distance in m, got {text!r}") from None
+    value = number(text, "a distance in m")
     if not 0.01 <= value <= 20.0:
         raise argparse.ArgumentTypeError(f"a camera distance from 0.01 to 20 m, got {value:g}")
     return value
